@@ -1,0 +1,79 @@
+//! Typed errors. A failed run is an error; "did not converge" or "cancelled" are outcomes of
+//! a run (see [`crate::optimize::Termination`]), not errors.
+
+use thiserror::Error;
+
+/// Everything that can go wrong between a scenario's bytes and a result.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum Error {
+    /// The scenario text is not JSON (or is too large to be read at all).
+    #[error("scenario is not valid JSON: {message}")]
+    Json {
+        /// What the JSON reader reported.
+        message: String,
+    },
+    /// A field holds a value outside its allowed range or of the wrong type.
+    #[error("{field}: {problem}; allowed: {allowed}")]
+    InvalidField {
+        /// Path of the field, e.g. `actuators[1].half_width`.
+        field: String,
+        /// What is wrong with the value given.
+        problem: String,
+        /// The allowed values, in words.
+        allowed: String,
+    },
+    /// A field that the format does not define.
+    #[error("{field}: unknown field; allowed fields here: {allowed}")]
+    UnknownField {
+        /// Path of the unknown field.
+        field: String,
+        /// The field names allowed in that object.
+        allowed: String,
+    },
+    /// The Riccati sweep or the closed loop produced a non-finite value.
+    #[error("the {stage} produced a non-finite value at t = {time}")]
+    NonFinite {
+        /// Which computation failed.
+        stage: &'static str,
+        /// The time at which it was detected.
+        time: f64,
+    },
+    /// The symmetric eigen-solver did not converge within its iteration cap.
+    #[error("the eigen-solver did not converge on S_N(0) within {max_iterations} iterations")]
+    EigenNotConverged {
+        /// The iteration cap.
+        max_iterations: usize,
+    },
+    /// A guidance vector of the wrong length.
+    #[error("guidance has {got} values, expected intervals × actuators = {expected}")]
+    GuidanceLength {
+        /// Values given.
+        got: usize,
+        /// Values expected.
+        expected: usize,
+    },
+    /// The optimiser itself failed (not a non-convergence, which is a termination reason).
+    #[error("optimiser failed: {message}")]
+    Optimizer {
+        /// The optimiser's message.
+        message: String,
+    },
+}
+
+impl Error {
+    /// Shorthand for [`Error::InvalidField`].
+    pub fn invalid(
+        field: impl Into<String>,
+        problem: impl Into<String>,
+        allowed: impl Into<String>,
+    ) -> Self {
+        Error::InvalidField {
+            field: field.into(),
+            problem: problem.into(),
+            allowed: allowed.into(),
+        }
+    }
+}
+
+/// Result alias for this crate.
+pub type Result<T> = std::result::Result<T, Error>;

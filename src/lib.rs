@@ -1,0 +1,25 @@
+//! # diffusion-guidance
+//!
+//! Optimal guidance of a team of mobile actuators controlling the 1D diffusion
+//! `z_t = a z_xx + Σ b_i u_i(t) K_i(ξ_i(t))` on [0, 1] with Dirichlet boundaries, when the
+//! initial condition is unknown except for its norm (problem AP) or known (problem P1).
+//!
+//! The modules follow the mathematics:
+//! [`scenario`] (the input format), [`galerkin`] (sine-mode model), [`motion`] (actuator
+//! motion and mobility cost), [`riccati`] (the backward sweep), [`adjoint`] (its reverse
+//! sweep), [`spectrum`] (λ_max and its smoothing), [`objective`] (AP and P1 costs and
+//! gradients), [`optimize`] (L-BFGS runs and the multistart), [`stationary`] (parked
+//! actuators), [`simulate`] (the closed loop), [`wasm`] (the browser binding).
+
+pub mod adjoint;
+pub mod error;
+pub mod galerkin;
+pub mod motion;
+pub mod objective;
+pub mod riccati;
+pub mod scenario;
+pub mod spectrum;
+
+pub use error::{Error, Result};
+pub use objective::{Criterion, Evaluation, Objective};
+pub use scenario::{Actuator, InitialCondition, Scenario};

@@ -1,0 +1,219 @@
+//! The two objectives of the paper as functions of the K·m guidance values:
+//!
+//! ```text
+//! AP:  f(p) = a_IC² λ_max(S_N(0; p)) + J_m(p)        (Section IV, problem AP)
+//! P1:  f(p) = Z0ᵀ S_N(0; p) Z0 + J_m(p)               (Section III-B, problem P1/P2)
+//! ```
+//!
+//! The cost is one motion solve, one Riccati sweep and one eigen-decomposition; the gradient
+//! adds one reverse sweep ([`crate::adjoint`]) and one reverse motion pass
+//! ([`crate::motion::Motion::reverse`]), so it is the exact gradient of the computed cost.
+
+use crate::adjoint::AdjointWork;
+use crate::error::{Error, Result};
+use crate::motion::Motion;
+use crate::riccati::Tape;
+use crate::scenario::Scenario;
+use crate::spectrum::Spectrum;
+
+/// Which PDE cost the objective uses.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Criterion {
+    /// The worst case over initial conditions of norm a_IC: a_IC² λ_max(S_N(0)).
+    WorstCase,
+    /// A known initial condition with these N mode coefficients: Z0ᵀ S_N(0) Z0.
+    Known(Vec<f64>),
+}
+
+/// One evaluation of the objective.
+#[derive(Debug, Clone)]
+pub struct Evaluation {
+    /// The value the optimiser sees (with the smoothed λ_max when smoothing is on).
+    pub objective: f64,
+    /// The exact total cost, PDE part + mobility part.
+    pub total: f64,
+    /// The PDE part: a_IC² λ_max or Z0ᵀ S_N(0) Z0.
+    pub pde: f64,
+    /// The mobility part J_m.
+    pub mobility: f64,
+    /// λ_max(S_N(0)).
+    pub lambda_max: f64,
+    /// λ₁ − λ₂ of S_N(0).
+    pub eigen_gap: f64,
+    /// Unit eigenvector of λ_max (the worst-case initial condition is a_IC times it).
+    pub top_vector: Vec<f64>,
+}
+
+/// A reusable evaluator of one scenario's objective; holds every buffer it needs.
+#[derive(Debug, Clone)]
+pub struct Objective {
+    criterion: Criterion,
+    /// Smoothing μ of λ_max (0 = exact); see [`crate::spectrum`].
+    pub smoothing: f64,
+    aic2: f64,
+    motion: Motion,
+    tape: Tape,
+    work: AdjointWork,
+    bounds: Vec<f64>,
+    nodes: Vec<f64>,
+    g_nodes: Vec<f64>,
+    lbar: Vec<f64>,
+    g_xi0: Vec<f64>,
+    dim: usize,
+}
+
+impl Objective {
+    /// Builds the evaluator for a validated scenario.
+    pub fn new(s: &Scenario, criterion: Criterion) -> Result<Objective> {
+        s.validate()?;
+        if let Criterion::Known(z0) = &criterion {
+            if z0.len() != s.modes {
+                return Err(Error::invalid(
+                    "initial_condition.coefficients",
+                    format!("got {} values", z0.len()),
+                    format!("exactly modes = {} values", s.modes),
+                ));
+            }
+        }
+        let motion = Motion::new(s);
+        let tape = Tape::new(s);
+        let m = s.m();
+        Ok(Objective {
+            criterion,
+            smoothing: 0.0,
+            aic2: s.ic_norm_squared,
+            bounds: vec![0.0; (s.intervals + 1) * m],
+            nodes: vec![0.0; motion.node_count() * m],
+            g_nodes: vec![0.0; motion.node_count() * m],
+            lbar: vec![0.0; s.modes * s.modes],
+            g_xi0: vec![0.0; m],
+            work: AdjointWork::new(s.modes, m),
+            motion,
+            tape,
+            dim: s.intervals * m,
+        })
+    }
+
+    /// Number of guidance values K·m.
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// The criterion.
+    pub fn criterion(&self) -> &Criterion {
+        &self.criterion
+    }
+
+    /// The tape of the last evaluation (S at every step, B at every node).
+    pub fn tape(&self) -> &Tape {
+        &self.tape
+    }
+
+    /// The motion model.
+    pub fn motion(&self) -> &Motion {
+        &self.motion
+    }
+
+    /// Positions at the interval boundaries of the last evaluation, (K+1)·m values.
+    pub fn boundaries(&self) -> &[f64] {
+        &self.bounds
+    }
+
+    /// ∂f/∂ξ0 from the last gradient evaluation (used for stationary placement).
+    pub fn gradient_start(&self) -> &[f64] {
+        &self.g_xi0
+    }
+
+    fn forward(&mut self, p: &[f64], derivative: bool) -> Result<(Evaluation, Spectrum, Vec<f64>)> {
+        if p.len() != self.dim {
+            return Err(Error::GuidanceLength {
+                got: p.len(),
+                expected: self.dim,
+            });
+        }
+        if p.iter().any(|v| !v.is_finite()) {
+            return Err(Error::NonFinite {
+                stage: "guidance",
+                time: 0.0,
+            });
+        }
+        self.motion.boundaries(p, &mut self.bounds);
+        self.motion.nodes(p, &self.bounds, &mut self.nodes);
+        if self.nodes.iter().any(|v| !v.is_finite()) {
+            return Err(Error::NonFinite {
+                stage: "actuator motion",
+                time: 0.0,
+            });
+        }
+        self.tape.set_positions(&self.nodes, derivative);
+        self.tape.sweep()?;
+        let n = self.tape.n;
+        let spec = Spectrum::new(self.tape.s0(), n)?;
+        let mobility = self.motion.mobility_cost(p, &self.bounds);
+        let (objective_pde, pde, weights) = match &self.criterion {
+            Criterion::WorstCase => {
+                let (f, w) = spec.smoothed_max(self.smoothing);
+                (self.aic2 * f, self.aic2 * spec.max(), w)
+            }
+            Criterion::Known(z0) => {
+                let s0 = self.tape.s0();
+                let mut v = 0.0;
+                for a in 0..n {
+                    for c in 0..n {
+                        v += z0[a] * s0[a * n + c] * z0[c];
+                    }
+                }
+                (v, v, Vec::new())
+            }
+        };
+        let ev = Evaluation {
+            objective: objective_pde + mobility,
+            total: pde + mobility,
+            pde,
+            mobility,
+            lambda_max: spec.max(),
+            eigen_gap: spec.gap(),
+            top_vector: spec.vectors[0].clone(),
+        };
+        if !ev.objective.is_finite() {
+            return Err(Error::NonFinite {
+                stage: "cost",
+                time: 0.0,
+            });
+        }
+        Ok((ev, spec, weights))
+    }
+
+    /// The cost at guidance `p` (K rows of m values).
+    pub fn evaluate(&mut self, p: &[f64]) -> Result<Evaluation> {
+        Ok(self.forward(p, false)?.0)
+    }
+
+    /// The cost and its exact gradient, written into `grad` (K·m values).
+    pub fn evaluate_with_gradient(&mut self, p: &[f64], grad: &mut [f64]) -> Result<Evaluation> {
+        let (ev, spec, weights) = self.forward(p, true)?;
+        let n = self.tape.n;
+        match &self.criterion {
+            Criterion::WorstCase => spec.gradient(&weights, self.aic2, &mut self.lbar),
+            Criterion::Known(z0) => {
+                for a in 0..n {
+                    for c in 0..n {
+                        self.lbar[a * n + c] = z0[a] * z0[c];
+                    }
+                }
+            }
+        }
+        self.tape
+            .reverse(&self.lbar, &mut self.work, &mut self.g_nodes);
+        self.g_xi0 = self
+            .motion
+            .reverse(p, &self.bounds, &self.g_nodes, 1.0, grad);
+        if grad.iter().any(|v| !v.is_finite()) {
+            return Err(Error::NonFinite {
+                stage: "gradient",
+                time: 0.0,
+            });
+        }
+        Ok(ev)
+    }
+}
