@@ -16,9 +16,13 @@ pub mod error;
 pub mod galerkin;
 pub mod motion;
 pub mod objective;
+pub mod optimize;
 pub mod riccati;
 pub mod scenario;
+pub mod simulate;
 pub mod spectrum;
+pub mod stationary;
+pub mod wasm;
 
 pub use error::{Error, Result};
 pub use objective::{Criterion, Evaluation, Objective};

@@ -79,7 +79,12 @@ pub struct Motion {
 impl Motion {
     /// Precomputes the interval constants.
     pub fn new(s: &Scenario) -> Motion {
-        let n_sub = s.steps_per_interval();
+        Motion::with_steps_per_interval(s, s.steps_per_interval())
+    }
+
+    /// The motion sampled for `n_sub` RK4 steps per interval (see [`crate::riccati::Tape`]).
+    pub fn with_steps_per_interval(s: &Scenario, n_sub: usize) -> Motion {
+        let n_sub = n_sub.max(1);
         let delta = s.horizon / s.intervals as f64;
         let h2 = delta / (2 * n_sub) as f64;
         let axes = s
@@ -120,6 +125,11 @@ impl Motion {
             delta,
             axes,
         }
+    }
+
+    /// Moves actuator i's initial position ξ0.
+    pub fn set_start(&mut self, i: usize, xi0: f64) {
+        self.axes[i].xi0 = xi0;
     }
 
     /// Number of nodes 2M + 1 at which the Riccati sweep needs ξ.

@@ -65,6 +65,16 @@ pub struct Objective {
 impl Objective {
     /// Builds the evaluator for a validated scenario.
     pub fn new(s: &Scenario, criterion: Criterion) -> Result<Objective> {
+        Objective::with_steps_per_interval(s, criterion, s.steps_per_interval())
+    }
+
+    /// The objective with `n_sub` RK4 steps per guidance interval instead of the automatic
+    /// choice (for convergence studies).
+    pub fn with_steps_per_interval(
+        s: &Scenario,
+        criterion: Criterion,
+        n_sub: usize,
+    ) -> Result<Objective> {
         s.validate()?;
         if let Criterion::Known(z0) = &criterion {
             if z0.len() != s.modes {
@@ -75,8 +85,8 @@ impl Objective {
                 ));
             }
         }
-        let motion = Motion::new(s);
-        let tape = Tape::new(s);
+        let motion = Motion::with_steps_per_interval(s, n_sub);
+        let tape = Tape::with_steps_per_interval(s, n_sub);
         let m = s.m();
         Ok(Objective {
             criterion,
@@ -97,6 +107,14 @@ impl Objective {
     /// Number of guidance values K·m.
     pub fn dim(&self) -> usize {
         self.dim
+    }
+
+    /// Takes the actuators' starts ξ0 from `s` (a scenario that differs from this one's only
+    /// in `actuators[i].start`).
+    pub fn set_starts(&mut self, s: &Scenario) {
+        for (i, a) in s.actuators.iter().enumerate() {
+            self.motion.set_start(i, a.start);
+        }
     }
 
     /// The criterion.

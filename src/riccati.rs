@@ -60,9 +60,15 @@ pub struct Tape {
 impl Tape {
     /// Allocates a tape for the scenario.
     pub fn new(s: &Scenario) -> Tape {
+        Tape::with_steps_per_interval(s, s.steps_per_interval())
+    }
+
+    /// Allocates a tape with a given number of RK4 steps per guidance interval (for
+    /// convergence studies; [`Tape::new`] uses [`Scenario::steps_per_interval`]).
+    pub fn with_steps_per_interval(s: &Scenario, n_sub: usize) -> Tape {
         let n = s.modes;
         let m = s.m();
-        let steps = s.time_steps();
+        let steps = n_sub.max(1) * s.intervals;
         let nodes = 2 * steps + 1;
         let n2 = n * n;
         Tape {

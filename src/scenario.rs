@@ -252,7 +252,11 @@ fn read_number(
                 .as_f64()
                 .ok_or_else(|| Error::invalid(path, describe_value(v), range.describe()))?;
             if !x.is_finite() || !range.contains(x) {
-                return Err(Error::invalid(path, format!("got {}", fmt_num(x)), range.describe()));
+                return Err(Error::invalid(
+                    path,
+                    format!("got {}", fmt_num(x)),
+                    range.describe(),
+                ));
             }
             Ok(x)
         }

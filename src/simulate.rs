@@ -1,0 +1,216 @@
+//! The closed loop under a guidance: the actuators follow ξ(t) and the optimal feedback
+//! (paper, eq. 5) acts on the Galerkin state,
+//!
+//! ```text
+//! Z' = A_N Z + B_N(ξ(t)) u,   u = −R⁻¹ B_Nᵀ S_N(t) Z,   Z(0) = Z0,
+//! J  = ∫_0^{t_f} (Zᵀ Q Z + uᵀ R u) dt + Z(t_f)ᵀ Q_f Z(t_f)   (= Z0ᵀ S_N(0) Z0 in exact arithmetic)
+//! ```
+//!
+//! integrated by RK4 on the Riccati sweep's own grid; S at a step's midpoint comes from the
+//! cubic Hermite interpolant of S and dS/dt at the step ends (fourth-order, like RK4).
+
+use serde::Serialize;
+
+use crate::error::{Error, Result};
+use crate::galerkin;
+use crate::objective::{Criterion, Objective};
+use crate::riccati::{dot, Model};
+use crate::scenario::Scenario;
+
+/// The closed-loop time series.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Simulation {
+    /// Times t_j = j·h of the Riccati grid.
+    pub times: Vec<f64>,
+    /// ‖Z(t_j)‖ (= ‖z(·, t_j)‖ in L²(0, 1), the basis being orthonormal).
+    pub norms: Vec<f64>,
+    /// Z(t_j), N coefficients each.
+    pub states: Vec<Vec<f64>>,
+    /// u(t_j), m values each.
+    pub controls: Vec<Vec<f64>>,
+    /// ξ(t_j), m values each.
+    pub positions: Vec<Vec<f64>>,
+    /// The accumulated cost J of the closed loop.
+    pub cost: f64,
+    /// Z0ᵀ S_N(0) Z0, which J must equal.
+    pub predicted_cost: f64,
+    /// The x grid of `field`.
+    pub grid: Vec<f64>,
+    /// Times of the rows of `field` (the interval boundaries).
+    pub field_times: Vec<f64>,
+    /// z(x, t) on `grid` at each of `field_times`.
+    pub field: Vec<Vec<f64>>,
+}
+
+/// Largest number of x points of the field output.
+pub const MAX_GRID_POINTS: usize = 1001;
+
+/// Simulates the closed loop from `z0` (N coefficients) under `guidance` (K·m values); the
+/// field is sampled at `grid_points` x values (2..=[`MAX_GRID_POINTS`]) at every interval boundary.
+pub fn simulate(
+    s: &Scenario,
+    guidance: &[f64],
+    z0: &[f64],
+    grid_points: usize,
+) -> Result<Simulation> {
+    let n = s.modes;
+    let m = s.m();
+    if z0.len() != n || z0.iter().any(|v| !v.is_finite()) {
+        return Err(Error::invalid(
+            "initial_condition",
+            format!("got {} values", z0.len()),
+            format!("{n} finite coefficients"),
+        ));
+    }
+    if !(2..=MAX_GRID_POINTS).contains(&grid_points) {
+        return Err(Error::invalid(
+            "grid_points",
+            format!("got {grid_points}"),
+            format!("a whole number in [2, {MAX_GRID_POINTS}]"),
+        ));
+    }
+    let mut objective = Objective::new(s, Criterion::Known(z0.to_vec()))?;
+    let predicted_cost = objective.evaluate(guidance)?.pde;
+    let tape = objective.tape();
+    let (steps, h) = (tape.steps(), tape.step_size());
+    let n2 = n * n;
+    let model = Model {
+        n,
+        m,
+        lam: &tape.lam,
+        q: tape.q,
+        rinv: &tape.rinv,
+    };
+    // dS/dt = −F(S, t) at every step end.
+    let mut sdot = vec![0.0; (steps + 1) * n2];
+    let mut y = vec![0.0; n * m];
+    for j in 0..=steps {
+        let f = &mut sdot[j * n2..(j + 1) * n2];
+        model.rhs(tape.s_at(j), tape.b_at(2 * j), &mut y, f);
+        f.iter_mut().for_each(|v| *v = -*v);
+    }
+    let mut s_mid = vec![0.0; n2];
+    let n_sub = steps / s.intervals;
+    let mut nodes = vec![0.0; (2 * steps + 1) * m];
+    objective
+        .motion()
+        .nodes(guidance, objective.boundaries(), &mut nodes);
+
+    // Right-hand side of (Z, J): u = −R⁻¹ Bᵀ S Z.
+    let rhs = |z: &[f64], smat: &[f64], b: &[f64], dz: &mut [f64], u: &mut [f64]| -> f64 {
+        let sz: Vec<f64> = (0..n).map(|a| dot(&smat[a * n..(a + 1) * n], z)).collect();
+        let mut running = tape.q * dot(z, z);
+        for i in 0..m {
+            u[i] = -tape.rinv[i] * dot(&b[i * n..(i + 1) * n], &sz);
+            running += u[i] * u[i] / tape.rinv[i];
+        }
+        for a in 0..n {
+            let mut v = tape.lam[a] * z[a];
+            for i in 0..m {
+                v += b[i * n + a] * u[i];
+            }
+            dz[a] = v;
+        }
+        running
+    };
+
+    let mut z = z0.to_vec();
+    let mut cost = 0.0;
+    let mut out = Simulation {
+        times: Vec::with_capacity(steps + 1),
+        norms: Vec::with_capacity(steps + 1),
+        states: Vec::with_capacity(steps + 1),
+        controls: Vec::with_capacity(steps + 1),
+        positions: Vec::with_capacity(steps + 1),
+        cost: 0.0,
+        predicted_cost,
+        grid: (0..grid_points)
+            .map(|j| j as f64 / (grid_points - 1) as f64)
+            .collect(),
+        field_times: Vec::with_capacity(s.intervals + 1),
+        field: Vec::with_capacity(s.intervals + 1),
+    };
+    let (mut k1, mut k2, mut k3, mut k4) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut zt = vec![0.0; n];
+    let mut u = vec![0.0; m];
+    let record = |j: usize, z: &[f64], u: &[f64], out: &mut Simulation| {
+        out.times.push(j as f64 * h);
+        out.norms.push(dot(z, z).sqrt());
+        out.states.push(z.to_vec());
+        out.controls.push(u.to_vec());
+        out.positions
+            .push(nodes[2 * j * m..(2 * j + 1) * m].to_vec());
+        if j % n_sub == 0 {
+            out.field_times.push(j as f64 * h);
+            out.field.push(galerkin::field(z, &out.grid));
+        }
+    };
+    for j in 0..steps {
+        let (s0, s1) = (tape.s_at(j), tape.s_at(j + 1));
+        let (d0, d1) = (
+            &sdot[j * n2..(j + 1) * n2],
+            &sdot[(j + 1) * n2..(j + 2) * n2],
+        );
+        for idx in 0..n2 {
+            s_mid[idx] = 0.5 * (s0[idx] + s1[idx]) + h / 8.0 * (d0[idx] - d1[idx]);
+        }
+        let (b0, bm, b1) = (tape.b_at(2 * j), tape.b_at(2 * j + 1), tape.b_at(2 * j + 2));
+        let c1 = rhs(&z, s0, b0, &mut k1, &mut u);
+        record(j, &z, &u, &mut out);
+        let mut scratch_u = vec![0.0; m];
+        zt.iter_mut()
+            .zip(&z)
+            .zip(&k1)
+            .for_each(|((t, a), k)| *t = a + 0.5 * h * k);
+        let c2 = rhs(&zt, &s_mid, bm, &mut k2, &mut scratch_u);
+        zt.iter_mut()
+            .zip(&z)
+            .zip(&k2)
+            .for_each(|((t, a), k)| *t = a + 0.5 * h * k);
+        let c3 = rhs(&zt, &s_mid, bm, &mut k3, &mut scratch_u);
+        zt.iter_mut()
+            .zip(&z)
+            .zip(&k3)
+            .for_each(|((t, a), k)| *t = a + h * k);
+        let c4 = rhs(&zt, s1, b1, &mut k4, &mut scratch_u);
+        for a in 0..n {
+            z[a] += h / 6.0 * (k1[a] + 2.0 * (k2[a] + k3[a]) + k4[a]);
+        }
+        cost += h / 6.0 * (c1 + 2.0 * (c2 + c3) + c4);
+        if !cost.is_finite() || z.iter().any(|v| !v.is_finite()) {
+            return Err(Error::NonFinite {
+                stage: "closed-loop simulation",
+                time: (j + 1) as f64 * h,
+            });
+        }
+    }
+    let st = tape.s_at(steps);
+    rhs(&z, st, tape.b_at(2 * steps), &mut k1, &mut u);
+    record(steps, &z, &u, &mut out);
+    cost += tape.qf * dot(&z, &z);
+    out.cost = cost;
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::optimize::default_starts;
+
+    #[test]
+    fn closed_loop_cost_equals_the_riccati_prediction() {
+        let s = Scenario::default();
+        let p = default_starts(&s)[5].guidance.clone();
+        let z0: Vec<f64> = (0..s.modes).map(|i| 1.0 / (1.0 + i as f64)).collect();
+        let sim = simulate(&s, &p, &z0, 51).unwrap();
+        let rel = (sim.cost - sim.predicted_cost).abs() / sim.predicted_cost;
+        assert!(
+            rel < 1e-6,
+            "{} vs {} ({rel:e})",
+            sim.cost,
+            sim.predicted_cost
+        );
+        assert_eq!(sim.field.len(), s.intervals + 1);
+        assert!(sim.norms[0] > *sim.norms.last().unwrap());
+    }
+}

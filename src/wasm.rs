@@ -1,0 +1,248 @@
+//! The browser binding: a thin layer that converts types and errors. A Rust [`Error`] becomes a
+//! JS exception carrying the same message.
+//!
+//! ```js
+//! const solver = new Solver(scenarioJson, { knownIc: false, multistart: true, warmStart: null });
+//! let p;
+//! do { p = solver.step(); postMessage(p); } while (!p.done);   // or solver.solve()
+//! const result = solver.result();
+//! ```
+
+use serde::Serialize;
+use wasm_bindgen::prelude::*;
+
+use crate::error::Error;
+use crate::motion::Motion;
+use crate::objective::{Criterion, Objective};
+use crate::optimize::{
+    self, criterion_for, default_starts, Multistart, Options, Run, Solution, Start,
+};
+use crate::scenario::Scenario;
+
+fn js(e: Error) -> JsError {
+    JsError::new(&e.to_string())
+}
+
+fn to_js<T: Serialize>(v: &T) -> Result<JsValue, JsError> {
+    v.serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        .map_err(|e| JsError::new(&e.to_string()))
+}
+
+/// Validates a scenario and returns it complete (defaults filled in), or throws the
+/// validation message.
+#[wasm_bindgen(js_name = validateScenario)]
+pub fn validate_scenario(json: &str) -> Result<String, JsError> {
+    Ok(Scenario::from_json(json).map_err(js)?.to_json())
+}
+
+/// The library version.
+#[wasm_bindgen]
+pub fn version() -> String {
+    env!("CARGO_PKG_VERSION").to_string()
+}
+
+#[derive(Serialize)]
+struct StepReport<'a> {
+    start: usize,
+    starts: usize,
+    label: &'a str,
+    iteration: usize,
+    total_iterations: usize,
+    cost: f64,
+    best_cost: Option<f64>,
+    gradient_norm: f64,
+    evaluations: usize,
+    trajectory: Vec<Vec<f64>>,
+    done: bool,
+}
+
+/// A multistart solve driven one L-BFGS iteration at a time.
+#[wasm_bindgen]
+pub struct Solver {
+    scenario: Scenario,
+    proto: Objective,
+    motion: Motion,
+    starts: Vec<Start>,
+    options: Options,
+    current: usize,
+    run: Option<Run>,
+    solutions: Vec<Solution>,
+    total_iterations: usize,
+    result: Option<Multistart>,
+}
+
+impl Solver {
+    fn build(
+        json: &str,
+        known_ic: bool,
+        multistart: bool,
+        warm: Option<Vec<f64>>,
+        first: usize,
+        stride: usize,
+    ) -> Result<Solver, Error> {
+        let scenario = Scenario::from_json(json)?;
+        let criterion: Criterion = criterion_for(&scenario, known_ic)?;
+        let proto = Objective::new(&scenario, criterion)?;
+        let mut starts = Vec::new();
+        if let Some(w) = warm {
+            if w.len() == proto.dim() && w.iter().all(|v| v.is_finite()) {
+                starts.push(Start {
+                    label: "warm start".into(),
+                    guidance: w,
+                });
+            }
+        }
+        if multistart || starts.is_empty() {
+            starts.extend(default_starts(&scenario));
+        }
+        let stride = stride.max(1);
+        let starts: Vec<Start> = starts.into_iter().skip(first).step_by(stride).collect();
+        if starts.is_empty() {
+            return Err(Error::Optimizer {
+                message: "this worker's share of the starts is empty".into(),
+            });
+        }
+        Ok(Solver {
+            motion: Motion::new(&scenario),
+            scenario,
+            proto,
+            starts,
+            options: Options::default(),
+            current: 0,
+            run: None,
+            solutions: Vec::new(),
+            total_iterations: 0,
+            result: None,
+        })
+    }
+
+    fn step_inner(&mut self) -> Result<bool, Error> {
+        if self.result.is_some() {
+            return Ok(true);
+        }
+        match &mut self.run {
+            None => {
+                let run = Run::new(
+                    self.proto.clone(),
+                    &self.starts[self.current].guidance,
+                    self.options,
+                )?;
+                self.run = Some(run);
+            }
+            Some(run) => {
+                run.step()?;
+                self.total_iterations += 1;
+            }
+        }
+        if self.run.as_ref().is_some_and(|r| r.is_done()) {
+            let run = self.run.take().expect("checked above");
+            let mut sol = optimize::finish(&self.scenario, run, self.options)?;
+            sol.start = self.starts[self.current].label.clone();
+            self.solutions.push(sol);
+            self.current += 1;
+            if self.current == self.starts.len() {
+                self.result = Some(optimize::gather(std::mem::take(&mut self.solutions))?);
+                return Ok(true);
+            }
+        }
+        Ok(false)
+    }
+}
+
+#[wasm_bindgen]
+impl Solver {
+    /// Creates a solver for a scenario (JSON text). `known_ic` solves P1 with the scenario's
+    /// `initial_condition`; `warm_start` (K·m values) is tried first; `multistart = false`
+    /// runs the warm start alone. `first` and `stride` select every stride-th start from
+    /// `first`, so several workers can share one multistart.
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        json: &str,
+        known_ic: bool,
+        multistart: bool,
+        warm_start: Option<Vec<f64>>,
+        first: Option<usize>,
+        stride: Option<usize>,
+    ) -> Result<Solver, JsError> {
+        Solver::build(
+            json,
+            known_ic,
+            multistart,
+            warm_start,
+            first.unwrap_or(0),
+            stride.unwrap_or(1),
+        )
+        .map_err(js)
+    }
+
+    /// Runs one L-BFGS iteration of the current start and reports progress:
+    /// `{start, starts, label, iteration, cost, best_cost, gradient_norm, evaluations,
+    /// trajectory, done}`.
+    pub fn step(&mut self) -> Result<JsValue, JsError> {
+        let done = self.step_inner().map_err(js)?;
+        let m = self.scenario.m();
+        let (label, iteration, cost, gradient_norm, evaluations, guidance) = match &self.run {
+            Some(run) => {
+                let p = run.progress();
+                (
+                    self.starts[self.current].label.as_str(),
+                    p.iteration,
+                    p.cost,
+                    p.gradient_norm,
+                    p.evaluations,
+                    run.guidance().to_vec(),
+                )
+            }
+            None => {
+                let last = self
+                    .result
+                    .as_ref()
+                    .map(|r| &r.best)
+                    .or(self.solutions.last())
+                    .expect("a start has finished");
+                (
+                    last.start.as_str(),
+                    last.iterations,
+                    last.cost.total,
+                    0.0,
+                    last.evaluations,
+                    last.flat_guidance(),
+                )
+            }
+        };
+        let mut bounds = vec![0.0; (self.scenario.intervals + 1) * m];
+        self.motion.boundaries(&guidance, &mut bounds);
+        let best_cost = self
+            .result
+            .as_ref()
+            .map(|r| r.best.cost.total)
+            .or_else(|| self.solutions.iter().map(|s| s.cost.total).reduce(f64::min));
+        to_js(&StepReport {
+            start: self.current.min(self.starts.len() - 1),
+            starts: self.starts.len(),
+            label,
+            iteration,
+            total_iterations: self.total_iterations,
+            cost,
+            best_cost,
+            gradient_norm,
+            evaluations,
+            trajectory: bounds.chunks(m).map(|c| c.to_vec()).collect(),
+            done,
+        })
+    }
+
+    /// Runs every remaining start to the end and returns the result.
+    pub fn solve(&mut self) -> Result<JsValue, JsError> {
+        while !self.step_inner().map_err(js)? {}
+        self.result()
+    }
+
+    /// The multistart result `{best, minima, runs}` once done (else `undefined`).
+    pub fn result(&self) -> Result<JsValue, JsError> {
+        match &self.result {
+            Some(r) => to_js(r),
+            None => Ok(JsValue::UNDEFINED),
+        }
+    }
+}

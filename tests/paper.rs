@@ -1,0 +1,189 @@
+//! The paper's example (Section IV-A): symmetry, V(P1) ≤ V(AP), the closed loop at the
+//! optimum, what mobility buys, and the convergence study in time step and modes.
+
+use diffusion_guidance::optimize::{self, default_starts, solve, solve_from, Options};
+use diffusion_guidance::simulate::simulate;
+use diffusion_guidance::stationary::{best_placement, parked_at_start};
+use diffusion_guidance::{Actuator, Criterion, Objective, Scenario};
+
+fn paper(xi0: f64, aic2: f64) -> Scenario {
+    Scenario {
+        ic_norm_squared: aic2,
+        actuators: vec![Actuator {
+            start: xi0,
+            ..Actuator::default()
+        }],
+        ..Scenario::default()
+    }
+}
+
+#[test]
+fn worst_case_cost_is_symmetric_about_the_midpoint() {
+    for (xi0, aic2) in [(0.2, 1.0), (0.35, 10.0)] {
+        let left = solve(
+            &paper(xi0, aic2),
+            Criterion::WorstCase,
+            &[],
+            Options::default(),
+        )
+        .unwrap();
+        let right = solve(
+            &paper(1.0 - xi0, aic2),
+            Criterion::WorstCase,
+            &[],
+            Options::default(),
+        )
+        .unwrap();
+        let (a, b) = (left.best.cost.total, right.best.cost.total);
+        assert!((a - b).abs() <= 1e-6 * a, "xi0={xi0}: {a} vs {b}");
+        // and the optimal trajectories mirror each other
+        let mirrored = left
+            .best
+            .trajectory
+            .iter()
+            .zip(&right.best.trajectory)
+            .all(|(l, r)| (l[0] - (1.0 - r[0])).abs() < 1e-3);
+        assert!(mirrored, "xi0={xi0}: trajectories are not mirror images");
+    }
+}
+
+#[test]
+fn known_worst_case_initial_condition_costs_no_more_than_the_worst_case() {
+    for aic2 in [1.0, 10.0] {
+        for i in 1..=9 {
+            let s = paper(i as f64 / 10.0, aic2);
+            let ap = solve(&s, Criterion::WorstCase, &[], Options::default())
+                .unwrap()
+                .best;
+            let z0 = ap.worst_case_ic.clone();
+            // a_IC v has norm a_IC, and Z0ᵀ S(0) Z0 at AP's guidance equals V(AP)'s PDE part.
+            let norm2: f64 = z0.iter().map(|v| v * v).sum();
+            assert!((norm2 - aic2).abs() < 1e-10 * aic2);
+            let p1 = solve_from(
+                &s,
+                Criterion::Known(z0),
+                &ap.flat_guidance(),
+                Options::default(),
+            )
+            .unwrap();
+            assert!(
+                p1.cost.total <= ap.cost.total * (1.0 + 1e-12),
+                "xi0={}: V(P1)={} > V(AP)={}",
+                s.actuators[0].start,
+                p1.cost.total,
+                ap.cost.total
+            );
+        }
+    }
+}
+
+#[test]
+fn parked_start_at_the_centre_is_a_stationary_point_and_other_starts_do_better() {
+    let s = paper(0.5, 1.0);
+    let ms = solve(&s, Criterion::WorstCase, &[], Options::default()).unwrap();
+    let parked_run = ms.runs.iter().find(|r| r.0 == "parked").unwrap();
+    let parked = parked_at_start(&s, Criterion::WorstCase).unwrap();
+    assert!(
+        (parked_run.1 - parked.total).abs() < 1e-12 * parked.total,
+        "p ≡ 0 should not move"
+    );
+    assert!(
+        ms.best.cost.total < 0.6 * parked.total,
+        "mobility should pay: {} vs {}",
+        ms.best.cost.total,
+        parked.total
+    );
+    assert!(ms.minima.len() >= 2, "several local minima are expected");
+    // The best stationary placement of one actuator is no better than the centre's here.
+    let best_static = best_placement(&s, Criterion::WorstCase).unwrap();
+    assert!(best_static.total <= parked.total + 1e-12);
+    assert!(ms.best.cost.total < best_static.total);
+}
+
+#[test]
+fn closed_loop_at_the_optimum_costs_what_the_riccati_equation_predicts() {
+    let s = paper(0.5, 10.0);
+    let ap = solve(&s, Criterion::WorstCase, &[], Options::default())
+        .unwrap()
+        .best;
+    let sim = simulate(&s, &ap.flat_guidance(), &ap.worst_case_ic, 101).unwrap();
+    let rel = (sim.cost - ap.cost.pde).abs() / ap.cost.pde;
+    assert!(
+        rel < 1e-6,
+        "closed loop {} vs a_IC² λ_max {} ({rel:e})",
+        sim.cost,
+        ap.cost.pde
+    );
+}
+
+#[test]
+fn paper_stopping_rule_stops_earlier_than_the_default() {
+    let s = paper(0.5, 1.0);
+    let start = &default_starts(&s)[1].guidance;
+    let loose = solve_from(&s, Criterion::WorstCase, start, Options::paper()).unwrap();
+    let tight = solve_from(&s, Criterion::WorstCase, start, Options::default()).unwrap();
+    assert!(loose.iterations < tight.iterations);
+    assert!(tight.cost.total <= loose.cost.total);
+    assert_eq!(loose.termination, optimize::Termination::CostChange);
+}
+
+/// The convergence study quoted in the README: the AP optimum's cost re-evaluated with finer
+/// time steps and more modes.
+#[test]
+fn cost_converges_in_time_step_and_modes() {
+    let s = paper(0.5, 10.0);
+    let ap = solve(&s, Criterion::WorstCase, &[], Options::default())
+        .unwrap()
+        .best;
+    let p = ap.flat_guidance();
+    let default_sub = s.steps_per_interval();
+    println!("time-step study (N = 14, K = 100, AP optimum at xi0 = 0.5, a_IC^2 = 10):");
+    let mut prev: Option<f64> = None;
+    let mut changes = Vec::new();
+    for n_sub in [3, 6, 12, 24, 48] {
+        let mut o = Objective::with_steps_per_interval(&s, Criterion::WorstCase, n_sub).unwrap();
+        let c = o.evaluate(&p).unwrap().total;
+        let change = prev.map(|q| (c - q).abs() / c);
+        println!(
+            "  steps/interval {n_sub:3}  cost {c:.15}  change vs half {}",
+            change.map(|x| format!("{x:.2e}")).unwrap_or("-".into())
+        );
+        if let Some(x) = change {
+            changes.push((n_sub, x));
+        }
+        prev = Some(c);
+    }
+    // doubling the default step count changes the cost by less than 1e-7
+    let doubled = changes
+        .iter()
+        .find(|(n, _)| *n == 2 * default_sub)
+        .unwrap()
+        .1;
+    assert!(
+        doubled < 1e-7,
+        "doubling from {default_sub} changes the cost by {doubled:e}"
+    );
+    // and the changes fall like h⁴ (at least by 8× per halving until round-off)
+    for w in changes.windows(2) {
+        if w[0].1 > 1e-12 {
+            assert!(w[1].1 < w[0].1 / 8.0, "{changes:?}");
+        }
+    }
+    println!("mode study (guidance fixed, each N re-solved from the N = 14 optimum):");
+    let mut costs = Vec::new();
+    for modes in [14, 20, 28] {
+        let sn = Scenario { modes, ..s.clone() };
+        let sol = solve_from(&sn, Criterion::WorstCase, &p, Options::default()).unwrap();
+        let mut o = Objective::new(&sn, Criterion::WorstCase).unwrap();
+        let fixed = o.evaluate(&p).unwrap().total;
+        println!(
+            "  N = {modes:2}  cost at N=14 guidance {fixed:.10}  re-optimised {:.10}",
+            sol.cost.total
+        );
+        costs.push(sol.cost.total);
+    }
+    let d1 = (costs[1] - costs[0]).abs();
+    let d2 = (costs[2] - costs[1]).abs();
+    println!("  differences 14→20 {d1:.3e}, 20→28 {d2:.3e}");
+    assert!(d2 < d1, "mode refinement should converge: {costs:?}");
+}
