@@ -65,8 +65,22 @@ async function openPage(viewport = { width: 1280, height: 800 }) {
 }
 
 const state = (page) => page.locator('body').getAttribute('data-state');
-const waitForState = (page, wanted, timeout = SOLVE_TIMEOUT) =>
-  page.waitForFunction((s) => document.body.dataset.state === s, wanted, { timeout });
+
+// Waits until the page leaves `solving` (or `loading`) and checks it ended in `wanted`.
+async function waitForState(page, wanted, timeout = SOLVE_TIMEOUT) {
+  await page.waitForFunction(() => !['loading', 'solving'].includes(document.body.dataset.state), null, {
+    timeout,
+  });
+  const ended = await state(page);
+  assert.equal(ended, wanted, `the page ended in ${ended}: ${await page.textContent('#progress')}`);
+}
+
+// Significant digits of a decimal or exponent string: "0.5871611270" has 10.
+const significantDigits = (text) =>
+  text
+    .replace(/e.*$/i, '')
+    .replace(/[-+.]/g, '')
+    .replace(/^0+/, '').length;
 
 async function waitForReady(page) {
   await page.waitForFunction(() => /^Solver ready \(v\d+\.\d+\.\d+\)$/.test(document.getElementById('status').textContent), null, {
@@ -82,7 +96,7 @@ test('the page loads, auto-solves the paper example and shows a finite positive 
     const total = await page.textContent('#cost-total');
     const value = Number(total);
     assert.ok(Number.isFinite(value) && value > 0, `#cost-total is ${JSON.stringify(total)}`);
-    assert.match(total, /^\d\.\d{9}(e[+-]\d+)?$|^\d+\.\d+$/, 'ten significant digits');
+    assert.equal(significantDigits(total), 10, `#cost-total ${total} has ten significant digits`);
     for (const id of ['cost-pde', 'cost-mobility', 'lambda-max', 'eigen-gap']) {
       const text = await page.textContent(`#${id}`);
       assert.ok(Number.isFinite(Number(text)), `#${id} is ${JSON.stringify(text)}`);
