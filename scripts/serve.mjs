@@ -91,7 +91,7 @@ async function handle(root, req, res) {
 }
 
 /** Starts the server; resolves to {server, url} once it listens. `port: 0` picks a free port. */
-export function startServer({ port = Number(process.env.PORT ?? 8080), root = DEFAULT_ROOT } = {}) {
+export function startServer({ port = process.env.PORT ? Number(process.env.PORT) : 8080, root = DEFAULT_ROOT } = {}) {
   const absRoot = resolve(root);
   const server = createServer((req, res) => {
     handle(absRoot, req, res).catch(() => {
