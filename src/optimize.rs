@@ -54,7 +54,7 @@ impl Default for Options {
             cost_tolerance: 1e-10,
             gradient_tolerance: 1e-9,
             max_iterations: 1000,
-            memory: 10,
+            memory: 20,
         }
     }
 }
@@ -631,15 +631,21 @@ fn run_starts(
         .unwrap_or(1)
         .min(starts.len())
         .max(1);
+    // A shared counter hands out starts as threads free up (runs differ in length).
+    let next = std::sync::atomic::AtomicUsize::new(0);
     let mut slots: Vec<Option<Result<Solution>>> = vec![None; starts.len()];
     std::thread::scope(|scope| {
         let handles: Vec<_> = (0..threads)
-            .map(|t| {
-                scope.spawn(move || {
-                    (t..starts.len())
-                        .step_by(threads)
-                        .map(|i| (i, run_one(s, proto, &starts[i], options)))
-                        .collect::<Vec<_>>()
+            .map(|_| {
+                scope.spawn(|| {
+                    let mut done = Vec::new();
+                    loop {
+                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        if i >= starts.len() {
+                            break done;
+                        }
+                        done.push((i, run_one(s, proto, &starts[i], options)));
+                    }
                 })
             })
             .collect();

@@ -26,10 +26,10 @@ use crate::galerkin;
 use crate::scenario::Scenario;
 
 /// Fewest RK4 steps per guidance interval (the accuracy floor; see the convergence study).
-pub const MIN_STEPS_PER_INTERVAL: usize = 6;
+pub const MIN_STEPS_PER_INTERVAL: usize = 5;
 /// Largest h·ρ allowed for the stiffness bound ρ of [`Scenario::stiffness`] (classical RK4 is
 /// stable up to about 2.78 on the negative real axis).
-pub const MAX_STIFF_STEP: f64 = 2.0;
+pub const MAX_STIFF_STEP: f64 = 2.4;
 
 /// Recorded Riccati sweep: the model, the input matrices at every node, and every stage.
 #[derive(Debug, Clone)]

@@ -140,7 +140,13 @@ fn cost_converges_in_time_step_and_modes() {
     println!("time-step study (N = 14, K = 100, AP optimum at xi0 = 0.5, a_IC^2 = 10):");
     let mut prev: Option<f64> = None;
     let mut changes = Vec::new();
-    for n_sub in [3, 6, 12, 24, 48] {
+    for n_sub in [
+        default_sub / 2,
+        default_sub,
+        2 * default_sub,
+        4 * default_sub,
+        8 * default_sub,
+    ] {
         let mut o = Objective::with_steps_per_interval(&s, Criterion::WorstCase, n_sub).unwrap();
         let c = o.evaluate(&p).unwrap().total;
         let change = prev.map(|q| (c - q).abs() / c);
