@@ -17,6 +17,7 @@ pub mod galerkin;
 pub mod motion;
 pub mod objective;
 pub mod optimize;
+pub mod paper_method;
 pub mod riccati;
 pub mod scenario;
 pub mod simulate;
