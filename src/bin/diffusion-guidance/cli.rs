@@ -1,0 +1,212 @@
+//! Argument parsing (clap), dispatch and the error convention.
+
+use std::fmt;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand};
+
+use crate::sweep::Grid;
+
+/// What went wrong, and which exit status it gets.
+#[derive(Debug)]
+pub enum CliError {
+    /// Bad input: a missing file, malformed JSON, an invalid field or option. Exit status 2.
+    Input(String),
+    /// A computation or an output file failed. Exit status 1.
+    Failed(String),
+}
+
+impl fmt::Display for CliError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CliError::Input(m) | CliError::Failed(m) => f.write_str(m),
+        }
+    }
+}
+
+impl CliError {
+    /// A library error met while working on `what` (a file name or a description): input
+    /// errors (the scenario, a guidance length) are bad input, the rest are failures.
+    pub fn library(what: &str, e: diffusion_guidance::Error) -> CliError {
+        use diffusion_guidance::Error as E;
+        let message = format!("{what}: {e}");
+        match e {
+            E::Json { .. }
+            | E::InvalidField { .. }
+            | E::UnknownField { .. }
+            | E::GuidanceLength { .. } => CliError::Input(message),
+            E::NonFinite { .. } | E::EigenNotConverged { .. } | E::Optimizer { .. } => {
+                CliError::Failed(message)
+            }
+        }
+    }
+
+    /// An output file that could not be written.
+    pub fn write(path: &std::path::Path, e: std::io::Error) -> CliError {
+        CliError::Failed(format!("cannot write {}: {e}", path.display()))
+    }
+}
+
+/// Result alias of the tool.
+pub type CliResult<T> = std::result::Result<T, CliError>;
+
+/// Optimal guidance of mobile actuators controlling a 1D diffusion process with unknown
+/// initial condition.
+///
+/// A scenario is a JSON file whose fields are all optional ({} is the paper's example);
+/// a result file written by `solve` or `compare` is also accepted as a scenario. Where a
+/// scenario argument is optional, leaving it out means the paper's example; `-` reads
+/// standard input.
+#[derive(Debug, Parser)]
+#[command(name = "diffusion-guidance", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Solve AP (unknown initial condition), or P1 with the scenario's initial condition.
+    Solve(SolveArgs),
+    /// The paper's experiment: AP, then P1 at AP's worst-case initial condition.
+    Compare(CompareArgs),
+    /// The data of Figure 1: V(AP), V(P1) and the parked cost against ξ0 and a_IC².
+    Sweep(SweepArgs),
+    /// The closed loop under a result: t, ‖Z(t)‖, u(t), ξ(t) and z(x, t).
+    Simulate(SimulateArgs),
+    /// Recompute and draw the paper's Figures 1–3 as SVG.
+    Figures(FiguresArgs),
+    /// The paper's method (fixed-step gradient descent) against ours, from the same start.
+    Bench(BenchArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct SolveArgs {
+    /// Scenario or result JSON file; `-` for standard input; the paper's example if omitted.
+    pub scenario: Option<String>,
+    /// Solve P1 with the scenario's `initial_condition` instead of AP.
+    #[arg(long)]
+    pub known_ic: bool,
+    /// Write the result as JSON to this file (`-`: standard output, the summary then goes to
+    /// standard error).
+    #[arg(long, value_name = "RESULT.json")]
+    pub out: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// Scenario or result JSON file; `-` for standard input; the paper's example if omitted.
+    pub scenario: Option<String>,
+    /// Write both results and the gap as JSON to this file (`-`: standard output).
+    #[arg(long, value_name = "FILE.json")]
+    pub out: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Base scenario (one actuator) whose start and a_IC² are swept; the paper's example if
+    /// omitted.
+    pub scenario: Option<String>,
+    /// Initial positions ξ0 as START:STOP:STEP (STOP included), or a comma-separated list.
+    #[arg(long, value_name = "START:STOP:STEP", default_value = "0.1:0.9:0.05", value_parser = Grid::parse_xi0)]
+    pub xi0: Grid,
+    /// Values of a_IC², comma separated.
+    #[arg(long, value_name = "LIST", default_value = "1,10", value_parser = Grid::parse_aic2)]
+    pub aic2: Grid,
+    /// Write the CSV to this file instead of standard output.
+    #[arg(long, value_name = "FILE.csv")]
+    pub out: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// A result of `solve` (or `compare`), `-` for standard input.
+    pub result: String,
+    /// For a `compare` result: which solution to simulate.
+    #[arg(long, value_enum, default_value = "ap")]
+    pub which: crate::simulate::Which,
+    /// Number of x points of the field z(x, t).
+    #[arg(long, default_value_t = 51, value_name = "POINTS")]
+    pub grid: usize,
+    /// Output file; `.json` gives JSON, anything else CSV. Standard output (CSV) if omitted.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct FiguresArgs {
+    /// Base scenario (one actuator); the paper's example if omitted.
+    pub scenario: Option<String>,
+    /// Directory for fig1.svg, fig2.svg and fig3.svg (created if missing).
+    #[arg(long, value_name = "DIR", default_value = ".")]
+    pub out_dir: PathBuf,
+    /// Where to write the sweep behind Fig. 1 [default: DIR/sweep.csv].
+    #[arg(long, value_name = "FILE.csv")]
+    pub csv: Option<PathBuf>,
+    /// Draw Fig. 1 from an existing sweep CSV instead of recomputing it.
+    #[arg(long, value_name = "FILE.csv", conflicts_with = "csv")]
+    pub from_csv: Option<PathBuf>,
+    /// Initial positions ξ0 of the sweep, as for `sweep`.
+    #[arg(long, value_name = "START:STOP:STEP", default_value = "0.1:0.9:0.05", value_parser = Grid::parse_xi0)]
+    pub xi0: Grid,
+    /// Values of a_IC², as for `sweep`; Fig. 2 shows each of them.
+    #[arg(long, value_name = "LIST", default_value = "1,10", value_parser = Grid::parse_aic2)]
+    pub aic2: Grid,
+    /// Initial position of Figs. 2 and 3.
+    #[arg(long, default_value_t = 0.5, value_name = "XI0")]
+    pub at: f64,
+}
+
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Scenario; the paper's example if omitted.
+    pub scenario: Option<String>,
+    /// Iteration cap of the paper's method.
+    #[arg(long, default_value_t = 20_000, value_name = "N")]
+    pub max_iterations: usize,
+}
+
+/// Parses the command line, runs it and turns the outcome into an exit status.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
+                // Help and version go to stdout with status 0 (or 2 for a bare invocation).
+                let _ = e.print();
+                return ExitCode::from(e.exit_code() as u8);
+            }
+            // One line: clap's first line, without its "error: " prefix.
+            let text = e.to_string();
+            let first = text.lines().next().unwrap_or("invalid arguments");
+            let first = first.strip_prefix("error: ").unwrap_or(first);
+            eprintln!("diffusion-guidance: {first} (see --help)");
+            return ExitCode::from(2);
+        }
+    };
+    let outcome = match cli.command {
+        Command::Solve(a) => crate::report::solve(&a),
+        Command::Compare(a) => crate::report::compare(&a),
+        Command::Sweep(a) => crate::sweep::run(&a),
+        Command::Simulate(a) => crate::simulate::run(&a),
+        Command::Figures(a) => crate::figures::run(&a),
+        Command::Bench(a) => crate::bench::run(&a),
+    };
+    match outcome {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("diffusion-guidance: {e}");
+            ExitCode::from(match e {
+                CliError::Input(_) => 2,
+                CliError::Failed(_) => 1,
+            })
+        }
+    }
+}

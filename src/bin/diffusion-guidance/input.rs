@@ -1,0 +1,150 @@
+//! Reading scenario and result files, and writing outputs.
+
+use std::io::{Read, Write};
+use std::path::Path;
+
+use diffusion_guidance::Scenario;
+use serde_json::Value;
+
+use crate::cli::{CliError, CliResult};
+
+/// Largest input file read, in bytes (a result with its minima is far smaller).
+const MAX_INPUT_BYTES: u64 = 64 << 20;
+
+/// A JSON input: its name for messages and its parsed value.
+pub struct Input {
+    /// The file name as given, `<stdin>`, or `the paper's example`.
+    pub name: String,
+    /// The parsed JSON.
+    pub value: Value,
+}
+
+/// Reads and parses `path` (`-`: standard input; `None`: the paper's example, `{}`).
+pub fn read_json(path: Option<&str>) -> CliResult<Input> {
+    let (name, text) = match path {
+        None => ("the paper's example".to_string(), "{}".to_string()),
+        Some("-") => {
+            let mut text = String::new();
+            std::io::stdin()
+                .take(MAX_INPUT_BYTES + 1)
+                .read_to_string(&mut text)
+                .map_err(|e| CliError::Input(format!("cannot read standard input: {e}")))?;
+            ("<stdin>".to_string(), text)
+        }
+        Some(p) => {
+            let file = std::fs::File::open(p)
+                .map_err(|e| CliError::Input(format!("cannot read {p}: {}", io_reason(&e))))?;
+            let mut text = String::new();
+            file.take(MAX_INPUT_BYTES + 1)
+                .read_to_string(&mut text)
+                .map_err(|e| CliError::Input(format!("cannot read {p}: {}", io_reason(&e))))?;
+            (p.to_string(), text)
+        }
+    };
+    if text.len() as u64 > MAX_INPUT_BYTES {
+        return Err(CliError::Input(format!(
+            "{name}: larger than {} MiB",
+            MAX_INPUT_BYTES >> 20
+        )));
+    }
+    let value: Value = serde_json::from_str(&text)
+        .map_err(|e| CliError::Input(format!("{name}: not valid JSON: {e}")))?;
+    Ok(Input { name, value })
+}
+
+/// The OS error without Rust's "(os error 2)" suffix.
+fn io_reason(e: &std::io::Error) -> String {
+    match e.kind() {
+        std::io::ErrorKind::NotFound => "no such file".to_string(),
+        std::io::ErrorKind::PermissionDenied => "permission denied".to_string(),
+        std::io::ErrorKind::InvalidData => "not UTF-8 text".to_string(),
+        std::io::ErrorKind::IsADirectory => "is a directory".to_string(),
+        _ => e.to_string(),
+    }
+}
+
+impl Input {
+    /// The scenario in this input: the object itself, or its `scenario` field when it has
+    /// one (a result written by `solve`, `compare` or `simulate`).
+    pub fn scenario(&self) -> CliResult<Scenario> {
+        match self.value.get("scenario") {
+            Some(inner) => Scenario::from_value(inner)
+                .map_err(|e| CliError::library(&self.name, prefix_field(e, "scenario."))),
+            None => Scenario::from_value(&self.value).map_err(|e| CliError::library(&self.name, e)),
+        }
+    }
+}
+
+/// Puts `prefix` before the field path of a field error.
+fn prefix_field(e: diffusion_guidance::Error, prefix: &str) -> diffusion_guidance::Error {
+    use diffusion_guidance::Error as E;
+    match e {
+        E::InvalidField {
+            field,
+            problem,
+            allowed,
+        } => E::InvalidField {
+            field: format!("{prefix}{field}"),
+            problem,
+            allowed,
+        },
+        E::UnknownField { field, allowed } => E::UnknownField {
+            field: format!("{prefix}{field}"),
+            allowed,
+        },
+        other => other,
+    }
+}
+
+/// Reads the scenario argument of a subcommand.
+pub fn scenario(path: Option<&str>) -> CliResult<(String, Scenario)> {
+    let input = read_json(path)?;
+    let s = input.scenario()?;
+    Ok((input.name, s))
+}
+
+/// Checks, before any long computation, that `path` can be an output file: `-`, or a file
+/// in an existing directory.
+pub fn check_output(path: &Path) -> CliResult<()> {
+    if path.as_os_str() == "-" {
+        return Ok(());
+    }
+    if path.is_dir() {
+        return Err(CliError::Input(format!(
+            "cannot write {}: it is a directory",
+            path.display()
+        )));
+    }
+    if let Some(dir) = path.parent() {
+        if !dir.as_os_str().is_empty() && !dir.is_dir() {
+            return Err(CliError::Input(format!(
+                "cannot write {}: the directory {} does not exist",
+                path.display(),
+                dir.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Writes `text` to `path` (`-`: standard output).
+pub fn write_output(path: &Path, text: &str) -> CliResult<()> {
+    if path.as_os_str() == "-" {
+        print_stdout(text);
+        return Ok(());
+    }
+    check_output(path)?;
+    std::fs::write(path, text).map_err(|e| CliError::write(path, e))
+}
+
+/// Writes to standard output; a closed pipe (`| head`) is not an error.
+pub fn print_stdout(text: &str) {
+    let mut out = std::io::stdout().lock();
+    let _ = out.write_all(text.as_bytes()).and_then(|_| out.flush());
+}
+
+/// Writes to standard error, ignoring failures.
+pub fn print_stderr(text: &str) {
+    let mut err = std::io::stderr().lock();
+    let _ = err.write_all(text.as_bytes()).and_then(|_| err.flush());
+}

@@ -1,0 +1,265 @@
+//! `solve` and `compare`: result JSON and readable summaries.
+
+use std::fmt::Write as _;
+use std::time::Instant;
+
+use diffusion_guidance::optimize::{self, Multistart, Options, Solution};
+use diffusion_guidance::Scenario;
+use serde_json::{json, Value};
+
+use crate::cli::{CliError, CliResult, CompareArgs, SolveArgs};
+use crate::input;
+
+/// Points of the worst-case initial-condition profile written with a result.
+pub const PROFILE_POINTS: usize = 101;
+
+/// The scenario as a JSON object, every field written out.
+pub fn scenario_value(s: &Scenario) -> Value {
+    serde_json::from_str(&s.to_json()).expect("a scenario serialises to a JSON object")
+}
+
+/// One solution as JSON, with its worst-case profile on [`PROFILE_POINTS`] points.
+pub fn solution_value(sol: &Solution) -> Value {
+    let mut v = serde_json::to_value(sol).expect("a solution serialises");
+    let xs: Vec<f64> = (0..PROFILE_POINTS)
+        .map(|j| j as f64 / (PROFILE_POINTS - 1) as f64)
+        .collect();
+    v["worst_case_profile"] = json!({ "x": xs, "z": sol.worst_case_profile(PROFILE_POINTS) });
+    v
+}
+
+/// The distinct minima, briefly (the best first), and how many starts reached each.
+fn minima_value(ms: &Multistart) -> Value {
+    Value::Array(
+        ms.minima
+            .iter()
+            .map(|m| {
+                let last = m.trajectory.last().cloned().unwrap_or_default();
+                json!({
+                    "start": m.start,
+                    "cost": m.cost,
+                    "lambda_max": m.lambda_max,
+                    "eigen_gap": m.eigen_gap,
+                    "iterations": m.iterations,
+                    "termination": m.termination,
+                    "final_position": last,
+                    "starts_with_equal_cost": reaching(ms, m),
+                })
+            })
+            .collect(),
+    )
+}
+
+/// Starts whose final cost equals this minimum's (to 10⁻⁶ relative), by label (mirror-image
+/// minima have equal costs, so both list the starts of either).
+fn reaching(ms: &Multistart, m: &Solution) -> Vec<String> {
+    ms.runs
+        .iter()
+        .filter(|(_, c, _)| (c - m.cost.total).abs() <= 1e-6 * (1.0 + m.cost.total.abs()))
+        .map(|(l, _, _)| l.clone())
+        .collect()
+}
+
+/// A multistart as a result object: the best solution's fields at top level, then the
+/// minima and the per-start runs.
+pub fn result_value(s: &Scenario, ms: &Multistart, seconds: f64) -> Value {
+    let mut v = solution_value(&ms.best);
+    v["scenario"] = scenario_value(s);
+    v["minima"] = minima_value(ms);
+    v["runs"] = Value::Array(
+        ms.runs
+            .iter()
+            .map(|(l, c, i)| json!({"start": l, "cost": c, "iterations": i}))
+            .collect(),
+    );
+    v["seconds"] = json!(seconds);
+    v
+}
+
+/// A short description of the scenario.
+pub fn describe_scenario(name: &str, s: &Scenario) -> String {
+    let starts: Vec<String> = s
+        .actuators
+        .iter()
+        .map(|a| format!("{}", round9(a.start)))
+        .collect();
+    format!(
+        "{name}: N = {} modes, K = {} intervals, m = {} actuator{}, ξ0 = {}, a_IC² = {}",
+        s.modes,
+        s.intervals,
+        s.m(),
+        if s.m() == 1 { "" } else { "s" },
+        starts.join(", "),
+        s.ic_norm_squared
+    )
+}
+
+/// Rounds to 9 decimals (for printing grid values like 0.35 without float noise).
+pub fn round9(x: f64) -> f64 {
+    (x * 1e9).round() / 1e9
+}
+
+/// The readable summary of one multistart.
+pub fn summary(title: &str, ms: &Multistart, seconds: Option<f64>) -> String {
+    let b = &ms.best;
+    let mut t = String::new();
+    let _ = writeln!(t, "{title}");
+    let _ = writeln!(
+        t,
+        "  cost        {:.10} = PDE {:.10} + mobility {:.10}",
+        b.cost.total, b.cost.pde, b.cost.mobility
+    );
+    let rel = if b.lambda_max != 0.0 {
+        b.eigen_gap / b.lambda_max.abs()
+    } else {
+        f64::NAN
+    };
+    let _ = writeln!(
+        t,
+        "  λ_max       {:.10}   eigen-gap λ1 − λ2 = {:.4e} ({:.2e} relative)",
+        b.lambda_max, b.eigen_gap, rel
+    );
+    let _ = writeln!(
+        t,
+        "  optimiser   {} iterations, {} evaluations, stopped by {}{}; best of {} starts (\"{}\")",
+        b.iterations,
+        b.evaluations,
+        b.termination.as_str(),
+        if b.smoothed {
+            ", after smoothing λ_max"
+        } else {
+            ""
+        },
+        ms.runs.len(),
+        b.start
+    );
+    let finals: Vec<String> = b
+        .trajectory
+        .last()
+        .map(|r| r.iter().map(|x| format!("{x:.4}")).collect())
+        .unwrap_or_default();
+    let _ = writeln!(t, "  ξ(t_f)      {}", finals.join(", "));
+    let minima: Vec<String> = ms
+        .minima
+        .iter()
+        .map(|m| {
+            let last: Vec<String> = m
+                .trajectory
+                .last()
+                .map(|r| r.iter().map(|x| format!("{x:.4}")).collect())
+                .unwrap_or_default();
+            format!(
+                "{:.8} (ξ(t_f) = {}, from \"{}\")",
+                m.cost.total,
+                last.join(", "),
+                m.start
+            )
+        })
+        .collect();
+    let _ = writeln!(
+        t,
+        "  minima      {} distinct:\n                {}",
+        ms.minima.len(),
+        minima.join("\n                ")
+    );
+    if let Some(seconds) = seconds {
+        let _ = writeln!(t, "  time        {seconds:.2} s");
+    }
+    t
+}
+
+/// `solve`.
+pub fn solve(a: &SolveArgs) -> CliResult<()> {
+    let (name, s) = input::scenario(a.scenario.as_deref())?;
+    if let Some(out) = &a.out {
+        input::check_output(out)?;
+    }
+    let criterion =
+        optimize::criterion_for(&s, a.known_ic).map_err(|e| CliError::library(&name, e))?;
+    let problem = if a.known_ic {
+        "P1 (known initial condition)"
+    } else {
+        "AP (unknown initial condition, worst case)"
+    };
+    let t0 = Instant::now();
+    let ms = optimize::solve(&s, criterion, &[], Options::default())
+        .map_err(|e| CliError::library(&name, e))?;
+    let seconds = t0.elapsed().as_secs_f64();
+    let mut text = format!("{}\n", describe_scenario(&name, &s));
+    text += &summary(&format!("problem {problem}"), &ms, Some(seconds));
+    let to_stdout = a.out.as_deref().is_some_and(|p| p.as_os_str() == "-");
+    if let Some(out) = &a.out {
+        let json = serde_json::to_string_pretty(&result_value(&s, &ms, seconds))
+            .expect("a result serialises");
+        input::write_output(out, &(json + "\n"))?;
+        if !to_stdout {
+            text += &format!("  wrote       {}\n", out.display());
+        }
+    }
+    if to_stdout {
+        input::print_stderr(&text);
+    } else {
+        input::print_stdout(&text);
+    }
+    Ok(())
+}
+
+/// `compare`.
+pub fn compare(a: &CompareArgs) -> CliResult<()> {
+    let (name, s) = input::scenario(a.scenario.as_deref())?;
+    if let Some(out) = &a.out {
+        input::check_output(out)?;
+    }
+    let t0 = Instant::now();
+    let (ap, p1) =
+        optimize::compare(&s, Options::default()).map_err(|e| CliError::library(&name, e))?;
+    let seconds = t0.elapsed().as_secs_f64();
+    let gap = ap.best.cost.total - p1.best.cost.total;
+    let relative = gap / ap.best.cost.total.abs();
+    let mut text = format!("{}\n", describe_scenario(&name, &s));
+    text += &summary("AP (unknown initial condition, worst case)", &ap, None);
+    text += &summary(
+        "P1 (known initial condition: AP's worst case a_IC·v)",
+        &p1,
+        None,
+    );
+    text += &format!(
+        "V(AP) = {:.10}   V(P1) = {:.10}   gap V(AP) − V(P1) = {:.4e} ({:.3e} relative)   {seconds:.2} s\n",
+        ap.best.cost.total, p1.best.cost.total, gap, relative
+    );
+    let to_stdout = a.out.as_deref().is_some_and(|p| p.as_os_str() == "-");
+    if let Some(out) = &a.out {
+        let mut p1_scenario = s.clone();
+        p1_scenario.initial_condition = Some(diffusion_guidance::InitialCondition::Coefficients(
+            ap.best.worst_case_ic.clone(),
+        ));
+        let mut apv = result_value(&s, &ap, f64::NAN);
+        let mut p1v = result_value(&p1_scenario, &p1, f64::NAN);
+        for v in [&mut apv, &mut p1v] {
+            if let Some(o) = v.as_object_mut() {
+                o.remove("seconds");
+            }
+        }
+        let v = json!({
+            "scenario": scenario_value(&s),
+            "ap": apv,
+            "p1": p1v,
+            "v_ap": ap.best.cost.total,
+            "v_p1": p1.best.cost.total,
+            "gap": gap,
+            "relative_gap": relative,
+            "seconds": seconds,
+        });
+        let json = serde_json::to_string_pretty(&v).expect("a result serialises");
+        input::write_output(out, &(json + "\n"))?;
+        if !to_stdout {
+            text += &format!("wrote {}\n", out.display());
+        }
+    }
+    if to_stdout {
+        input::print_stderr(&text);
+    } else {
+        input::print_stdout(&text);
+    }
+    Ok(())
+}

@@ -1,0 +1,227 @@
+//! `sweep`: V(AP), V(P1) and the parked cost against ξ0 and a_IC² (the data of Fig. 1).
+//!
+//! Points run one after another; each `compare` already runs its starts on every core.
+
+use std::fmt::Write as _;
+use std::time::Instant;
+
+use diffusion_guidance::optimize::{self, Options};
+use diffusion_guidance::stationary;
+use diffusion_guidance::{Criterion, Scenario};
+
+use crate::cli::{CliError, CliResult, SweepArgs};
+use crate::input;
+use crate::progress::Progress;
+use crate::report::{round9, scenario_value};
+
+/// Largest number of values a grid option may expand to.
+const MAX_GRID_VALUES: usize = 10_000;
+
+/// A list of values given as START:STOP:STEP or as a comma-separated list.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid(pub Vec<f64>);
+
+impl Grid {
+    fn parse(text: &str) -> Result<Grid, String> {
+        let number = |t: &str| -> Result<f64, String> {
+            let t = t.trim();
+            match t.parse::<f64>() {
+                Ok(x) if x.is_finite() => Ok(x),
+                _ => Err(format!("{t:?} is not a finite number")),
+            }
+        };
+        let parts: Vec<&str> = text.split(':').collect();
+        let values = match parts.as_slice() {
+            [start, stop, step] => {
+                let (a, b, h) = (number(start)?, number(stop)?, number(step)?);
+                if h <= 0.0 {
+                    return Err("STEP must be positive".into());
+                }
+                if b < a {
+                    return Err("STOP must not be below START".into());
+                }
+                let n = ((b - a) / h + 1e-9).floor() + 1.0;
+                if n > MAX_GRID_VALUES as f64 {
+                    return Err(format!("more than {MAX_GRID_VALUES} values"));
+                }
+                (0..n as usize).map(|i| round9(a + i as f64 * h)).collect()
+            }
+            [list] => list
+                .split(',')
+                .map(number)
+                .collect::<Result<Vec<f64>, String>>()?,
+            _ => return Err("expected START:STOP:STEP or a comma-separated list".into()),
+        };
+        if values.is_empty() {
+            return Err("no values".into());
+        }
+        Ok(Grid(values))
+    }
+
+    /// Parser of `--xi0`.
+    pub fn parse_xi0(text: &str) -> Result<Grid, String> {
+        Grid::parse(text)
+    }
+
+    /// Parser of `--aic2`: positive values.
+    pub fn parse_aic2(text: &str) -> Result<Grid, String> {
+        let g = Grid::parse(text)?;
+        if let Some(x) = g.0.iter().find(|&&x| x <= 0.0) {
+            return Err(format!("a_IC² must be positive, got {x}"));
+        }
+        Ok(g)
+    }
+}
+
+/// One row of the sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    /// Initial position.
+    pub xi0: f64,
+    /// a_IC².
+    pub aic2: f64,
+    /// V(AP).
+    pub v_ap: f64,
+    /// V(P1) at AP's worst-case initial condition.
+    pub v_p1: f64,
+    /// The cost of parking at ξ0 (AP criterion).
+    pub v_stationary: f64,
+    /// L-BFGS iterations of AP's best run.
+    pub iterations: usize,
+    /// Wall time of the point.
+    pub seconds: f64,
+}
+
+/// The CSV header.
+pub const HEADER: &str = "xi0,aic2,v_ap,v_p1,v_stationary,iterations,seconds";
+
+/// The sweep as CSV text.
+pub fn csv(rows: &[Row]) -> String {
+    let mut t = format!("{HEADER}\n");
+    for r in rows {
+        let _ = writeln!(
+            t,
+            "{},{},{},{},{},{},{:.3}",
+            r.xi0, r.aic2, r.v_ap, r.v_p1, r.v_stationary, r.iterations, r.seconds
+        );
+    }
+    t
+}
+
+/// Reads a sweep CSV written by [`csv`].
+pub fn parse_csv(name: &str, text: &str) -> CliResult<Vec<Row>> {
+    let mut lines = text.lines();
+    match lines.next() {
+        Some(h) if h.trim() == HEADER => {}
+        _ => {
+            return Err(CliError::Input(format!(
+                "{name}: line 1: expected the header {HEADER}"
+            )))
+        }
+    }
+    let mut rows = Vec::new();
+    for (i, line) in lines.enumerate() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let bad = |what: &str| CliError::Input(format!("{name}: line {}: {what}", i + 2));
+        let f: Vec<&str> = line.split(',').collect();
+        if f.len() != 7 {
+            return Err(bad("expected 7 comma-separated values"));
+        }
+        let num = |j: usize| -> CliResult<f64> {
+            f[j].trim()
+                .parse::<f64>()
+                .map_err(|_| bad(&format!("column {} is not a number", j + 1)))
+        };
+        rows.push(Row {
+            xi0: num(0)?,
+            aic2: num(1)?,
+            v_ap: num(2)?,
+            v_p1: num(3)?,
+            v_stationary: num(4)?,
+            iterations: num(5)? as usize,
+            seconds: num(6)?,
+        });
+    }
+    Ok(rows)
+}
+
+/// The base scenario with actuator 0 at `xi0` and a_IC² = `aic2`, validated by the library
+/// (so an out-of-range value is reported with the field's range).
+pub fn point_scenario(base: &Scenario, xi0: f64, aic2: f64) -> CliResult<Scenario> {
+    let mut v = scenario_value(base);
+    v["actuators"][0]["start"] = serde_json::json!(xi0);
+    v["ic_norm_squared"] = serde_json::json!(aic2);
+    Scenario::from_value(&v)
+        .map_err(|e| CliError::library(&format!("sweep point ξ0 = {xi0}, a_IC² = {aic2}"), e))
+}
+
+/// Checks that the sweep's base has a single actuator.
+pub fn check_base(name: &str, base: &Scenario) -> CliResult<()> {
+    if base.m() != 1 {
+        return Err(CliError::Input(format!(
+            "{name}: actuators: got {} actuators; allowed: exactly 1 for a sweep over ξ0",
+            base.m()
+        )));
+    }
+    Ok(())
+}
+
+/// Computes the sweep, a_IC² outer and ξ0 inner, with a progress bar.
+pub fn compute(base: &Scenario, xi0: &[f64], aic2: &[f64]) -> CliResult<Vec<Row>> {
+    // Validate every point before the first solve.
+    let mut points = Vec::new();
+    for &a in aic2 {
+        for &x in xi0 {
+            points.push((x, a, point_scenario(base, x, a)?));
+        }
+    }
+    let mut bar = Progress::new("sweep", points.len());
+    let mut rows = Vec::new();
+    for (x, a, s) in points {
+        let t0 = Instant::now();
+        let what = format!("sweep point ξ0 = {x}, a_IC² = {a}");
+        let (ap, p1) =
+            optimize::compare(&s, Options::default()).map_err(|e| CliError::library(&what, e))?;
+        let parked = stationary::parked_at_start(&s, Criterion::WorstCase)
+            .map_err(|e| CliError::library(&what, e))?;
+        let row = Row {
+            xi0: x,
+            aic2: a,
+            v_ap: ap.best.cost.total,
+            v_p1: p1.best.cost.total,
+            v_stationary: parked.total,
+            iterations: ap.best.iterations,
+            seconds: t0.elapsed().as_secs_f64(),
+        };
+        bar.step(&format!(
+            "ξ0 = {x}, a_IC² = {a}: V(AP) = {:.6}, V(P1) = {:.6}",
+            row.v_ap, row.v_p1
+        ));
+        rows.push(row);
+    }
+    bar.finish();
+    Ok(rows)
+}
+
+/// `sweep`.
+pub fn run(a: &SweepArgs) -> CliResult<()> {
+    let (name, base) = input::scenario(a.scenario.as_deref())?;
+    check_base(&name, &base)?;
+    if let Some(out) = &a.out {
+        input::check_output(out)?;
+    }
+    let rows = compute(&base, &a.xi0.0, &a.aic2.0)?;
+    let text = csv(&rows);
+    match &a.out {
+        Some(out) => {
+            input::write_output(out, &text)?;
+            if out.as_os_str() != "-" {
+                input::print_stderr(&format!("wrote {}\n", out.display()));
+            }
+        }
+        None => input::print_stdout(&text),
+    }
+    Ok(())
+}
