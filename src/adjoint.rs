@@ -104,13 +104,18 @@ impl Tape {
         }
         // out = (λ_a + λ_b) K̄_ab − Σ_i (W_ai B_bi + B_ai W_bi)/R_i
         for a in 0..n {
-            for c in a..n {
-                let mut v = (self.lam[a] + self.lam[c]) * kbar[a * n + c];
-                for i in 0..m {
-                    v -= (w[i * n + a] * b[i * n + c] + b[i * n + a] * w[i * n + c]) * self.rinv[i];
+            let ka = &kbar[a * n..(a + 1) * n];
+            let oa = &mut out[a * n..(a + 1) * n];
+            let la = self.lam[a];
+            for ((o, &k), &lc) in oa.iter_mut().zip(ka).zip(&self.lam) {
+                *o = (la + lc) * k;
+            }
+            for i in 0..m {
+                let (wa, ba) = (w[i * n + a] * self.rinv[i], b[i * n + a] * self.rinv[i]);
+                let (bi, wi) = (&b[i * n..(i + 1) * n], &w[i * n..(i + 1) * n]);
+                for ((o, &bc), &wc) in oa.iter_mut().zip(bi).zip(wi) {
+                    *o -= wa * bc + ba * wc;
                 }
-                out[a * n + c] = v;
-                out[c * n + a] = v;
             }
         }
         // ∂/∂ξ_i = −(2/R_i) (X B'_i)·W_i

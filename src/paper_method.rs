@@ -66,11 +66,28 @@ impl Tape {
             let xs = &self.x[3 * j * n2..3 * (j + 1) * n2];
             let ys = &self.y[4 * j * nm..4 * (j + 1) * nm];
             self.tangent_stage(x1, ds, &ys[..nm], 2 * j + 2, dxi, dy, dk1);
-            dx.iter_mut().zip(ds.iter()).zip(dk1.iter()).for_each(|((o, a), k)| *o = a + 0.5 * h * k);
+            dx.iter_mut()
+                .zip(ds.iter())
+                .zip(dk1.iter())
+                .for_each(|((o, a), k)| *o = a + 0.5 * h * k);
             self.tangent_stage(&xs[..n2], dx, &ys[nm..2 * nm], 2 * j + 1, dxi, dy, dk2);
-            dx.iter_mut().zip(ds.iter()).zip(dk2.iter()).for_each(|((o, a), k)| *o = a + 0.5 * h * k);
-            self.tangent_stage(&xs[n2..2 * n2], dx, &ys[2 * nm..3 * nm], 2 * j + 1, dxi, dy, dk3);
-            dx.iter_mut().zip(ds.iter()).zip(dk3.iter()).for_each(|((o, a), k)| *o = a + h * k);
+            dx.iter_mut()
+                .zip(ds.iter())
+                .zip(dk2.iter())
+                .for_each(|((o, a), k)| *o = a + 0.5 * h * k);
+            self.tangent_stage(
+                &xs[n2..2 * n2],
+                dx,
+                &ys[2 * nm..3 * nm],
+                2 * j + 1,
+                dxi,
+                dy,
+                dk3,
+            );
+            dx.iter_mut()
+                .zip(ds.iter())
+                .zip(dk3.iter())
+                .for_each(|((o, a), k)| *o = a + h * k);
             self.tangent_stage(&xs[2 * n2..], dx, &ys[3 * nm..], 2 * j, dxi, dy, dk4);
             for idx in 0..n2 {
                 ds[idx] += h / 6.0 * (dk1[idx] + 2.0 * (dk2[idx] + dk3[idx]) + dk4[idx]);
@@ -80,7 +97,16 @@ impl Tape {
     }
 
     #[allow(clippy::too_many_arguments)]
-    fn tangent_stage(&self, x: &[f64], dx: &[f64], y: &[f64], node: usize, dxi: &[f64], dy: &mut [f64], out: &mut [f64]) {
+    fn tangent_stage(
+        &self,
+        x: &[f64],
+        dx: &[f64],
+        y: &[f64],
+        node: usize,
+        dxi: &[f64],
+        dy: &mut [f64],
+        out: &mut [f64],
+    ) {
         let (n, m) = (self.n, self.m);
         let nm = n * m;
         let b = &self.b[node * nm..(node + 1) * nm];
@@ -100,7 +126,8 @@ impl Tape {
             for c in a..n {
                 let mut v = (self.lam[a] + self.lam[c]) * dx[a * n + c];
                 for i in 0..m {
-                    v -= (dy[i * n + a] * y[i * n + c] + y[i * n + a] * dy[i * n + c]) * self.rinv[i];
+                    v -= (dy[i * n + a] * y[i * n + c] + y[i * n + a] * dy[i * n + c])
+                        * self.rinv[i];
                 }
                 out[a * n + c] = v;
                 out[c * n + a] = v;
@@ -110,7 +137,12 @@ impl Tape {
 }
 
 /// The AP cost and its gradient assembled the paper's way (K·m directional derivatives).
-pub fn paper_gradient(s: &Scenario, obj: &mut Objective, p: &[f64], grad: &mut [f64]) -> Result<f64> {
+pub fn paper_gradient(
+    s: &Scenario,
+    obj: &mut Objective,
+    p: &[f64],
+    grad: &mut [f64],
+) -> Result<f64> {
     let (n, m) = (s.modes, s.m());
     // The mobility gradient is analytic (eq. 18) in the paper too: take it from a full
     // evaluation with the PDE part switched off below.
@@ -133,7 +165,10 @@ pub fn paper_gradient(s: &Scenario, obj: &mut Objective, p: &[f64], grad: &mut [
         obj.motion().boundaries(&pe, &mut bounds1);
         obj.motion().nodes(&pe, &bounds1, &mut zero_nodes);
         pe[dir] -= 1.0;
-        zero_nodes.iter_mut().zip(&nodes0).for_each(|(d, x)| *d -= x);
+        zero_nodes
+            .iter_mut()
+            .zip(&nodes0)
+            .for_each(|(d, x)| *d -= x);
         tape.tangent(&zero_nodes, &mut buf, &mut dy, &mut ds0);
         let mut vsv = 0.0;
         for a in 0..n {
@@ -154,11 +189,21 @@ pub fn paper_descent(s: &Scenario, start: &[f64], max_iterations: usize) -> Resu
     let gnorm = dot(&g0, &g0).sqrt();
     // secant estimate of the curvature along −g
     let delta = 1e-4 * (1.0 + dot(start, start).sqrt());
-    let p1: Vec<f64> = start.iter().zip(&g0).map(|(x, g)| x - delta * g / gnorm).collect();
+    let p1: Vec<f64> = start
+        .iter()
+        .zip(&g0)
+        .map(|(x, g)| x - delta * g / gnorm)
+        .collect();
     let mut g1 = vec![0.0; dim];
     paper_gradient(s, &mut obj, &p1, &mut g1)?;
     probe_evaluations += 1;
-    let l_hat = (g1.iter().zip(&g0).map(|(a, b)| (a - b) * (a - b)).sum::<f64>()).sqrt() / delta;
+    let l_hat = (g1
+        .iter()
+        .zip(&g0)
+        .map(|(a, b)| (a - b) * (a - b))
+        .sum::<f64>())
+    .sqrt()
+        / delta;
     let mut alpha = 2.0 / l_hat.max(1e-12);
     'probe: for _ in 0..30 {
         let mut p = start.to_vec();
@@ -221,8 +266,17 @@ mod tests {
             modes: 6,
             intervals: 8,
             actuators: vec![
-                Actuator { start: 0.3, drift: 0.4, position_weight: 0.3, ..Actuator::default() },
-                Actuator { start: 0.7, half_width: 0.08, ..Actuator::default() },
+                Actuator {
+                    start: 0.3,
+                    drift: 0.4,
+                    position_weight: 0.3,
+                    ..Actuator::default()
+                },
+                Actuator {
+                    start: 0.7,
+                    half_width: 0.08,
+                    ..Actuator::default()
+                },
             ],
             ..Scenario::default()
         };

@@ -240,18 +240,21 @@ impl Model<'_> {
                 yi[a] = dot(&x[a * n..(a + 1) * n], bi);
             }
         }
+        // Row by row, so that the inner loops vectorise: F_a· = (λ_a + λ_·) X_a· − Σ_i (Y_ai/R_i) Y_i·.
         for a in 0..n {
-            for c in a..n {
-                let mut v = (self.lam[a] + self.lam[c]) * x[a * n + c];
-                for i in 0..self.m {
-                    v -= y[i * n + a] * y[i * n + c] * self.rinv[i];
-                }
-                if a == c {
-                    v += self.q;
-                }
-                f[a * n + c] = v;
-                f[c * n + a] = v;
+            let xa = &x[a * n..(a + 1) * n];
+            let fa = &mut f[a * n..(a + 1) * n];
+            let la = self.lam[a];
+            for ((fc, &xc), &lc) in fa.iter_mut().zip(xa).zip(self.lam) {
+                *fc = (la + lc) * xc;
             }
+            for i in 0..self.m {
+                let w = y[i * n + a] * self.rinv[i];
+                for (fc, &yc) in fa.iter_mut().zip(&y[i * n..(i + 1) * n]) {
+                    *fc -= w * yc;
+                }
+            }
+            fa[a] += self.q;
         }
     }
 }

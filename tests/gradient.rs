@@ -1,6 +1,8 @@
 //! The discrete-adjoint gradient against central finite differences of the same discrete
 //! objective, over random valid scenarios (proptest, fixed seed via the default config).
 
+#![cfg(not(target_arch = "wasm32"))]
+
 use diffusion_guidance::{Actuator, Criterion, Objective, Scenario};
 use proptest::prelude::*;
 

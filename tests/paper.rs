@@ -1,6 +1,8 @@
 //! The paper's example (Section IV-A): symmetry, V(P1) ≤ V(AP), the closed loop at the
 //! optimum, what mobility buys, and the convergence study in time step and modes.
 
+#![cfg(not(target_arch = "wasm32"))]
+
 use diffusion_guidance::optimize::{self, default_starts, solve, solve_from, Options};
 use diffusion_guidance::simulate::simulate;
 use diffusion_guidance::stationary::{best_placement, parked_at_start};

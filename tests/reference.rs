@@ -1,6 +1,8 @@
 //! The native values that tests/web.rs checks the wasm build against (1e-12 relative).
 //! Regenerate with `UPDATE_REFERENCE=1 cargo test --release --test reference`.
 
+#![cfg(not(target_arch = "wasm32"))]
+
 #[path = "common/reference.rs"]
 mod reference;
 

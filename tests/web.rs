@@ -1,8 +1,61 @@
-// TEMPORARY (helper's local check of the wasm layer; not to be committed)
+//! The numerical core inside headless Chromium (`wasm-pack test --headless --chrome -- --test web`),
+//! checked against the native results committed in tests/reference/native.json.
+#![cfg(target_arch = "wasm32")]
+
 use wasm_bindgen_test::*;
+
+#[path = "common/reference.rs"]
+mod reference;
+
 wasm_bindgen_test_configure!(run_in_browser);
 
 #[wasm_bindgen_test]
-fn version_is_semver() {
-    assert_eq!(diffusion_guidance::wasm::version().split('.').count(), 3);
+fn wasm_results_agree_with_native_to_1e_12() {
+    let now = reference::compute();
+    let committed = reference::committed();
+    assert_eq!(now.len(), committed.len());
+    for (name, values) in &now {
+        let (_, want) = committed
+            .iter()
+            .find(|(k, _)| k == name)
+            .expect("quantity in file");
+        let d = reference::max_rel_diff(values, want);
+        assert!(d <= 1e-12, "{name}: relative difference {d:e}");
+    }
+}
+
+#[wasm_bindgen_test]
+fn validation_errors_keep_their_message_in_the_browser() {
+    let err = diffusion_guidance::Scenario::from_json(r#"{"actuators": [{"half_width": 0}]}"#)
+        .unwrap_err();
+    assert!(
+        err.to_string()
+            .starts_with("actuators[0].half_width: got 0; allowed: a number in [1e-4, 0.5]"),
+        "{err}"
+    );
+}
+
+#[wasm_bindgen_test]
+fn wasm_solver_steps_and_reports_progress() {
+    use diffusion_guidance::wasm::Solver;
+    let mut solver = Solver::new(
+        "{\"intervals\": 10, \"modes\": 6}",
+        false,
+        false,
+        None,
+        None,
+        None,
+    )
+    .unwrap();
+    let first = solver.step().unwrap();
+    let done = js_sys::Reflect::get(&first, &"done".into()).unwrap();
+    assert_eq!(done.as_bool(), Some(false));
+    let result = solver.solve().unwrap();
+    let best = js_sys::Reflect::get(&result, &"best".into()).unwrap();
+    let cost = js_sys::Reflect::get(&best, &"cost".into()).unwrap();
+    let total = js_sys::Reflect::get(&cost, &"total".into())
+        .unwrap()
+        .as_f64()
+        .unwrap();
+    assert!(total.is_finite() && total > 0.0);
 }

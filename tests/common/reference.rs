@@ -1,6 +1,6 @@
 //! Values computed identically natively and in the browser (tests/reference.rs, tests/web.rs).
 
-use diffusion_guidance::optimize::{default_starts, solve_from, Options};
+use diffusion_guidance::optimize::{default_starts, Options, Run};
 use diffusion_guidance::simulate::simulate;
 use diffusion_guidance::{Actuator, Criterion, Objective, Scenario};
 
@@ -38,13 +38,19 @@ pub fn compute() -> Vec<(&'static str, Vec<f64>)> {
     let e1 = p1.evaluate_with_gradient(&tstart, &mut g1).unwrap();
     let sim = simulate(&team, &tstart, &z0, 11).unwrap();
 
-    let single = solve_from(
-        &paper,
-        Criterion::WorstCase,
+    // A full solve's stopping point moves with the last bits of rounding (libm differs
+    // between platforms), so the optimiser is compared over its first iterations.
+    let objective = Objective::new(&paper, Criterion::WorstCase).unwrap();
+    let mut run = Run::new(
+        objective,
         &default_starts(&paper)[1].guidance,
         Options::default(),
     )
     .unwrap();
+    for _ in 0..5 {
+        run.step().unwrap();
+    }
+    let single = run.progress();
     vec![
         (
             "paper_cost_lambda_gap",
@@ -58,8 +64,8 @@ pub fn compute() -> Vec<(&'static str, Vec<f64>)> {
             vec![sim.cost, sim.predicted_cost, *sim.norms.last().unwrap()],
         ),
         (
-            "paper_single_start_solve",
-            vec![single.cost.total, single.lambda_max],
+            "paper_five_lbfgs_iterations",
+            vec![single.cost, single.gradient_norm],
         ),
     ]
 }
