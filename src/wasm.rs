@@ -246,3 +246,67 @@ impl Solver {
         }
     }
 }
+
+/// The closed loop under `guidance` (K·m values) from `z0` (N coefficients): `{times, norms,
+/// states, controls, positions, cost, predicted_cost, grid, field_times, field}`.
+#[wasm_bindgen]
+pub fn simulate(
+    json: &str,
+    guidance: Vec<f64>,
+    z0: Vec<f64>,
+    grid_points: usize,
+) -> Result<JsValue, JsError> {
+    let s = Scenario::from_json(json).map_err(js)?;
+    to_js(&crate::simulate::simulate(&s, &guidance, &z0, grid_points).map_err(js)?)
+}
+
+/// The cost of parking every actuator at its start (p ≡ 0, α = 0): `{positions, total, pde,
+/// lambda_max}`; `known_ic` uses the scenario's initial condition (P1).
+#[wasm_bindgen(js_name = parkedCost)]
+pub fn parked_cost(json: &str, known_ic: bool) -> Result<JsValue, JsError> {
+    let s = Scenario::from_json(json).map_err(js)?;
+    let c = criterion_for(&s, known_ic).map_err(js)?;
+    to_js(&crate::stationary::parked_at_start(&s, c).map_err(js)?)
+}
+
+/// The best stationary placement (Remark 3): `{positions, total, pde, lambda_max}`.
+#[wasm_bindgen(js_name = bestPlacement)]
+pub fn best_placement(json: &str, known_ic: bool) -> Result<JsValue, JsError> {
+    let s = Scenario::from_json(json).map_err(js)?;
+    let c = criterion_for(&s, known_ic).map_err(js)?;
+    to_js(&crate::stationary::best_placement(&s, c).map_err(js)?)
+}
+
+/// z(x) = Σ c_n √2 sin(nπx) at `points` equally spaced x in [0, 1] (at most 10001).
+#[wasm_bindgen(js_name = fieldProfile)]
+pub fn field_profile(coefficients: Vec<f64>, points: usize) -> Result<Vec<f64>, JsError> {
+    if !(2..=crate::scenario::MAX_SAMPLES).contains(&points)
+        || coefficients.len() > crate::scenario::MAX_MODES
+    {
+        return Err(JsError::new(
+            "fieldProfile: points must be in [2, 10001] and at most 64 coefficients",
+        ));
+    }
+    let xs: Vec<f64> = (0..points)
+        .map(|j| j as f64 / (points - 1) as f64)
+        .collect();
+    Ok(crate::galerkin::field(&coefficients, &xs))
+}
+
+/// Projects samples on a uniform grid of [0, 1] (endpoints included) onto `modes` sine modes.
+#[wasm_bindgen(js_name = projectSamples)]
+pub fn project_samples(samples: Vec<f64>, modes: usize) -> Result<Vec<f64>, JsError> {
+    if !(2..=crate::scenario::MAX_SAMPLES).contains(&samples.len())
+        || !(1..=crate::scenario::MAX_MODES).contains(&modes)
+    {
+        return Err(JsError::new(
+            "projectSamples: 2 to 10001 samples and 1 to 64 modes",
+        ));
+    }
+    if samples.iter().any(|v| !v.is_finite()) {
+        return Err(JsError::new(
+            "projectSamples: every sample must be a finite number",
+        ));
+    }
+    Ok(crate::galerkin::project_samples(&samples, modes))
+}
