@@ -165,6 +165,9 @@ pub struct BenchArgs {
     /// Iteration cap of the paper's method.
     #[arg(long, default_value_t = 20_000, value_name = "N")]
     pub max_iterations: usize,
+    /// Also write the measurements as JSON to this file.
+    #[arg(long, value_name = "FILE.json")]
+    pub out: Option<std::path::PathBuf>,
 }
 
 /// Parses the command line, runs it and turns the outcome into an exit status.

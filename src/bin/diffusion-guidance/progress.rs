@@ -33,11 +33,7 @@ impl Progress {
 
     fn draw(&self, note: &str) {
         const WIDTH: usize = 30;
-        let filled = if self.total == 0 {
-            WIDTH
-        } else {
-            WIDTH * self.done / self.total
-        };
+        let filled = (WIDTH * self.done).checked_div(self.total).unwrap_or(WIDTH);
         let elapsed = self.start.elapsed().as_secs_f64();
         let eta = if self.done > 0 && self.done < self.total {
             let left = elapsed / self.done as f64 * (self.total - self.done) as f64;

@@ -1,0 +1,434 @@
+//! Integration tests of the `diffusion-guidance` binary: every subcommand on small, fast
+//! scenarios, bad input, the solve → simulate round trip, and the sweep's symmetry in ξ0 and
+//! V(P1) ≤ V(AP). Nothing here is timed.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+use serde_json::Value;
+
+/// A small scenario: solves in a fraction of a second.
+const SMALL: &str = r#"{"modes": 6, "intervals": 10}"#;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_diffusion-guidance"))
+}
+
+/// A fresh directory for one test.
+fn dir(name: &str) -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("cli-{name}"));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn write(d: &Path, name: &str, text: &str) -> String {
+    let p = d.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+fn run(args: &[&str]) -> Output {
+    bin().args(args).output().expect("the binary runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Runs and expects success.
+fn ok(args: &[&str]) -> Output {
+    let o = run(args);
+    assert!(
+        o.status.success(),
+        "{args:?} failed ({:?}): {}",
+        o.status,
+        stderr(&o)
+    );
+    o
+}
+
+/// Runs and expects exit status 2 with exactly one line on stderr containing every `want`.
+fn bad(args: &[&str], want: &[&str]) -> String {
+    let o = run(args);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+    assert_eq!(err.lines().count(), 1, "{args:?}: not one line: {err:?}");
+    assert!(!err.contains("panicked"), "{args:?}: {err}");
+    for w in want {
+        assert!(err.contains(w), "{args:?}: {err:?} lacks {w:?}");
+    }
+    err
+}
+
+fn json(path: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / a.abs().max(b.abs()).max(1e-300)
+}
+
+#[test]
+fn help_lists_every_subcommand() {
+    let o = ok(&["--help"]);
+    let text = stdout(&o);
+    for sub in ["solve", "compare", "sweep", "simulate", "figures", "bench"] {
+        assert!(text.contains(sub), "{text}");
+    }
+    ok(&["sweep", "--help"]);
+}
+
+#[test]
+fn bad_input_gives_one_line_and_status_2() {
+    let d = dir("bad");
+    let missing = d.join("missing.json");
+    let missing = missing.to_str().unwrap();
+    let malformed = write(&d, "malformed.json", "{\"modes\": ");
+    let invalid = write(&d, "invalid.json", r#"{"actuators": [{"half_width": 0}]}"#);
+    let unknown = write(&d, "unknown.json", r#"{"colour": 1}"#);
+    for sub in ["solve", "compare", "sweep", "simulate", "figures", "bench"] {
+        bad(&[sub, missing], &[missing, "no such file"]);
+        bad(&[sub, &malformed], &[&malformed, "not valid JSON"]);
+    }
+    for sub in ["solve", "compare", "sweep", "figures", "bench"] {
+        bad(
+            &[sub, &invalid],
+            &[
+                &invalid,
+                "actuators[0].half_width",
+                "got 0",
+                "allowed: a number in [0.0001, 0.5]",
+            ],
+        );
+        bad(&[sub, &unknown], &["colour: unknown field"]);
+    }
+    // A field error inside a result file names the path through `scenario`.
+    let result = write(
+        &d,
+        "result.json",
+        r#"{"scenario": {"modes": 0}, "cost": {"total": 1}}"#,
+    );
+    bad(&["solve", &result], &["scenario.modes", "[1, 64]"]);
+    // P1 needs an initial condition.
+    bad(&["solve", "--known-ic"], &["initial_condition"]);
+    // A scenario is not a result: simulate needs guidance.
+    let small = write(&d, "small.json", SMALL);
+    bad(&["simulate", &small], &["guidance", "missing"]);
+    // Options.
+    bad(&["sweep", "--xi0", "0.9:0.1:0.1"], &["--xi0", "STOP"]);
+    bad(&["sweep", "--aic2", "1,-1"], &["--aic2", "positive"]);
+    bad(
+        &["sweep", "--xi0", "0.5,3"],
+        &["actuators[0].start", "got 3"],
+    );
+    bad(&["solve", "--frobnicate"], &["--frobnicate"]);
+    bad(&["simulate", &small, "--grid", "1"], &["--grid"]);
+    bad(
+        &[
+            "solve",
+            &small,
+            "--out",
+            d.join("no/such/dir/r.json").to_str().unwrap(),
+        ],
+        &["does not exist"],
+    );
+    let two = write(&d, "two.json", r#"{"actuators": [{}, {}]}"#);
+    bad(&["sweep", &two], &["exactly 1"]);
+}
+
+#[test]
+fn solve_writes_a_complete_result_that_simulate_and_solve_accept() {
+    let d = dir("roundtrip");
+    let small = write(&d, "small.json", SMALL);
+    let result = d.join("result.json");
+    let o = ok(&["solve", &small, "--out", result.to_str().unwrap()]);
+    let summary = stdout(&o);
+    for w in ["cost", "λ_max", "eigen-gap", "iterations", "minima", "time"] {
+        assert!(summary.contains(w), "{summary}");
+    }
+    let r = json(&result);
+    let (k, m, n) = (10, 1, 6);
+    assert_eq!(r["scenario"]["modes"], 6);
+    assert_eq!(r["scenario"]["diffusivity"], 0.01, "defaults filled in");
+    assert_eq!(r["scenario"]["actuators"][0]["half_width"], 0.005);
+    assert_eq!(r["problem"], "AP");
+    let c = &r["cost"];
+    let (total, pde, mobility) = (
+        c["total"].as_f64().unwrap(),
+        c["pde"].as_f64().unwrap(),
+        c["mobility"].as_f64().unwrap(),
+    );
+    assert!(rel(total, pde + mobility) < 1e-12);
+    assert!(r["lambda_max"].as_f64().unwrap() > 0.0);
+    assert!(r["eigen_gap"].as_f64().unwrap() >= 0.0);
+    assert_eq!(r["guidance"].as_array().unwrap().len(), k);
+    assert_eq!(r["guidance"][0].as_array().unwrap().len(), m);
+    assert_eq!(r["trajectory"].as_array().unwrap().len(), k + 1);
+    assert_eq!(r["trajectory"][0][0], 0.5);
+    assert_eq!(r["worst_case_ic"].as_array().unwrap().len(), n);
+    assert_eq!(r["worst_case_profile"]["z"].as_array().unwrap().len(), 101);
+    assert!(r["iterations"].as_u64().unwrap() > 0);
+    assert!(r["evaluations"].as_u64().unwrap() > 0);
+    assert!(r["termination"].is_string());
+    assert!(!r["minima"].as_array().unwrap().is_empty());
+    assert_eq!(r["minima"][0]["cost"]["total"], r["cost"]["total"]);
+
+    // The result is a scenario input: solving it again gives the same scenario and cost.
+    let again = d.join("again.json");
+    ok(&[
+        "solve",
+        result.to_str().unwrap(),
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    let a = json(&again);
+    assert_eq!(a["scenario"], r["scenario"]);
+    assert!(rel(a["cost"]["total"].as_f64().unwrap(), total) < 1e-12);
+
+    // simulate: the closed-loop cost is the Riccati prediction, the PDE part of the cost.
+    let sim = d.join("sim.json");
+    let o = ok(&[
+        "simulate",
+        result.to_str().unwrap(),
+        "--out",
+        sim.to_str().unwrap(),
+    ]);
+    assert!(stdout(&o).contains("closed loop of AP"));
+    let s = json(&sim);
+    let j = s["cost"].as_f64().unwrap();
+    assert!(rel(j, pde) < 1e-5, "{j} vs {pde}");
+    assert!(rel(s["predicted_cost"].as_f64().unwrap(), pde) < 1e-9);
+    assert!(
+        (s["norms"][0].as_f64().unwrap() - 1.0).abs() < 1e-9,
+        "‖a_IC v‖ = 1"
+    );
+    let steps = s["times"].as_array().unwrap().len();
+    assert_eq!(s["field"].as_array().unwrap().len(), k + 1);
+    assert_eq!(s["grid"].as_array().unwrap().len(), 51);
+
+    // CSV on standard output: a header, one row per time step.
+    let o = ok(&["simulate", result.to_str().unwrap(), "--grid", "11"]);
+    let csv = stdout(&o);
+    let mut lines = csv.lines();
+    let header = lines.next().unwrap();
+    assert!(header.starts_with("t,norm,u1,xi1,z(0),z(0.1),"), "{header}");
+    assert_eq!(header.split(',').count(), 4 + 11);
+    assert_eq!(lines.clone().count(), steps);
+    let last: Vec<f64> = lines
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert_eq!(last.len(), 15);
+    assert!((last[0] - 1.0).abs() < 1e-12, "ends at t_f");
+    assert!(stderr(&o).contains("closed loop"));
+}
+
+#[test]
+fn solve_reads_standard_input_and_solves_p1() {
+    let mut child = bin()
+        .args(["solve", "-", "--known-ic", "--out", "-"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(
+            br#"{"modes": 6, "intervals": 10, "initial_condition": {"coefficients": [1, 0, 0.5, 0, 0, 0]}}"#,
+        )
+        .unwrap();
+    let o = child.wait_with_output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let r: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(r["problem"], "P1");
+    assert!(stderr(&o).contains("P1"), "the summary goes to stderr");
+    // V(P1) for z0 is at most the parked cost of the same z0 ... and positive.
+    assert!(r["cost"]["total"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn compare_writes_both_costs_and_the_gap() {
+    let d = dir("compare");
+    let small = write(
+        &d,
+        "small.json",
+        r#"{"modes": 6, "intervals": 10, "actuators": [{"start": 0.3}]}"#,
+    );
+    let out = d.join("compare.json");
+    let o = ok(&["compare", &small, "--out", out.to_str().unwrap()]);
+    assert!(stdout(&o).contains("gap V(AP) − V(P1)"));
+    let c = json(&out);
+    let (ap, p1) = (c["v_ap"].as_f64().unwrap(), c["v_p1"].as_f64().unwrap());
+    assert!(p1 <= ap * (1.0 + 1e-12), "{p1} > {ap}");
+    assert!(rel(c["gap"].as_f64().unwrap(), ap - p1) < 1e-9);
+    assert_eq!(c["ap"]["cost"]["total"], c["v_ap"]);
+    assert_eq!(c["p1"]["problem"], "P1");
+    // P1's scenario carries AP's worst-case initial condition, so its half simulates.
+    assert_eq!(
+        c["p1"]["scenario"]["initial_condition"]["coefficients"],
+        c["ap"]["worst_case_ic"]
+    );
+    let o = ok(&[
+        "simulate",
+        out.to_str().unwrap(),
+        "--which",
+        "p1",
+        "--grid",
+        "5",
+    ]);
+    assert!(stderr(&o).contains("closed loop of P1"));
+    // And a compare result is a scenario input.
+    ok(&["solve", out.to_str().unwrap()]);
+}
+
+#[test]
+fn sweep_is_symmetric_in_xi0_with_p1_at_most_ap() {
+    let d = dir("sweep");
+    let small = write(&d, "small.json", SMALL);
+    let out = d.join("sweep.csv");
+    let o = ok(&[
+        "sweep",
+        &small,
+        "--xi0",
+        "0.3:0.7:0.4",
+        "--aic2",
+        "1,10",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(stderr(&o).contains("4/4"), "progress: {}", stderr(&o));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "xi0,aic2,v_ap,v_p1,v_stationary,iterations,seconds"
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 4);
+    let xi: Vec<(f64, f64)> = rows.iter().map(|r| (r[0], r[1])).collect();
+    assert_eq!(xi, [(0.3, 1.0), (0.7, 1.0), (0.3, 10.0), (0.7, 10.0)]);
+    for pair in rows.chunks(2) {
+        let (a, b) = (&pair[0], &pair[1]);
+        for col in 2..=4 {
+            assert!(
+                rel(a[col], b[col]) < 1e-6,
+                "column {col}: {} at ξ0 = 0.3 vs {} at 0.7",
+                a[col],
+                b[col]
+            );
+        }
+    }
+    for r in &rows {
+        assert!(
+            r[3] <= r[2] * (1.0 + 1e-12),
+            "V(P1) {} > V(AP) {}",
+            r[3],
+            r[2]
+        );
+        assert!(
+            r[2] <= r[4] * (1.0 + 1e-12),
+            "moving is no worse than parking"
+        );
+    }
+}
+
+#[test]
+fn figures_draws_three_svgs_and_the_sweep() {
+    let d = dir("figures");
+    let small = write(&d, "small.json", SMALL);
+    let out = d.join("figs");
+    ok(&[
+        "figures",
+        &small,
+        "--out-dir",
+        out.to_str().unwrap(),
+        "--xi0",
+        "0.3:0.7:0.2",
+        "--aic2",
+        "1,10",
+    ]);
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 6);
+    for (name, want) in [
+        ("fig1.svg", "Fig. 1"),
+        ("fig2.svg", "Fig. 2"),
+        ("fig3.svg", "Fig. 3"),
+    ] {
+        let svg = std::fs::read_to_string(out.join(name)).unwrap();
+        assert!(svg.starts_with("<svg xmlns=\"http://www.w3.org/2000/svg\""));
+        assert!(svg.trim_end().ends_with("</svg>"));
+        assert!(svg.contains(want), "{name}");
+        assert!(svg.contains("a_IC² = 1"), "{name}: legend or title");
+        assert!(!svg.contains("NaN"), "{name}");
+    }
+    // Redrawing from the CSV needs no sweep.
+    let again = d.join("again");
+    ok(&[
+        "figures",
+        &small,
+        "--out-dir",
+        again.to_str().unwrap(),
+        "--from-csv",
+        out.join("sweep.csv").to_str().unwrap(),
+        "--aic2",
+        "1",
+    ]);
+    assert_eq!(
+        std::fs::read_to_string(again.join("fig1.svg")).unwrap(),
+        std::fs::read_to_string(out.join("fig1.svg")).unwrap()
+    );
+    assert!(!again.join("sweep.csv").exists());
+    let garbage = write(&d, "garbage.csv", "a,b\n1,2\n");
+    bad(
+        &[
+            "figures",
+            &small,
+            "--out-dir",
+            again.to_str().unwrap(),
+            "--from-csv",
+            &garbage,
+        ],
+        &["garbage.csv", "header"],
+    );
+}
+
+#[test]
+fn bench_reports_both_methods() {
+    let d = dir("bench");
+    let small = write(&d, "small.json", SMALL);
+    let out = d.join("bench.json");
+    let o = ok(&[
+        "bench",
+        &small,
+        "--max-iterations",
+        "3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let text = stdout(&o);
+    for w in [
+        "paper's method",
+        "ours (L-BFGS)",
+        "speed ratio",
+        "constant +",
+    ] {
+        assert!(text.contains(w), "{text}");
+    }
+    let b = json(&out);
+    assert_eq!(b["paper"]["iterations"], 3);
+    assert_eq!(b["paper"]["termination"], "max_iterations");
+    assert!(b["ours"]["cost"].as_f64().unwrap() > 0.0);
+}
