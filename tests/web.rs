@@ -30,7 +30,7 @@ fn validation_errors_keep_their_message_in_the_browser() {
         .unwrap_err();
     assert!(
         err.to_string()
-            .starts_with("actuators[0].half_width: got 0; allowed: a number in [1e-4, 0.5]"),
+            .starts_with("actuators[0].half_width: got 0; allowed: a number in [0.0001, 0.5]"),
         "{err}"
     );
 }
