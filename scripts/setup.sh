@@ -57,14 +57,20 @@ has_wasm_std() { # $1 = rustc binary
 
 # ---------------------------------------------------------------- wasm32 Rust toolchain
 WASM_PATH_PREFIX=""
-if has_wasm_std rustc; then
+# DG_WASM_ROUTE=debian forces the Debian route (to check it on a machine that has the target).
+FORCE_DEBIAN=0
+if [ "${DG_WASM_ROUTE:-}" = debian ]; then
+    step "wasm32 target: Debian route forced by DG_WASM_ROUTE=debian"
+    FORCE_DEBIAN=1
+fi
+if [ "$FORCE_DEBIAN" = 0 ] && has_wasm_std rustc; then
     step "wasm32 target: installed for $(rustc --version)"
 elif [ -x /usr/bin/rustc ] && has_wasm_std /usr/bin/rustc; then
     step "wasm32 target: Debian $(/usr/bin/rustc --version) with a locally built std"
     WASM_PATH_PREFIX=/usr/bin
 else
     ok=0
-    if command -v rustup >/dev/null 2>&1; then
+    if [ "$FORCE_DEBIAN" = 0 ] && command -v rustup >/dev/null 2>&1; then
         step "wasm32 target: trying rustup (60 s timeout)"
         if timeout 60 rustup target add wasm32-unknown-unknown >/dev/null 2>&1 && has_wasm_std rustc; then
             ok=1
