@@ -365,6 +365,8 @@ pub struct Solution {
     pub eigen_gap: f64,
     /// The worst-case initial condition a_IC·v: its N mode coefficients.
     pub worst_case_ic: Vec<f64>,
+    /// Its profile z0(x) at [`PROFILE_POINTS`] equally spaced x in [0, 1].
+    pub worst_case_profile: Vec<f64>,
     /// L-BFGS iterations (all phases).
     pub iterations: usize,
     /// Cost-and-gradient evaluations (all phases).
@@ -394,6 +396,9 @@ fn rows(flat: &[f64], m: usize) -> Vec<Vec<f64>> {
     flat.chunks(m).map(|c| c.to_vec()).collect()
 }
 
+/// Points of the worst-case profile stored in a [`Solution`].
+pub const PROFILE_POINTS: usize = 101;
+
 /// The criterion a scenario asks for.
 pub fn criterion_for(s: &Scenario, known_ic: bool) -> Result<Criterion> {
     if !known_ic {
@@ -418,7 +423,12 @@ pub fn describe(s: &Scenario, objective: &mut Objective, guidance: &[f64]) -> Re
     objective.smoothing = saved;
     let ev = ev?;
     let a = s.ic_norm_squared.sqrt();
+    let worst_case_ic: Vec<f64> = ev.top_vector.iter().map(|v| a * v).collect();
+    let xs: Vec<f64> = (0..PROFILE_POINTS)
+        .map(|j| j as f64 / (PROFILE_POINTS - 1) as f64)
+        .collect();
     Ok(Solution {
+        worst_case_profile: galerkin::field(&worst_case_ic, &xs),
         problem: match objective.criterion() {
             Criterion::WorstCase => "AP",
             Criterion::Known(_) => "P1",
@@ -433,7 +443,7 @@ pub fn describe(s: &Scenario, objective: &mut Objective, guidance: &[f64]) -> Re
         },
         lambda_max: ev.lambda_max,
         eigen_gap: ev.eigen_gap,
-        worst_case_ic: ev.top_vector.iter().map(|v| a * v).collect(),
+        worst_case_ic,
         iterations: 0,
         evaluations: 1,
         termination: Termination::Gradient,
