@@ -65,7 +65,7 @@ if [ "${DG_WASM_ROUTE:-}" = debian ]; then
 fi
 if [ "$FORCE_DEBIAN" = 0 ] && has_wasm_std rustc; then
     step "wasm32 target: installed for $(rustc --version)"
-elif [ -x /usr/bin/rustc ] && has_wasm_std /usr/bin/rustc; then
+elif [ -x /usr/bin/rustc ] && [ -e /usr/bin/rust-lld ] && has_wasm_std /usr/bin/rustc; then
     step "wasm32 target: Debian $(/usr/bin/rustc --version) with a locally built std"
     WASM_PATH_PREFIX=/usr/bin
 else
@@ -80,8 +80,9 @@ else
         fi
     fi
     if [ "$ok" = 0 ]; then
-        if ! dpkg -s rustc-web rust-web-src lld-22 >/dev/null 2>&1; then
-            apt_install rustc-web cargo-web rust-web-src lld-22
+        # rust-web-llvm provides /usr/bin/rust-lld (a link to lld-22), the wasm linker.
+        if ! dpkg -s rustc-web cargo-web rust-web-src rust-web-llvm lld-22 >/dev/null 2>&1 || ! [ -e /usr/bin/rust-lld ]; then
+            apt_install rustc-web cargo-web rust-web-src rust-web-llvm lld-22
         fi
         [ -x /usr/bin/rustc ] || fail "Debian's rustc-web did not install /usr/bin/rustc"
         if ! has_wasm_std /usr/bin/rustc; then
@@ -102,6 +103,7 @@ else
             rm -rf "$build"
             has_wasm_std /usr/bin/rustc || fail "the wasm32 std was built but rustc does not find it in $libdir"
         fi
+        [ -e /usr/bin/rust-lld ] || fail "the wasm linker /usr/bin/rust-lld is missing" "install rust-web-llvm and lld-22."
         WASM_PATH_PREFIX=/usr/bin
         step "wasm32 target: Debian $(/usr/bin/rustc --version)"
     fi
