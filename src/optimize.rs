@@ -286,6 +286,11 @@ impl Run {
         state.increment_iter();
         state.update();
         let new_cost = state.get_cost();
+        if new_cost.is_nan() || new_cost > self.cost {
+            // The line search returned no decrease: keep the last good point.
+            self.termination = Some(Termination::LineSearch);
+            return Ok(self.progress());
+        }
         let change = (new_cost - self.cost).abs();
         let tol = self.options.cost_tolerance * (1.0 + self.cost.abs());
         self.current = state
@@ -293,11 +298,8 @@ impl Run {
             .map(|p| p.as_slice().to_vec())
             .unwrap_or_default();
         self.gradient_norm = state.get_gradient().map(|g| g.norm()).unwrap_or(f64::NAN);
-        let decreased = new_cost <= self.cost;
         self.cost = new_cost;
-        self.termination = if !decreased {
-            Some(Termination::LineSearch)
-        } else if self.gradient_norm <= self.options.gradient_tolerance {
+        self.termination = if self.gradient_norm <= self.options.gradient_tolerance {
             Some(Termination::Gradient)
         } else if change <= tol {
             Some(Termination::CostChange)
