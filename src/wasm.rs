@@ -45,6 +45,8 @@ pub fn version() -> String {
 struct StepReport<'a> {
     start: usize,
     starts: usize,
+    finished: usize,
+    run: usize,
     label: &'a str,
     iteration: usize,
     total_iterations: usize,
@@ -176,8 +178,11 @@ impl Solver {
     }
 
     /// Runs one L-BFGS iteration of the current start and reports progress:
-    /// `{start, starts, label, iteration, cost, best_cost, gradient_norm, evaluations,
-    /// trajectory, done}`.
+    /// `{start, starts, finished, run, label, iteration, total_iterations, cost, best_cost,
+    /// gradient_norm, evaluations, trajectory, done}`. `label`, `iteration` and `cost` belong
+    /// to start number `run`: right after a start finishes they are its final values (and
+    /// `start` already counts the next one), and once done they are the best start's;
+    /// `finished` is the number of starts done.
     pub fn step(&mut self) -> Result<JsValue, JsError> {
         let done = self.step_inner().map_err(js)?;
         let m = self.scenario.m();
@@ -220,6 +225,16 @@ impl Solver {
         to_js(&StepReport {
             start: self.current.min(self.starts.len() - 1),
             starts: self.starts.len(),
+            finished: if self.result.is_some() {
+                self.starts.len()
+            } else {
+                self.solutions.len()
+            },
+            run: self
+                .starts
+                .iter()
+                .position(|s| s.label == label)
+                .unwrap_or(self.current),
             label,
             iteration,
             total_iterations: self.total_iterations,
