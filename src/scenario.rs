@@ -35,8 +35,8 @@ pub const MAX_ACTUATORS: usize = 8;
 /// Largest number of initial-condition samples.
 pub const MAX_SAMPLES: usize = 10_001;
 /// Bound on N² × (number of RK4 steps): the Riccati tape holds four N×N matrices per step,
-/// so this caps it at 4 × 8 bytes × 2²² = 128 MiB.
-pub const MAX_TAPE_ENTRIES: usize = 1 << 22;
+/// so this caps it at 4 × 8 bytes × 2²³ = 256 MiB.
+pub const MAX_TAPE_ENTRIES: usize = 1 << 23;
 
 /// One mobile actuator: its motion ξ' = αξ + βp, its footprint and its costs.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -584,18 +584,30 @@ impl Scenario {
 
     /// Stiffness bound ρ of the Riccati right-hand side, split into its diffusion part
     /// 2a(Nπ)² and its quadratic part 2‖S‖‖G‖, with ‖S(t)‖ ≤ w_f + w·t_f (the cost without
-    /// control bounds it) and ‖G‖ ≤ Σ_i b_i² min(2N, 1/(2w_i)) / R_i (each |⟨φ_n, K_i⟩| ≤ √2,
-    /// and Bessel's inequality gives Σ_n ⟨φ_n, K_i⟩² ≤ ‖K_i‖² = 1/(2w_i)).
+    /// control bounds it) and ‖G‖ ≤ Σ_i b_i² max_ξ ‖B̂_i(ξ)‖² / R_i, B̂_i the unit-gain input
+    /// column. The maximum over ξ ∈ [0, 1] is taken on 16N + 64 equally spaced positions (so the
+    /// highest harmonic turns by at most π/16 between them and the sampled maximum is within
+    /// about 2 % of the true one) and enlarged by 10 %; it never exceeds min(2N, 1/(2w_i))
+    /// (|⟨φ_n, K_i⟩| ≤ √2, and Bessel's inequality).
     pub fn stiffness(&self) -> (f64, f64) {
         let n = self.modes as f64 * std::f64::consts::PI;
         let diffusion = 2.0 * self.diffusivity * n * n;
         let s_bound = self.terminal_weight + self.state_weight * self.horizon;
+        let mut col = vec![0.0; self.modes];
         let g_bound: f64 = self
             .actuators
             .iter()
             .map(|a| {
-                a.gain * a.gain * (2.0 * self.modes as f64).min(0.5 / a.half_width)
-                    / a.control_weight
+                let mut max_norm2 = 0.0f64;
+                let grid = 16 * self.modes + 64;
+                for j in 0..=grid {
+                    let xi = j as f64 / grid as f64;
+                    crate::galerkin::input_column(1.0, a.half_width, xi, &mut col, None);
+                    max_norm2 = max_norm2.max(col.iter().map(|c| c * c).sum());
+                }
+                let bound =
+                    (1.1 * max_norm2).min((2.0 * self.modes as f64).min(0.5 / a.half_width));
+                a.gain * a.gain * bound / a.control_weight
             })
             .sum();
         (diffusion, 2.0 * s_bound * g_bound)
