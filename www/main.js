@@ -1,19 +1,35 @@
-// UI wiring: sends solve/cancel requests to the worker and shows what it reports.
-// <body data-state> is one of loading, ready, solving, done, cancelled, error, failed.
+// UI wiring: the editor's edits go to the worker pool (validate, then a warm or cold solve,
+// then the closed-loop simulation); what comes back is put in the model and the views that
+// show it are redrawn. <body data-state> is one of loading, solving, done, cancelled,
+// invalid, error, failed.
 
+import { createEditor } from './editor.js';
 import { duration, sig } from './format.js';
-import { createPlot } from './plot.js';
+import { attachStartDragging } from './interact.js';
+import { createPool } from './pool.js';
+import { PRESETS, decodeLink, diffFromDefaults, draftFromScenario, encodeLink, scenarioFromDraft } from './scenario.js';
+import { createCostView, createInitialView, createMapView, createNormView, createProfileView } from './views.js';
+
+const DEBOUNCE_MS = 150;
+const PLAY_SECONDS = 6; // the whole horizon plays in this long
+const GAP_WARNING = 1e-3; // relative eigen-gap below which λ_max's derivative is unreliable
 
 const $ = (id) => document.getElementById(id);
 const ui = {
   status: $('status'),
-  scenario: $('scenario'),
-  knownIc: $('known-ic'),
-  multistart: $('multistart'),
-  warmStart: $('warm-start'),
+  banner: $('banner'),
+  bannerText: $('banner-text'),
   solve: $('solve'),
   cancel: $('cancel'),
   progress: $('progress'),
+  preset: $('preset'),
+  json: $('scenario-json'),
+  jsonError: $('json-error'),
+  useWorst: $('use-worst'),
+  play: $('play'),
+  time: $('time'),
+  timeValue: $('time-value'),
+  gapWarning: $('gap-warning'),
   runs: document.querySelector('#runs tbody'),
 };
 const fields = {
@@ -24,15 +40,35 @@ const fields = {
   eigenGap: $('eigen-gap'),
   problem: $('problem'),
   start: $('best-start'),
-  termination: $('termination'),
   iterations: $('iterations'),
-  seconds: $('seconds'),
+  termination: $('termination'),
+  solveTime: $('solve-time'),
+  parked: $('parked'),
+  closedLoop: $('closed-loop'),
 };
-const plot = createPlot($('plot'));
 
-let nextId = 1;
-let job = null; // the solve whose messages we show: {id, horizon, progressCount, last, cancelling}
-let lastGuidance = null; // flat K·m guidance of the last result, for a warm start
+const requested = Number(new URLSearchParams(location.search).get('workers'));
+const WORKERS = Math.max(1, Math.min(4, requested || navigator.hardwareConcurrency || 2));
+
+// What the views draw (see views.js).
+const model = {
+  result: null,
+  live: null,
+  starts: [0.5],
+  time: 0,
+  selected: 0,
+  history: new Map(),
+  bestCost: null,
+};
+
+const views = {
+  cost: createCostView($('cost-plot'), model),
+  map: createMapView($('map'), model),
+  profile: createProfileView($('profile'), model),
+  norms: createNormView($('norms'), model),
+  initial: createInitialView($('initial'), model),
+};
+const redraw = (...names) => names.forEach((n) => views[n].invalidate());
 
 function setState(state) {
   document.body.dataset.state = state;
@@ -45,25 +81,312 @@ function setProgress(text, kind = '') {
   ui.progress.className = `progress ${kind}`.trim();
 }
 
-function clearResult() {
-  for (const el of Object.values(fields)) el.textContent = '—';
-  ui.runs.replaceChildren();
+function showBanner(text) {
+  ui.bannerText.textContent = text;
+  ui.banner.hidden = false;
+}
+$('banner-close').addEventListener('click', () => {
+  ui.banner.hidden = true;
+});
+
+// ---------------------------------------------------------------- the editor
+
+const editor = createEditor($('editor'), {
+  onChange(reason) {
+    model.starts = editor.starts();
+    redraw('map', 'norms');
+    if (reason === 'input') debounce();
+    else requestSolve(); // a changed m or K makes it a cold multistart by itself
+  },
+  onSelect(i) {
+    model.selected = i;
+    redraw('map', 'norms');
+  },
+});
+
+let timer = 0;
+function debounce() {
+  clearTimeout(timer);
+  timer = setTimeout(() => requestSolve(), DEBOUNCE_MS);
+}
+// While dragging: at most one re-solve per DEBOUNCE_MS, and one when the drag ends.
+function throttle() {
+  if (!timer) {
+    timer = setTimeout(() => {
+      timer = 0;
+      requestSolve();
+    }, DEBOUNCE_MS);
+  }
 }
 
-function showResult({ best, runs }, seconds) {
-  fields.total.textContent = sig(best.cost.total, 10);
-  fields.pde.textContent = sig(best.cost.pde, 10);
-  fields.mobility.textContent = sig(best.cost.mobility, 10);
-  fields.lambdaMax.textContent = sig(best.lambda_max, 10);
-  fields.eigenGap.textContent = sig(best.eigen_gap, 6);
-  fields.problem.textContent = best.smoothed ? `${best.problem} (smoothed λ_max)` : best.problem;
-  fields.start.textContent = best.start;
-  fields.termination.textContent = best.termination.replaceAll('_', ' ');
-  const all = runs.reduce((n, [, , iterations]) => n + iterations, 0);
-  fields.iterations.textContent = `${best.iterations} / ${all}`;
-  fields.seconds.textContent = duration(seconds);
+for (const preset of PRESETS) ui.preset.append(new Option(preset.name, preset.name));
+ui.preset.addEventListener('change', () => {
+  const preset = PRESETS.find((p) => p.name === ui.preset.value);
+  if (preset) loadScenario(JSON.stringify(preset.scenario), preset.knownIc, { cold: true });
+});
+
+// Loads scenario text into the editor (after validating it) and solves it.
+async function loadScenario(text, knownIc, { cold = false, errorAt = null } = {}) {
+  const v = await pool.validate(text).catch(() => null);
+  if (!v) return false;
+  if (!v.ok) {
+    if (errorAt) {
+      errorAt.textContent = v.message;
+      errorAt.hidden = false;
+    } else {
+      editor.showError(v.message);
+    }
+    return false;
+  }
+  editor.setDraft(draftFromScenario(v.scenario));
+  editor.knownIc = knownIc;
+  model.starts = editor.starts();
+  model.selected = 0;
+  redraw('map', 'norms');
+  requestSolve({ cold });
+  return true;
+}
+
+$('load-json').addEventListener('click', () => {
+  ui.jsonError.hidden = true;
+  loadScenario(ui.json.value.trim() || '{}', editor.knownIc, { cold: true, errorAt: ui.jsonError });
+});
+$('copy-link').addEventListener('click', async () => {
+  try {
+    await navigator.clipboard.writeText(location.href);
+    setProgress('Link copied.', 'done');
+  } catch {
+    setProgress(`Copy this link: ${location.href}`);
+  }
+});
+ui.useWorst.addEventListener('click', () => {
+  if (!model.result) return;
+  editor.setInitialCondition('coefficients', model.result.best.worst_case_ic);
+  editor.knownIc = true;
+  requestSolve();
+});
+
+// ---------------------------------------------------------------- solving
+
+let editSeq = 0; // the newest edit; older validations are dropped
+let solveSeq = 0;
+let current = null; // the solve in flight: {seq, key, scenario, text, knownIc, warm, t0}
+let linkSeq = 0;
+
+/**
+ * Validates the draft and solves it: warm-started from the shown optimum when K and m are
+ * unchanged (and `cold` is not asked for), else a multistart over the workers.
+ */
+async function requestSolve({ cold = false } = {}) {
+  clearTimeout(timer);
+  timer = 0;
+  const seq = ++editSeq;
+  const text = JSON.stringify(scenarioFromDraft(editor.draft));
+  const knownIc = editor.knownIc;
+  const t0 = performance.now();
+  let v;
+  try {
+    v = await pool.validate(text);
+  } catch {
+    return; // the worker died; the pool has said so
+  }
+  if (seq !== editSeq) return;
+  if (!v.ok) {
+    editor.showError(v.message);
+    if (current) {
+      pool.cancel();
+      current = null;
+    }
+    model.live = null;
+    setState('invalid');
+    setProgress(`Not solved: ${v.message}. The result shown is for the last valid scenario.`, 'error');
+    redraw('norms');
+    return;
+  }
+  editor.clearErrors();
+  const complete = v.scenario;
+  const key = JSON.stringify([complete, knownIc]);
+  updateLink(complete, knownIc);
+  if (!cold && current?.key === key) return; // already being solved
+  const shown = model.result;
+  if (!cold && !current && shown?.key === key) {
+    setState('done');
+    return;
+  }
+  const warm =
+    !cold &&
+    shown != null &&
+    shown.scenario.intervals === complete.intervals &&
+    shown.scenario.actuators.length === complete.actuators.length;
+  startSolve({ key, scenario: complete, text, knownIc, warmStart: warm ? shown.best.guidance.flat() : null, t0 });
+}
+
+function startSolve({ key, scenario, text, knownIc, warmStart, t0 }) {
+  const rec = { seq: ++solveSeq, key, scenario, text, knownIc, warm: Boolean(warmStart), t0, count: 0 };
+  current = rec;
+  model.history = new Map();
+  model.bestCost = null;
+  model.live = null;
+  ui.progress.dataset.count = '0';
+  setState('solving');
+  setProgress(rec.warm ? 'Re-solving from the previous optimum…' : `Multistart on ${WORKERS} worker${WORKERS === 1 ? '' : 's'}…`);
+  redraw('cost');
+  pool.solve(
+    { scenario: text, knownIc, multistart: !rec.warm, warmStart: warmStart ?? undefined, workers: WORKERS },
+    {
+      progress: (summary, worker, report) => current === rec && onProgress(rec, summary, report),
+      result: (merged, seconds) => onResult(rec, merged, seconds),
+      cancelled: () => {
+        if (current !== rec) return;
+        current = null;
+        model.live = null;
+        setState('cancelled');
+        const s = rec.summary;
+        setProgress(
+          s ? `Cancelled after ${s.finished} of ${s.starts ?? '?'} starts; the result shown is the previous one.` : 'Cancelled.',
+          'cancelled',
+        );
+        redraw('norms');
+      },
+      error: ({ message, crashed }) => {
+        if (current !== rec) return;
+        current = null;
+        model.live = null;
+        setState('error');
+        redraw('norms');
+        if (crashed) {
+          setProgress('The solver stopped unexpectedly; the result shown is the previous one.', 'error');
+          showBanner(`The solver worker stopped (${message}). It has been restarted; your scenario and the last result are kept. Press Solve to try again.`);
+        } else {
+          setProgress(`Error: ${message}`, 'error');
+          if (/^[a-z_]+(\[\d+\])?(\.[a-z_]+)?(\[\d+\])?: /.test(message)) editor.showError(message);
+          else showBanner(`The solver failed: ${message}`);
+        }
+      },
+    },
+  );
+}
+
+function onProgress(rec, summary, report) {
+  rec.count += 1;
+  rec.summary = summary;
+  ui.progress.dataset.count = String(rec.count);
+  let added = false;
+  for (const [start, label, iteration, cost] of report.history) {
+    let series = model.history.get(label);
+    if (!series) {
+      series = { start, points: [] };
+      model.history.set(label, series);
+      added = true;
+    }
+    series.points.push([iteration, cost]);
+  }
+  // Legend and colours in start order, whichever worker reported first.
+  if (added) model.history = new Map([...model.history].sort((a, b) => a[1].start - b[1].start));
+  model.bestCost = summary.bestCost;
+  if (summary.leader) model.live = { trajectory: summary.leader.trajectory, horizon: rec.scenario.horizon };
+  const lead = summary.leader;
+  if (rec.warm) {
+    setProgress(`Re-solving from the previous optimum · iteration ${lead.iteration} · cost ${sig(lead.cost, 8)}`);
+  } else {
+    const best = summary.bestCost == null ? '' : ` · best so far ${sig(summary.bestCost, 8)}`;
+    const running = summary.running.map((r) => `${r.label}: iteration ${r.iteration}, cost ${sig(r.cost, 6)}`).join('; ');
+    setProgress(`Multistart · ${summary.finished}/${summary.starts ?? '…'} starts done${best}${running ? ` · running ${running}` : ''}`);
+  }
+  redraw('cost', 'norms');
+}
+
+async function onResult(rec, merged, seconds) {
+  let sim;
+  try {
+    sim = await pool.simulate({
+      scenario: rec.text,
+      knownIc: rec.knownIc,
+      guidance: merged.best.guidance.flat(),
+      worstCaseIc: merged.best.worst_case_ic,
+      gridPoints: 101,
+      profilePoints: 201,
+    });
+  } catch (e) {
+    if (current === rec) {
+      current = null;
+      setState('error');
+      setProgress(`Solved, but the closed-loop simulation failed: ${e.message}`, 'error');
+    }
+    return;
+  }
+  // A newer result may have been shown while this one was simulated.
+  if (model.result && model.result.seq > rec.seq) return;
+  const latency = (performance.now() - rec.t0) / 1000;
+  model.result = {
+    seq: rec.seq,
+    key: rec.key,
+    scenario: rec.scenario,
+    knownIc: rec.knownIc,
+    best: merged.best,
+    runs: merged.runs,
+    minima: merged.minima,
+    workers: merged.workers,
+    warm: rec.warm,
+    seconds,
+    latency,
+    sim: sim.simulation,
+    worstProfile: sim.worstProfile,
+    givenProfile: sim.givenProfile,
+    parked: sim.parked,
+  };
+  const K = rec.scenario.intervals;
+  model.time = Math.min(model.time, K);
+  ui.time.max = String(K);
+  ui.time.value = String(model.time);
+  ui.time.disabled = false;
+  ui.play.disabled = false;
+  ui.useWorst.disabled = false;
+  showTime();
+  showResult(model.result);
+  redraw('map', 'profile', 'norms', 'initial', 'cost');
+  if (current === rec) {
+    current = null;
+    model.live = null;
+    setState('done');
+    const all = merged.runs.reduce((n, [, , iterations]) => n + iterations, 0);
+    const how = rec.warm ? 'warm start from the previous optimum' : `${merged.runs.length} starts on ${merged.workers} worker${merged.workers === 1 ? '' : 's'}`;
+    setProgress(`Done in ${duration(seconds)} (${how}, ${all} iterations).`, 'done');
+  }
+}
+
+function showResult(r) {
+  const { best } = r;
+  const put = (el, text, value) => {
+    el.textContent = text;
+    if (value !== undefined) el.dataset.value = String(value);
+  };
+  put(fields.total, sig(best.cost.total, 10), best.cost.total);
+  fields.total.dataset.seq = String(r.seq);
+  put(fields.pde, sig(best.cost.pde, 10), best.cost.pde);
+  put(fields.mobility, sig(best.cost.mobility, 10), best.cost.mobility);
+  put(fields.lambdaMax, sig(best.lambda_max, 10), best.lambda_max);
+  const rel = best.eigen_gap / Math.abs(best.lambda_max);
+  put(fields.eigenGap, `${sig(best.eigen_gap, 4)} (${sig(rel, 3)} of λmax)`, best.eigen_gap);
+  put(fields.problem, best.problem === 'AP' ? 'AP (worst-case z₀)' : 'P1 (given z₀)');
+  put(fields.start, best.smoothed ? `${best.start} (smoothed λmax)` : best.start);
+  const all = r.runs.reduce((n, [, , iterations]) => n + iterations, 0);
+  put(fields.iterations, `${best.iterations} / ${all}`);
+  put(fields.termination, best.termination.replaceAll('_', ' '));
+  put(fields.solveTime, `${duration(r.seconds)} (${r.warm ? 'warm start' : `multistart, ${r.workers} worker${r.workers === 1 ? '' : 's'}`})`, r.seconds);
+  fields.solveTime.dataset.mode = r.warm ? 'warm' : `cold-${r.workers}`;
+  fields.solveTime.dataset.latency = String(r.latency);
+  put(fields.parked, `J = ${sig(r.parked.total, 6)}`, r.parked.total);
+  const sim = r.sim;
+  const err = Math.abs(sim.cost - sim.predicted_cost) / Math.max(1e-300, Math.abs(sim.predicted_cost));
+  put(fields.closedLoop, `∫ cost ${sig(sim.cost, 8)} vs Z₀ᵀS(0)Z₀ ${sig(sim.predicted_cost, 8)} (${sig(err, 2)} rel.)`, err);
+  const small = best.problem === 'AP' && best.eigen_gap < GAP_WARNING * Math.abs(best.lambda_max);
+  ui.gapWarning.hidden = !small;
+  ui.gapWarning.textContent = small
+    ? `The eigen-gap is small (${sig(rel, 2)} of λmax): the two largest eigenvalues of S_N(0) nearly cross, so λmax is barely differentiable here and the worst-case z₀ may switch between two shapes under a small edit.`
+    : '';
   ui.runs.replaceChildren(
-    ...runs.map(([label, cost, iterations]) => {
+    ...r.runs.map(([label, cost, iterations]) => {
       const tr = document.createElement('tr');
       for (const text of [label, sig(cost, 10), String(iterations)]) {
         const td = document.createElement('td');
@@ -76,93 +399,150 @@ function showResult({ best, runs }, seconds) {
   );
 }
 
-function describeStep(p) {
-  const best = p.best_cost == null ? '' : ` · best so far ${sig(p.best_cost, 8)}`;
-  return `Start ${p.start + 1}/${p.starts} (${p.label}) · iteration ${p.iteration} · cost ${sig(p.cost, 8)}${best}`;
+// The share link and the JSON box follow every valid edit.
+async function updateLink(complete, knownIc) {
+  const seq = ++linkSeq;
+  const diff = diffFromDefaults(complete);
+  if (document.activeElement !== ui.json) ui.json.value = JSON.stringify(diff, null, 1);
+  const hash = await encodeLink(diff, knownIc);
+  if (seq !== linkSeq) return;
+  const url = `${location.pathname}${location.search}${hash ? `#${hash}` : ''}`;
+  if (url !== `${location.pathname}${location.search}${location.hash}`) history.replaceState(null, '', url);
 }
 
-function solve({ scenario, knownIc, multistart, warmStart }) {
-  job = { id: nextId++, horizon: 1, progressCount: 0, last: null };
-  ui.progress.dataset.count = '0';
-  clearResult();
-  setState('solving');
-  setProgress('Starting…');
-  worker.postMessage({ type: 'solve', id: job.id, scenario, knownIc, multistart, warmStart });
+ui.solve.addEventListener('click', () => requestSolve({ cold: true }));
+ui.cancel.addEventListener('click', () => {
+  if (!current) return;
+  pool.cancel();
+  setProgress('Cancelling…');
+});
+document.addEventListener('keydown', (event) => {
+  if (event.key === 'Escape' && current) {
+    pool.cancel();
+    setProgress('Cancelling…');
+  }
+});
+
+// ---------------------------------------------------------------- time player
+
+let playing = false;
+let lastFrame = 0;
+let position = 0; // fractional index while playing
+
+function showTime() {
+  const sim = model.result?.sim;
+  const t = sim?.field_times[model.time] ?? 0;
+  ui.timeValue.textContent = `t = ${sig(t, 3)}`;
+  ui.time.setAttribute('aria-valuetext', `t = ${sig(t, 3)}`);
 }
 
-function solveFromForm() {
-  solve({
-    scenario: ui.scenario.value.trim() || '{}',
-    knownIc: ui.knownIc.checked,
-    multistart: ui.multistart.checked,
-    warmStart: ui.warmStart.checked && lastGuidance ? lastGuidance : undefined,
+function setTime(k) {
+  const K = model.result?.scenario.intervals ?? 0;
+  const next = Math.max(0, Math.min(K, Math.round(k)));
+  if (next === model.time) return;
+  model.time = next;
+  ui.time.value = String(next);
+  showTime();
+  redraw('map', 'profile', 'norms');
+}
+
+function setPlaying(on) {
+  playing = on && Boolean(model.result);
+  ui.play.textContent = playing ? 'Pause' : 'Play';
+  ui.play.setAttribute('aria-pressed', String(playing));
+  if (playing) {
+    const K = model.result.scenario.intervals;
+    if (model.time >= K) setTime(0);
+    position = model.time;
+    lastFrame = performance.now();
+    requestAnimationFrame(tick);
+  }
+}
+
+function tick(now) {
+  if (!playing || !model.result) return;
+  const K = model.result.scenario.intervals;
+  position += ((now - lastFrame) / 1000 / PLAY_SECONDS) * K;
+  lastFrame = now;
+  setTime(Math.min(K, position));
+  if (position >= K) setPlaying(false);
+  else requestAnimationFrame(tick);
+}
+
+ui.play.addEventListener('click', () => setPlaying(!playing));
+ui.time.addEventListener('input', () => {
+  setPlaying(false);
+  setTime(Number(ui.time.value));
+});
+
+// ---------------------------------------------------------------- dragging the starts
+
+for (const view of [views.map, views.norms]) {
+  attachStartDragging(view, {
+    starts: () => model.starts,
+    selected: () => model.selected,
+    select(i) {
+      model.selected = i;
+      redraw('map', 'norms');
+    },
+    move(i, xi, final) {
+      editor.setStart(i, xi);
+      model.starts = editor.starts();
+      redraw('map', 'norms');
+      if (final) requestSolve();
+      else throttle();
+    },
+    scrub(t) {
+      const r = model.result;
+      if (!r) return;
+      setPlaying(false);
+      setTime((t / r.scenario.horizon) * r.scenario.intervals);
+    },
+    step(dk) {
+      setPlaying(false);
+      setTime(model.time + dk);
+    },
+    togglePlay: () => setPlaying(!playing),
   });
 }
 
-const handlers = {
-  ready({ version }) {
-    ui.status.textContent = `Solver ready (v${version})`;
-    setState('ready');
-    // The paper's example, solved once on load.
-    ui.scenario.value = '{}';
-    ui.knownIc.checked = false;
-    ui.multistart.checked = true;
-    solveFromForm();
-  },
-  started({ scenario }) {
-    job.horizon = scenario.horizon;
-  },
-  progress(p) {
-    job.progressCount += 1;
-    job.last = p;
-    ui.progress.dataset.count = String(job.progressCount);
-    if (!job.cancelling) setProgress(describeStep(p));
-    plot.show(p.trajectory, job.horizon);
-  },
-  result({ result, seconds }) {
-    showResult(result, seconds);
-    plot.show(result.best.trajectory, job.horizon);
-    lastGuidance = result.best.guidance.flat();
-    ui.warmStart.disabled = false;
-    const all = result.runs.reduce((n, [, , iterations]) => n + iterations, 0);
-    const starts = result.runs.length;
-    setProgress(`Done in ${duration(seconds)}: ${starts} start${starts === 1 ? '' : 's'}, ${all} iterations.`, 'done');
-    setState('done');
-    job = null;
-  },
-  cancelled() {
-    const p = job.last;
-    setProgress(p ? `Cancelled at start ${p.start + 1}/${p.starts}, iteration ${p.iteration}.` : 'Cancelled.', 'cancelled');
-    setState('cancelled');
-    job = null;
-  },
-  error({ message }) {
-    setProgress(`Error: ${message}`, 'error');
-    setState('error');
-    job = null;
-  },
-};
+// ---------------------------------------------------------------- start-up
 
-const worker = new Worker('./worker.js', { type: 'module' });
-worker.onmessage = ({ data }) => {
-  if (data.type === 'ready') return handlers.ready(data);
-  if (data.type === 'error' && data.id == null) {
-    ui.status.textContent = `The solver failed to load: ${data.message}`;
+const pool = createPool(WORKERS, (event) => {
+  if (event.type === 'failed') {
     setState('failed');
-    return;
+    showBanner(`The solver worker keeps failing to start (${event.message}). Reload the page.`);
+  } else if (!event.interrupted) {
+    // An idle worker died (a solve it was running reports that itself).
+    showBanner(`A solver worker stopped (${event.message}) and has been restarted; your scenario and the last result are kept.`);
   }
-  // Messages of a solve we replaced or abandoned are stale.
-  if (job && data.id === job.id) handlers[data.type]?.(data);
-};
-worker.onerror = (event) => {
-  ui.status.textContent = `The solver failed to load${event.message ? `: ${event.message}` : '.'}`;
-  setState('failed');
-};
-
-ui.solve.addEventListener('click', solveFromForm);
-ui.cancel.addEventListener('click', () => {
-  if (!job) return;
-  job.cancelling = true;
-  worker.postMessage({ type: 'cancel', id: job.id });
-  setProgress('Cancelling…');
 });
+
+editor.setDraft(draftFromScenario({}));
+model.starts = editor.starts();
+
+pool.ready.then(
+  async (version) => {
+    ui.status.textContent = `Solver ready (v${version}, ${WORKERS} worker${WORKERS === 1 ? '' : 's'})`;
+    setState('ready');
+    const link = await decodeLink(location.hash).catch(() => null);
+    if (link) {
+      const v = await pool.validate(link.text).catch(() => ({ ok: false, message: 'the solver stopped' }));
+      if (v.ok) {
+        loadScenario(link.text, link.knownIc, { cold: true });
+      } else {
+        showBanner(`The scenario in the link is not valid (${v.message}); showing the paper example.`);
+        requestSolve({ cold: true });
+      }
+    } else if (location.hash) {
+      showBanner('The link could not be read; showing the paper example.');
+      requestSolve({ cold: true });
+    } else {
+      requestSolve({ cold: true });
+    }
+  },
+  (e) => {
+    ui.status.textContent = `The solver failed to load: ${e.message}`;
+    setState('failed');
+  },
+);

@@ -1,0 +1,358 @@
+// Canvas drawing primitives: a device-pixel-ratio-aware canvas that redraws only when asked
+// (at most once a frame), scales, ticks, axes, legends, a diverging colour map and its bar.
+
+export const ACTUATOR_COLOURS = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#17becf', '#8c564b', '#e377c2'];
+export const SERIES_COLOURS = ['#4e79a7', '#f28e2b', '#e15759', '#76b7b2', '#59a14f', '#edc948', '#b07aa1', '#ff9da7', '#9c755f', '#bab0ac'];
+
+/**
+ * Wraps a canvas: `draw(ctx, width, height, theme)` paints it in CSS pixels on a backing
+ * store of devicePixelRatio × its CSS size, and returns the plot rectangle it used (or null
+ * when it had nothing to show). `invalidate()` schedules one redraw on the next frame.
+ */
+export function createCanvasView(canvas, draw) {
+  let frame = 0;
+  const view = { canvas, plot: null, invalidate };
+
+  function invalidate() {
+    if (!frame) frame = requestAnimationFrame(render);
+  }
+
+  function render() {
+    frame = 0;
+    const w = canvas.clientWidth;
+    const h = canvas.clientHeight;
+    if (!w || !h) return; // not laid out (hidden)
+    const dpr = window.devicePixelRatio || 1;
+    const bw = Math.round(w * dpr);
+    const bh = Math.round(h * dpr);
+    if (canvas.width !== bw || canvas.height !== bh) {
+      canvas.width = bw;
+      canvas.height = bh;
+    }
+    const ctx = canvas.getContext('2d');
+    ctx.setTransform(bw / w, 0, 0, bh / h, 0, 0);
+    ctx.clearRect(0, 0, w, h);
+    const plot = draw(ctx, w, h, themeOf(canvas));
+    view.plot = plot ?? null;
+    // For the page tests: where the data is drawn, and how often it was.
+    if (plot) {
+      canvas.dataset.plot = [plot.x, plot.y, plot.w, plot.h].map((v) => v.toFixed(1)).join(',');
+      canvas.dataset.draws = String(Number(canvas.dataset.draws ?? 0) + 1);
+    }
+  }
+
+  new ResizeObserver(invalidate).observe(canvas);
+  watchPixelRatio(invalidate);
+  window.matchMedia('(prefers-color-scheme: dark)').addEventListener('change', invalidate);
+  invalidate();
+  return view;
+}
+
+// A change of devicePixelRatio (browser zoom, another screen) changes no CSS size.
+function watchPixelRatio(callback) {
+  const query = window.matchMedia(`(resolution: ${window.devicePixelRatio || 1}dppx)`);
+  query.addEventListener(
+    'change',
+    () => {
+      callback();
+      watchPixelRatio(callback);
+    },
+    { once: true },
+  );
+}
+
+function themeOf(canvas) {
+  const style = getComputedStyle(canvas);
+  const v = (name, fallback) => style.getPropertyValue(name).trim() || fallback;
+  return {
+    ink: style.color,
+    muted: v('--muted', '#5b6576'),
+    grid: v('--line', '#d9dee6'),
+    panel: v('--panel', '#ffffff'),
+    font: style.fontFamily,
+  };
+}
+
+/** A linear map from [d0, d1] to [r0, r1], with `invert`. */
+export function scale(d0, d1, r0, r1) {
+  const k = d1 === d0 ? 0 : (r1 - r0) / (d1 - d0);
+  const f = (x) => r0 + (x - d0) * k;
+  f.invert = (y) => (k === 0 ? d0 : d0 + (y - r0) / k);
+  f.domain = [d0, d1];
+  return f;
+}
+
+/** About `count` round tick values covering [lo, hi]. */
+export function ticks(lo, hi, count = 5) {
+  if (!(hi > lo)) return [lo];
+  const raw = (hi - lo) / Math.max(1, count);
+  const mag = 10 ** Math.floor(Math.log10(raw));
+  const step = [1, 2, 2.5, 5, 10].map((m) => m * mag).find((s) => s >= raw) ?? 10 * mag;
+  const out = [];
+  for (let v = Math.ceil(lo / step - 1e-9) * step; v <= hi + step * 1e-9; v += step) {
+    out.push(Math.abs(v) < step * 1e-9 ? 0 : v);
+  }
+  return out;
+}
+
+/** Decade ticks for a log axis over [lo, hi] (both > 0). */
+export function logTicks(lo, hi) {
+  const out = [];
+  for (let e = Math.floor(Math.log10(lo)); e <= Math.ceil(Math.log10(hi)); e++) {
+    for (const m of [1, 2, 5]) {
+      const v = m * 10 ** e;
+      if (v >= lo * (1 - 1e-9) && v <= hi * (1 + 1e-9)) out.push(v);
+    }
+  }
+  return out.length >= 2 ? out : [lo, hi];
+}
+
+/** A tick label: short, without float noise. */
+export function tickLabel(v) {
+  if (v === 0) return '0';
+  const a = Math.abs(v);
+  if (a >= 1e4 || a < 1e-3) return v.toExponential(0).replace('e+', 'e');
+  return String(Number(v.toPrecision(4)));
+}
+
+/** A nice range [lo, hi] around data values (padded, and including 0 when asked). */
+export function extent(values, { zero = false, pad = 0.05, symmetric = false } = {}) {
+  let lo = Infinity;
+  let hi = -Infinity;
+  for (const v of values) {
+    if (Number.isFinite(v)) {
+      if (v < lo) lo = v;
+      if (v > hi) hi = v;
+    }
+  }
+  if (lo === Infinity) return [0, 1];
+  if (zero) {
+    lo = Math.min(lo, 0);
+    hi = Math.max(hi, 0);
+  }
+  if (symmetric) {
+    const m = Math.max(Math.abs(lo), Math.abs(hi)) || 1;
+    return [-m * (1 + pad), m * (1 + pad)];
+  }
+  if (hi - lo < 1e-12 * Math.max(1, Math.abs(hi))) {
+    const d = Math.abs(hi) * 0.1 || 1;
+    return [lo - d, hi + d];
+  }
+  const d = (hi - lo) * pad;
+  return [zero && lo === 0 ? 0 : lo - d, zero && hi === 0 ? 0 : hi + d];
+}
+
+/**
+ * Frame, grid, ticks and axis labels of a plot rectangle. `x` and `y` are scales; `xTicks`,
+ * `yTicks` their tick values; `xFormat`/`yFormat` optional label functions.
+ */
+export function axes(
+  ctx,
+  rect,
+  theme,
+  { x, y, xTicks, yTicks, xLabel, yLabel, xFormat = tickLabel, yFormat = tickLabel, xTickLabels = true, grid = true, yTickPad = 5 },
+) {
+  ctx.save();
+  ctx.lineWidth = 1;
+  ctx.strokeStyle = theme.grid;
+  ctx.beginPath();
+  for (const t of grid ? xTicks : []) {
+    const px = Math.round(x(t)) + 0.5;
+    ctx.moveTo(px, rect.y);
+    ctx.lineTo(px, rect.y + rect.h);
+  }
+  for (const t of grid ? yTicks : []) {
+    const py = Math.round(y(t)) + 0.5;
+    ctx.moveTo(rect.x, py);
+    ctx.lineTo(rect.x + rect.w, py);
+  }
+  ctx.stroke();
+  // Tick marks, which the grid would otherwise stand for.
+  ctx.strokeStyle = theme.muted;
+  ctx.beginPath();
+  for (const t of xTicks) {
+    const px = Math.round(x(t)) + 0.5;
+    ctx.moveTo(px, rect.y + rect.h);
+    ctx.lineTo(px, rect.y + rect.h + 3);
+  }
+  for (const t of yTicks) {
+    const py = Math.round(y(t)) + 0.5;
+    ctx.moveTo(rect.x, py);
+    ctx.lineTo(rect.x - 3, py);
+  }
+  ctx.stroke();
+  ctx.strokeStyle = theme.muted;
+  ctx.strokeRect(Math.round(rect.x) + 0.5, Math.round(rect.y) + 0.5, Math.round(rect.w), Math.round(rect.h));
+  ctx.fillStyle = theme.ink;
+  ctx.font = `11px ${theme.font}`;
+  if (xTickLabels) {
+    ctx.textAlign = 'center';
+    ctx.textBaseline = 'top';
+    for (const t of xTicks) ctx.fillText(xFormat(t), x(t), rect.y + rect.h + 4);
+  }
+  ctx.textAlign = 'right';
+  ctx.textBaseline = 'middle';
+  for (const t of yTicks) ctx.fillText(yFormat(t), rect.x - yTickPad, y(t));
+  ctx.font = `12px ${theme.font}`;
+  if (xLabel) {
+    ctx.textAlign = 'center';
+    ctx.textBaseline = 'bottom';
+    ctx.fillText(xLabel, rect.x + rect.w / 2, rect.y + rect.h + 36);
+  }
+  if (yLabel) {
+    ctx.translate(12, rect.y + rect.h / 2);
+    ctx.rotate(-Math.PI / 2);
+    ctx.textAlign = 'center';
+    ctx.textBaseline = 'middle';
+    ctx.fillText(yLabel, 0, 0);
+  }
+  ctx.restore();
+}
+
+/** Tick labels and a label on the right-hand side of a plot, for a second y scale. */
+export function rightAxis(ctx, rect, theme, y, values, label, colour = theme.ink) {
+  ctx.save();
+  ctx.fillStyle = colour;
+  ctx.font = `11px ${theme.font}`;
+  ctx.textAlign = 'left';
+  ctx.textBaseline = 'middle';
+  for (const t of values) ctx.fillText(tickLabel(t), rect.x + rect.w + 5, y(t));
+  ctx.font = `12px ${theme.font}`;
+  ctx.translate(rect.x + rect.w + 44, rect.y + rect.h / 2);
+  ctx.rotate(Math.PI / 2);
+  ctx.textAlign = 'center';
+  ctx.textBaseline = 'middle';
+  ctx.fillText(label, 0, 0);
+  ctx.restore();
+}
+
+/**
+ * Lays a legend out in rows no wider than `width`; returns {height, draw(x, y)}.
+ * Items: {label, colour, kind: 'line' | 'dash' | 'band' | 'dot' | 'stem'}.
+ */
+export function legend(ctx, theme, items, width) {
+  ctx.save();
+  ctx.font = `11px ${theme.font}`;
+  const rowH = 16;
+  const rows = [[]];
+  let used = 0;
+  for (const item of items) {
+    const w = 22 + ctx.measureText(item.label).width + 14;
+    if (used + w > width && rows.at(-1).length > 0) {
+      rows.push([]);
+      used = 0;
+    }
+    rows.at(-1).push({ item, x: used, w });
+    used += w;
+  }
+  ctx.restore();
+  return {
+    height: items.length ? rows.length * rowH : 0,
+    draw(x0, y0) {
+      ctx.save();
+      ctx.font = `11px ${theme.font}`;
+      ctx.textBaseline = 'middle';
+      ctx.textAlign = 'left';
+      rows.forEach((row, r) => {
+        const y = y0 + r * rowH + rowH / 2;
+        for (const { item, x } of row) {
+          swatch(ctx, item, x0 + x, y);
+          ctx.fillStyle = theme.ink;
+          ctx.fillText(item.label, x0 + x + 22, y);
+        }
+      });
+      ctx.restore();
+    },
+  };
+}
+
+function swatch(ctx, { colour, kind = 'line' }, x, y) {
+  ctx.save();
+  ctx.strokeStyle = colour;
+  ctx.fillStyle = colour;
+  ctx.lineWidth = 2;
+  if (kind === 'band') {
+    ctx.globalAlpha = 0.35;
+    ctx.fillRect(x, y - 6, 18, 12);
+  } else if (kind === 'dot') {
+    ctx.beginPath();
+    ctx.arc(x + 9, y, 4.5, 0, 2 * Math.PI);
+    ctx.fill();
+  } else if (kind === 'stem') {
+    ctx.beginPath();
+    ctx.moveTo(x + 9, y + 6);
+    ctx.lineTo(x + 9, y - 3);
+    ctx.stroke();
+    ctx.beginPath();
+    ctx.arc(x + 9, y - 3, 3, 0, 2 * Math.PI);
+    ctx.fill();
+  } else {
+    if (kind === 'dash') ctx.setLineDash([4, 3]);
+    ctx.beginPath();
+    ctx.moveTo(x, y);
+    ctx.lineTo(x + 18, y);
+    ctx.stroke();
+  }
+  ctx.restore();
+}
+
+// A diverging map (blue below zero, white at zero, red above), after ColorBrewer's RdBu.
+const STOPS = [
+  [-1, [33, 102, 172]],
+  [-0.5, [103, 169, 207]],
+  [-0.17, [209, 229, 240]],
+  [0, [247, 247, 247]],
+  [0.17, [253, 219, 199]],
+  [0.5, [239, 138, 98]],
+  [1, [178, 24, 43]],
+];
+
+/** RGB of the diverging map at s in [-1, 1]. */
+export function diverging(s) {
+  const v = Math.max(-1, Math.min(1, s));
+  for (let i = 1; i < STOPS.length; i++) {
+    const [b, cb] = STOPS[i];
+    if (v <= b) {
+      const [a, ca] = STOPS[i - 1];
+      const f = (v - a) / (b - a);
+      return [0, 1, 2].map((k) => Math.round(ca[k] + f * (cb[k] - ca[k])));
+    }
+  }
+  return STOPS.at(-1)[1];
+}
+
+/** A vertical colour bar for values in [lo, hi] with ticks and a label. */
+export function colourBar(ctx, rect, theme, lo, hi, label) {
+  const steps = Math.max(2, Math.round(rect.h));
+  for (let i = 0; i < steps; i++) {
+    const v = hi - ((i + 0.5) / steps) * (hi - lo);
+    const [r, g, b] = diverging(v / Math.max(Math.abs(lo), Math.abs(hi)));
+    ctx.fillStyle = `rgb(${r},${g},${b})`;
+    ctx.fillRect(rect.x, rect.y + (i * rect.h) / steps, rect.w, rect.h / steps + 0.5);
+  }
+  ctx.strokeStyle = theme.muted;
+  ctx.lineWidth = 1;
+  ctx.strokeRect(Math.round(rect.x) + 0.5, Math.round(rect.y) + 0.5, Math.round(rect.w), Math.round(rect.h));
+  const y = scale(lo, hi, rect.y + rect.h, rect.y);
+  ctx.fillStyle = theme.ink;
+  ctx.font = `11px ${theme.font}`;
+  ctx.textAlign = 'left';
+  ctx.textBaseline = 'middle';
+  for (const t of ticks(lo, hi, 4)) ctx.fillText(tickLabel(t), rect.x + rect.w + 4, y(t));
+  ctx.textAlign = 'center';
+  ctx.textBaseline = 'bottom';
+  ctx.font = `12px ${theme.font}`;
+  ctx.fillText(label, rect.x + rect.w / 2, rect.y - 4);
+}
+
+/** Strokes a polyline through (xs[i], ys[i]) mapped by the scales. */
+export function polyline(ctx, xs, ys, x, y) {
+  ctx.beginPath();
+  for (let i = 0; i < xs.length; i++) {
+    const px = x(xs[i]);
+    const py = y(ys[i]);
+    if (i === 0) ctx.moveTo(px, py);
+    else ctx.lineTo(px, py);
+  }
+  ctx.stroke();
+}

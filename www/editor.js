@@ -1,0 +1,237 @@
+// The scenario editor: one text input per field (labelled with its symbol and meaning), the
+// actuator list, the known initial condition, and the library's validation message shown
+// next to the field it names. It holds the draft (the texts typed); it never validates.
+
+import { ACTUATOR_COLOURS } from './chart.js';
+import { ACTUATOR_FIELDS, MAX_ACTUATORS, TOP_FIELDS, newActuator } from './scenario.js';
+
+const el = (tag, props = {}, ...children) => {
+  const node = document.createElement(tag);
+  for (const [k, v] of Object.entries(props)) {
+    if (k === 'dataset') Object.assign(node.dataset, v);
+    else if (k in node) node[k] = v;
+    else node.setAttribute(k, v);
+  }
+  node.append(...children);
+  return node;
+};
+
+// "a_IC^2" -> a<sub>IC</sub><sup>2</sup>, built from nodes (never from markup).
+function symbol(spec) {
+  const [, base, lower, upper] = /^([^_^]+)(?:_([^^]+))?(?:\^(.+))?$/.exec(spec);
+  const span = el('span', { className: 'sym' }, base);
+  if (lower) span.append(el('sub', {}, lower));
+  if (upper) span.append(el('sup', {}, upper));
+  return span;
+}
+
+const idFor = (path) => `f-${path.replace(/[^a-z0-9_]+/gi, '-').replace(/-$/, '')}`;
+
+/**
+ * @param root      the element the editor fills
+ * @param onChange  called with (reason) after every edit: 'input' (typing, debounce it),
+ *                  'commit' (Enter, a button: solve now) or 'structure' (actuator added or removed)
+ */
+export function createEditor(root, { onChange, onSelect }) {
+  let draft = null;
+  const topBox = root.querySelector('#top-fields');
+  const list = root.querySelector('#actuator-list');
+  const addButton = root.querySelector('#add-actuator');
+  const icKind = root.querySelector('#ic-kind');
+  const icText = root.querySelector('#ic-values');
+  const knownIc = root.querySelector('#known-ic');
+  const general = root.querySelector('#scenario-error');
+
+  function field(path, f, value, assign) {
+    const id = idFor(path);
+    const input = el('input', {
+      id,
+      type: 'text',
+      inputMode: f.key === 'modes' || f.key === 'intervals' ? 'numeric' : 'decimal',
+      autocomplete: 'off',
+      spellcheck: false,
+      placeholder: String(f.def),
+      value,
+      dataset: { path, step: String(f.step) },
+      'aria-describedby': `${id}-error`,
+    });
+    input.addEventListener('input', () => {
+      assign(input.value);
+      onChange('input');
+    });
+    input.addEventListener('keydown', (event) => nudge(event, input, f, assign));
+    const label = el('label', { htmlFor: id }, symbol(f.symbol), ' ', el('span', { className: 'meaning' }, f.meaning));
+    const error = el('p', { id: `${id}-error`, className: 'field-error', hidden: true, dataset: { errorFor: path } });
+    return el('div', { className: 'field', dataset: { path } }, label, input, error);
+  }
+
+  // ArrowUp/ArrowDown step a number (Shift: ×10, Alt: ×0.1); Enter solves at once.
+  function nudge(event, input, f, assign) {
+    if (event.key === 'Enter') {
+      event.preventDefault();
+      onChange('commit');
+      return;
+    }
+    if (event.key !== 'ArrowUp' && event.key !== 'ArrowDown') return;
+    const x = Number(input.value.trim() === '' ? f.def : input.value);
+    if (!Number.isFinite(x)) return;
+    event.preventDefault();
+    const step = f.step * (event.shiftKey ? 10 : event.altKey ? 0.1 : 1) * (event.key === 'ArrowUp' ? 1 : -1);
+    input.value = String(Number((x + step).toPrecision(12)));
+    assign(input.value);
+    onChange('input');
+  }
+
+  function renderTop() {
+    topBox.replaceChildren(
+      ...TOP_FIELDS.map((f) =>
+        field(f.key, f, draft.top[f.key], (v) => {
+          draft.top[f.key] = v;
+        }),
+      ),
+    );
+  }
+
+  function renderActuators() {
+    const m = draft.actuators.length;
+    list.replaceChildren(
+      ...draft.actuators.map((a, i) => {
+        const path = `actuators[${i}]`;
+        const remove = el('button', {
+          type: 'button',
+          className: 'secondary small',
+          textContent: 'Remove',
+          disabled: m === 1,
+          'aria-label': `Remove actuator ${i + 1}`,
+        });
+        remove.addEventListener('click', () => {
+          draft.actuators.splice(i, 1);
+          renderActuators();
+          onChange('structure');
+        });
+        const swatch = el('span', { className: 'swatch', 'aria-hidden': 'true' });
+        swatch.style.setProperty('--swatch', ACTUATOR_COLOURS[i % ACTUATOR_COLOURS.length]);
+        const legendEl = el('legend', {}, swatch, `Actuator ${i + 1}`);
+        const fields = ACTUATOR_FIELDS.map((f) =>
+          field(`${path}.${f.key}`, f, a[f.key], (v) => {
+            a[f.key] = v;
+          }),
+        );
+        const error = el('p', { className: 'field-error', hidden: true, dataset: { errorFor: path } });
+        const box = el('fieldset', { className: 'actuator', dataset: { path } }, legendEl, el('div', { className: 'grid' }, ...fields), error, remove);
+        box.addEventListener('focusin', () => onSelect?.(i));
+        return box;
+      }),
+    );
+    addButton.disabled = m >= MAX_ACTUATORS;
+  }
+
+  function renderIc() {
+    icKind.value = draft.ic.kind;
+    icText.value = draft.ic.text;
+    icText.disabled = draft.ic.kind === 'none';
+  }
+
+  addButton.addEventListener('click', () => {
+    draft.actuators.push(newActuator(freeSpot(draft.actuators.map((a) => Number(a.start)))));
+    renderActuators();
+    onChange('structure');
+  });
+  icKind.addEventListener('change', () => {
+    draft.ic.kind = icKind.value;
+    renderIc();
+    onChange('commit');
+  });
+  icText.addEventListener('input', () => {
+    draft.ic.text = icText.value;
+    onChange('input');
+  });
+  knownIc.addEventListener('change', () => onChange('commit'));
+
+  const editor = {
+    get draft() {
+      return draft;
+    },
+    get knownIc() {
+      return knownIc.checked;
+    },
+    set knownIc(v) {
+      knownIc.checked = Boolean(v);
+    },
+    /** The actuator starts as numbers (NaN where the text is not one). */
+    starts() {
+      return draft.actuators.map((a) => (a.start.trim() === '' ? 0.5 : Number(a.start)));
+    },
+    setDraft(next) {
+      draft = structuredClone(next);
+      renderTop();
+      renderActuators();
+      renderIc();
+      editor.clearErrors();
+    },
+    /** Sets actuator i's start (a drag on a canvas, a key press). */
+    setStart(i, value) {
+      const text = String(Number(value.toFixed(3)));
+      draft.actuators[i].start = text;
+      const input = root.querySelector(`#${idFor(`actuators[${i}].start`)}`);
+      if (input) input.value = text;
+    },
+    setInitialCondition(kind, values) {
+      draft.ic = { kind, text: values.map((v) => String(v)).join(', ') };
+      renderIc();
+    },
+    /**
+     * Shows a library message next to the field its path names (`actuators[1].half_width:
+     * got 0; …`), or above the form when it names none. Returns the element showing it.
+     */
+    showError(message) {
+      editor.clearErrors();
+      const target = errorTarget(message);
+      const node = target ?? general;
+      node.textContent = message;
+      node.hidden = false;
+      const input = target?.parentElement?.querySelector('input, textarea');
+      if (input && target.parentElement.classList.contains('field')) input.setAttribute('aria-invalid', 'true');
+      if (target?.dataset.errorFor === 'initial_condition') icText.setAttribute('aria-invalid', 'true');
+      return node;
+    },
+    clearErrors() {
+      for (const node of root.querySelectorAll('.field-error')) {
+        node.hidden = true;
+        node.textContent = '';
+      }
+      for (const node of root.querySelectorAll('[aria-invalid]')) node.removeAttribute('aria-invalid');
+    },
+  };
+
+  // The error element for the longest prefix of the message's field path that the form has:
+  // actuators[1].half_width, then actuators[1], then actuators.
+  function errorTarget(message) {
+    const match = /^([a-z_]+(?:\[\d+\])?(?:\.[a-z_]+)?(?:\[\d+\])?): /.exec(message);
+    if (!match) return null;
+    let path = match[1];
+    for (;;) {
+      const node = [...root.querySelectorAll('.field-error')].find((n) => n.dataset.errorFor === path);
+      if (node) return node;
+      const shorter = path.replace(/(\[\d+\]|\.[a-z_]+)$/, '');
+      if (shorter === path) return null;
+      path = shorter;
+    }
+  }
+
+  return editor;
+}
+
+// The middle of the widest gap between the walls and the given positions.
+function freeSpot(positions) {
+  const xs = [0, ...positions.filter(Number.isFinite).map((x) => Math.min(1, Math.max(0, x))), 1].sort((a, b) => a - b);
+  let best = 0.5;
+  let width = -1;
+  for (let i = 1; i < xs.length; i++) {
+    if (xs[i] - xs[i - 1] > width) {
+      width = xs[i] - xs[i - 1];
+      best = (xs[i] + xs[i - 1]) / 2;
+    }
+  }
+  return Number(best.toFixed(3));
+}

@@ -1,0 +1,268 @@
+// The page's side of the worker protocol (see worker.js): a pool of solver workers.
+// A cold multistart is shared out (worker w of W runs starts w, w + W, …) and the results are
+// merged; a warm re-solve, a validation and a simulation go to one worker. A worker that
+// dies (an uncaught error, or a wasm trap it reports) is replaced, and whoever was waiting on
+// it is told.
+
+const WORKER_URL = './worker.js';
+
+/**
+ * @param {number} size  number of workers
+ * @param {(event: {type: 'restarted' | 'failed', message: string, interrupted: boolean}) => void} onRestart
+ *        told when a worker was replaced (or could not be); `interrupted` when a solve it was
+ *        running has failed (that solve's error handler has been told first)
+ * @returns the pool: {ready, version, size, validate, solve, cancel, simulate}
+ */
+export function createPool(size, onRestart) {
+  let nextId = 1;
+  const slots = [];
+  let job = null; // the running solve: {id, parts, handlers, ...}
+  const waiting = new Map(); // id -> {slot, resolve, reject} for validate and simulate
+
+  let resolveReady;
+  let rejectReady;
+  const ready = new Promise((resolve, reject) => {
+    resolveReady = resolve;
+    rejectReady = reject;
+  });
+  const pool = { ready, version: null, size };
+
+  function spawn(index, failures = 0) {
+    const worker = new Worker(WORKER_URL, { type: 'module' });
+    const slot = { index, worker, ready: false, failures };
+    slots[index] = slot;
+    worker.onmessage = ({ data }) => receive(slot, data);
+    worker.onerror = (event) => {
+      event.preventDefault();
+      die(slot, event.message || 'the worker stopped');
+    };
+    worker.onmessageerror = () => die(slot, 'a message from the worker could not be read');
+    return slot;
+  }
+
+  // Replaces a dead worker; the solve or request it was serving fails with `message`
+  // (`reported`: it has already been told). A worker that keeps dying before it is ready is
+  // not replaced again.
+  function die(slot, message, reported = false) {
+    if (slots[slot.index] !== slot) return; // already replaced
+    slot.worker.terminate();
+    for (const [id, w] of waiting) {
+      if (w.slot === slot) {
+        waiting.delete(id);
+        w.reject(new Error(message));
+      }
+    }
+    const running = Boolean(job && job.parts.some((p) => p.slot === slot && !p.finished));
+    const interrupted = reported || running;
+    if (running) {
+      const failed = job;
+      job = null;
+      cancelParts(failed);
+      if (!failed.cancelling) failed.handlers.error?.({ message, crashed: true });
+      else failed.handlers.cancelled?.();
+    }
+    const failures = slot.ready ? 0 : slot.failures + 1;
+    if (pool.version === null) {
+      rejectReady(new Error(message));
+      return;
+    }
+    if (failures > 3) {
+      onRestart({ type: 'failed', message, interrupted });
+      return;
+    }
+    spawn(slot.index, failures);
+    onRestart({ type: 'restarted', message, interrupted });
+  }
+
+  function receive(slot, data) {
+    if (data.type === 'ready') {
+      slot.ready = true;
+      pool.version = data.version;
+      slot.failures = 0;
+      if (slots.every((s) => s.ready)) resolveReady(data.version);
+      return;
+    }
+    if (data.type === 'error' && data.fatal) {
+      // Answer the request first (so its message is the one shown), then replace the worker.
+      die(slot, data.message, routeError(data));
+      return;
+    }
+    if (data.type === 'error' && data.id == null) {
+      rejectReady(new Error(data.message));
+      return;
+    }
+    const w = waiting.get(data.id);
+    if (w) {
+      waiting.delete(data.id);
+      if (data.type === 'error') w.reject(new Error(data.message));
+      else w.resolve(data);
+      return;
+    }
+    if (!job) return;
+    const part = job.parts.find((p) => p.id === data.id);
+    if (part) onPart(job, part, data);
+  }
+
+  // Fails the request or solve that a fatal error belongs to; true when it was a solve (whose
+  // error handler tells the user; a failed request leaves that to the restart notice).
+  function routeError(data) {
+    const w = waiting.get(data.id);
+    if (w) {
+      waiting.delete(data.id);
+      w.reject(new Error(data.message));
+      return false;
+    }
+    const part = job?.parts.find((p) => p.id === data.id);
+    if (part) onPart(job, part, { ...data, crashed: true });
+    return Boolean(part);
+  }
+
+  function onPart(j, part, data) {
+    switch (data.type) {
+      case 'started':
+        if (!j.scenario) j.scenario = data.scenario;
+        break;
+      case 'progress':
+        part.report = data;
+        if (!j.cancelling) j.handlers.progress?.(summarise(j), part.index, data);
+        break;
+      case 'result':
+      case 'cancelled':
+        part.finished = true;
+        if (data.type === 'result') part.result = data.result;
+        if (j.parts.every((p) => p.finished)) {
+          job = null;
+          if (j.cancelling) j.handlers.cancelled?.();
+          else j.handlers.result?.(merge(j), (performance.now() - j.t0) / 1000);
+        }
+        break;
+      case 'error':
+        job = null;
+        cancelParts(j);
+        j.handlers.error?.({ message: data.message, crashed: Boolean(data.crashed) });
+        break;
+      default:
+    }
+  }
+
+  // Progress over all parts: starts done and in all, the best finished cost, and the running
+  // start with the lowest current cost (whose trajectory the page shows).
+  function summarise(j) {
+    let finished = 0;
+    let starts = 0;
+    let best = null;
+    let leader = null;
+    for (const p of j.parts) {
+      const r = p.report;
+      if (!r) continue;
+      finished += r.finished;
+      starts += r.starts;
+      if (r.best_cost != null && (best === null || r.best_cost < best)) best = r.best_cost;
+      if (!r.done && (leader === null || r.cost < leader.cost)) leader = r;
+    }
+    const known = j.parts.filter((p) => p.report).length;
+    return {
+      finished,
+      starts: known === j.parts.length ? starts : null,
+      bestCost: best,
+      leader: leader ?? j.parts.map((p) => p.report).find(Boolean),
+      running: j.parts.filter((p) => p.report && !p.report.done).map((p) => p.report),
+      workers: j.parts.length,
+    };
+  }
+
+  // The best over the workers is the overall best; runs go back into start order.
+  function merge(j) {
+    const results = j.parts.map((p) => p.result);
+    const best = results.map((r) => r.best).reduce((a, b) => (b.cost.total < a.cost.total ? b : a));
+    const stride = j.parts.length;
+    const runs = [];
+    const longest = Math.max(...results.map((r) => r.runs.length));
+    for (let k = 0; k < longest; k++) {
+      for (let w = 0; w < stride; w++) if (k < results[w].runs.length) runs.push(results[w].runs[k]);
+    }
+    const minima = results.flatMap((r) => r.minima).sort((a, b) => a.cost.total - b.cost.total);
+    const distinct = [];
+    for (const s of minima) if (!distinct.some((d) => sameMinimum(d, s))) distinct.push(s);
+    return { best, minima: distinct, runs, scenario: j.scenario, workers: stride };
+  }
+
+  function cancelParts(j) {
+    for (const p of j.parts) {
+      if (!p.finished) p.slot.worker.postMessage({ type: 'cancel', id: p.id });
+    }
+  }
+
+  function request(slot, message) {
+    const id = nextId++;
+    return new Promise((resolve, reject) => {
+      waiting.set(id, { slot, resolve, reject });
+      slot.worker.postMessage({ ...message, id });
+    });
+  }
+
+  // Requests go to the worker that is not solving, if there is one.
+  function freeSlot() {
+    const busy = new Set(job ? job.parts.filter((p) => !p.finished).map((p) => p.slot) : []);
+    return slots.find((s) => !busy.has(s)) ?? slots[0];
+  }
+
+  /** Resolves to {ok: true, scenario} (complete) or {ok: false, message}. */
+  pool.validate = async (text) => {
+    const reply = await request(freeSlot(), { type: 'validate', scenario: text });
+    return reply.type === 'valid' ? { ok: true, scenario: reply.scenario } : { ok: false, message: reply.message };
+  };
+
+  /**
+   * Starts a solve, replacing any running one. `workers` > 1 shares a multistart.
+   * handlers: progress(summary, worker, report), result(merged, seconds), cancelled(),
+   * error({message, crashed}).
+   */
+  pool.solve = ({ scenario, knownIc, multistart, warmStart, workers = 1 }, handlers) => {
+    if (job) {
+      // A replaced solve reports nothing more; its workers stop at their next slice.
+      cancelParts(job);
+      job = null;
+    }
+    const count = multistart ? Math.max(1, Math.min(workers, slots.length)) : 1;
+    const j = { handlers, parts: [], t0: performance.now(), scenario: null };
+    for (let w = 0; w < count; w++) {
+      const part = { id: nextId++, index: w, slot: slots[w], finished: false, report: null, result: null };
+      j.parts.push(part);
+      part.slot.worker.postMessage({
+        type: 'solve',
+        id: part.id,
+        scenario,
+        knownIc,
+        multistart,
+        warmStart,
+        first: count > 1 ? w : undefined,
+        stride: count > 1 ? count : undefined,
+      });
+    }
+    job = j;
+    return j;
+  };
+
+  /** Cancels the running solve; its `cancelled` handler runs once every worker has stopped. */
+  pool.cancel = () => {
+    if (!job || job.cancelling) return false;
+    job.cancelling = true;
+    cancelParts(job);
+    return true;
+  };
+
+  /** Resolves to the 'simulated' message. */
+  pool.simulate = (args) => request(freeSlot(), { type: 'simulate', ...args });
+
+  pool.busy = () => job !== null;
+
+  for (let i = 0; i < size; i++) spawn(i);
+  return pool;
+}
+
+// As optimize::same_minimum: costs within 1e-6 relative and trajectories within 1e-3.
+function sameMinimum(a, b) {
+  if (Math.abs(a.cost.total - b.cost.total) > 1e-6 * (1 + Math.abs(a.cost.total))) return false;
+  return a.trajectory.every((row, k) => row.every((x, i) => Math.abs(x - b.trajectory[k][i]) <= 1e-3));
+}

@@ -1,0 +1,465 @@
+// The five canvas views. Each reads the page's model (see main.js) when it redraws and
+// returns the rectangle it plotted in; main.js decides when a view needs redrawing.
+//
+//   model.result    the shown solve: {scenario, knownIc, best, sim, worstProfile, givenProfile, …}
+//   model.live      {trajectory, horizon} of the leading start while a solve runs
+//   model.starts    the editor's start positions ξᵢ(0) (drag handles)
+//   model.time      the player's index into sim.field_times
+//   model.selected  the actuator the keyboard moves
+//   model.history   Map label -> [[iteration, cost], …] of the current or last solve
+
+import {
+  ACTUATOR_COLOURS,
+  SERIES_COLOURS,
+  axes,
+  colourBar,
+  createCanvasView,
+  diverging,
+  extent,
+  legend,
+  logTicks,
+  polyline,
+  rightAxis,
+  scale,
+  ticks,
+} from './chart.js';
+
+const SUB = '₀₁₂₃₄₅₆₇₈₉';
+const sub = (n) => String(n).replace(/\d/g, (d) => SUB[d]);
+const colour = (i) => ACTUATOR_COLOURS[i % ACTUATOR_COLOURS.length];
+const HANDLE_RADIUS = 7;
+
+function message(ctx, rect, theme, text) {
+  ctx.save();
+  ctx.fillStyle = theme.muted;
+  ctx.font = `13px ${theme.font}`;
+  ctx.textAlign = 'center';
+  ctx.textBaseline = 'middle';
+  ctx.fillText(text, rect.x + rect.w / 2, rect.y + rect.h / 2);
+  ctx.restore();
+}
+
+function timeMarker(ctx, rect, x, t, theme) {
+  ctx.save();
+  ctx.strokeStyle = theme.ink;
+  ctx.globalAlpha = 0.7;
+  ctx.setLineDash([4, 4]);
+  ctx.lineWidth = 1;
+  const px = Math.round(x(t)) + 0.5;
+  ctx.beginPath();
+  ctx.moveTo(px, rect.y);
+  ctx.lineTo(px, rect.y + rect.h);
+  ctx.stroke();
+  ctx.restore();
+}
+
+// Trajectories ξᵢ(t) through the K + 1 interval boundaries, with a halo so they read on
+// any background.
+function trajectories(ctx, rows, horizon, x, y, theme, { halo = false, dashed = false } = {}) {
+  if (!rows?.length) return;
+  const m = rows[0].length;
+  const ts = rows.map((_, k) => (horizon * k) / (rows.length - 1));
+  ctx.save();
+  ctx.lineJoin = 'round';
+  ctx.rect(x(0), y(1), x(horizon) - x(0), y(0) - y(1));
+  ctx.clip();
+  for (let i = 0; i < m; i++) {
+    const xi = rows.map((r) => r[i]);
+    if (halo) {
+      ctx.strokeStyle = theme.panel;
+      ctx.globalAlpha = 0.85;
+      ctx.lineWidth = 5;
+      polyline(ctx, ts, xi, x, y);
+      ctx.globalAlpha = 1;
+    }
+    ctx.strokeStyle = colour(i);
+    ctx.lineWidth = dashed ? 1.5 : 2.25;
+    ctx.setLineDash(dashed ? [5, 4] : []);
+    polyline(ctx, ts, xi, x, y);
+  }
+  ctx.restore();
+}
+
+function handles(ctx, starts, px, y, selected, theme) {
+  starts.forEach((xi, i) => {
+    if (!Number.isFinite(xi)) return;
+    const py = y(Math.min(1, Math.max(0, xi)));
+    ctx.save();
+    ctx.fillStyle = colour(i);
+    ctx.strokeStyle = theme.panel;
+    ctx.lineWidth = 2;
+    ctx.beginPath();
+    ctx.arc(px, py, HANDLE_RADIUS, 0, 2 * Math.PI);
+    ctx.fill();
+    ctx.stroke();
+    if (i === selected) {
+      ctx.strokeStyle = theme.ink;
+      ctx.lineWidth = 1.5;
+      ctx.beginPath();
+      ctx.arc(px, py, HANDLE_RADIUS + 3, 0, 2 * Math.PI);
+      ctx.stroke();
+    }
+    ctx.restore();
+  });
+}
+
+function actuatorLegend(m, extra = []) {
+  const items = [];
+  for (let i = 0; i < m; i++) items.push({ label: `ξ${sub(i + 1)}(t)`, colour: colour(i) });
+  return items.concat(extra);
+}
+
+const horizonOf = (model) => model.result?.scenario.horizon ?? model.live?.horizon ?? 1;
+
+/** (1) z(x, t) under the optimal closed loop, t across and x up, with the trajectories. */
+export function createMapView(canvas, model) {
+  let cache = null; // {sim, image, max}
+
+  function image(sim) {
+    if (cache?.sim === sim) return cache;
+    const nt = sim.field.length;
+    const nx = sim.grid.length;
+    let max = 0;
+    for (const row of sim.field) for (const v of row) max = Math.max(max, Math.abs(v));
+    max = max || 1;
+    const off = document.createElement('canvas');
+    off.width = nt;
+    off.height = nx;
+    const octx = off.getContext('2d');
+    const data = octx.createImageData(nt, nx);
+    for (let k = 0; k < nt; k++) {
+      for (let j = 0; j < nx; j++) {
+        const [r, g, b] = diverging(sim.field[k][j] / max);
+        const o = ((nx - 1 - j) * nt + k) * 4;
+        data.data[o] = r;
+        data.data[o + 1] = g;
+        data.data[o + 2] = b;
+        data.data[o + 3] = 255;
+      }
+    }
+    octx.putImageData(data, 0, 0);
+    cache = { sim, image: off, max };
+    return cache;
+  }
+
+  const view = createCanvasView(canvas, (ctx, w, h, theme) => {
+    const r = model.result;
+    const horizon = horizonOf(model);
+    const m = r?.scenario.actuators.length ?? model.starts.length;
+    const lg = legend(ctx, theme, actuatorLegend(m), w - 60);
+    const rect = { x: 52, y: 10 + lg.height + 6, w: Math.max(10, w - 52 - 74), h: 0 };
+    rect.h = Math.max(10, h - rect.y - 40);
+    const x = scale(0, horizon, rect.x, rect.x + rect.w);
+    const y = scale(0, 1, rect.y + rect.h, rect.y);
+    view.handles = { rect, x, y, px: x(0) };
+    canvas.dataset.handles = [x(0), y(1), y(0) - y(1)].map((v) => v.toFixed(1)).join(',');
+    const sim = r?.sim;
+    if (sim) {
+      const { image: img, max } = image(sim);
+      ctx.save();
+      ctx.imageSmoothingEnabled = true;
+      ctx.imageSmoothingQuality = 'high';
+      ctx.drawImage(img, rect.x, rect.y, rect.w, rect.h);
+      ctx.restore();
+      colourBar(ctx, { x: rect.x + rect.w + 14, y: rect.y + 14, w: 12, h: rect.h - 14 }, theme, -max, max, 'z');
+    }
+    axes(ctx, rect, theme, {
+      x,
+      y,
+      xTicks: ticks(0, horizon, 5),
+      yTicks: ticks(0, 1, 4),
+      xLabel: 'time t',
+      yLabel: 'position x',
+      grid: !sim,
+      yTickPad: HANDLE_RADIUS + 6,
+    });
+    lg.draw(rect.x, 8);
+    if (!sim) {
+      message(ctx, rect, theme, 'The field appears after the first solve.');
+      handles(ctx, model.starts, x(0), y, model.selected, theme);
+      return null;
+    }
+    trajectories(ctx, r.best.trajectory, horizon, x, y, theme, { halo: true });
+    timeMarker(ctx, rect, x, sim.field_times[model.time] ?? 0, theme);
+    handles(ctx, model.starts, x(0), y, model.selected, theme);
+    return rect;
+  });
+  return view;
+}
+
+// Index into sim.times nearest to t (the times are equally spaced).
+function nearestTime(sim, t) {
+  const n = sim.times.length - 1;
+  const T = sim.times[n];
+  return Math.max(0, Math.min(n, Math.round((t / T) * n)));
+}
+
+/** (2) The profile z(x, t) at the player's time, each footprint and control amplitude. */
+export function createProfileView(canvas, model) {
+  let cache = null; // {sim, zMax, uMax}
+  const ranges = (sim) => {
+    if (cache?.sim === sim) return cache;
+    let zMax = 0;
+    for (const row of sim.field) for (const v of row) zMax = Math.max(zMax, Math.abs(v));
+    let uMax = 0;
+    for (const row of sim.controls) for (const v of row) uMax = Math.max(uMax, Math.abs(v));
+    cache = { sim, zMax: zMax || 1, uMax: uMax || 1 };
+    return cache;
+  };
+
+  return createCanvasView(canvas, (ctx, w, h, theme) => {
+    const r = model.result;
+    const sim = r?.sim;
+    const items = [
+      { label: 'z(x, t)', colour: theme.ink },
+      { label: 'footprint ξᵢ ± wᵢ', colour: colour(0), kind: 'band' },
+      { label: 'control uᵢ (right axis)', colour: colour(0), kind: 'stem' },
+    ];
+    const lg = legend(ctx, theme, items, w - 60);
+    const rect = { x: 52, y: 10 + lg.height + 6, w: Math.max(10, w - 52 - 60), h: 0 };
+    rect.h = Math.max(10, h - rect.y - 40);
+    const { zMax, uMax } = sim ? ranges(sim) : { zMax: 1, uMax: 1 };
+    const x = scale(0, 1, rect.x, rect.x + rect.w);
+    const y = scale(-zMax * 1.08, zMax * 1.08, rect.y + rect.h, rect.y);
+    const yu = scale(-uMax * 1.08, uMax * 1.08, rect.y + rect.h, rect.y);
+    lg.draw(rect.x, 8);
+    if (!sim) {
+      axes(ctx, rect, theme, { x, y, xTicks: ticks(0, 1, 5), yTicks: ticks(-1, 1, 4), xLabel: 'position x', yLabel: 'z' });
+      message(ctx, rect, theme, 'The profile appears after the first solve.');
+      return null;
+    }
+    const k = Math.min(model.time, sim.field.length - 1);
+    const t = sim.field_times[k];
+    const j = nearestTime(sim, t);
+    const acts = r.scenario.actuators;
+    // Footprints first, under the curve.
+    acts.forEach((a, i) => {
+      const xi = r.best.trajectory[k][i];
+      const left = x(xi - a.half_width);
+      const width = Math.max(2, x(xi + a.half_width) - left);
+      ctx.save();
+      ctx.fillStyle = colour(i);
+      ctx.globalAlpha = 0.28;
+      ctx.fillRect(left, rect.y, width, rect.h);
+      ctx.restore();
+    });
+    axes(ctx, rect, theme, {
+      x,
+      y,
+      xTicks: ticks(0, 1, 5),
+      yTicks: ticks(-zMax, zMax, 4),
+      xLabel: 'position x',
+      yLabel: 'z(x, t)',
+    });
+    rightAxis(ctx, rect, theme, yu, ticks(-uMax, uMax, 4), 'control u');
+    ctx.save();
+    ctx.beginPath();
+    ctx.rect(rect.x, rect.y, rect.w, rect.h);
+    ctx.clip();
+    ctx.strokeStyle = theme.muted;
+    ctx.lineWidth = 1;
+    ctx.beginPath();
+    ctx.moveTo(rect.x, Math.round(y(0)) + 0.5);
+    ctx.lineTo(rect.x + rect.w, Math.round(y(0)) + 0.5);
+    ctx.stroke();
+    ctx.strokeStyle = theme.ink;
+    ctx.lineWidth = 2;
+    polyline(ctx, sim.grid, sim.field[k], x, y);
+    acts.forEach((_, i) => {
+      const xi = r.best.trajectory[k][i];
+      const u = sim.controls[j][i];
+      ctx.strokeStyle = colour(i);
+      ctx.fillStyle = colour(i);
+      ctx.lineWidth = 2.5;
+      ctx.beginPath();
+      ctx.moveTo(x(xi), yu(0));
+      ctx.lineTo(x(xi), yu(u));
+      ctx.stroke();
+      ctx.beginPath();
+      ctx.arc(x(xi), yu(u), 4, 0, 2 * Math.PI);
+      ctx.fill();
+    });
+    ctx.restore();
+    return rect;
+  });
+}
+
+/** (3) ‖Z(t)‖ over time above the trajectories ξᵢ(t) (the paper's Fig. 2). */
+export function createNormView(canvas, model) {
+  const view = createCanvasView(canvas, (ctx, w, h, theme) => {
+    const r = model.result;
+    const sim = r?.sim;
+    const horizon = horizonOf(model);
+    const m = r?.scenario.actuators.length ?? model.starts.length;
+    const extra = [{ label: '‖Z(t)‖', colour: theme.ink }];
+    if (model.live) extra.push({ label: 'optimiser now', colour: theme.muted, kind: 'dash' });
+    const lg = legend(ctx, theme, actuatorLegend(m, extra), w - 60);
+    const top = 10 + lg.height + 6;
+    const inner = Math.max(40, h - top - 40 - 14);
+    const upper = { x: 52, y: top, w: Math.max(10, w - 52 - 16), h: Math.round(inner * 0.42) };
+    const lower = { x: upper.x, y: upper.y + upper.h + 14, w: upper.w, h: inner - upper.h };
+    const x = scale(0, horizon, upper.x, upper.x + upper.w);
+    const [, nMax] = sim ? extent(sim.norms, { zero: true }) : [0, 1];
+    const yn = scale(0, nMax, upper.y + upper.h, upper.y);
+    const y = scale(0, 1, lower.y + lower.h, lower.y);
+    view.handles = { rect: lower, x, y, px: x(0) };
+    canvas.dataset.handles = [x(0), y(1), y(0) - y(1)].map((v) => v.toFixed(1)).join(',');
+    const xTicks = ticks(0, horizon, 5);
+    axes(ctx, upper, theme, { x, y: yn, xTicks, yTicks: ticks(0, nMax, 3), yLabel: '‖Z(t)‖', xTickLabels: false, yTickPad: HANDLE_RADIUS + 6 });
+    axes(ctx, lower, theme, { x, y, xTicks, yTicks: ticks(0, 1, 4), xLabel: 'time t', yLabel: 'position ξ', yTickPad: HANDLE_RADIUS + 6 });
+    lg.draw(upper.x, 8);
+    if (sim) {
+      ctx.save();
+      ctx.strokeStyle = theme.ink;
+      ctx.lineWidth = 2;
+      polyline(ctx, sim.times, sim.norms, x, yn);
+      ctx.restore();
+      trajectories(ctx, r.best.trajectory, horizon, x, y, theme);
+      const t = sim.field_times[model.time] ?? 0;
+      timeMarker(ctx, upper, x, t, theme);
+      timeMarker(ctx, lower, x, t, theme);
+    } else if (!model.live) {
+      message(ctx, upper, theme, 'Waiting for the first solve.');
+    }
+    if (model.live) {
+      ctx.save();
+      ctx.globalAlpha = 0.9;
+      trajectories(ctx, model.live.trajectory, model.live.horizon, x, y, theme, { dashed: true });
+      ctx.restore();
+    }
+    handles(ctx, model.starts, x(0), y, model.selected, theme);
+    return sim || model.live ? { x: upper.x, y: upper.y, w: upper.w, h: lower.y + lower.h - upper.y } : null;
+  });
+  return view;
+}
+
+/** (4) The worst-case initial condition z₀(x) = a_IC vᵀΦ_N(x) (and the given one, for P1). */
+export function createInitialView(canvas, model) {
+  return createCanvasView(canvas, (ctx, w, h, theme) => {
+    const r = model.result;
+    const showGiven = Boolean(r?.knownIc && r.givenProfile);
+    const items = [{ label: 'worst-case z₀ (a_IC·v)', colour: theme.ink }];
+    if (showGiven) items.push({ label: 'given z₀ (P1)', colour: SERIES_COLOURS[1] });
+    const m = r?.scenario.actuators.length ?? 0;
+    for (let i = 0; i < m; i++) items.push({ label: `ξ${sub(i + 1)}(0)`, colour: colour(i), kind: 'dash' });
+    const lg = legend(ctx, theme, items, w - 60);
+    const rect = { x: 52, y: 10 + lg.height + 6, w: Math.max(10, w - 52 - 16), h: 0 };
+    rect.h = Math.max(10, h - rect.y - 40);
+    const values = r ? [...r.worstProfile, ...(showGiven ? r.givenProfile : [])] : [-1, 1];
+    const [lo, hi] = extent(values, { zero: true });
+    const x = scale(0, 1, rect.x, rect.x + rect.w);
+    const y = scale(lo, hi, rect.y + rect.h, rect.y);
+    axes(ctx, rect, theme, { x, y, xTicks: ticks(0, 1, 5), yTicks: ticks(lo, hi, 4), xLabel: 'position x', yLabel: 'z₀(x)' });
+    lg.draw(rect.x, 8);
+    if (!r) {
+      message(ctx, rect, theme, 'Waiting for the first solve.');
+      return null;
+    }
+    const xs = r.worstProfile.map((_, j) => j / (r.worstProfile.length - 1));
+    ctx.save();
+    ctx.beginPath();
+    ctx.rect(rect.x, rect.y, rect.w, rect.h);
+    ctx.clip();
+    r.scenario.actuators.forEach((a, i) => {
+      ctx.strokeStyle = colour(i);
+      ctx.lineWidth = 1.5;
+      ctx.setLineDash([5, 4]);
+      ctx.beginPath();
+      ctx.moveTo(x(a.start), rect.y);
+      ctx.lineTo(x(a.start), rect.y + rect.h);
+      ctx.stroke();
+    });
+    ctx.setLineDash([]);
+    ctx.strokeStyle = theme.muted;
+    ctx.lineWidth = 1;
+    ctx.beginPath();
+    ctx.moveTo(rect.x, Math.round(y(0)) + 0.5);
+    ctx.lineTo(rect.x + rect.w, Math.round(y(0)) + 0.5);
+    ctx.stroke();
+    if (showGiven) {
+      ctx.strokeStyle = SERIES_COLOURS[1];
+      ctx.lineWidth = 2;
+      polyline(ctx, xs, r.givenProfile, x, y);
+    }
+    ctx.strokeStyle = theme.ink;
+    ctx.lineWidth = 2;
+    polyline(ctx, xs, r.worstProfile, x, y);
+    ctx.restore();
+    return rect;
+  });
+}
+
+/** The optimiser's cost per iteration, one line per start, growing while it runs. */
+export function createCostView(canvas, model) {
+  const tint = (start) => SERIES_COLOURS[start % SERIES_COLOURS.length];
+  return createCanvasView(canvas, (ctx, w, h, theme) => {
+    const series = [...model.history.entries()];
+    const items = series.map(([label, s]) => ({ label, colour: tint(s.start) }));
+    if (model.bestCost != null) items.push({ label: 'best so far', colour: theme.ink, kind: 'dash' });
+    const lg = legend(ctx, theme, items, w - 60);
+    const rect = { x: 56, y: 10 + lg.height + 6, w: Math.max(10, w - 56 - 16), h: 0 };
+    rect.h = Math.max(10, h - rect.y - 40);
+    let itMax = 1;
+    const costs = [];
+    for (const [, s] of series) {
+      for (const [it, c] of s.points) {
+        itMax = Math.max(itMax, it);
+        costs.push(c);
+      }
+    }
+    let [lo, hi] = extent(costs, { pad: 0.04 });
+    const log = costs.length > 0 && lo > 0 && hi / lo > 20;
+    if (log) [lo, hi] = [Math.min(...costs) / 1.1, Math.max(...costs) * 1.1];
+    const x = scale(0, itMax, rect.x, rect.x + rect.w);
+    const ly = scale(Math.log10(lo), Math.log10(hi), rect.y + rect.h, rect.y);
+    const y = log ? (v) => ly(Math.log10(v)) : scale(lo, hi, rect.y + rect.h, rect.y);
+    axes(ctx, rect, theme, {
+      x,
+      y,
+      xTicks: ticks(0, itMax, 5),
+      yTicks: log ? logTicks(lo, hi) : ticks(lo, hi, 4),
+      xLabel: 'iteration (within each start)',
+      yLabel: log ? 'cost J (log)' : 'cost J',
+    });
+    lg.draw(rect.x, 8);
+    if (!costs.length) {
+      message(ctx, rect, theme, 'The cost of each iteration appears here while solving.');
+      return null;
+    }
+    ctx.save();
+    ctx.beginPath();
+    ctx.rect(rect.x - 5, rect.y - 5, rect.w + 10, rect.h + 10);
+    ctx.clip();
+    for (const [, s] of series) {
+      ctx.strokeStyle = tint(s.start);
+      ctx.fillStyle = tint(s.start);
+      ctx.lineWidth = 1.75;
+      polyline(
+        ctx,
+        s.points.map((p) => p[0]),
+        s.points.map((p) => p[1]),
+        x,
+        y,
+      );
+      // The newest point of each start, so a start with a single point shows too.
+      const [it, c] = s.points.at(-1);
+      ctx.beginPath();
+      ctx.arc(x(it), y(c), 3, 0, 2 * Math.PI);
+      ctx.fill();
+    }
+    if (model.bestCost != null) {
+      ctx.strokeStyle = theme.ink;
+      ctx.setLineDash([5, 4]);
+      ctx.lineWidth = 1;
+      const py = Math.round(y(model.bestCost)) + 0.5;
+      ctx.beginPath();
+      ctx.moveTo(rect.x, py);
+      ctx.lineTo(rect.x + rect.w, py);
+      ctx.stroke();
+    }
+    ctx.restore();
+    return rect;
+  });
+}
+
+export { HANDLE_RADIUS };
