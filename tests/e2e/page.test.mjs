@@ -1,11 +1,18 @@
-// The page in headless Chromium: loads with no errors, auto-solves the paper's example,
-// reports progress, cancels, and shows a scenario error naming the field.
+// The explorer in headless Chromium: it solves the paper's example to the native library's
+// cost, reports progress and cancels, draws every view, re-solves on an edit (warm) or a
+// changed shape (cold), shows a validation message next to its field, follows a drag, and
+// survives a worker that dies. Every test fails on a console error, an uncaught exception,
+// a failed request or an HTTP error.
 //
-//   node --test tests/e2e/        (needs www/pkg from scripts/build.sh)
+//   node --test tests/e2e/        (needs www/pkg from scripts/build.sh; the first test runs
+//                                  the native CLI through cargo for the reference cost)
 
 import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
-import { existsSync, mkdirSync } from 'node:fs';
+import { execFile } from 'node:child_process';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
 import { startServer } from '../../scripts/serve.mjs';
@@ -13,6 +20,7 @@ import { startServer } from '../../scripts/serve.mjs';
 const ROOT = fileURLToPath(new URL('../../', import.meta.url));
 const ARTIFACTS = `${ROOT}artifacts`;
 const SOLVE_TIMEOUT = 180_000; // a default multistart takes seconds; CI machines are slow and busy
+const NATIVE_TIMEOUT = 30 * 60_000; // cargo may have to build the CLI first (release, LTO)
 
 let server;
 let url;
@@ -44,10 +52,34 @@ after(async () => {
   await new Promise((resolve) => (server ? server.close(resolve) : resolve()));
 });
 
+// The native CLI's result for `{}` (the paper's example).
+function nativeResult() {
+  const dir = mkdtempSync(join(tmpdir(), 'dg-native-'));
+  const out = join(dir, 'result.json');
+  return new Promise((resolve, reject) => {
+    const child = execFile(
+      'cargo',
+      ['run', '--release', '--quiet', '--bin', 'diffusion-guidance', '--', 'solve', '-', '--out', out],
+      { cwd: ROOT, timeout: NATIVE_TIMEOUT, maxBuffer: 1 << 24, env: { ...process.env, PATH: `${process.env.HOME}/.cargo/bin:${process.env.PATH}` } },
+      (error, stdout, stderr) => {
+        try {
+          if (error) throw new Error(`the native CLI failed: ${error.message}\n${stderr}`);
+          resolve(JSON.parse(readFileSync(out, 'utf8')));
+        } catch (e) {
+          reject(e);
+        } finally {
+          rmSync(dir, { recursive: true, force: true });
+        }
+      },
+    );
+    child.stdin.end('{}');
+  });
+}
+
 // Opens the page and records every console error, uncaught exception, failed request and
-// HTTP error, in the page and in its worker.
-async function openPage(viewport = { width: 1280, height: 800 }) {
-  const context = await browser.newContext({ viewport });
+// HTTP error, in the page and in its workers.
+async function openPage({ viewport = { width: 1280, height: 800 }, deviceScaleFactor = 1, path = '' } = {}) {
+  const context = await browser.newContext({ viewport, deviceScaleFactor });
   const page = await context.newPage();
   const problems = [];
   const watchConsole = (where) => (msg) => {
@@ -60,19 +92,41 @@ async function openPage(viewport = { width: 1280, height: 800 }) {
   page.on('response', (res) => {
     if (res.status() >= 400) problems.push(`HTTP ${res.status()}: ${res.url()}`);
   });
-  await page.goto(url);
+  await page.goto(url + path);
   return { page, context, problems };
 }
 
 const state = (page) => page.locator('body').getAttribute('data-state');
+const total = async (page) => Number(await page.getAttribute('#cost-total', 'data-value'));
 
 // Waits until the page leaves `solving` (or `loading`) and checks it ended in `wanted`.
 async function waitForState(page, wanted, timeout = SOLVE_TIMEOUT) {
-  await page.waitForFunction(() => !['loading', 'solving'].includes(document.body.dataset.state), null, {
+  await page.waitForFunction(() => !['loading', 'ready', 'solving'].includes(document.body.dataset.state), null, {
     timeout,
   });
   const ended = await state(page);
   assert.equal(ended, wanted, `the page ended in ${ended}: ${await page.textContent('#progress')}`);
+}
+
+async function waitForReady(page) {
+  await page.waitForFunction(() => /^Solver ready \(v\d+\.\d+\.\d+, \d+ workers?\)$/.test(document.getElementById('status').textContent), null, {
+    timeout: 60_000,
+  });
+}
+
+// The auto-solve of a freshly opened page.
+async function solved(page) {
+  await waitForReady(page);
+  await waitForState(page, 'done');
+}
+
+// Waits until the shown result differs from `before` (a new solve has landed) and the page is done.
+async function waitForNewResult(page, before) {
+  await page.waitForFunction(
+    (old) => document.getElementById('cost-total').dataset.value !== old && document.body.dataset.state === 'done',
+    String(before),
+    { timeout: SOLVE_TIMEOUT },
+  );
 }
 
 // Significant digits of a decimal or exponent string: "0.5871611270" has 10.
@@ -82,34 +136,82 @@ const significantDigits = (text) =>
     .replace(/[-+.]/g, '')
     .replace(/^0+/, '').length;
 
-async function waitForReady(page) {
-  await page.waitForFunction(() => /^Solver ready \(v\d+\.\d+\.\d+\)$/.test(document.getElementById('status').textContent), null, {
-    timeout: 60_000,
-  });
+// Pixels that are not background inside a canvas's plot rectangle (inset by 3 CSS px so the
+// frame does not count), with the canvas's backing-store size.
+function ink(page, id) {
+  return page.evaluate((canvasId) => {
+    const canvas = document.getElementById(canvasId);
+    const [x, y, w, h] = (canvas.dataset.plot ?? '0,0,0,0').split(',').map(Number);
+    const sx = canvas.width / canvas.clientWidth;
+    const sy = canvas.height / canvas.clientHeight;
+    const box = [x + 3, y + 3, w - 6, h - 6].map((v, i) => Math.round(v * (i % 2 ? sy : sx)));
+    const out = {
+      width: canvas.width,
+      height: canvas.height,
+      cssWidth: canvas.clientWidth,
+      cssHeight: canvas.clientHeight,
+      dpr: window.devicePixelRatio,
+      draws: Number(canvas.dataset.draws ?? 0),
+      fraction: 0,
+      colours: 0,
+    };
+    if (box[2] <= 0 || box[3] <= 0) return out;
+    // The grid and the frame are drawn in exactly these colours (crisp 1 px lines); they are
+    // not data.
+    const rgb = (name) => {
+      const probe = document.createElement('canvas').getContext('2d');
+      probe.fillStyle = getComputedStyle(canvas).getPropertyValue(name).trim();
+      probe.fillRect(0, 0, 1, 1);
+      const [r, g, b] = probe.getImageData(0, 0, 1, 1).data;
+      return (r << 16) | (g << 8) | b;
+    };
+    const chrome = new Set([rgb('--line'), rgb('--muted')]);
+    const data = canvas.getContext('2d').getImageData(...box).data;
+    const colours = new Set();
+    let drawn = 0;
+    for (let i = 0; i < data.length; i += 4) {
+      const c = (data[i] << 16) | (data[i + 1] << 8) | data[i + 2];
+      if (data[i + 3] > 0 && !(data[i + 3] === 255 && chrome.has(c))) {
+        drawn += 1;
+        colours.add(c);
+      }
+    }
+    out.fraction = drawn / (data.length / 4);
+    out.colours = colours.size;
+    return out;
+  }, id);
 }
 
-test('the page loads, auto-solves the paper example and shows a finite positive cost', async () => {
+const nextFrames = (page) => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+
+test('the default page solves the paper example to the native cost within 1e-9 relative', async (t) => {
+  const native = await nativeResult();
   const { page, context, problems } = await openPage();
   try {
-    await waitForReady(page);
-    await waitForState(page, 'done');
-    const total = await page.textContent('#cost-total');
-    const value = Number(total);
-    assert.ok(Number.isFinite(value) && value > 0, `#cost-total is ${JSON.stringify(total)}`);
-    assert.equal(significantDigits(total), 10, `#cost-total ${total} has ten significant digits`);
-    for (const id of ['cost-pde', 'cost-mobility', 'lambda-max', 'eigen-gap']) {
-      const text = await page.textContent(`#${id}`);
-      assert.ok(Number.isFinite(Number(text)), `#${id} is ${JSON.stringify(text)}`);
-    }
-    const pde = Number(await page.textContent('#cost-pde'));
-    const mobility = Number(await page.textContent('#cost-mobility'));
-    assert.ok(Math.abs(pde + mobility - value) <= 1e-6 * value, `pde ${pde} + mobility ${mobility} != total ${value}`);
-    assert.match(await page.textContent('#progress'), /^Done in /);
+    await solved(page);
+    const wasm = await total(page);
+    const rel = Math.abs(wasm - native.cost.total) / Math.abs(native.cost.total);
+    t.diagnostic(`wasm ${wasm} (start ${await page.textContent('#best-start')}), native ${native.cost.total} (start ${native.start}), relative difference ${rel.toExponential(2)}`);
+    assert.ok(rel <= 1e-9, `wasm ${wasm} vs native ${native.cost.total}: relative difference ${rel}`);
 
+    const text = await page.textContent('#cost-total');
+    assert.equal(significantDigits(text), 10, `#cost-total ${text} has ten significant digits`);
+    const pde = Number(await page.getAttribute('#cost-pde', 'data-value'));
+    const mobility = Number(await page.getAttribute('#cost-mobility', 'data-value'));
+    assert.ok(Math.abs(pde + mobility - wasm) <= 1e-12 * wasm, `pde ${pde} + mobility ${mobility} != total ${wasm}`);
+    assert.match(await page.textContent('#progress'), /^Done in .*9 starts on \d workers?/);
+    assert.equal(await page.locator('#runs tbody tr').count(), 9);
+
+    await nextFrames(page);
     await page.screenshot({ path: `${ARTIFACTS}/page-1280x800.png`, fullPage: true });
     await page.setViewportSize({ width: 390, height: 844 });
+    await nextFrames(page);
     const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
     assert.ok(overflow <= 0, `the page is ${overflow} px wider than a 390 px screen`);
+    for (const id of ['cost-plot', 'map', 'profile', 'norms', 'initial']) {
+      const c = await ink(page, id);
+      assert.ok(c.cssWidth <= 390 && c.fraction > 0.002, `#${id} at 390 px: ${JSON.stringify(c)}`);
+    }
     await page.screenshot({ path: `${ARTIFACTS}/page-390x844.png`, fullPage: true });
     assert.deepEqual(problems, []);
   } finally {
@@ -117,28 +219,30 @@ test('the page loads, auto-solves the paper example and shows a finite positive 
   }
 });
 
-test('a solve reports progress and Cancel stops it without a result', async () => {
+test('a cold solve reports progress, and Cancel stops it keeping the previous result', async () => {
   const { page, context, problems } = await openPage();
   try {
-    await waitForReady(page);
-    await waitForState(page, 'done'); // the auto-solve
+    await solved(page);
+    const shown = await page.textContent('#cost-total');
+    const drawsBefore = (await ink(page, 'cost-plot')).draws;
     await page.click('#solve');
     await page.waitForFunction(() => Number(document.getElementById('progress').dataset.count) >= 3, null, {
       timeout: 60_000,
     });
     assert.equal(await state(page), 'solving', 'the solve finished before it could be cancelled');
-    assert.match(await page.textContent('#progress'), /^Start \d+\/\d+ .* iteration \d+ · cost /);
-    assert.equal(await page.textContent('#cost-total'), '—', 'a new solve clears the old result');
+    assert.match(await page.textContent('#progress'), /^Multistart · \d\/9 starts done.* · running .*iteration \d+, cost /);
+    assert.ok((await ink(page, 'cost-plot')).draws > drawsBefore, 'the cost plot grows while solving');
+    assert.equal(await page.textContent('#cost-total'), shown, 'the previous result stays on screen');
     assert.equal(await page.isEnabled('#cancel'), true);
 
     await page.click('#cancel');
     await waitForState(page, 'cancelled', 30_000);
-    assert.match(await page.textContent('#progress'), /^Cancelled/);
+    assert.match(await page.textContent('#progress'), /^Cancelled after \d of 9 starts/);
     const count = await page.locator('#progress').getAttribute('data-count');
     await page.waitForTimeout(1500);
     assert.equal(await state(page), 'cancelled');
-    assert.equal(await page.textContent('#cost-total'), '—', 'no result replaced the cancelled solve');
     assert.equal(await page.locator('#progress').getAttribute('data-count'), count, 'progress after the cancel');
+    assert.equal(await page.textContent('#cost-total'), shown, 'no result replaced the cancelled solve');
     assert.equal(await page.isEnabled('#cancel'), false);
     assert.equal(await page.isEnabled('#solve'), true);
     assert.deepEqual(problems, []);
@@ -147,17 +251,275 @@ test('a solve reports progress and Cancel stops it without a result', async () =
   }
 });
 
-test('an invalid scenario shows the error naming the field', async () => {
+test('every view is drawn on a backing store of devicePixelRatio times its size, and the player moves the profile', async (t) => {
+  const { page, context, problems } = await openPage({ deviceScaleFactor: 2 });
+  try {
+    await solved(page);
+    await nextFrames(page);
+    // About half of what the paper example draws; an empty frame draws nothing here.
+    const minimum = { 'cost-plot': 0.01, map: 0.95, profile: 0.01, norms: 0.006, initial: 0.005 };
+    for (const [id, least] of Object.entries(minimum)) {
+      const c = await ink(page, id);
+      t.diagnostic(`#${id}: ${(c.fraction * 100).toFixed(2)} % of the plot drawn, ${c.colours} colours, ${c.width}×${c.height} device px`);
+      assert.equal(c.dpr, 2);
+      assert.equal(c.width, Math.round(c.cssWidth * 2), `#${id} backing width: ${JSON.stringify(c)}`);
+      assert.equal(c.height, Math.round(c.cssHeight * 2), `#${id} backing height: ${JSON.stringify(c)}`);
+      assert.ok(c.fraction >= least, `#${id}: ${(c.fraction * 100).toFixed(2)} % of the plot is drawn, want ${least * 100} %`);
+    }
+    assert.ok((await ink(page, 'map')).colours > 200, 'the map is a colour field, not a flat fill');
+
+    const before = await page.evaluate(() => document.getElementById('profile').toDataURL());
+    await page.locator('#time').fill('50');
+    await page.waitForFunction(() => document.getElementById('time-value').textContent === 't = 0.500');
+    await nextFrames(page);
+    const afterScrub = await page.evaluate(() => document.getElementById('profile').toDataURL());
+    assert.notEqual(afterScrub, before, 'scrubbing to t = 0.5 redraws the profile');
+
+    await page.click('#play');
+    await page.waitForFunction(() => Number(document.getElementById('time').value) > 55, null, { timeout: 10_000 });
+    await page.click('#play'); // pause
+    const paused = await page.inputValue('#time');
+    await page.waitForTimeout(300);
+    assert.equal(await page.inputValue('#time'), paused, 'Pause stops the player');
+    assert.deepEqual(problems, []);
+  } finally {
+    await context.close();
+  }
+});
+
+test('editing a field re-solves from the previous optimum, and the link restores the edit', async () => {
+  const { page, context, problems } = await openPage();
+  let link;
+  try {
+    await solved(page);
+    const before = await total(page);
+    await page.fill('#f-actuators-0-start', '0.51');
+    await waitForNewResult(page, before);
+    assert.equal(await page.getAttribute('#solve-time', 'data-mode'), 'warm');
+    assert.deepEqual(await page.locator('#runs tbody td:first-child').allTextContents(), ['warm start']);
+    assert.notEqual(await total(page), before);
+    assert.match(await page.textContent('#progress'), /^Done in .*warm start from the previous optimum/);
+    link = page.url();
+    assert.match(link, /#z=[\w-]+$/, 'the edit is in the URL');
+
+    // A new K changes the guidance's shape: a cold multistart.
+    const warm = await total(page);
+    await page.fill('#f-intervals', '50');
+    await waitForNewResult(page, warm);
+    assert.match(await page.getAttribute('#solve-time', 'data-mode'), /^cold-\d$/);
+    assert.equal(await page.locator('#runs tbody tr').count(), 9);
+    assert.deepEqual(problems, []);
+  } finally {
+    await context.close();
+  }
+
+  const second = await openPage({ path: link.slice(url.length) });
+  try {
+    await solved(second.page);
+    assert.equal(await second.page.inputValue('#f-actuators-0-start'), '0.51');
+    assert.equal(await second.page.inputValue('#f-intervals'), '100');
+    assert.deepEqual(second.problems, []);
+  } finally {
+    await second.context.close();
+  }
+});
+
+test('an invalid value shows its message next to the field and keeps the previous result', async () => {
   const { page, context, problems } = await openPage();
   try {
-    await waitForReady(page);
-    await waitForState(page, 'done');
-    await page.fill('#scenario', '{"modes": 0}');
+    await solved(page);
+    const shown = await page.textContent('#cost-total');
+    const cases = [
+      ['#f-actuators-0-half_width', '0', 'actuators[0].half_width: got 0; allowed: a number in [0.0001, 0.5]'],
+      ['#f-diffusivity', 'abc', 'diffusivity: got the string "abc"; allowed: a number in (0, 1]'],
+      ['#f-modes', '0', 'modes: got 0; allowed: a whole number in [1, 64]'],
+    ];
+    for (const [input, value, message] of cases) {
+      const original = await page.inputValue(input);
+      await page.fill(input, value);
+      const error = page.locator(`${input}-error`);
+      await error.waitFor({ state: 'visible', timeout: 30_000 });
+      assert.equal(await error.textContent(), message);
+      assert.equal(await state(page), 'invalid');
+      assert.equal(await page.getAttribute(input, 'aria-invalid'), 'true');
+      // Next to the field: the message is the input's next sibling, just below it.
+      assert.equal(await page.$eval(input, (el) => el.nextElementSibling.id), `${input.slice(1)}-error`);
+      const [a, b] = [await page.locator(input).boundingBox(), await error.boundingBox()];
+      assert.ok(b.y >= a.y + a.height - 1 && b.y - (a.y + a.height) < 12, `message ${JSON.stringify(b)} below input ${JSON.stringify(a)}`);
+      assert.equal(await page.textContent('#cost-total'), shown, 'the last good result stays');
+      assert.match(await page.textContent('#progress'), /^Not solved: /);
+
+      await page.fill(input, original);
+      await error.waitFor({ state: 'hidden', timeout: 30_000 });
+      await page.waitForFunction(() => document.body.dataset.state === 'done');
+      assert.equal(await page.textContent('#cost-total'), shown, 'back to the solved scenario, nothing to re-solve');
+    }
+    assert.deepEqual(problems, []);
+  } finally {
+    await context.close();
+  }
+});
+
+test('adding an actuator re-solves with a cold multistart, and removing it brings the form back', async () => {
+  const { page, context, problems } = await openPage();
+  try {
+    await solved(page);
+    const before = await total(page);
+    await page.click('#add-actuator');
+    assert.equal(await page.locator('#actuator-list fieldset').count(), 2);
+    assert.equal(await page.inputValue('#f-actuators-1-start'), '0.25');
+    await waitForNewResult(page, before);
+    assert.match(await page.getAttribute('#solve-time', 'data-mode'), /^cold-\d$/);
+    const two = await total(page);
+    assert.ok(two < before, `two actuators (${two}) do better than one (${before})`);
+    const map = await ink(page, 'map');
+    assert.ok(map.fraction > 0.95, JSON.stringify(map));
+
+    await page.click('[aria-label="Remove actuator 2"]');
+    assert.equal(await page.locator('#actuator-list fieldset').count(), 1);
+    assert.equal(await page.isDisabled('[aria-label="Remove actuator 1"]'), true, 'the last actuator cannot be removed');
+    await waitForNewResult(page, two);
+    assert.deepEqual(problems, []);
+  } finally {
+    await context.close();
+  }
+});
+
+test('dragging a start on the map (mouse or touch) and the arrow keys move it and re-solve', async () => {
+  const { page, context, problems } = await openPage();
+  try {
+    await solved(page);
+    // Where a view draws the dot of position xi at t = 0 (data-handles: x, y of ξ = 1, height).
+    const at = async (id, xi) => {
+      await page.locator(`#${id}`).scrollIntoViewIfNeeded();
+      const box = await page.locator(`#${id}`).boundingBox();
+      const [x, y, h] = (await page.getAttribute(`#${id}`, 'data-handles')).split(',').map(Number);
+      return { x: box.x + x, y: box.y + y + (1 - xi) * h };
+    };
+    let before = await total(page);
+    const from = await at('map', 0.5);
+    const to = await at('map', 0.3);
+    await page.mouse.move(from.x, from.y);
+    await page.mouse.down();
+    for (let k = 1; k <= 10; k++) await page.mouse.move(from.x, from.y + ((to.y - from.y) * k) / 10);
+    await page.mouse.up();
+    assert.ok(Math.abs(Number(await page.inputValue('#f-actuators-0-start')) - 0.3) <= 0.006);
+    await waitForNewResult(page, before);
+    assert.equal(await page.getAttribute('#solve-time', 'data-mode'), 'warm');
+
+    // A finger on the other view that shows the starts.
+    before = await total(page);
+    const start = await at('norms', Number(await page.inputValue('#f-actuators-0-start')));
+    const end = await at('norms', 0.7);
+    await page.evaluate(
+      ([a, b]) => {
+        const canvas = document.getElementById('norms');
+        const fire = (type, p) =>
+          canvas.dispatchEvent(new PointerEvent(type, { pointerId: 7, pointerType: 'touch', isPrimary: true, button: 0, buttons: 1, clientX: p.x, clientY: p.y, bubbles: true }));
+        fire('pointerdown', a);
+        for (let k = 1; k <= 5; k++) fire('pointermove', { x: a.x, y: a.y + ((b.y - a.y) * k) / 5 });
+        fire('pointerup', b);
+      },
+      [start, end],
+    );
+    assert.ok(Math.abs(Number(await page.inputValue('#f-actuators-0-start')) - 0.7) <= 0.006);
+    await waitForNewResult(page, before);
+
+    before = await total(page);
+    const xi = Number(await page.inputValue('#f-actuators-0-start'));
+    await page.focus('#map');
+    await page.keyboard.press('ArrowUp');
+    assert.equal(Number(await page.inputValue('#f-actuators-0-start')), Number((xi + 0.01).toFixed(3)));
+    await waitForNewResult(page, before);
+    assert.deepEqual(problems, []);
+  } finally {
+    await context.close();
+  }
+});
+
+test('a worker that traps or dies is restarted, and the scenario and the last result stay', async () => {
+  const { page, context, problems } = await openPage();
+  try {
+    await solved(page);
+    const shown = await page.textContent('#cost-total');
+    const solvers = () => page.workers().filter((w) => w.url().endsWith('/worker.js'));
+
+    // A wasm trap inside a warm re-solve (which runs in the first worker), caught and
+    // reported by the worker: make the first call into the solve path trap.
+    await solvers()[0].evaluate(() => {
+      Float64Array.from = () => {
+        throw new WebAssembly.RuntimeError('unreachable');
+      };
+    });
+    await page.fill('#f-ic_norm_squared', '2');
+    await page
+      .waitForFunction(() => document.body.dataset.state === 'error', null, { timeout: 30_000 })
+      .catch(async (e) => assert.fail(`${e.message}: the page is ${await state(page)}: ${await page.textContent('#progress')}`));
+    assert.match(await page.textContent('#banner-text'), /^The solver worker stopped \(unreachable\)\. It has been restarted; your scenario and the last result are kept/);
+    assert.equal(await page.textContent('#cost-total'), shown);
+    assert.equal(await page.inputValue('#f-ic_norm_squared'), '2');
+    await page.click('#banner-close');
+    let before = await total(page);
+    await page.press('#f-ic_norm_squared', 'Enter');
+    await waitForNewResult(page, before);
+
+    // An idle worker dies (an error escaping to the top level).
+    const crash = () =>
+      solvers()[0].evaluate(() =>
+        setTimeout(() => {
+          throw new WebAssembly.RuntimeError('unreachable');
+        }),
+      );
+    const kept = await page.textContent('#cost-total');
+    await crash();
+    await page.locator('#banner').waitFor({ state: 'visible', timeout: 30_000 });
+    assert.match(await page.textContent('#banner-text'), /^A solver worker stopped \(.*unreachable\) and has been restarted; your scenario and the last result are kept/);
+    assert.equal(await page.textContent('#cost-total'), kept);
+    await page.click('#banner-close');
+
+    // One dies in the middle of a multistart.
+    await page.waitForTimeout(1000); // the replacement loads its module
     await page.click('#solve');
+    await page.waitForFunction(() => Number(document.getElementById('progress').dataset.count) >= 2, null, { timeout: 60_000 });
+    await crash();
     await waitForState(page, 'error', 30_000);
-    const text = await page.textContent('#progress');
-    assert.match(text, /^Error: .*modes/, text);
-    assert.equal(await page.textContent('#cost-total'), '—');
+    assert.match(await page.textContent('#banner-text'), /^The solver worker stopped \(.*unreachable\)\. It has been restarted/);
+    assert.equal(await page.textContent('#cost-total'), kept);
+
+    // The restarted pool solves again.
+    before = await total(page);
+    await page.fill('#f-ic_norm_squared', '3');
+    await waitForNewResult(page, before);
+    assert.deepEqual(
+      problems.filter((p) => !/unreachable/.test(p)),
+      [],
+    );
+  } finally {
+    await context.close();
+  }
+});
+
+test('P1 at the worst-case z₀ of the AP optimum costs no more than AP (the paper\'s Proposition 1)', async () => {
+  const { page, context, problems } = await openPage();
+  try {
+    await solved(page);
+    const ap = await total(page);
+
+    // P1 needs a known initial condition: the solver's message goes next to that field.
+    await page.check('#known-ic');
+    await page.locator('#ic-error').waitFor({ state: 'visible', timeout: 30_000 });
+    assert.match(await page.textContent('#ic-error'), /^initial_condition: is missing; allowed: coefficients or samples, required for P1/);
+    assert.equal(await state(page), 'error');
+    assert.equal(await total(page), ap, 'the AP result stays');
+
+    await page.click('#use-worst');
+    await waitForNewResult(page, ap);
+    assert.equal(await page.textContent('#problem'), 'P1 (given z₀)');
+    assert.equal(await page.inputValue('#ic-kind'), 'coefficients');
+    assert.equal((await page.inputValue('#ic-values')).split(',').length, 14);
+    const p1 = await total(page);
+    assert.ok(p1 <= ap * (1 + 1e-12), `V(P1) = ${p1} > V(AP) = ${ap}`);
+    assert.ok((await ink(page, 'initial')).fraction > 0.005);
     assert.deepEqual(problems, []);
   } finally {
     await context.close();
