@@ -379,7 +379,7 @@ function showResult(r) {
   put(fields.parked, `J = ${sig(r.parked.total, 6)}`, r.parked.total);
   const sim = r.sim;
   const err = Math.abs(sim.cost - sim.predicted_cost) / Math.max(1e-300, Math.abs(sim.predicted_cost));
-  put(fields.closedLoop, `∫ cost ${sig(sim.cost, 8)} vs Z₀ᵀS(0)Z₀ ${sig(sim.predicted_cost, 8)} (${sig(err, 2)} rel.)`, err);
+  put(fields.closedLoop, `${sig(sim.cost, 8)} (${sig(err, 2)} relative)`, err);
   const small = best.problem === 'AP' && best.eigen_gap < GAP_WARNING * Math.abs(best.lambda_max);
   ui.gapWarning.hidden = !small;
   ui.gapWarning.textContent = small

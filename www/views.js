@@ -28,6 +28,9 @@ const SUB = '₀₁₂₃₄₅₆₇₈₉';
 const sub = (n) => String(n).replace(/\d/g, (d) => SUB[d]);
 const colour = (i) => ACTUATOR_COLOURS[i % ACTUATOR_COLOURS.length];
 const HANDLE_RADIUS = 7;
+// Left margin of the views with drag handles: the handle sits on the axis, so the tick labels
+// move left of it, and the axis label further still.
+const HANDLE_LEFT = 64;
 
 function message(ctx, rect, theme, text) {
   ctx.save();
@@ -147,7 +150,7 @@ export function createMapView(canvas, model) {
     const horizon = horizonOf(model);
     const m = r?.scenario.actuators.length ?? model.starts.length;
     const lg = legend(ctx, theme, actuatorLegend(m), w - 60);
-    const rect = { x: 52, y: 10 + lg.height + 6, w: Math.max(10, w - 52 - 74), h: 0 };
+    const rect = { x: HANDLE_LEFT, y: 10 + lg.height + 6, w: Math.max(10, w - HANDLE_LEFT - 74), h: 0 };
     rect.h = Math.max(10, h - rect.y - 40);
     const x = scale(0, horizon, rect.x, rect.x + rect.w);
     const y = scale(0, 1, rect.y + rect.h, rect.y);
@@ -296,7 +299,7 @@ export function createNormView(canvas, model) {
     const lg = legend(ctx, theme, actuatorLegend(m, extra), w - 60);
     const top = 10 + lg.height + 6;
     const inner = Math.max(40, h - top - 40 - 14);
-    const upper = { x: 52, y: top, w: Math.max(10, w - 52 - 16), h: Math.round(inner * 0.42) };
+    const upper = { x: HANDLE_LEFT, y: top, w: Math.max(10, w - HANDLE_LEFT - 16), h: Math.round(inner * 0.42) };
     const lower = { x: upper.x, y: upper.y + upper.h + 14, w: upper.w, h: inner - upper.h };
     const x = scale(0, horizon, upper.x, upper.x + upper.w);
     const [, nMax] = sim ? extent(sim.norms, { zero: true }) : [0, 1];
