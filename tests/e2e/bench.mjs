@@ -1,0 +1,138 @@
+// Times the explorer in headless Chromium (a script, not a test):
+//   (a) a cold multistart on one worker,
+//   (b) the same multistart shared over the pool (navigator.hardwareConcurrency workers, at most 4),
+//   (c) a warm re-solve after moving actuators[0].start by 0.01 (Enter, so no debounce),
+// and the same scenario solved by the native CLI when target/release/diffusion-guidance exists.
+//
+//   node tests/e2e/bench.mjs [SCENARIO_JSON] [--repeat N]     (default '{}', 5 repeats)
+//
+// "solve" is the page's own measure: from sending the solve to the workers to the merged
+// result. "edit → shown" adds the validation before it and the closed-loop simulation after
+// it, until the views have the new result.
+
+import { spawnSync } from 'node:child_process';
+import { existsSync } from 'node:fs';
+import { cpus, loadavg } from 'node:os';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+import { startServer } from '../../scripts/serve.mjs';
+
+const ROOT = fileURLToPath(new URL('../../', import.meta.url));
+const args = process.argv.slice(2);
+const repeatAt = args.indexOf('--repeat');
+const REPEAT = repeatAt >= 0 ? Number(args.splice(repeatAt, 2)[1]) : 5;
+const SCENARIO = args[0] ?? '{}';
+const TIMEOUT = 300_000;
+
+const b64url = (text) => Buffer.from(text).toString('base64url');
+const hash = SCENARIO.trim() === '{}' ? '' : `#j=${b64url(SCENARIO)}`;
+
+const median = (xs) => {
+  const s = [...xs].sort((a, b) => a - b);
+  return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2;
+};
+const ms = (s) => `${(s * 1000).toFixed(0)} ms`;
+const line = (name, xs) =>
+  console.log(`${name.padEnd(44)} median ${ms(median(xs)).padStart(8)}   min ${ms(Math.min(...xs)).padStart(8)}   max ${ms(Math.max(...xs)).padStart(8)}   (n = ${xs.length})`);
+
+const { server, url } = await startServer({ port: 0 });
+const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true, args: ['--no-sandbox', '--disable-gpu'] });
+
+async function open(workers) {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  page.on('pageerror', (e) => console.error(`page error: ${e.message}`));
+  await page.goto(`${url}?workers=${workers}${hash}`);
+  await waitForResult(page, 0);
+  return page;
+}
+
+const seq = (page) => page.evaluate(() => Number(document.getElementById('cost-total').dataset.seq ?? 0));
+
+async function waitForResult(page, after) {
+  await page.waitForFunction(
+    (n) => Number(document.getElementById('cost-total').dataset.seq ?? 0) > n && document.body.dataset.state === 'done',
+    after,
+    { timeout: TIMEOUT },
+  );
+  return page.evaluate(() => {
+    const el = document.getElementById('solve-time');
+    return {
+      solve: Number(el.dataset.value),
+      shown: Number(el.dataset.latency),
+      mode: el.dataset.mode,
+      cost: Number(document.getElementById('cost-total').dataset.value),
+    };
+  });
+}
+
+async function cold(page) {
+  const times = [];
+  let cost;
+  for (let k = 0; k < REPEAT; k++) {
+    const before = await seq(page);
+    await page.click('#solve');
+    const r = await waitForResult(page, before);
+    times.push(r.solve);
+    cost = r.cost;
+  }
+  return { times, cost };
+}
+
+console.log(`scenario ${SCENARIO}; ${cpus().length} cores, load average ${loadavg().map((l) => l.toFixed(2)).join(' ')}`);
+
+const one = await open(1);
+const cores = await one.evaluate(() => navigator.hardwareConcurrency);
+const a = await cold(one);
+await one.close();
+
+const pool = await open(Math.min(4, cores));
+const poolSize = await pool.evaluate(() => Number(/(\d+) workers?/.exec(document.getElementById('status').textContent)[1]));
+const b = await cold(pool);
+
+const warm = { solve: [], shown: [] };
+const start = Number(await pool.inputValue('#f-actuators-0-start'));
+for (let k = 0; k < REPEAT; k++) {
+  const before = await seq(pool);
+  const xi = k % 2 === 0 ? start + 0.01 : start;
+  await pool.fill('#f-actuators-0-start', String(Number(xi.toFixed(3))));
+  await pool.press('#f-actuators-0-start', 'Enter');
+  const r = await waitForResult(pool, before);
+  if (r.mode !== 'warm') throw new Error(`expected a warm re-solve, got ${r.mode}`);
+  warm.solve.push(r.solve);
+  warm.shown.push(r.shown);
+}
+await pool.close();
+await browser.close();
+server.close();
+
+console.log(`browser: Chromium headless, navigator.hardwareConcurrency = ${cores}`);
+line('(a) cold multistart, 1 worker: solve', a.times);
+line(`(b) cold multistart, ${poolSize} workers: solve`, b.times);
+line('(c) warm re-solve after Δξ0 = 0.01: solve', warm.solve);
+line('    warm re-solve: edit → shown', warm.shown);
+console.log(`cost (a) ${a.cost}, (b) ${b.cost}`);
+
+const cli = `${ROOT}target/release/diffusion-guidance`;
+const timeNative = (command, argv) => {
+  const times = [];
+  for (let k = 0; k < REPEAT; k++) {
+    const t0 = process.hrtime.bigint();
+    const run = spawnSync(command, argv, { input: SCENARIO, encoding: 'utf8' });
+    if (run.status !== 0) throw new Error(`the native CLI failed: ${run.stderr}`);
+    times.push(Number(process.hrtime.bigint() - t0) / 1e9);
+  }
+  return times;
+};
+if (existsSync(cli)) {
+  // The CLI runs one thread per core it may use; pinned to one core it is single-threaded,
+  // like (a).
+  const native = timeNative(cli, ['solve', '-']);
+  line(`native CLI, ${cpus().length} threads: wall`, native);
+  const pinned = spawnSync('taskset', ['--version']).status === 0 ? timeNative('taskset', ['-c', '0', cli, 'solve', '-']) : null;
+  if (pinned) line('native CLI pinned to one core: wall', pinned);
+  const ratio = (x, y) => (median(x) / median(y)).toFixed(2);
+  console.log(`ratios: (b) / native ${ratio(b.times, native)}${pinned ? `, (a) / native on one core ${ratio(a.times, pinned)}` : ''}`);
+} else {
+  console.log('native CLI not built (cargo build --release --bin diffusion-guidance) — no native comparison');
+}
+console.log(`load average after: ${loadavg().map((l) => l.toFixed(2)).join(' ')}`);
