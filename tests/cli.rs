@@ -1,6 +1,7 @@
 //! Integration tests of the `diffusion-guidance` binary: every subcommand on small, fast
 //! scenarios, bad input, the solve → simulate round trip, and the sweep's symmetry in ξ0 and
 //! V(P1) ≤ V(AP). Nothing here is timed.
+#![cfg(not(target_arch = "wasm32"))]
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -172,7 +173,7 @@ fn solve_writes_a_complete_result_that_simulate_and_solve_accept() {
     assert_eq!(r["trajectory"].as_array().unwrap().len(), k + 1);
     assert_eq!(r["trajectory"][0][0], 0.5);
     assert_eq!(r["worst_case_ic"].as_array().unwrap().len(), n);
-    assert_eq!(r["worst_case_profile"]["z"].as_array().unwrap().len(), 101);
+    assert_eq!(r["worst_case_profile"].as_array().unwrap().len(), 101);
     assert!(r["iterations"].as_u64().unwrap() > 0);
     assert!(r["evaluations"].as_u64().unwrap() > 0);
     assert!(r["termination"].is_string());
@@ -320,17 +321,45 @@ fn sweep_is_symmetric_in_xi0_with_p1_at_most_ap() {
     assert_eq!(rows.len(), 4);
     let xi: Vec<(f64, f64)> = rows.iter().map(|r| (r[0], r[1])).collect();
     assert_eq!(xi, [(0.3, 1.0), (0.7, 1.0), (0.3, 10.0), (0.7, 10.0)]);
+    // V(AP) and the parked cost are symmetric to 1e-6. So is V(P1) at a_IC² = 1; at
+    // a_IC² = 10 AP's optimum sits at a near-double λ_max (relative eigen-gap ~6e-5 on this
+    // scenario), so its eigenvector v, the initial condition a_IC·v given to P1, is
+    // ill-determined and V(P1) is symmetric only to ~1e-4.
     for pair in rows.chunks(2) {
         let (a, b) = (&pair[0], &pair[1]);
         for col in 2..=4 {
+            let tol = if col == 3 && a[1] == 10.0 { 1e-3 } else { 1e-6 };
             assert!(
-                rel(a[col], b[col]) < 1e-6,
+                rel(a[col], b[col]) < tol,
                 "column {col}: {} at ξ0 = 0.3 vs {} at 0.7",
                 a[col],
                 b[col]
             );
         }
     }
+    // The sweep's single-threaded multistarts give what `compare` gives.
+    let at = write(
+        &d,
+        "at.json",
+        r#"{"modes": 6, "intervals": 10, "actuators": [{"start": 0.3}]}"#,
+    );
+    let c = d.join("compare.json");
+    ok(&["compare", &at, "--out", c.to_str().unwrap()]);
+    let c = json(&c);
+    assert_eq!(c["v_ap"].as_f64().unwrap(), rows[0][2]);
+    assert_eq!(c["v_p1"].as_f64().unwrap(), rows[0][3]);
+    // One point at a time (multithreaded multistarts) gives the same values.
+    let o = ok(&[
+        "sweep", &small, "--xi0", "0.3", "--aic2", "10", "--jobs", "1",
+    ]);
+    let row: Vec<f64> = stdout(&o)
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert_eq!(row[..6], rows[2][..6]);
     for r in &rows {
         assert!(
             r[3] <= r[2] * (1.0 + 1e-12),

@@ -117,6 +117,10 @@ pub struct SweepArgs {
     /// Write the CSV to this file instead of standard output.
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
+    /// Points solved at once, each on one thread [default: the number of cores]; 1 solves
+    /// one point at a time with its starts spread over every core.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=256))]
+    pub jobs: Option<u16>,
 }
 
 #[derive(Debug, Args)]

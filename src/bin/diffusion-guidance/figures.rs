@@ -517,7 +517,7 @@ pub fn run(a: &FiguresArgs) -> CliResult<()> {
         Some(rows) => rows,
         None => {
             input::check_output(&csv_path)?;
-            let rows = sweep::compute(&base, &a.xi0.0, &a.aic2.0)?;
+            let rows = sweep::compute(&base, &a.xi0.0, &a.aic2.0, sweep::cores())?;
             input::write_output(&csv_path, &sweep::csv(&rows))?;
             wrote.push(csv_path.clone());
             rows

@@ -10,22 +10,14 @@ use serde_json::{json, Value};
 use crate::cli::{CliError, CliResult, CompareArgs, SolveArgs};
 use crate::input;
 
-/// Points of the worst-case initial-condition profile written with a result.
-pub const PROFILE_POINTS: usize = 101;
-
 /// The scenario as a JSON object, every field written out.
 pub fn scenario_value(s: &Scenario) -> Value {
     serde_json::from_str(&s.to_json()).expect("a scenario serialises to a JSON object")
 }
 
-/// One solution as JSON, with its worst-case profile on [`PROFILE_POINTS`] points.
+/// One solution as JSON (its `worst_case_profile` is on 101 equally spaced x in [0, 1]).
 pub fn solution_value(sol: &Solution) -> Value {
-    let mut v = serde_json::to_value(sol).expect("a solution serialises");
-    let xs: Vec<f64> = (0..PROFILE_POINTS)
-        .map(|j| j as f64 / (PROFILE_POINTS - 1) as f64)
-        .collect();
-    v["worst_case_profile"] = json!({ "x": xs, "z": sol.worst_case_profile(PROFILE_POINTS) });
-    v
+    serde_json::to_value(sol).expect("a solution serialises")
 }
 
 /// The distinct minima, briefly (the best first), and how many starts reached each.

@@ -1,11 +1,15 @@
 //! `sweep`: V(AP), V(P1) and the parked cost against ξ0 and a_IC² (the data of Fig. 1).
 //!
-//! Points run one after another; each `compare` already runs its starts on every core.
+//! The points are shared out among one worker thread per core, each running single-threaded
+//! multistarts ([`compare_on_one_thread`]): a multistart's own threads idle while its longest
+//! run finishes, so keeping every core on its own point is faster (see `docs/cli.md`).
 
 use std::fmt::Write as _;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::mpsc;
 use std::time::Instant;
 
-use diffusion_guidance::optimize::{self, Options};
+use diffusion_guidance::optimize::{self, Multistart, Options, Start};
 use diffusion_guidance::stationary;
 use diffusion_guidance::{Criterion, Scenario};
 
@@ -168,8 +172,63 @@ pub fn check_base(name: &str, base: &Scenario) -> CliResult<()> {
     Ok(())
 }
 
-/// Computes the sweep, a_IC² outer and ξ0 inner, with a progress bar.
-pub fn compute(base: &Scenario, xi0: &[f64], aic2: &[f64]) -> CliResult<Vec<Row>> {
+/// [`optimize::solve`] on the calling thread: every default start (and `extra`), one after
+/// another, gathered the same way. Each run is deterministic, so the result equals `solve`'s.
+fn solve_on_one_thread(
+    s: &Scenario,
+    criterion: Criterion,
+    extra: &[Start],
+) -> diffusion_guidance::Result<Multistart> {
+    let mut starts = optimize::default_starts(s);
+    starts.extend_from_slice(extra);
+    let mut solutions = Vec::with_capacity(starts.len());
+    for st in &starts {
+        let mut sol = optimize::solve_from(s, criterion.clone(), &st.guidance, Options::default())?;
+        sol.start = st.label.clone();
+        solutions.push(sol);
+    }
+    optimize::gather(solutions)
+}
+
+/// [`optimize::compare`] on the calling thread: AP, then P1 at AP's worst-case initial
+/// condition, warm-started from AP's optimum.
+pub fn compare_on_one_thread(s: &Scenario) -> diffusion_guidance::Result<(Multistart, Multistart)> {
+    let ap = solve_on_one_thread(s, Criterion::WorstCase, &[])?;
+    let warm = Start {
+        label: "AP optimum".into(),
+        guidance: ap.best.flat_guidance(),
+    };
+    let p1 = solve_on_one_thread(s, Criterion::Known(ap.best.worst_case_ic.clone()), &[warm])?;
+    Ok((ap, p1))
+}
+
+/// One sweep point; `threaded`: with [`optimize::compare`]'s threads, else on this thread.
+fn point(x: f64, a: f64, s: &Scenario, threaded: bool) -> CliResult<Row> {
+    let t0 = Instant::now();
+    let what = format!("sweep point ξ0 = {x}, a_IC² = {a}");
+    let (ap, p1) = if threaded {
+        optimize::compare(s, Options::default())
+    } else {
+        compare_on_one_thread(s)
+    }
+    .map_err(|e| CliError::library(&what, e))?;
+    let parked = stationary::parked_at_start(s, Criterion::WorstCase)
+        .map_err(|e| CliError::library(&what, e))?;
+    Ok(Row {
+        xi0: x,
+        aic2: a,
+        v_ap: ap.best.cost.total,
+        v_p1: p1.best.cost.total,
+        v_stationary: parked.total,
+        iterations: ap.best.iterations,
+        seconds: t0.elapsed().as_secs_f64(),
+    })
+}
+
+/// Computes the sweep, a_IC² outer and ξ0 inner, with a progress bar: `jobs` points at a
+/// time, each on one thread; or, with `jobs` = 1, one point at a time with its starts on
+/// every core.
+pub fn compute(base: &Scenario, xi0: &[f64], aic2: &[f64], jobs: usize) -> CliResult<Vec<Row>> {
     // Validate every point before the first solve.
     let mut points = Vec::new();
     for &a in aic2 {
@@ -177,32 +236,58 @@ pub fn compute(base: &Scenario, xi0: &[f64], aic2: &[f64]) -> CliResult<Vec<Row>
             points.push((x, a, point_scenario(base, x, a)?));
         }
     }
+    let threaded = jobs <= 1;
+    let workers = jobs.min(points.len()).max(1);
     let mut bar = Progress::new("sweep", points.len());
-    let mut rows = Vec::new();
-    for (x, a, s) in points {
-        let t0 = Instant::now();
-        let what = format!("sweep point ξ0 = {x}, a_IC² = {a}");
-        let (ap, p1) =
-            optimize::compare(&s, Options::default()).map_err(|e| CliError::library(&what, e))?;
-        let parked = stationary::parked_at_start(&s, Criterion::WorstCase)
-            .map_err(|e| CliError::library(&what, e))?;
-        let row = Row {
-            xi0: x,
-            aic2: a,
-            v_ap: ap.best.cost.total,
-            v_p1: p1.best.cost.total,
-            v_stationary: parked.total,
-            iterations: ap.best.iterations,
-            seconds: t0.elapsed().as_secs_f64(),
-        };
-        bar.step(&format!(
-            "ξ0 = {x}, a_IC² = {a}: V(AP) = {:.6}, V(P1) = {:.6}",
-            row.v_ap, row.v_p1
-        ));
-        rows.push(row);
-    }
+    let next = AtomicUsize::new(0);
+    let failed = std::sync::atomic::AtomicBool::new(false);
+    let mut slots: Vec<Option<Row>> = vec![None; points.len()];
+    let mut first_error = None;
+    std::thread::scope(|scope| {
+        let (tx, rx) = mpsc::channel::<(usize, CliResult<Row>)>();
+        for _ in 0..workers {
+            let tx = tx.clone();
+            let (points, next, failed) = (&points, &next, &failed);
+            scope.spawn(move || loop {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                if i >= points.len() || failed.load(Ordering::Relaxed) {
+                    break;
+                }
+                let (x, a, s) = &points[i];
+                if tx.send((i, point(*x, *a, s, threaded))).is_err() {
+                    break;
+                }
+            });
+        }
+        drop(tx);
+        for (i, r) in rx {
+            match r {
+                Ok(row) => {
+                    bar.step(&format!(
+                        "ξ0 = {}, a_IC² = {}: V(AP) = {:.6}, V(P1) = {:.6}",
+                        row.xi0, row.aic2, row.v_ap, row.v_p1
+                    ));
+                    slots[i] = Some(row);
+                }
+                Err(e) => {
+                    failed.store(true, Ordering::Relaxed);
+                    first_error.get_or_insert(e);
+                }
+            }
+        }
+    });
     bar.finish();
-    Ok(rows)
+    if let Some(e) = first_error {
+        return Err(e);
+    }
+    Ok(slots.into_iter().flatten().collect())
+}
+
+/// The number of cores.
+pub fn cores() -> usize {
+    std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1)
 }
 
 /// `sweep`.
@@ -212,7 +297,12 @@ pub fn run(a: &SweepArgs) -> CliResult<()> {
     if let Some(out) = &a.out {
         input::check_output(out)?;
     }
-    let rows = compute(&base, &a.xi0.0, &a.aic2.0)?;
+    let rows = compute(
+        &base,
+        &a.xi0.0,
+        &a.aic2.0,
+        a.jobs.map_or_else(cores, usize::from),
+    )?;
     let text = csv(&rows);
     match &a.out {
         Some(out) => {
