@@ -96,9 +96,19 @@ pub fn simulate(
         .motion()
         .nodes(guidance, objective.boundaries(), &mut nodes);
 
-    // Right-hand side of (Z, J): u = −R⁻¹ Bᵀ S Z.
-    let rhs = |z: &[f64], smat: &[f64], b: &[f64], dz: &mut [f64], u: &mut [f64]| -> f64 {
-        let sz: Vec<f64> = (0..n).map(|a| dot(&smat[a * n..(a + 1) * n], z)).collect();
+    // u = −R⁻¹ Bᵀ S Z.
+    // Right-hand side of (Z, J), with `sz` a scratch buffer for S Z.
+    let rhs = |z: &[f64],
+               smat: &[f64],
+               b: &[f64],
+               dz: &mut [f64],
+               u: &mut [f64],
+               sz: &mut [f64]|
+     -> f64 {
+        for (a, v) in sz.iter_mut().enumerate() {
+            *v = dot(&smat[a * n..(a + 1) * n], z);
+        }
+        let sz = &*sz;
         let mut running = tape.q * dot(z, z);
         for i in 0..m {
             u[i] = -tape.rinv[i] * dot(&b[i * n..(i + 1) * n], &sz);
@@ -133,6 +143,8 @@ pub fn simulate(
     let (mut k1, mut k2, mut k3, mut k4) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let mut zt = vec![0.0; n];
     let mut u = vec![0.0; m];
+    let mut scratch_u = vec![0.0; m];
+    let mut sz = vec![0.0; n];
     let record = |j: usize, z: &[f64], u: &[f64], out: &mut Simulation| {
         out.times.push(j as f64 * h);
         out.norms.push(dot(z, z).sqrt());
@@ -155,24 +167,23 @@ pub fn simulate(
             s_mid[idx] = 0.5 * (s0[idx] + s1[idx]) + h / 8.0 * (d0[idx] - d1[idx]);
         }
         let (b0, bm, b1) = (tape.b_at(2 * j), tape.b_at(2 * j + 1), tape.b_at(2 * j + 2));
-        let c1 = rhs(&z, s0, b0, &mut k1, &mut u);
+        let c1 = rhs(&z, s0, b0, &mut k1, &mut u, &mut sz);
         record(j, &z, &u, &mut out);
-        let mut scratch_u = vec![0.0; m];
         zt.iter_mut()
             .zip(&z)
             .zip(&k1)
             .for_each(|((t, a), k)| *t = a + 0.5 * h * k);
-        let c2 = rhs(&zt, &s_mid, bm, &mut k2, &mut scratch_u);
+        let c2 = rhs(&zt, &s_mid, bm, &mut k2, &mut scratch_u, &mut sz);
         zt.iter_mut()
             .zip(&z)
             .zip(&k2)
             .for_each(|((t, a), k)| *t = a + 0.5 * h * k);
-        let c3 = rhs(&zt, &s_mid, bm, &mut k3, &mut scratch_u);
+        let c3 = rhs(&zt, &s_mid, bm, &mut k3, &mut scratch_u, &mut sz);
         zt.iter_mut()
             .zip(&z)
             .zip(&k3)
             .for_each(|((t, a), k)| *t = a + h * k);
-        let c4 = rhs(&zt, s1, b1, &mut k4, &mut scratch_u);
+        let c4 = rhs(&zt, s1, b1, &mut k4, &mut scratch_u, &mut sz);
         for a in 0..n {
             z[a] += h / 6.0 * (k1[a] + 2.0 * (k2[a] + k3[a]) + k4[a]);
         }
@@ -185,7 +196,7 @@ pub fn simulate(
         }
     }
     let st = tape.s_at(steps);
-    rhs(&z, st, tape.b_at(2 * steps), &mut k1, &mut u);
+    rhs(&z, st, tape.b_at(2 * steps), &mut k1, &mut u, &mut sz);
     record(steps, &z, &u, &mut out);
     cost += tape.qf * dot(&z, &z);
     out.cost = cost;
