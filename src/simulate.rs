@@ -111,7 +111,7 @@ pub fn simulate(
         let sz = &*sz;
         let mut running = tape.q * dot(z, z);
         for i in 0..m {
-            u[i] = -tape.rinv[i] * dot(&b[i * n..(i + 1) * n], &sz);
+            u[i] = -tape.rinv[i] * dot(&b[i * n..(i + 1) * n], sz);
             running += u[i] * u[i] / tape.rinv[i];
         }
         for a in 0..n {
