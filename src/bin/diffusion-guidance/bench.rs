@@ -46,7 +46,7 @@ pub fn run(a: &BenchArgs) -> CliResult<()> {
     let t_ours = t0.elapsed().as_secs_f64();
 
     input::print_stderr(&format!(
-        "bench: the paper's method from \"{}\" (at most {} iterations) ...\n",
+        "bench: the paper's method from \"{}\" (at most {} iterations; minutes on the paper's example) ...\n",
         start.label, a.max_iterations
     ));
     let t0 = Instant::now();
@@ -100,6 +100,13 @@ pub fn run(a: &BenchArgs) -> CliResult<()> {
         t,
         "speed ratio {ratio:.1}× (paper's time / ours); final cost ours − paper's = {diff:.3e} ({rel:.2e} relative)"
     );
+    if paper.termination != "cost_change" && no_worse {
+        let _ = writeln!(
+            t,
+            "  the paper's method stopped by {} before its own rule, at a higher cost: the ratio is a lower bound",
+            paper.termination
+        );
+    }
     let _ = writeln!(
         t,
         "target (ours ≥ 100× faster, final cost no worse than the paper's within 1e-6 relative): {}",

@@ -166,8 +166,9 @@ pub struct FiguresArgs {
 pub struct BenchArgs {
     /// Scenario; the paper's example if omitted.
     pub scenario: Option<String>,
-    /// Iteration cap of the paper's method.
-    #[arg(long, default_value_t = 20_000, value_name = "N")]
+    /// Iteration cap of the paper's method (each iteration costs K·m directional derivatives,
+    /// about 0.15 s on the paper's example; it had not met its stopping rule after 20000).
+    #[arg(long, default_value_t = 2_000, value_name = "N")]
     pub max_iterations: usize,
     /// Also write the measurements as JSON to this file.
     #[arg(long, value_name = "FILE.json")]

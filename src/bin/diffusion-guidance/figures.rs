@@ -18,7 +18,7 @@ use crate::cli::{CliError, CliResult, FiguresArgs};
 use crate::input;
 use crate::progress::clock;
 use crate::report::round9;
-use crate::svg::{diverging, legend_row, Axes, Marker, Style, Svg, Ticks};
+use crate::svg::{base64, diverging, legend_row, png, rgb, Axes, Marker, Style, Svg, Ticks};
 use crate::sweep::{self, Row};
 
 /// Colours of the a_IC² values, in order.
@@ -297,22 +297,36 @@ fn fig3(case: &Case, at: f64) -> String {
         Some("bold"),
     );
     let tf = sim.times.last().copied().unwrap_or(1.0);
-    // Rows: at most ~200 of the Riccati grid's times; columns: 121 x points.
-    let stride = sim.times.len().div_ceil(200).max(1);
-    let rows: Vec<usize> = (0..sim.times.len()).step_by(stride).collect();
-    let nx = 121;
-    let xs: Vec<f64> = (0..nx).map(|j| j as f64 / (nx - 1) as f64).collect();
-    let field: Vec<Vec<f64>> = rows
-        .iter()
-        .map(|&j| galerkin::field(&sim.states[j], &xs))
+    // The field as an image of NX × NT cells, sampled at the cell centres (z is linear in
+    // the state, which is interpolated linearly between the Riccati grid's times) and
+    // embedded as a PNG, which viewers smooth when they scale it.
+    const NX: usize = 160;
+    const NT: usize = 160;
+    let xs: Vec<f64> = (0..NX).map(|j| (j as f64 + 0.5) / NX as f64).collect();
+    let steps = sim.times.len() - 1;
+    let field: Vec<Vec<f64>> = (0..NT)
+        .rev()
+        .map(|r| {
+            let t = (r as f64 + 0.5) / NT as f64 * tf;
+            let u = (t / tf * steps as f64).clamp(0.0, steps as f64);
+            let j = (u.floor() as usize).min(steps.saturating_sub(1));
+            let f = u - j as f64;
+            let (a, b) = (&sim.states[j], &sim.states[(j + 1).min(steps)]);
+            let z: Vec<f64> = a.iter().zip(b).map(|(p, q)| p + f * (q - p)).collect();
+            galerkin::field(&z, &xs)
+        })
         .collect();
-    let zmax = field
+    // The colour scale covers every value on the Riccati grid, not only the samples.
+    let grid: Vec<f64> = (0..=200).map(|j| j as f64 / 200.0).collect();
+    let zmax = sim
+        .states
         .iter()
-        .flatten()
+        .flat_map(|z| galerkin::field(z, &grid))
+        .chain(field.iter().flatten().copied())
         .fold(0.0f64, |m, v| m.max(v.abs()))
         .max(1e-300);
     let ct = Ticks::nice(-zmax, zmax, 8);
-    let zlim = ct.values.iter().fold(zmax, |m, v| m.max(v.abs())).max(zmax);
+    let zlim = zmax;
     let heat = Axes {
         left: 80.0,
         top: 75.0,
@@ -321,59 +335,27 @@ fn fig3(case: &Case, at: f64) -> String {
         x: (0.0, 1.0),
         y: (0.0, tf),
     };
-    // Cells: row r spans the times halfway to its neighbours; runs of equal colour merge.
-    let t_of = |r: usize| sim.times[rows[r]];
-    let mut cells = String::new();
-    for (r, zs) in field.iter().enumerate() {
-        let t_lo = if r == 0 {
-            0.0
-        } else {
-            0.5 * (t_of(r - 1) + t_of(r))
-        };
-        let t_hi = if r + 1 == rows.len() {
-            tf
-        } else {
-            0.5 * (t_of(r) + t_of(r + 1))
-        };
-        let (y_top, y_bot) = (heat.sy(t_hi), heat.sy(t_lo));
-        let level = |z: f64| (z / zlim * 40.0).round() as i64;
-        let mut j = 0;
-        while j < nx {
-            let lv = level(zs[j]);
-            let mut k = j + 1;
-            while k < nx && level(zs[k]) == lv {
-                k += 1;
-            }
-            let x_lo = if j == 0 {
-                0.0
-            } else {
-                0.5 * (xs[j - 1] + xs[j])
-            };
-            let x_hi = if k == nx {
-                1.0
-            } else {
-                0.5 * (xs[k - 1] + xs[k])
-            };
-            cells.push_str(&format!(
-                "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"{}\"/>",
-                heat.sx(x_lo),
-                y_top,
-                heat.sx(x_hi) - heat.sx(x_lo) + 0.4,
-                y_bot - y_top + 0.4,
-                diverging(lv as f64 / 40.0)
-            ));
-            j = k;
-        }
-        cells.push('\n');
-    }
-    svg.raw(&format!("<g shape-rendering=\"crispEdges\">\n{cells}</g>"));
+    let pixels: Vec<[u8; 3]> = field
+        .iter()
+        .flatten()
+        .map(|&z| rgb(&diverging(z / zlim)))
+        .collect();
+    svg.raw(&format!(
+        "<image x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" preserveAspectRatio=\"none\" xlink:href=\"data:image/png;base64,{}\"/>",
+        heat.left,
+        heat.top,
+        heat.width,
+        heat.height,
+        base64(&png(NX, NT, &pixels))
+    ));
     heat.title(&mut svg, "z(x, t) and the actuator's position ξ(t) (black)");
-    heat.draw(
+    heat.draw_frame(
         &mut svg,
         &Ticks::nice(0.0, 1.0, 5),
         &Ticks::nice(0.0, tf, 5),
-        "x",
+        "position x",
         "time t",
+        false,
     );
     let m = sim.positions.first().map_or(0, Vec::len);
     for k in 0..m {

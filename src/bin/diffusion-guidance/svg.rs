@@ -123,7 +123,7 @@ impl Svg {
     /// The finished document.
     pub fn finish(self) -> String {
         format!(
-            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" font-family=\"{FONT}\" fill=\"#222222\">\n{}</svg>\n",
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" font-family=\"{FONT}\" fill=\"#222222\">\n{}</svg>\n",
             self.body,
             w = c(self.width),
             h = c(self.height),
@@ -345,17 +345,34 @@ impl Axes {
 
     /// Frame, grid lines, ticks, tick labels and axis labels.
     pub fn draw(&self, svg: &mut Svg, xt: &Ticks, yt: &Ticks, xlabel: &str, ylabel: &str) {
+        self.draw_frame(svg, xt, yt, xlabel, ylabel, true);
+    }
+
+    /// Like [`Axes::draw`], with or without grid lines.
+    pub fn draw_frame(
+        &self,
+        svg: &mut Svg,
+        xt: &Ticks,
+        yt: &Ticks,
+        xlabel: &str,
+        ylabel: &str,
+        grid: bool,
+    ) {
         let (l, t, w, h) = (self.left, self.top, self.width, self.height);
         let inside = |v: f64, r: (f64, f64)| v >= r.0.min(r.1) - 1e-12 && v <= r.0.max(r.1) + 1e-12;
         for &v in xt.values.iter().filter(|&&v| inside(v, self.x)) {
             let x = self.sx(v);
-            svg.line(x, t, x, t + h, "#e4e4e4", 1.0);
+            if grid {
+                svg.line(x, t, x, t + h, "#e4e4e4", 1.0);
+            }
             svg.line(x, t + h, x, t + h + 5.0, "#444444", 1.0);
             svg.text(x, t + h + 20.0, 13.0, "middle", &xt.label(v), None, None);
         }
         for &v in yt.values.iter().filter(|&&v| inside(v, self.y)) {
             let y = self.sy(v);
-            svg.line(l, y, l + w, y, "#e4e4e4", 1.0);
+            if grid {
+                svg.line(l, y, l + w, y, "#e4e4e4", 1.0);
+            }
             svg.line(l - 5.0, y, l, y, "#444444", 1.0);
             svg.text(l - 8.0, y + 4.5, 13.0, "end", &yt.label(v), None, None);
         }
@@ -528,4 +545,90 @@ pub fn diverging(t: f64) -> String {
         mix(a.1, b.1),
         mix(a.2, b.2)
     )
+}
+
+/// The RGB of a `#rrggbb` colour.
+pub fn rgb(hex: &str) -> [u8; 3] {
+    let h = hex.trim_start_matches('#');
+    let byte = |i: usize| u8::from_str_radix(h.get(i..i + 2).unwrap_or("00"), 16).unwrap_or(0);
+    [byte(0), byte(2), byte(4)]
+}
+
+/// An uncompressed 8-bit RGB PNG (stored deflate blocks), `pixels` row-major from the top.
+pub fn png(width: usize, height: usize, pixels: &[[u8; 3]]) -> Vec<u8> {
+    fn crc32(bytes: &[u8]) -> u32 {
+        let mut c = 0xffff_ffffu32;
+        for &b in bytes {
+            c ^= b as u32;
+            for _ in 0..8 {
+                c = if c & 1 != 0 {
+                    0xedb8_8320 ^ (c >> 1)
+                } else {
+                    c >> 1
+                };
+            }
+        }
+        !c
+    }
+    fn chunk(out: &mut Vec<u8>, kind: &[u8; 4], data: &[u8]) {
+        out.extend_from_slice(&(data.len() as u32).to_be_bytes());
+        let mut body = kind.to_vec();
+        body.extend_from_slice(data);
+        out.extend_from_slice(&body);
+        out.extend_from_slice(&crc32(&body).to_be_bytes());
+    }
+    let mut raw = Vec::with_capacity(height * (1 + 3 * width));
+    for row in pixels.chunks(width).take(height) {
+        raw.push(0); // filter: none
+        for p in row {
+            raw.extend_from_slice(p);
+        }
+    }
+    let mut z = vec![0x78, 0x01];
+    let blocks: Vec<&[u8]> = raw.chunks(65_535).collect();
+    for (i, b) in blocks.iter().enumerate() {
+        z.push(u8::from(i + 1 == blocks.len()));
+        z.extend_from_slice(&(b.len() as u16).to_le_bytes());
+        z.extend_from_slice(&(!(b.len() as u16)).to_le_bytes());
+        z.extend_from_slice(b);
+    }
+    let (mut a, mut b) = (1u32, 0u32);
+    for &x in &raw {
+        a = (a + x as u32) % 65_521;
+        b = (b + a) % 65_521;
+    }
+    z.extend_from_slice(&((b << 16) | a).to_be_bytes());
+    let mut out = vec![0x89, b'P', b'N', b'G', 0x0d, 0x0a, 0x1a, 0x0a];
+    let mut ihdr = Vec::new();
+    ihdr.extend_from_slice(&(width as u32).to_be_bytes());
+    ihdr.extend_from_slice(&(height as u32).to_be_bytes());
+    ihdr.extend_from_slice(&[8, 2, 0, 0, 0]);
+    chunk(&mut out, b"IHDR", &ihdr);
+    chunk(&mut out, b"IDAT", &z);
+    chunk(&mut out, b"IEND", &[]);
+    out
+}
+
+/// Standard base64 with padding.
+pub fn base64(bytes: &[u8]) -> String {
+    const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut s = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for c in bytes.chunks(3) {
+        let n = (c[0] as u32) << 16
+            | (*c.get(1).unwrap_or(&0) as u32) << 8
+            | *c.get(2).unwrap_or(&0) as u32;
+        s.push(A[(n >> 18) as usize & 63] as char);
+        s.push(A[(n >> 12) as usize & 63] as char);
+        s.push(if c.len() > 1 {
+            A[(n >> 6) as usize & 63] as char
+        } else {
+            '='
+        });
+        s.push(if c.len() > 2 {
+            A[n as usize & 63] as char
+        } else {
+            '='
+        });
+    }
+    s
 }
