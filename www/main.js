@@ -1,7 +1,7 @@
 // UI wiring: the editor's edits go to the worker pool (validate, then a warm or cold solve,
 // then the closed-loop simulation); what comes back is put in the model and the views that
-// show it are redrawn. <body data-state> is one of loading, solving, done, cancelled,
-// invalid, error, failed.
+// show it are redrawn. <body data-state> is one of loading, ready (before the first solve),
+// solving, done, cancelled, invalid, error, failed.
 
 import { createEditor } from './editor.js';
 import { duration, sig } from './format.js';
