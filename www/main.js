@@ -7,7 +7,7 @@ import { createEditor } from './editor.js';
 import { duration, sig } from './format.js';
 import { attachStartDragging } from './interact.js';
 import { createPool } from './pool.js';
-import { PRESETS, decodeLink, diffFromDefaults, draftFromScenario, encodeLink, scenarioFromDraft } from './scenario.js';
+import { LinkError, MAX_SCENARIO_BYTES, PRESETS, decodeLink, oversize, diffFromDefaults, draftFromScenario, encodeLink, scenarioFromDraft } from './scenario.js';
 import { createCostView, createInitialView, createMapView, createNormView, createProfileView } from './views.js';
 
 const DEBOUNCE_MS = 150;
@@ -149,7 +149,14 @@ async function loadScenario(text, knownIc, { cold = false, errorAt = null } = {}
 
 $('load-json').addEventListener('click', () => {
   ui.jsonError.hidden = true;
-  loadScenario(ui.json.value.trim() || '{}', editor.knownIc, { cold: true, errorAt: ui.jsonError });
+  const text = ui.json.value.trim() || '{}';
+  const size = oversize(text);
+  if (size !== null) {
+    ui.jsonError.textContent = `The scenario is too large (${Math.ceil(size / 1024)} KiB; the limit is ${MAX_SCENARIO_BYTES / 1024} KiB). Nothing was loaded.`;
+    ui.jsonError.hidden = false;
+    return;
+  }
+  loadScenario(text, editor.knownIc, { cold: true, errorAt: ui.jsonError });
 });
 $('copy-link').addEventListener('click', async () => {
   try {
@@ -506,6 +513,35 @@ for (const view of [views.map, views.norms]) {
   });
 }
 
+// ---------------------------------------------------------------- share links
+
+/**
+ * Loads the scenario in the address bar's hash. Returns true when it was loaded; otherwise
+ * (no scenario in the hash, or a refused one, whose reason the banner gives) the page keeps
+ * `fallback` (what it shows, or the paper example on start-up).
+ */
+async function openLink(fallback) {
+  let link;
+  try {
+    link = await decodeLink(location.hash);
+  } catch (e) {
+    const why = e instanceof LinkError ? e.message : 'its data could not be decoded';
+    showBanner(`The link was not loaded: ${why}. Showing ${fallback}.`);
+    return false;
+  }
+  if (!link) {
+    if (location.hash.length > 1) showBanner(`The link holds no scenario (it has no z= or j= part). Showing ${fallback}.`);
+    return false;
+  }
+  const v = await pool.validate(link.text).catch(() => ({ ok: false, message: 'the solver stopped' }));
+  if (!v.ok) {
+    showBanner(`The scenario in the link is not valid (${v.message}). Showing ${fallback}.`);
+    return false;
+  }
+  ui.banner.hidden = true;
+  return loadScenario(link.text, link.knownIc, { cold: true });
+}
+
 // ---------------------------------------------------------------- start-up
 
 const pool = createPool(WORKERS, (event) => {
@@ -525,21 +561,12 @@ pool.ready.then(
   async (version) => {
     ui.status.textContent = `Solver ready (v${version}, ${WORKERS} worker${WORKERS === 1 ? '' : 's'})`;
     setState('ready');
-    const link = await decodeLink(location.hash).catch(() => null);
-    if (link) {
-      const v = await pool.validate(link.text).catch(() => ({ ok: false, message: 'the solver stopped' }));
-      if (v.ok) {
-        loadScenario(link.text, link.knownIc, { cold: true });
-      } else {
-        showBanner(`The scenario in the link is not valid (${v.message}); showing the paper example.`);
-        requestSolve({ cold: true });
-      }
-    } else if (location.hash) {
-      showBanner('The link could not be read; showing the paper example.');
-      requestSolve({ cold: true });
-    } else {
-      requestSolve({ cold: true });
-    }
+    if (!(await openLink('the paper example'))) requestSolve({ cold: true });
+    // A link pasted into the address bar of the open page changes only the hash.
+    // A refused one is replaced by the link of what the page shows.
+    window.addEventListener('hashchange', async () => {
+      if (!(await openLink('the previous scenario'))) requestSolve();
+    });
   },
   (e) => {
     ui.status.textContent = `The solver failed to load: ${e.message}`;

@@ -128,12 +128,71 @@ const b64url = (bytes) => {
   for (const b of bytes) bin += String.fromCharCode(b);
   return btoa(bin).replaceAll('+', '-').replaceAll('/', '_').replace(/=+$/, '');
 };
+/** Caps on what a share link or a pasted scenario may hold (the library's MAX_SCENARIO_BYTES). */
+export const MAX_LINK_CHARS = 64 * 1024; // the hash text, before any decoding
+export const MAX_SCENARIO_BYTES = 1 << 20; // the scenario JSON, after decompression (UTF-8 bytes)
+
+/** A share link the page refuses; its message says why (it never holds the link's text). */
+export class LinkError extends Error {}
+
+const KiB = (n) => `${Math.ceil(n / 1024)} KiB`;
+
 const unb64url = (text) => {
+  if (!/^[A-Za-z0-9_-]*$/.test(text) || text.length % 4 === 1) {
+    throw new LinkError('its data is not valid base64url (the link may have been cut off or altered)');
+  }
   const bin = atob(text.replaceAll('-', '+').replaceAll('_', '/'));
   return Uint8Array.from(bin, (c) => c.charCodeAt(0));
 };
 const pipe = async (bytes, transform) =>
   new Uint8Array(await new Response(new Blob([bytes]).stream().pipeThrough(transform)).arrayBuffer());
+
+// Inflates raw-deflate bytes, reading the output a chunk at a time and giving up as soon as it
+// passes `limit` bytes, so a small zip bomb never gets to allocate its full size.
+async function inflateCapped(bytes, limit) {
+  const reader = new Blob([bytes]).stream().pipeThrough(new DecompressionStream('deflate-raw')).getReader();
+  const chunks = [];
+  let size = 0;
+  try {
+    for (;;) {
+      const { done, value } = await reader.read();
+      if (done) break;
+      size += value.byteLength;
+      if (size > limit) {
+        reader.cancel().catch(() => {});
+        throw new LinkError(`its scenario is larger than ${KiB(limit)} once decompressed (the limit is ${KiB(limit)})`);
+      }
+      chunks.push(value);
+    }
+  } catch (e) {
+    if (e instanceof LinkError) throw e;
+    throw new LinkError('its data is not valid compressed data (the link may have been cut off or altered)');
+  }
+  const out = new Uint8Array(size);
+  let at = 0;
+  for (const c of chunks) {
+    out.set(c, at);
+    at += c.byteLength;
+  }
+  return out;
+}
+
+function utf8(bytes) {
+  try {
+    return new TextDecoder('utf-8', { fatal: true }).decode(bytes);
+  } catch {
+    throw new LinkError('its scenario is not UTF-8 text');
+  }
+}
+
+/** The size of a scenario text in UTF-8 bytes, or null when it is within MAX_SCENARIO_BYTES. */
+export function oversize(text) {
+  // Cheap bounds first: a UTF-16 unit is 1 to 3 UTF-8 bytes.
+  if (text.length * 3 <= MAX_SCENARIO_BYTES) return null;
+  if (text.length > MAX_SCENARIO_BYTES) return text.length;
+  const n = new TextEncoder().encode(text).byteLength;
+  return n > MAX_SCENARIO_BYTES ? n : null;
+}
 
 /** The URL hash (without '#') for a scenario diff and problem; '' for the paper's example. */
 export async function encodeLink(diff, knownIc) {
@@ -150,16 +209,26 @@ export async function encodeLink(diff, knownIc) {
   return parts.join('&');
 }
 
-/** The scenario JSON text and problem in a URL hash, or null when it holds none. */
+/**
+ * The scenario JSON text and problem in a URL hash, or null when it holds none. Throws a
+ * LinkError, before any decoding work, for a hash over MAX_LINK_CHARS, and while inflating
+ * as soon as the scenario passes MAX_SCENARIO_BYTES.
+ */
 export async function decodeLink(hash) {
-  const params = new URLSearchParams(hash.replace(/^#/, ''));
+  const raw = hash.replace(/^#/, '');
+  if (raw.length > MAX_LINK_CHARS) {
+    throw new LinkError(`it is too long (${KiB(raw.length)} of link data; the limit is ${KiB(MAX_LINK_CHARS)})`);
+  }
+  const params = new URLSearchParams(raw);
   const knownIc = params.has('p1');
   let text = '{}';
   if (params.has('z')) {
-    const bytes = await pipe(unb64url(params.get('z')), new DecompressionStream('deflate-raw'));
-    text = new TextDecoder().decode(bytes);
+    if (typeof DecompressionStream !== 'function') throw new LinkError('this browser cannot decompress it');
+    text = utf8(await inflateCapped(unb64url(params.get('z')), MAX_SCENARIO_BYTES));
   } else if (params.has('j')) {
-    text = new TextDecoder().decode(unb64url(params.get('j')));
+    const bytes = unb64url(params.get('j'));
+    if (bytes.byteLength > MAX_SCENARIO_BYTES) throw new LinkError(`its scenario is larger than ${KiB(MAX_SCENARIO_BYTES)}`);
+    text = utf8(bytes);
   } else if (!knownIc) {
     return null;
   }
