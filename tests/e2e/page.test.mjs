@@ -444,13 +444,17 @@ test('a worker that traps or dies is restarted, and the scenario and the last re
     const shown = await page.textContent('#cost-total');
     const solvers = () => page.workers().filter((w) => w.url().endsWith('/worker.js'));
 
-    // A wasm trap inside a warm re-solve (which runs in the first worker), caught and
-    // reported by the worker: make the first call into the solve path trap.
-    await solvers()[0].evaluate(() => {
-      Float64Array.from = () => {
-        throw new WebAssembly.RuntimeError('unreachable');
-      };
-    });
+    // A wasm trap inside a warm re-solve, caught and reported by the worker: make the first
+    // call into the solve path trap. Every solver worker is primed, since the order of
+    // page.workers() need not be the pool's order; the ones that do not trap are restored below.
+    for (const w of solvers()) {
+      await w.evaluate(() => {
+        self.__from = Float64Array.from;
+        Float64Array.from = () => {
+          throw new WebAssembly.RuntimeError('unreachable');
+        };
+      });
+    }
     await page.fill('#f-ic_norm_squared', '2');
     await page
       .waitForFunction(() => document.body.dataset.state === 'error', null, { timeout: 30_000 })
@@ -458,6 +462,11 @@ test('a worker that traps or dies is restarted, and the scenario and the last re
     assert.match(await page.textContent('#banner-text'), /^The solver worker stopped \(unreachable\)\. It has been restarted; your scenario and the last result are kept/);
     assert.equal(await page.textContent('#cost-total'), shown);
     assert.equal(await page.inputValue('#f-ic_norm_squared'), '2');
+    for (const w of solvers()) {
+      await w.evaluate(() => {
+        if (self.__from) Float64Array.from = self.__from;
+      }).catch(() => {}); // a worker being replaced may be gone
+    }
     await page.click('#banner-close');
     let before = await total(page);
     await page.press('#f-ic_norm_squared', 'Enter');
