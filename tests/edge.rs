@@ -139,3 +139,32 @@ fn starts_are_finite_even_without_steering() {
         .all(|st| st.guidance.iter().all(|v| *v == 0.0)));
     check(&Scenario { intervals: 5, ..s });
 }
+
+#[test]
+fn an_actuator_steered_out_of_the_domain_stops_acting_and_stays_finite() {
+    use diffusion_guidance::Objective;
+    let s = Scenario {
+        intervals: 10,
+        ..Scenario::default()
+    };
+    let mut o = Objective::new(&s, Criterion::WorstCase).unwrap();
+    // p = 10 throughout moves the actuator from 0.5 to 10.5: it leaves [0, 1] in the first interval.
+    let out = vec![10.0; 10];
+    let ev = o.evaluate(&out).unwrap();
+    let last = o.boundaries()[10];
+    assert!((last - 10.5).abs() < 1e-12, "{last}");
+    // Outside the domain B = 0, so the PDE part is at least that of a team that never acts
+    // after leaving, and every number is finite.
+    assert!(ev.total.is_finite() && ev.pde > 0.0);
+    let mut g = vec![0.0; 10];
+    o.evaluate_with_gradient(&out, &mut g).unwrap();
+    assert!(g.iter().all(|v| v.is_finite()));
+    // Once the whole footprint is outside for good, the last intervals' guidance only costs
+    // mobility: its PDE derivative is zero, so the gradient is exactly 2γΔp there.
+    let gamma_term = 2.0 * 0.1 * (1.0 / 10.0) * 10.0;
+    assert!(
+        (g[9] - gamma_term).abs() < 1e-12,
+        "{} vs {gamma_term}",
+        g[9]
+    );
+}
