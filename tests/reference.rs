@@ -20,14 +20,5 @@ fn committed_reference_values_are_the_native_results() {
         )
         .unwrap();
     }
-    let committed = reference::committed();
-    assert_eq!(committed.len(), now.len());
-    for (name, values) in &now {
-        let (_, want) = committed
-            .iter()
-            .find(|(k, _)| k == name)
-            .expect("quantity in file");
-        let d = reference::max_rel_diff(values, want);
-        assert!(d <= 1e-12, "{name}: relative difference {d:e}");
-    }
+    reference::assert_matches_committed(&now);
 }

@@ -12,16 +12,7 @@ wasm_bindgen_test_configure!(run_in_browser);
 #[wasm_bindgen_test]
 fn wasm_results_agree_with_native_to_1e_12() {
     let now = reference::compute();
-    let committed = reference::committed();
-    assert_eq!(now.len(), committed.len());
-    for (name, values) in &now {
-        let (_, want) = committed
-            .iter()
-            .find(|(k, _)| k == name)
-            .expect("quantity in file");
-        let d = reference::max_rel_diff(values, want);
-        assert!(d <= 1e-12, "{name}: relative difference {d:e}");
-    }
+    reference::assert_matches_committed(&now);
 }
 
 #[wasm_bindgen_test]

@@ -99,3 +99,17 @@ pub fn max_rel_diff(a: &[f64], b: &[f64]) -> f64 {
         .zip(b)
         .fold(0.0f64, |m, (x, y)| m.max((x - y).abs() / scale))
 }
+
+/// Asserts that `now` matches the committed values to 1e-12 relative, quantity by quantity.
+pub fn assert_matches_committed(now: &[(&'static str, Vec<f64>)]) {
+    let committed = committed();
+    assert_eq!(now.len(), committed.len());
+    for (name, values) in now {
+        let (_, want) = committed
+            .iter()
+            .find(|(k, _)| k == name)
+            .expect("quantity in file");
+        let d = max_rel_diff(values, want);
+        assert!(d <= 1e-12, "{name}: relative difference {d:e}");
+    }
+}
