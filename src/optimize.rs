@@ -417,8 +417,9 @@ pub fn criterion_for(s: &Scenario, known_ic: bool) -> Result<Criterion> {
         })
 }
 
-/// Evaluates the exact cost of `guidance` and packages it as a [`Solution`].
-pub fn describe(s: &Scenario, objective: &mut Objective, guidance: &[f64]) -> Result<Solution> {
+/// Evaluates the exact cost of `guidance` and packages it as a [`Solution`]; the caller fills
+/// in the run statistics (iterations, evaluations, termination, start).
+fn describe(s: &Scenario, objective: &mut Objective, guidance: &[f64]) -> Result<Solution> {
     let saved = objective.smoothing;
     objective.smoothing = 0.0;
     let ev = objective.evaluate(guidance);
