@@ -345,6 +345,16 @@ export function colourBar(ctx, rect, theme, lo, hi, label) {
   ctx.fillText(label, rect.x + rect.w / 2, rect.y - 4);
 }
 
+/** A thin horizontal line at value 0 of the scale y, pixel-aligned, across the plot. */
+export function zeroLine(ctx, rect, y, theme) {
+  ctx.strokeStyle = theme.muted;
+  ctx.lineWidth = 1;
+  ctx.beginPath();
+  ctx.moveTo(rect.x, Math.round(y(0)) + 0.5);
+  ctx.lineTo(rect.x + rect.w, Math.round(y(0)) + 0.5);
+  ctx.stroke();
+}
+
 /** Strokes a polyline through (xs[i], ys[i]) mapped by the scales. */
 export function polyline(ctx, xs, ys, x, y) {
   ctx.beginPath();

@@ -19,6 +19,7 @@ import {
   legend,
   logTicks,
   polyline,
+  zeroLine,
   rightAxis,
   scale,
   ticks,
@@ -259,12 +260,7 @@ export function createProfileView(canvas, model) {
     ctx.beginPath();
     ctx.rect(rect.x, rect.y, rect.w, rect.h);
     ctx.clip();
-    ctx.strokeStyle = theme.muted;
-    ctx.lineWidth = 1;
-    ctx.beginPath();
-    ctx.moveTo(rect.x, Math.round(y(0)) + 0.5);
-    ctx.lineTo(rect.x + rect.w, Math.round(y(0)) + 0.5);
-    ctx.stroke();
+    zeroLine(ctx, rect, y, theme);
     ctx.strokeStyle = theme.ink;
     ctx.lineWidth = 2;
     polyline(ctx, sim.grid, sim.field[k], x, y);
@@ -373,12 +369,7 @@ export function createInitialView(canvas, model) {
       ctx.stroke();
     });
     ctx.setLineDash([]);
-    ctx.strokeStyle = theme.muted;
-    ctx.lineWidth = 1;
-    ctx.beginPath();
-    ctx.moveTo(rect.x, Math.round(y(0)) + 0.5);
-    ctx.lineTo(rect.x + rect.w, Math.round(y(0)) + 0.5);
-    ctx.stroke();
+    zeroLine(ctx, rect, y, theme);
     if (showGiven) {
       ctx.strokeStyle = SERIES_COLOURS[1];
       ctx.lineWidth = 2;
