@@ -11,13 +11,13 @@ const WORKER_URL = './worker.js';
  * @param {(event: {type: 'restarted' | 'failed', message: string, interrupted: boolean}) => void} onRestart
  *        told when a worker was replaced (or could not be); `interrupted` when a solve it was
  *        running has failed (that solve's error handler has been told first)
- * @returns the pool: {ready, version, size, validate, solve, cancel, simulate}
+ * @returns the pool: {ready, version, size, validate, solve, cancel, simulate, task, busy}
  */
 export function createPool(size, onRestart) {
   let nextId = 1;
   const slots = [];
   let job = null; // the running solve: {id, parts, handlers, ...}
-  const waiting = new Map(); // id -> {slot, resolve, reject} for validate and simulate
+  const waiting = new Map(); // id -> {slot, resolve, reject, progress?} for requests and tasks
 
   let resolveReady;
   let rejectReady;
@@ -93,8 +93,13 @@ export function createPool(size, onRestart) {
     }
     const w = waiting.get(data.id);
     if (w) {
+      if (data.type === 'task-progress') {
+        w.progress?.(data);
+        return;
+      }
       waiting.delete(data.id);
       if (data.type === 'error') w.reject(new Error(data.message));
+      else if (data.type === 'cancelled') w.reject(cancelledError());
       else w.resolve(data);
       return;
     }
@@ -252,6 +257,33 @@ export function createPool(size, onRestart) {
     return true;
   };
 
+  // Tasks go to the worker with the fewest tasks running, the solve's workers counting one more.
+  function quietSlot() {
+    const load = new Map(slots.map((s) => [s, 0]));
+    for (const w of waiting.values()) if (w.task && load.has(w.slot)) load.set(w.slot, load.get(w.slot) + 1);
+    if (job) for (const p of job.parts) if (!p.finished && load.has(p.slot)) load.set(p.slot, load.get(p.slot) + 1);
+    return slots.reduce((a, b) => (load.get(b) < load.get(a) ? b : a));
+  }
+
+  /**
+   * Runs a task (worker.js: 'optimize', 'placement' or 'compare') beside any solve.
+   * Returns {promise, cancel}: the promise resolves to the worker's answer and rejects with
+   * an error whose `cancelled` is true once `cancel()` has stopped it; `progress(message)`
+   * gets its 'task-progress' messages.
+   */
+  pool.task = (message, progress) => {
+    const slot = quietSlot();
+    const id = nextId++;
+    const promise = new Promise((resolve, reject) => {
+      waiting.set(id, { slot, resolve, reject, progress, task: true });
+      slot.worker.postMessage({ ...message, id });
+    });
+    const cancel = () => {
+      if (waiting.has(id)) slot.worker.postMessage({ type: 'cancel', id });
+    };
+    return { promise, cancel };
+  };
+
   /** Resolves to the 'simulated' message. */
   pool.simulate = (args) => request(freeSlot(), { type: 'simulate', ...args });
 
@@ -259,6 +291,12 @@ export function createPool(size, onRestart) {
 
   for (let i = 0; i < size; i++) spawn(i);
   return pool;
+}
+
+function cancelledError() {
+  const e = new Error('cancelled');
+  e.cancelled = true;
+  return e;
 }
 
 // As optimize::same_minimum: costs within 1e-6 relative and trajectories within 1e-3.

@@ -5,6 +5,13 @@
 //      {type: 'solve', id, scenario, knownIc, multistart, warmStart?, first?, stride?}
 //      {type: 'cancel', id}
 //      {type: 'simulate', id, scenario, knownIc, guidance, worstCaseIc, gridPoints, profilePoints}
+//      Tasks, which run beside a solve (both are sliced, so they share the worker):
+//      {type: 'optimize', id, scenario, knownIc, multistart, warmStart?}   one whole solve
+//      {type: 'placement', id, scenario, knownIc}     the best stationary placement
+//      {type: 'compare', id, scenario}                one point of Fig. 1, as the CLI's sweep:
+//                                                     AP from the nine starts, P1 at AP's
+//                                                     worst-case z₀ from those and AP's
+//                                                     optimum, and the parked cost
 // Out: {type: 'ready', version}
 //      {type: 'valid', id, scenario}            the scenario with its defaults filled in
 //      {type: 'invalid', id, message}           the library's message, which names the field
@@ -16,11 +23,16 @@
 //      {type: 'result', id, result, seconds}
 //      {type: 'cancelled', id}
 //      {type: 'simulated', id, simulation, worstProfile, givenProfile, parked, seconds}
+//      {type: 'task-progress', id, phase, finished, starts}   at most one per 100 ms
+//      {type: 'optimized', id, result, seconds}
+//      {type: 'placed', id, placement, seconds}
+//      {type: 'compared', id, ap, p1, parked, seconds}   ap, p1: solve results
 //      {type: 'error', id, message, fatal}      fatal: a wasm trap; this worker must be replaced.
 //                                               id is null when the module failed to load.
 
 import init, {
   Solver,
+  bestPlacement,
   fieldProfile,
   parkedCost,
   projectSamples,
@@ -154,6 +166,80 @@ function runSimulation({ id, scenario, knownIc, guidance, worstCaseIc, gridPoint
   }
 }
 
+// ---------------------------------------------------------------- tasks
+
+const TASK_POST_MS = 100;
+const tasks = new Map(); // id -> {cancelled}
+
+class Cancelled extends Error {}
+
+// Runs a solver to the end in slices, yielding between them; throws Cancelled when the
+// task was cancelled meanwhile. `phase` names it in progress messages.
+async function drive(solver, task, phase) {
+  let lastPost = -Infinity;
+  for (;;) {
+    const sliceEnd = performance.now() + SLICE_MS;
+    let report;
+    do {
+      report = solver.step();
+    } while (!report.done && performance.now() < sliceEnd);
+    const now = performance.now();
+    if (report.done || now - lastPost >= TASK_POST_MS) {
+      postMessage({ type: 'task-progress', id: task.id, phase, finished: report.finished, starts: report.starts, cost: report.best_cost ?? report.cost });
+      lastPost = now;
+    }
+    if (report.done) return solver.result();
+    await nextTask();
+    if (task.cancelled) throw new Cancelled();
+  }
+}
+
+async function optimizeOnce(task, phase, scenario, knownIc, multistart, warmStart) {
+  const warm = warmStart ? Float64Array.from(warmStart) : undefined;
+  const solver = new Solver(scenario, Boolean(knownIc), Boolean(multistart), warm);
+  try {
+    return await drive(solver, task, phase);
+  } finally {
+    solver.free();
+  }
+}
+
+async function runTask(data) {
+  const task = { id: data.id, cancelled: false };
+  tasks.set(task.id, task);
+  const t0 = performance.now();
+  const seconds = () => (performance.now() - t0) / 1000;
+  try {
+    switch (data.type) {
+      case 'optimize': {
+        const result = await optimizeOnce(task, 'solve', data.scenario, data.knownIc, data.multistart ?? true, data.warmStart);
+        postMessage({ type: 'optimized', id: task.id, result, seconds: seconds() });
+        break;
+      }
+      case 'placement': {
+        const placement = bestPlacement(data.scenario, Boolean(data.knownIc));
+        postMessage({ type: 'placed', id: task.id, placement, seconds: seconds() });
+        break;
+      }
+      case 'compare': {
+        const ap = await optimizeOnce(task, 'AP', data.scenario, false, true);
+        const withIc = JSON.parse(data.scenario);
+        withIc.initial_condition = { coefficients: ap.best.worst_case_ic };
+        const p1 = await optimizeOnce(task, 'P1', JSON.stringify(withIc), true, true, ap.best.guidance.flat());
+        const parked = parkedCost(data.scenario, false);
+        postMessage({ type: 'compared', id: task.id, ap, p1, parked, seconds: seconds() });
+        break;
+      }
+      default:
+    }
+  } catch (e) {
+    if (e instanceof Cancelled) postMessage({ type: 'cancelled', id: task.id });
+    else fail(task.id, e);
+  } finally {
+    tasks.delete(task.id);
+  }
+}
+
 self.onmessage = async ({ data }) => {
   if (!(await ready)) return;
   switch (data?.type) {
@@ -165,6 +251,12 @@ self.onmessage = async ({ data }) => {
       break;
     case 'cancel':
       if (current && current.id === data.id) current.cancelled = true;
+      if (tasks.has(data.id)) tasks.get(data.id).cancelled = true;
+      break;
+    case 'optimize':
+    case 'placement':
+    case 'compare':
+      runTask(data);
       break;
     case 'simulate':
       runSimulation(data);
