@@ -351,6 +351,7 @@ async function onResult(rec, merged, seconds) {
   ui.useWorst.disabled = false;
   showTime();
   showResult(model.result);
+  for (const listener of resultListeners) listener(model.result);
   redraw('map', 'profile', 'norms', 'initial', 'cost');
   if (current === rec) {
     current = null;
@@ -541,6 +542,29 @@ async function openLink(fallback) {
   ui.banner.hidden = true;
   return loadScenario(link.text, link.knownIc, { cold: true });
 }
+
+// ---------------------------------------------------------------- panels
+// The panels beyond the solve (each in its own module) see the page through `app`:
+// the pool, the model, the editor, and each shown result (model.result, after its simulation).
+
+const resultListeners = new Set();
+const app = {
+  get pool() {
+    return pool;
+  },
+  model,
+  editor,
+  workers: WORKERS,
+  /** Calls `listener(result)` with every result shown from now on. */
+  onResult: (listener) => resultListeners.add(listener),
+  /** The scenario JSON text of the editor as it is (may be invalid). */
+  scenarioText: () => JSON.stringify(scenarioFromDraft(editor.draft)),
+  loadScenario,
+  requestSolve,
+  showBanner,
+  setProgress,
+};
+void app; // used by the panels below
 
 // ---------------------------------------------------------------- start-up
 

@@ -7,126 +7,25 @@
 //   node --test tests/e2e/        (needs www/pkg from scripts/build.sh; the first test runs
 //                                  the native CLI through cargo for the reference cost)
 
-import { after, before, test } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { execFile } from 'node:child_process';
-import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
-import { startServer } from '../../scripts/serve.mjs';
+import { ARTIFACTS, ink, nextFrames, openPage, runCli, solved, state, total, useBrowser, waitForNewResult, waitForState } from './harness.mjs';
 
-const ROOT = fileURLToPath(new URL('../../', import.meta.url));
-const ARTIFACTS = `${ROOT}artifacts`;
-const SOLVE_TIMEOUT = 180_000; // a default multistart takes seconds; CI machines are slow and busy
-const NATIVE_TIMEOUT = 30 * 60_000; // cargo may have to build the CLI first (release, LTO)
-
-let server;
-let url;
-let browser;
-
-before(async () => {
-  assert.ok(
-    existsSync(`${ROOT}www/pkg/diffusion_guidance_bg.wasm`),
-    'www/pkg is missing: run `bash scripts/build.sh` first',
-  );
-  ({ server, url } = await startServer({ port: 0 }));
-  browser = await chromium.launch({
-    executablePath: '/usr/bin/chromium',
-    headless: true,
-    args: [
-      '--no-sandbox',
-      '--disable-gpu',
-      '--disable-background-networking',
-      '--disable-component-update',
-      '--no-first-run',
-      '--disable-sync',
-    ],
-  });
-  mkdirSync(ARTIFACTS, { recursive: true });
-});
-
-after(async () => {
-  await browser?.close();
-  await new Promise((resolve) => (server ? server.close(resolve) : resolve()));
-});
+const { url } = useBrowser();
 
 // The native CLI's result for `{}` (the paper's example).
-function nativeResult() {
+async function nativeResult() {
   const dir = mkdtempSync(join(tmpdir(), 'dg-native-'));
   const out = join(dir, 'result.json');
-  return new Promise((resolve, reject) => {
-    const child = execFile(
-      'cargo',
-      ['run', '--release', '--quiet', '--bin', 'diffusion-guidance', '--', 'solve', '-', '--out', out],
-      { cwd: ROOT, timeout: NATIVE_TIMEOUT, maxBuffer: 1 << 24, env: { ...process.env, PATH: `${process.env.HOME}/.cargo/bin:${process.env.PATH}` } },
-      (error, stdout, stderr) => {
-        try {
-          if (error) throw new Error(`the native CLI failed: ${error.message}\n${stderr}`);
-          resolve(JSON.parse(readFileSync(out, 'utf8')));
-        } catch (e) {
-          reject(e);
-        } finally {
-          rmSync(dir, { recursive: true, force: true });
-        }
-      },
-    );
-    child.stdin.end('{}');
-  });
-}
-
-// Opens the page and records every console error, uncaught exception, failed request and
-// HTTP error, in the page and in its workers.
-async function openPage({ viewport = { width: 1280, height: 800 }, deviceScaleFactor = 1, path = '' } = {}) {
-  const context = await browser.newContext({ viewport, deviceScaleFactor });
-  const page = await context.newPage();
-  const problems = [];
-  const watchConsole = (where) => (msg) => {
-    if (msg.type() === 'error') problems.push(`console error (${where}): ${msg.text()}`);
-  };
-  page.on('console', watchConsole('page'));
-  page.on('worker', (worker) => worker.on('console', watchConsole('worker')));
-  page.on('pageerror', (err) => problems.push(`page error: ${err.message}`));
-  page.on('requestfailed', (req) => problems.push(`request failed: ${req.url()} ${req.failure()?.errorText}`));
-  page.on('response', (res) => {
-    if (res.status() >= 400) problems.push(`HTTP ${res.status()}: ${res.url()}`);
-  });
-  await page.goto(url + path);
-  return { page, context, problems };
-}
-
-const state = (page) => page.locator('body').getAttribute('data-state');
-const total = async (page) => Number(await page.getAttribute('#cost-total', 'data-value'));
-
-// Waits until the page leaves `solving` (or `loading`) and checks it ended in `wanted`.
-async function waitForState(page, wanted, timeout = SOLVE_TIMEOUT) {
-  await page.waitForFunction(() => !['loading', 'ready', 'solving'].includes(document.body.dataset.state), null, {
-    timeout,
-  });
-  const ended = await state(page);
-  assert.equal(ended, wanted, `the page ended in ${ended}: ${await page.textContent('#progress')}`);
-}
-
-async function waitForReady(page) {
-  await page.waitForFunction(() => /^Solver ready \(v\d+\.\d+\.\d+, \d+ workers?\)$/.test(document.getElementById('status').textContent), null, {
-    timeout: 60_000,
-  });
-}
-
-// The auto-solve of a freshly opened page.
-async function solved(page) {
-  await waitForReady(page);
-  await waitForState(page, 'done');
-}
-
-// Waits until the shown result differs from `before` (a new solve has landed) and the page is done.
-async function waitForNewResult(page, before) {
-  await page.waitForFunction(
-    (old) => document.getElementById('cost-total').dataset.value !== old && document.body.dataset.state === 'done',
-    String(before),
-    { timeout: SOLVE_TIMEOUT },
-  );
+  try {
+    await runCli(['solve', '-', '--out', out], '{}');
+    return JSON.parse(readFileSync(out, 'utf8'));
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
 }
 
 // Significant digits of a decimal or exponent string: "0.5871611270" has 10.
@@ -135,54 +34,6 @@ const significantDigits = (text) =>
     .replace(/e.*$/i, '')
     .replace(/[-+.]/g, '')
     .replace(/^0+/, '').length;
-
-// Pixels that are not background inside a canvas's plot rectangle (inset by 3 CSS px so the
-// frame does not count), with the canvas's backing-store size.
-function ink(page, id) {
-  return page.evaluate((canvasId) => {
-    const canvas = document.getElementById(canvasId);
-    const [x, y, w, h] = (canvas.dataset.plot ?? '0,0,0,0').split(',').map(Number);
-    const sx = canvas.width / canvas.clientWidth;
-    const sy = canvas.height / canvas.clientHeight;
-    const box = [x + 3, y + 3, w - 6, h - 6].map((v, i) => Math.round(v * (i % 2 ? sy : sx)));
-    const out = {
-      width: canvas.width,
-      height: canvas.height,
-      cssWidth: canvas.clientWidth,
-      cssHeight: canvas.clientHeight,
-      dpr: window.devicePixelRatio,
-      draws: Number(canvas.dataset.draws ?? 0),
-      fraction: 0,
-      colours: 0,
-    };
-    if (box[2] <= 0 || box[3] <= 0) return out;
-    // The grid and the frame are drawn in exactly these colours (crisp 1 px lines); they are
-    // not data.
-    const rgb = (name) => {
-      const probe = document.createElement('canvas').getContext('2d');
-      probe.fillStyle = getComputedStyle(canvas).getPropertyValue(name).trim();
-      probe.fillRect(0, 0, 1, 1);
-      const [r, g, b] = probe.getImageData(0, 0, 1, 1).data;
-      return (r << 16) | (g << 8) | b;
-    };
-    const chrome = new Set([rgb('--line'), rgb('--muted')]);
-    const data = canvas.getContext('2d').getImageData(...box).data;
-    const colours = new Set();
-    let drawn = 0;
-    for (let i = 0; i < data.length; i += 4) {
-      const c = (data[i] << 16) | (data[i + 1] << 8) | data[i + 2];
-      if (data[i + 3] > 0 && !(data[i + 3] === 255 && chrome.has(c))) {
-        drawn += 1;
-        colours.add(c);
-      }
-    }
-    out.fraction = drawn / (data.length / 4);
-    out.colours = colours.size;
-    return out;
-  }, id);
-}
-
-const nextFrames = (page) => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
 
 test('the default page solves the paper example to the native cost within 1e-9 relative', async (t) => {
   const native = await nativeResult();
@@ -313,7 +164,7 @@ test('editing a field re-solves from the previous optimum, and the link restores
     await context.close();
   }
 
-  const second = await openPage({ path: link.slice(url.length) });
+  const second = await openPage({ path: link.slice(url().length) });
   try {
     await solved(second.page);
     assert.equal(await second.page.inputValue('#f-actuators-0-start'), '0.51');

@@ -1,0 +1,167 @@
+// What the end-to-end tests share: one static server and one headless Chromium per test file,
+// a page opener that records every console error, uncaught exception, failed request and HTTP
+// error (in the page and its workers), waits on the page's states, the native CLI, and a
+// canvas ink probe.
+//
+// A test file calls `useBrowser()` at top level; its before/after hooks start and stop
+// the server and the browser.
+
+import { after, before } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFile } from 'node:child_process';
+import { existsSync, mkdirSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+import { startServer } from '../../scripts/serve.mjs';
+
+export const ROOT = fileURLToPath(new URL('../../', import.meta.url));
+export const ARTIFACTS = `${ROOT}artifacts`;
+export const SOLVE_TIMEOUT = 180_000; // a default multistart takes seconds; CI machines are slow and busy
+export const NATIVE_TIMEOUT = 30 * 60_000; // cargo may have to build the CLI first
+
+const env = { browser: null, server: null, url: null };
+
+/** Registers the hooks that start the server and the browser; returns {url(), browser()}. */
+export function useBrowser() {
+  before(async () => {
+    assert.ok(existsSync(`${ROOT}www/pkg/diffusion_guidance_bg.wasm`), 'www/pkg is missing: run `bash scripts/build.sh` first');
+    ({ server: env.server, url: env.url } = await startServer({ port: 0 }));
+    env.browser = await chromium.launch({
+      executablePath: '/usr/bin/chromium',
+      headless: true,
+      args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--no-first-run', '--disable-sync'],
+    });
+    mkdirSync(ARTIFACTS, { recursive: true });
+  });
+  after(async () => {
+    await env.browser?.close();
+    await new Promise((resolve) => (env.server ? env.server.close(resolve) : resolve()));
+  });
+  return { url: () => env.url, browser: () => env.browser };
+}
+
+/**
+ * Opens the page at `path` (query and hash) in a new context and records problems:
+ * console errors (and warnings with `warnings`), uncaught exceptions, failed requests and
+ * HTTP errors. Returns {page, context, problems}.
+ */
+export async function openPage({ viewport = { width: 1280, height: 800 }, deviceScaleFactor = 1, path = '', warnings = false, acceptDownloads = false } = {}) {
+  const context = await env.browser.newContext({ viewport, deviceScaleFactor, acceptDownloads });
+  const page = await context.newPage();
+  const problems = [];
+  const watchConsole = (where) => (msg) => {
+    if (msg.type() === 'error' || (warnings && msg.type() === 'warning')) problems.push(`console ${msg.type()} (${where}): ${msg.text()}`);
+  };
+  page.on('console', watchConsole('page'));
+  page.on('worker', (worker) => worker.on('console', watchConsole('worker')));
+  page.on('pageerror', (err) => problems.push(`page error: ${err.message}`));
+  page.on('requestfailed', (req) => problems.push(`request failed: ${req.url()} ${req.failure()?.errorText}`));
+  page.on('response', (res) => {
+    if (res.status() >= 400) problems.push(`HTTP ${res.status()}: ${res.url()}`);
+  });
+  await page.goto(env.url + path);
+  return { page, context, problems };
+}
+
+export const state = (page) => page.locator('body').getAttribute('data-state');
+export const total = async (page) => Number(await page.getAttribute('#cost-total', 'data-value'));
+
+/** Waits until the page leaves `solving` (or `loading`) and checks it ended in `wanted`. */
+export async function waitForState(page, wanted, timeout = SOLVE_TIMEOUT) {
+  await page.waitForFunction(() => !['loading', 'ready', 'solving'].includes(document.body.dataset.state), null, {
+    timeout,
+  });
+  const ended = await state(page);
+  assert.equal(ended, wanted, `the page ended in ${ended}: ${await page.textContent('#progress')}`);
+}
+
+export async function waitForReady(page) {
+  await page.waitForFunction(() => /^Solver ready \(v\d+\.\d+\.\d+, \d+ workers?\)$/.test(document.getElementById('status').textContent), null, {
+    timeout: 60_000,
+  });
+}
+
+/** The auto-solve of a freshly opened page. */
+export async function solved(page) {
+  await waitForReady(page);
+  await waitForState(page, 'done');
+}
+
+/** Waits until the shown result differs from `before` (a new solve has landed) and the page is done. */
+export async function waitForNewResult(page, before) {
+  await page.waitForFunction(
+    (old) => document.getElementById('cost-total').dataset.value !== old && document.body.dataset.state === 'done',
+    String(before),
+    { timeout: SOLVE_TIMEOUT },
+  );
+}
+
+export const nextFrames = (page) => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+
+/**
+ * Runs the native CLI (`cargo run --release --bin diffusion-guidance -- ...args`) with `stdin`;
+ * resolves to its standard output.
+ */
+export function runCli(args, stdin = '') {
+  return new Promise((resolve, reject) => {
+    const child = execFile(
+      'cargo',
+      ['run', '--release', '--quiet', '--bin', 'diffusion-guidance', '--', ...args],
+      { cwd: ROOT, timeout: NATIVE_TIMEOUT, maxBuffer: 1 << 26, env: { ...process.env, PATH: `${process.env.HOME}/.cargo/bin:${process.env.PATH}` } },
+      (error, stdout, stderr) => {
+        if (error) reject(new Error(`the native CLI failed (${args.join(' ')}): ${error.message}\n${stderr}`));
+        else resolve(stdout);
+      },
+    );
+    child.stdin.end(stdin);
+  });
+}
+
+/**
+ * Pixels that are not background inside a canvas's plot rectangle (its data-plot, inset by
+ * 3 CSS px so the frame does not count): {width, height, cssWidth, cssHeight, dpr, draws,
+ * fraction, colours}.
+ */
+export function ink(page, id) {
+  return page.evaluate((canvasId) => {
+    const canvas = document.getElementById(canvasId);
+    const [x, y, w, h] = (canvas.dataset.plot ?? '0,0,0,0').split(',').map(Number);
+    const sx = canvas.width / canvas.clientWidth;
+    const sy = canvas.height / canvas.clientHeight;
+    const box = [x + 3, y + 3, w - 6, h - 6].map((v, i) => Math.round(v * (i % 2 ? sy : sx)));
+    const out = {
+      width: canvas.width,
+      height: canvas.height,
+      cssWidth: canvas.clientWidth,
+      cssHeight: canvas.clientHeight,
+      dpr: window.devicePixelRatio,
+      draws: Number(canvas.dataset.draws ?? 0),
+      fraction: 0,
+      colours: 0,
+    };
+    if (box[2] <= 0 || box[3] <= 0) return out;
+    // The grid and the frame are drawn in exactly these colours (crisp 1 px lines); they are
+    // not data.
+    const rgb = (name) => {
+      const probe = document.createElement('canvas').getContext('2d');
+      probe.fillStyle = getComputedStyle(canvas).getPropertyValue(name).trim();
+      probe.fillRect(0, 0, 1, 1);
+      const [r, g, b] = probe.getImageData(0, 0, 1, 1).data;
+      return (r << 16) | (g << 8) | b;
+    };
+    const chrome = new Set([rgb('--line'), rgb('--muted')]);
+    const data = canvas.getContext('2d').getImageData(...box).data;
+    const colours = new Set();
+    let drawn = 0;
+    for (let i = 0; i < data.length; i += 4) {
+      const c = (data[i] << 16) | (data[i + 1] << 8) | data[i + 2];
+      if (data[i + 3] > 0 && !(data[i + 3] === 255 && chrome.has(c))) {
+        drawn += 1;
+        colours.add(c);
+      }
+    }
+    out.fraction = drawn / (data.length / 4);
+    out.colours = colours.size;
+    return out;
+  }, id);
+}
