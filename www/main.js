@@ -4,6 +4,7 @@
 // solving, done, cancelled, invalid, error, failed.
 
 import { createEditor } from './editor.js';
+import { setupExports } from './exports.js';
 import { duration, sig } from './format.js';
 import { attachStartDragging } from './interact.js';
 import { createPool } from './pool.js';
@@ -565,6 +566,7 @@ const app = {
   setProgress,
 };
 void app; // used by the panels below
+setupExports(app);
 
 // ---------------------------------------------------------------- start-up
 

@@ -1,0 +1,306 @@
+// Export and import: a PNG of every chart, the shown closed loop as CSV, the shown result as
+// JSON in the shape of the CLI's `solve --out` (so `diffusion-guidance simulate` and `solve`
+// read it back), and importing such a file, or a plain scenario, by a file picker or a drop.
+
+import { sig } from './format.js';
+import { MAX_SCENARIO_BYTES, oversize } from './scenario.js';
+
+/** Largest file read for an import (an exported result at K = 1000, m = 8 is under 1 MiB). */
+const MAX_IMPORT_BYTES = 8 << 20;
+
+const MiB = (n) => `${(n / (1 << 20)).toFixed(1)} MiB`;
+
+// ---------------------------------------------------------------- files out
+
+function download(blob, name) {
+  const url = URL.createObjectURL(blob);
+  const a = document.createElement('a');
+  a.href = url;
+  a.download = name;
+  a.click();
+  // Revoking at once can cancel the download before the browser has read the blob.
+  setTimeout(() => URL.revokeObjectURL(url), 30_000);
+}
+
+// The colour a canvas is seen on: the nearest ancestor's opaque background (the panel's).
+function backdrop(el) {
+  for (let e = el; e; e = e.parentElement) {
+    const c = getComputedStyle(e).backgroundColor;
+    if (c && c !== 'transparent' && !/^rgba\(.*,\s*0\)$/.test(c)) return c;
+  }
+  return '#ffffff';
+}
+
+/** The canvas as PNG at its backing-store size, over its backdrop (a canvas is transparent). */
+function pngOf(canvas) {
+  const out = document.createElement('canvas');
+  out.width = canvas.width;
+  out.height = canvas.height;
+  const ctx = out.getContext('2d');
+  ctx.fillStyle = backdrop(canvas);
+  ctx.fillRect(0, 0, out.width, out.height);
+  ctx.drawImage(canvas, 0, 0);
+  return new Promise((resolve) => out.toBlob(resolve, 'image/png'));
+}
+
+/**
+ * The closed loop as CSV: `t,norm,u1..um,xi1..xim`, one row per time of the Riccati grid,
+ * numbers in shortest round-trip form. These are the first columns of the CLI's `simulate`
+ * CSV, under the same names (it adds z(x, t) columns), so one reader takes either file.
+ */
+function closedLoopCsv(sim) {
+  const m = sim.controls[0]?.length ?? 0;
+  const numbers = Array.from({ length: m }, (_, i) => i + 1);
+  const header = ['t', 'norm', ...numbers.map((i) => `u${i}`), ...numbers.map((i) => `xi${i}`)];
+  const rows = sim.times.map((t, j) => [t, sim.norms[j], ...sim.controls[j], ...sim.positions[j]].map(String).join(','));
+  return `${[header.join(','), ...rows].join('\n')}\n`;
+}
+
+/**
+ * The shown result as the CLI's `solve --out` writes it (report.rs `result_value`): the best
+ * solution's fields, `scenario` (complete), `minima` (briefly), `runs` and `seconds`; then
+ * `explorer`, which the CLI ignores: the page's version and how it solved.
+ */
+function resultValue(r, version) {
+  // As report.rs `reaching`: the starts that ended at this minimum's cost.
+  const reaching = (cost) => r.runs.filter(([, c]) => Math.abs(c - cost) <= 1e-6 * (1 + Math.abs(cost))).map(([label]) => label);
+  return {
+    ...r.best,
+    scenario: r.scenario,
+    minima: r.minima.map((m) => ({
+      start: m.start,
+      cost: m.cost.total,
+      lambda_max: m.lambda_max,
+      eigen_gap: m.eigen_gap,
+      iterations: m.iterations,
+      termination: m.termination,
+      final_position: m.trajectory.at(-1) ?? [],
+      starts_with_equal_cost: reaching(m.cost.total),
+    })),
+    runs: r.runs.map(([start, cost, iterations]) => ({ start, cost, iterations })),
+    seconds: r.seconds,
+    explorer: { version, workers: r.workers, warm_start: r.warm },
+  };
+}
+
+// ---------------------------------------------------------------- files in
+
+/** A file the page does not import; the message says why, without quoting the file. */
+class Refused extends Error {}
+
+const isObject = (v) => typeof v === 'object' && v !== null && !Array.isArray(v);
+const kindOf = (v) => (Array.isArray(v) ? 'a list' : v === null ? 'null' : `a ${typeof v}`);
+
+/**
+ * What to load from a parsed file: a scenario, a result with its `scenario` (of `solve`, or
+ * exported here), or a `compare` result {ap, p1}, of which the AP half is taken (as the CLI's
+ * `simulate` does by default). Returns {scenario, problem ('AP' | 'P1' | null for a bare
+ * scenario), cost (the file's J or null), prefix (the field path of the scenario), what}.
+ */
+function readValue(value) {
+  if (!isObject(value)) throw new Refused(`a JSON object (a scenario or a result) is expected, not ${kindOf(value)}`);
+  let result = value;
+  let at = '';
+  let what = null;
+  if (isObject(value.ap) && isObject(value.p1)) {
+    result = value.ap;
+    at = 'ap.';
+    what = 'the AP half of a compare result';
+  }
+  if (!('scenario' in result)) return { scenario: value, problem: null, cost: null, prefix: '', what: 'a scenario' };
+  if (!isObject(result.scenario)) throw new Refused(`${at}scenario: got ${kindOf(result.scenario)}; allowed: a JSON object`);
+  const problem = result.problem ?? 'AP';
+  if (problem !== 'AP' && problem !== 'P1') throw new Refused(`${at}problem: not "AP" or "P1"`);
+  const cost = Number.isFinite(result.cost?.total) ? result.cost.total : null;
+  return { scenario: result.scenario, problem, cost, prefix: `${at}scenario.`, what: what ?? `${problem === 'AP' ? 'an' : 'a'} ${problem} result` };
+}
+
+/**
+ * Wires the Export group of the Result panel, a PNG button on every chart, the Import button
+ * and dropping a file anywhere on the page.
+ */
+export function setupExports(app) {
+  const $ = (id) => document.getElementById(id);
+  const csvButton = $('export-csv');
+  const jsonButton = $('export-json');
+  const picker = $('import-file');
+  const status = $('export-status');
+  const banner = $('banner');
+  let refusal = null; // the banner text of the last refused import
+  let pending = null; // the last import: {key, name, what, cost}, until its solve is shown
+  let importSeq = 0;
+
+  const say = (text, kind = '') => {
+    status.textContent = text;
+    status.className = `export-status ${kind}`.trim();
+  };
+
+  // ---- PNG of every chart, including charts other panels add later
+  const withButton = new WeakSet();
+  function addPngButtons() {
+    for (const canvas of document.querySelectorAll('canvas.chart')) {
+      if (withButton.has(canvas)) continue;
+      withButton.add(canvas);
+      const section = canvas.closest('section, .panel') ?? canvas.parentElement;
+      let tools = section.querySelector(':scope > .png-tools');
+      if (!tools) {
+        tools = document.createElement('div');
+        tools.className = 'png-tools';
+        section.prepend(tools);
+      }
+      const view = canvas.id || `view-${tools.childElementCount + 1}`;
+      const name = `diffusion-guidance-${view}.png`;
+      const button = document.createElement('button');
+      button.type = 'button';
+      button.className = 'secondary small png';
+      button.dataset.canvas = view;
+      button.title = `Save this view as a PNG image (${name})`;
+      button.setAttribute('aria-label', button.title);
+      button.addEventListener('click', async () => {
+        const blob = canvas.width > 0 && canvas.height > 0 ? await pngOf(canvas) : null;
+        if (blob) download(blob, name);
+        else say('That view has not been drawn yet (it is hidden or empty); nothing was saved.', 'error');
+      });
+      tools.append(button);
+      // One button reads "PNG"; several in one panel are told apart by their canvas.
+      const buttons = [...tools.children];
+      for (const b of buttons) b.textContent = buttons.length === 1 ? 'PNG' : `PNG · ${b.dataset.canvas}`;
+    }
+  }
+  addPngButtons();
+  new MutationObserver((records) => {
+    if (records.some((r) => [...r.addedNodes].some((n) => n.nodeType === Node.ELEMENT_NODE))) addPngButtons();
+  }).observe(document.body, { childList: true, subtree: true });
+
+  // ---- CSV and JSON of the shown result
+  csvButton.addEventListener('click', () => {
+    const r = app.model.result;
+    if (r) download(new Blob([closedLoopCsv(r.sim)], { type: 'text/csv' }), 'diffusion-guidance-closed-loop.csv');
+  });
+  jsonButton.addEventListener('click', () => {
+    const r = app.model.result;
+    if (!r) return;
+    const text = `${JSON.stringify(resultValue(r, app.pool.version), null, 2)}\n`;
+    download(new Blob([text], { type: 'application/json' }), 'diffusion-guidance-result.json');
+  });
+
+  app.onResult((r) => {
+    csvButton.disabled = false;
+    jsonButton.disabled = false;
+    if (!pending) return;
+    if (JSON.stringify([r.scenario, r.knownIc]) !== pending.key) {
+      say(''); // something else is shown now; the import's message would mislead
+      return;
+    }
+    const { name, what, cost } = pending;
+    pending = null;
+    const total = r.best.cost.total;
+    const file = `Imported ${name} (${what})`;
+    if (cost === null) say(`${file} and solved it: J = ${sig(total, 10)}.`, 'done');
+    else if (Math.abs(total - cost) <= 1e-9 * Math.abs(cost)) say(`${file}: re-solved to the file's cost, J = ${sig(total, 10)}.`, 'done');
+    else {
+      say(
+        `${file}: re-solved to J = ${sig(total, 10)}; the file says J = ${sig(cost, 10)} ` +
+          '(a result from a warm start follows one local minimum, which a multistart need not reach).',
+        'warn',
+      );
+    }
+  });
+
+  // ---- import
+  function refuse(name, why) {
+    refusal = `Not imported: ${name}: ${why}. The scenario and result shown are kept.`;
+    app.showBanner(refusal);
+    say('');
+    banner.scrollIntoView({ block: 'nearest' });
+  }
+
+  async function importFile(file) {
+    const seq = ++importSeq;
+    const name = file.name || 'the file';
+    if (file.size > MAX_IMPORT_BYTES) {
+      refuse(name, `it is ${MiB(file.size)}; the limit is ${MiB(MAX_IMPORT_BYTES)}`);
+      return;
+    }
+    say(`Reading ${name}…`);
+    let found;
+    let v;
+    try {
+      let text;
+      try {
+        text = await file.text();
+      } catch {
+        throw new Refused('it could not be read');
+      }
+      let value;
+      try {
+        value = JSON.parse(text);
+      } catch {
+        throw new Refused('it is not valid JSON');
+      }
+      found = readValue(value);
+      const scenarioText = JSON.stringify(found.scenario);
+      const size = oversize(scenarioText);
+      if (size !== null) throw new Refused(`${found.prefix.replace(/\.$/, '') || 'the scenario'} is ${Math.ceil(size / 1024)} KiB; the limit is ${MAX_SCENARIO_BYTES / 1024} KiB`);
+      v = await app.pool.validate(scenarioText).catch(() => ({ ok: false, message: 'the solver stopped before it could check the scenario' }));
+      if (!v.ok) throw new Refused(`${found.prefix}${v.message}`);
+      if (found.problem === 'P1' && !v.scenario.initial_condition) {
+        throw new Refused(`${found.prefix}initial_condition: missing in a P1 result; allowed: coefficients or samples`);
+      }
+    } catch (e) {
+      if (!(e instanceof Refused)) throw e;
+      if (seq === importSeq) refuse(name, e.message);
+      return;
+    }
+    if (seq !== importSeq) return; // a newer import replaced this one
+    // A bare scenario keeps the page's problem when it can (P1 needs an initial condition).
+    const knownIc = found.problem ? found.problem === 'P1' : app.editor.knownIc && Boolean(v.scenario.initial_condition);
+    if (refusal !== null && !banner.hidden && document.getElementById('banner-text').textContent === refusal) banner.hidden = true;
+    refusal = null;
+    pending = { key: JSON.stringify([v.scenario, knownIc]), name, what: found.what, cost: found.cost };
+    say(`Imported ${name} (${found.what}${found.cost === null ? '' : `, J = ${sig(found.cost, 10)}`}); solving it…`);
+    // A cold multistart, as the CLI's `solve` runs: it reproduces a multistart result's optimum
+    // exactly, with its minima and every start, instead of trusting the file's numbers.
+    await app.loadScenario(JSON.stringify(v.scenario), knownIc, { cold: true });
+  }
+
+  $('import-json').addEventListener('click', () => picker.click());
+  picker.addEventListener('change', () => {
+    const [file] = picker.files;
+    picker.value = ''; // choosing the same file again is a new import
+    if (file) importFile(file);
+  });
+
+  // ---- drop a file anywhere
+  let depth = 0; // dragenter/dragleave pairs: children fire them too
+  const carriesFiles = (event) => Array.from(event.dataTransfer?.types ?? []).includes('Files');
+  const highlight = (on) => {
+    if (on) document.body.dataset.dropping = '';
+    else delete document.body.dataset.dropping;
+  };
+  document.addEventListener('dragenter', (event) => {
+    if (!carriesFiles(event)) return;
+    event.preventDefault();
+    depth += 1;
+    highlight(true);
+  });
+  document.addEventListener('dragover', (event) => {
+    if (!carriesFiles(event)) return;
+    event.preventDefault(); // allows the drop
+    event.dataTransfer.dropEffect = 'copy';
+  });
+  document.addEventListener('dragleave', (event) => {
+    if (!carriesFiles(event)) return;
+    depth = Math.max(0, depth - 1);
+    if (depth === 0) highlight(false);
+  });
+  document.addEventListener('drop', (event) => {
+    if (!carriesFiles(event)) return;
+    event.preventDefault(); // the browser would open the file instead
+    depth = 0;
+    highlight(false);
+    const files = [...event.dataTransfer.files];
+    if (files.length === 1) importFile(files[0]);
+    else refuse(`${files.length} files`, 'drop one scenario or result JSON at a time');
+  });
+}
