@@ -3,6 +3,7 @@
 // show it are redrawn. <body data-state> is one of loading, ready (before the first solve),
 // solving, done, cancelled, invalid, error, failed.
 
+import { setupCompare } from './compare.js';
 import { createEditor } from './editor.js';
 import { setupExports } from './exports.js';
 import { duration, sig } from './format.js';
@@ -565,7 +566,7 @@ const app = {
   showBanner,
   setProgress,
 };
-void app; // used by the panels below
+setupCompare(app);
 setupExports(app);
 
 // ---------------------------------------------------------------- start-up
