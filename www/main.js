@@ -10,6 +10,7 @@ import { duration, sig } from './format.js';
 import { attachStartDragging } from './interact.js';
 import { createPool } from './pool.js';
 import { LinkError, MAX_SCENARIO_BYTES, PRESETS, decodeLink, oversize, diffFromDefaults, draftFromScenario, encodeLink, scenarioFromDraft } from './scenario.js';
+import { setupSweep } from './sweep.js';
 import { createCostView, createInitialView, createMapView, createNormView, createProfileView } from './views.js';
 
 const DEBOUNCE_MS = 150;
@@ -568,6 +569,7 @@ const app = {
 };
 setupCompare(app);
 setupExports(app);
+setupSweep(app);
 
 // ---------------------------------------------------------------- start-up
 

@@ -1,0 +1,423 @@
+// Figure 1 of the paper: V(AP) and V(P1) against the initial position ξ0, one pair of curves
+// per a_IC², and the gap V(AP) − V(P1) on its own, magnified axis (as docs/figures/fig1.svg).
+// A point is the CLI's `sweep` point, worker.js's 'compare' task: the editor's scenario with
+// actuators[0].start = ξ0 and ic_norm_squared = a_IC², AP from the nine starts, then P1 at
+// AP's worst-case z₀. The points are queued a_IC² outer and ξ0 inner (the CLI's order) with
+// app.workers of them in flight, so each worker solves its own point, as the CLI gives each
+// core its own.
+
+import { SERIES_COLOURS, axes, createCanvasView, extent, legend, polyline, scale, tickLabel, ticks, zeroLine } from './chart.js';
+import { sig } from './format.js';
+
+// At 2–10 s a point on one worker, 200 points keep two workers busy for several minutes;
+// a longer sweep is a job for the CLI.
+const MAX_POINTS = 200;
+// The domain: the library accepts starts in [-1, 2], but outside [0, 1] an actuator stops acting.
+const XI0_MIN = 0;
+const XI0_MAX = 1;
+const AIC2_MAX = 1e6; // the library's bound on ic_norm_squared
+const CSV_HEADER = 'xi0,aic2,v_ap,v_p1,v_stationary,iterations,seconds';
+
+const $ = (id) => document.getElementById(id);
+
+class InputError extends Error {
+  constructor(input, message) {
+    super(message);
+    this.input = input;
+  }
+}
+
+// A number typed in `input`, in [lo, hi] (or (lo, hi] with `openLow`); the message names the
+// input as its label does and gives the range, in the library's words.
+function readNumber(input, name, lo, hi, { openLow = false } = {}) {
+  const text = input.value.trim();
+  const x = text === '' ? NaN : Number(text);
+  if (Number.isFinite(x) && (openLow ? x > lo : x >= lo) && x <= hi) return x;
+  throw new InputError(input, `${name}: got ${text || 'nothing'}; allowed: a number in ${openLow ? '(' : '['}${lo}, ${hi}]`);
+}
+
+function readAic2(input) {
+  const parts = input.value.split(/[\s,;]+/).filter(Boolean);
+  const allowed = `allowed: numbers in (0, ${AIC2_MAX}], comma separated`;
+  if (!parts.length) throw new InputError(input, `a_IC² values: got nothing; ${allowed}`);
+  const values = [];
+  for (const text of parts) {
+    const x = Number(text);
+    if (!(Number.isFinite(x) && x > 0 && x <= AIC2_MAX)) throw new InputError(input, `a_IC² values: got ${text}; ${allowed}`);
+    if (values.includes(x)) throw new InputError(input, `a_IC² values: ${text} is listed twice; ${allowed}, each once`);
+    values.push(x);
+  }
+  return values;
+}
+
+/**
+ * The sweep's points from the inputs, a_IC² outer and ξ0 inner: the ξ0 grid as the CLI's
+ * START:STOP:STEP (STOP included, each value rounded to 1e-9). Throws an InputError.
+ */
+function readGrid(ui) {
+  const from = readNumber(ui.from, 'ξ0 from', XI0_MIN, XI0_MAX);
+  const to = readNumber(ui.to, 'ξ0 to', from, XI0_MAX);
+  const step = readNumber(ui.step, 'ξ0 step', 0, XI0_MAX, { openLow: true });
+  const aic2 = readAic2(ui.aic2);
+  const n = Math.floor((to - from) / step + 1e-9) + 1;
+  if (n * aic2.length > MAX_POINTS) {
+    throw new InputError(
+      ui.step,
+      `ξ0 step: got ${step}, which makes ${n} positions × ${aic2.length} a_IC² values = ${n * aic2.length} points; allowed: at most ${MAX_POINTS} points in all`,
+    );
+  }
+  const xi0 = Array.from({ length: n }, (_, i) => Math.round((from + i * step) * 1e9) / 1e9);
+  return { xi0, aic2, points: aic2.flatMap((a) => xi0.map((x) => ({ xi0: x, aic2: a }))) };
+}
+
+// The CLI's sweep::csv. Rust's `{}` and String(x) both write the shortest text that reads
+// back as the same double (String switches to an exponent below 1e-6, Rust never does).
+function csv(rows) {
+  const lines = rows.map((r) => [r.xi0, r.aic2, r.v_ap, r.v_p1, r.v_stationary, r.iterations, r.seconds.toFixed(3)].join(','));
+  return `${[CSV_HEADER, ...lines].join('\n')}\n`;
+}
+
+// As the CLI's point_scenario.
+function pointScenario(base, { xi0, aic2 }) {
+  const s = structuredClone(base);
+  s.actuators[0].start = xi0;
+  s.ic_norm_squared = aic2;
+  return JSON.stringify(s);
+}
+
+// A data: URL (at most 200 rows, some 20 KB) needs no object URL to revoke afterwards.
+function downloadCsv(name, text) {
+  const a = document.createElement('a');
+  a.href = `data:text/csv;charset=utf-8,${encodeURIComponent(text)}`;
+  a.download = name;
+  a.click();
+}
+
+// "8 s", "2 min 05 s".
+function clock(seconds) {
+  const s = Math.round(seconds);
+  return s < 60 ? `${s} s` : `${Math.floor(s / 60)} min ${String(s % 60).padStart(2, '0')} s`;
+}
+
+// ---------------------------------------------------------------- the two charts
+
+const colourOf = (run, aic2) => SERIES_COLOURS[run.aic2.indexOf(aic2) % SERIES_COLOURS.length];
+
+// The rows done, per a_IC² in the order typed; within each, ξ0 ascending.
+function groups(run) {
+  return run.aic2.map((aic2) => ({ aic2, colour: colourOf(run, aic2), rows: run.rows.filter((r) => r?.aic2 === aic2) }));
+}
+
+// The gap near the walls is ~1e-10: tickLabel's one-digit exponents would label 2.5e-4 as 3e-4.
+const yLabelOf = (v) => (v !== 0 && Math.abs(v) < 1e-3 ? Number(v.toPrecision(3)).toExponential().replace('e+', 'e') : tickLabel(v));
+
+// What both charts share: the legend on top, ξ0 across over the run's grid, `values` up from
+// 0, then `paint({rect, x, y})` clipped to the plot. Returns the plot rectangle, or null
+// before the first point.
+function chart(ctx, w, h, theme, run, { items, values, yLabel }, paint) {
+  const lg = legend(ctx, theme, items, w - 60);
+  const rect = { x: 60, y: 10 + lg.height + 6, w: Math.max(10, w - 60 - 16), h: 0 };
+  rect.h = Math.max(10, h - rect.y - 40);
+  const [x0, x1] = extent(run ? [run.xi0[0], run.xi0.at(-1)] : [0.1, 0.9], { pad: 0.03 });
+  const x = scale(x0, x1, rect.x, rect.x + rect.w);
+  const [lo, hi] = extent(values, { zero: true });
+  const y = scale(lo, hi, rect.y + rect.h, rect.y);
+  const xTicks = ticks(x0, x1, Math.max(3, Math.round(rect.w / 70)));
+  const yTicks = ticks(lo, hi, Math.max(2, Math.round(rect.h / 40)));
+  axes(ctx, rect, theme, { x, y, xTicks, yTicks, xLabel: 'initial position ξ0', yLabel, yFormat: yLabelOf });
+  lg.draw(rect.x, 8);
+  if (!values.length) return null;
+  ctx.save();
+  ctx.beginPath();
+  // A little beyond the frame, so the marks on it are whole.
+  ctx.rect(rect.x - 5, rect.y - 5, rect.w + 10, rect.h + 10);
+  ctx.clip();
+  paint({ rect, x, y });
+  ctx.restore();
+  return rect;
+}
+
+// A curve through the points with a mark at each (a filled dot, or a hollow square for P1,
+// as the CLI's figure), so a lone point shows too.
+function curve(ctx, theme, rows, value, { x, y }, colour, { dashed = false, hollow = false } = {}) {
+  const xs = rows.map((r) => r.xi0);
+  const ys = rows.map(value);
+  ctx.save();
+  ctx.strokeStyle = colour;
+  ctx.fillStyle = colour;
+  ctx.lineJoin = 'round';
+  ctx.lineWidth = 2;
+  ctx.setLineDash(dashed ? [7, 4] : []);
+  polyline(ctx, xs, ys, x, y);
+  ctx.setLineDash([]);
+  ctx.lineWidth = 1.4;
+  for (let i = 0; i < xs.length; i++) {
+    ctx.beginPath();
+    if (hollow) {
+      ctx.rect(x(xs[i]) - 3, y(ys[i]) - 3, 6, 6);
+      ctx.fillStyle = theme.panel;
+      ctx.fill();
+      ctx.stroke();
+    } else {
+      ctx.arc(x(xs[i]), y(ys[i]), 3.2, 0, 2 * Math.PI);
+      ctx.fill();
+    }
+  }
+  ctx.restore();
+}
+
+const gapOf = (r) => r.v_ap - r.v_p1;
+
+function createCostsView(canvas, shown) {
+  return createCanvasView(canvas, (ctx, w, h, theme) => {
+    const run = shown();
+    const gs = run ? groups(run) : [];
+    const items = gs.flatMap((g) => [
+      { label: `V(AP), a_IC² = ${g.aic2}`, colour: g.colour },
+      { label: `V(P1), a_IC² = ${g.aic2}`, colour: g.colour, kind: 'dash' },
+    ]);
+    const values = gs.flatMap((g) => g.rows.flatMap((r) => [r.v_ap, r.v_p1]));
+    return chart(ctx, w, h, theme, run, { items, values, yLabel: 'optimal cost' }, (f) => {
+      for (const g of gs) {
+        curve(ctx, theme, g.rows, (r) => r.v_ap, f, g.colour);
+        curve(ctx, theme, g.rows, (r) => r.v_p1, f, g.colour, { dashed: true, hollow: true });
+      }
+    });
+  });
+}
+
+function createGapView(canvas, shown) {
+  return createCanvasView(canvas, (ctx, w, h, theme) => {
+    const run = shown();
+    const gs = run ? groups(run) : [];
+    const items = gs.map((g) => ({ label: `a_IC² = ${g.aic2}`, colour: g.colour }));
+    const values = gs.flatMap((g) => g.rows.map(gapOf));
+    return chart(ctx, w, h, theme, run, { items, values, yLabel: 'V(AP) − V(P1)' }, (f) => {
+      zeroLine(ctx, f.rect, f.y, theme);
+      for (const g of gs) curve(ctx, theme, g.rows, gapOf, f, g.colour);
+    });
+  });
+}
+
+// ---------------------------------------------------------------- the panel
+
+/** Wires the Figure 1 panel of index.html to the page (see main.js's `app`). */
+export function setupSweep(app) {
+  const ui = {
+    grid: $('sweep-grid'),
+    from: $('sweep-from'),
+    to: $('sweep-to'),
+    step: $('sweep-step'),
+    aic2: $('sweep-aic2'),
+    error: $('sweep-error'),
+    run: $('sweep-run'),
+    cancel: $('sweep-cancel'),
+    csv: $('sweep-csv'),
+    progress: $('sweep-progress'),
+    rows: document.querySelector('#sweep-table tbody'),
+  };
+  // The run in progress or the last one, whose points the charts and the table show:
+  // {xi0, aic2, points, rows (by point, null until done), base, next, inFlight, done, t0,
+  //  stopping, cancelled, failure}
+  let run = null;
+  const views = [createCostsView($('sweep-costs'), () => run), createGapView($('sweep-gap'), () => run)];
+
+  function setState(state, text) {
+    ui.progress.dataset.state = state;
+    ui.progress.className = `progress ${{ done: 'done', cancelled: 'cancelled', error: 'error', invalid: 'error' }[state] ?? ''}`.trim();
+    ui.progress.textContent = text;
+    const busy = state === 'running' || state === 'cancelling' || state === 'checking';
+    ui.run.disabled = busy;
+    ui.grid.disabled = busy;
+    ui.cancel.disabled = state !== 'running';
+  }
+
+  function showInputError(e) {
+    ui.error.textContent = e.message;
+    ui.error.hidden = false;
+    e.input.setAttribute('aria-invalid', 'true');
+    setState('invalid', 'Not run.');
+  }
+
+  function clearInputError() {
+    ui.error.hidden = true;
+    ui.error.textContent = '';
+    for (const input of ui.grid.querySelectorAll('[aria-invalid]')) input.removeAttribute('aria-invalid');
+  }
+
+  // A refusal that is not about the grid (the editor's scenario, the solver).
+  function refuse(message) {
+    ui.error.textContent = message;
+    ui.error.hidden = false;
+    setState('invalid', 'Not run.');
+  }
+
+  async function start() {
+    clearInputError();
+    let grid;
+    try {
+      grid = readGrid(ui);
+    } catch (e) {
+      if (!(e instanceof InputError)) throw e;
+      showInputError(e);
+      return;
+    }
+    setState('checking', 'Checking the editor’s scenario…');
+    let v;
+    try {
+      await app.pool.ready;
+      v = await app.pool.validate(app.scenarioText());
+    } catch (e) {
+      refuse(`The solver is not available: ${e.message}.`);
+      return;
+    }
+    if (!v.ok) {
+      refuse(`The editor’s scenario is not valid (${v.message}); fix it first.`);
+      return;
+    }
+    // As the CLI's check_base.
+    const m = v.scenario.actuators.length;
+    if (m !== 1) {
+      refuse(`The editor’s scenario: actuators: got ${m} actuators; allowed: exactly 1 for a sweep over ξ0.`);
+      return;
+    }
+    run = {
+      ...grid,
+      rows: grid.points.map(() => null),
+      base: v.scenario,
+      next: 0,
+      inFlight: new Map(),
+      done: 0,
+      t0: performance.now(),
+      stopping: false,
+      cancelled: false,
+      failure: null,
+    };
+    ui.progress.dataset.total = String(grid.points.length);
+    ui.progress.dataset.done = '0';
+    ui.csv.disabled = true;
+    ui.rows.replaceChildren();
+    views.forEach((view) => view.invalidate());
+    launch(run);
+    showRunning(run);
+  }
+
+  // Keeps app.workers points in flight until the queue is empty or the run stops.
+  function launch(r) {
+    while (!r.stopping && r.inFlight.size < app.workers && r.next < r.points.length) {
+      const index = r.next++;
+      const point = r.points[index];
+      const live = { point, phase: 'AP', finished: 0, starts: null, task: null };
+      live.task = app.pool.task({ type: 'compare', scenario: pointScenario(r.base, point) }, (message) => {
+        Object.assign(live, { phase: message.phase, finished: message.finished, starts: message.starts });
+        if (!r.stopping) showRunning(r);
+      });
+      r.inFlight.set(index, live);
+      live.task.promise
+        .then(
+          (answer) => arrived(r, index, answer),
+          (e) => {
+            if (!e.cancelled && !r.failure) {
+              r.failure = `ξ0 = ${point.xi0}, a_IC² = ${point.aic2}: ${e.message}`;
+              stop(r);
+            }
+          },
+        )
+        .finally(() => {
+          r.inFlight.delete(index);
+          launch(r);
+          if (r.inFlight.size === 0) finished(r);
+          else if (!r.stopping) showRunning(r);
+        });
+    }
+  }
+
+  function arrived(r, index, { ap, p1, parked, seconds }) {
+    const { xi0, aic2 } = r.points[index];
+    r.rows[index] = {
+      xi0,
+      aic2,
+      v_ap: ap.best.cost.total,
+      v_p1: p1.best.cost.total,
+      v_stationary: parked.total,
+      iterations: ap.best.iterations,
+      seconds,
+    };
+    r.done += 1;
+    ui.progress.dataset.done = String(r.done);
+    ui.csv.disabled = false;
+    showRows(r);
+    views.forEach((view) => view.invalidate());
+  }
+
+  function stop(r) {
+    r.stopping = true;
+    for (const live of r.inFlight.values()) live.task.cancel();
+  }
+
+  function finished(r) {
+    const took = clock((performance.now() - r.t0) / 1000);
+    const done = `${r.done} of ${r.points.length} point${r.points.length === 1 ? '' : 's'}`;
+    if (r.failure) {
+      setState('error', `Stopped after ${done} (${took}): ${r.failure}. The points done stay.`);
+    } else if (r.cancelled) {
+      setState('cancelled', `Cancelled after ${done} (${took}); the points done stay.`);
+    } else {
+      setState('done', `Done: ${done} in ${took} on ${app.workers} worker${app.workers === 1 ? '' : 's'}.`);
+    }
+  }
+
+  // Points done, each running point's phase, and the time: so far and, at the pace so far
+  // (a running point counted by its share of starts done, AP and P1 as halves), still to go.
+  function showRunning(r) {
+    const elapsed = (performance.now() - r.t0) / 1000;
+    let share = r.done;
+    const running = [];
+    for (const { point, phase, finished, starts } of r.inFlight.values()) {
+      if (starts) share += ((phase === 'P1' ? 1 : 0) + finished / starts) / 2;
+      running.push(`ξ0 = ${point.xi0}, a_IC² = ${point.aic2}: ${phase} ${finished}/${starts ?? '…'} starts`);
+    }
+    const left = share > 0 ? ` · about ${clock((elapsed * (r.points.length - share)) / share)} left` : '';
+    setState('running', `Sweep · ${r.done}/${r.points.length} points done · ${clock(elapsed)} elapsed${left} · running ${running.join('; ')}`);
+  }
+
+  function showRows(r) {
+    ui.rows.replaceChildren(
+      ...r.rows.filter(Boolean).map((row) => {
+        const tr = document.createElement('tr');
+        const cells = [
+          [row.xi0, String(row.xi0)],
+          [row.aic2, String(row.aic2)],
+          [row.v_ap, sig(row.v_ap, 10)],
+          [row.v_p1, sig(row.v_p1, 10)],
+          [gapOf(row), sig(gapOf(row), 4)],
+          [row.v_stationary, sig(row.v_stationary, 10)],
+          [row.iterations, String(row.iterations)],
+          [row.seconds, row.seconds.toFixed(2)],
+        ];
+        for (const [value, text] of cells) {
+          const td = document.createElement('td');
+          td.textContent = text;
+          td.dataset.value = String(value);
+          tr.append(td);
+        }
+        return tr;
+      }),
+    );
+  }
+
+  ui.run.addEventListener('click', start);
+  ui.grid.addEventListener('keydown', (event) => {
+    if (event.key === 'Enter' && !ui.run.disabled) start();
+  });
+  ui.grid.addEventListener('input', clearInputError);
+  ui.cancel.addEventListener('click', () => {
+    if (!run || run.stopping) return;
+    run.cancelled = true;
+    stop(run);
+    setState('cancelling', `Cancelling… ${run.done} of ${run.points.length} points done.`);
+  });
+  ui.csv.addEventListener('click', () => {
+    if (run?.done) downloadCsv('sweep.csv', csv(run.rows.filter(Boolean)));
+  });
+}
