@@ -52,15 +52,18 @@ async function waitForSweepEnd(page) {
   });
 }
 
-// ξ0 up to 0.3, where V(P1) is well conditioned (the page and the CLI agree to 1e-8 there).
-// From 0.35 to 0.7 AP's minimum is flat (starts end within 1e-10 of each other at slightly
-// different guidances) and its worst-case z₀, the top eigenvector of S_N(0) at a relative
-// eigen-gap near 5e-3, moves by ~1e-5 with the last bits in which wasm and native arithmetic
-// differ; V(P1), solved at that z₀, then differs by up to 1.3e-5 relative (docs/explorer.md).
-const GRID = { from: '0.1', to: '0.3', step: '0.1', aic2: '1, 10' };
+// ξ0 = 0.1 and 0.3, where V(P1) is well conditioned (the page and the CLI agree to 1e-8 there),
+// and the centre, ξ0 = 0.5. From 0.35 to 0.7 AP's minimum is flat (starts end within 1e-10 of
+// each other at slightly different guidances) and its worst-case z₀, the top eigenvector of
+// S_N(0) at a relative eigen-gap near 5e-3, moves by ~1e-5 with the last bits in which wasm and
+// native arithmetic differ (their sin and exp); V(P1), solved at that z₀, then differs by up to
+// 1.3e-5 relative (docs/explorer.md). So V(AP) and the parked cost are held to 1e-6 everywhere,
+// V(P1) to 1e-6 outside that band and to 1e-4 inside it.
+const GRID = { from: '0.1', to: '0.5', step: '0.2', aic2: '1, 10' };
+const FLAT_AP = (xi0) => xi0 >= 0.35 && xi0 <= 0.7;
 
-test('the sweep over a small grid matches the native CLI within 1e-6 relative, with V(P1) ≤ V(AP) at every point', async (t) => {
-  const native = await nativeSweep('0.1:0.3:0.1', '1,10');
+test('the sweep over a small grid matches the native CLI within 1e-6 relative (V(P1) at a flat AP minimum within 1e-4), with V(P1) ≤ V(AP) at every point', async (t) => {
+  const native = await nativeSweep('0.1:0.5:0.2', '1,10');
   const { page, context, problems } = await openPage({ acceptDownloads: true });
   try {
     await solved(page);
@@ -81,8 +84,9 @@ test('the sweep over a small grid matches the native CLI within 1e-6 relative, w
       assert.deepEqual([row.xi0, row.aic2], [cli.xi0, cli.aic2], `row ${i}: the CLI's order (a_IC² outer, ξ0 inner)`);
       for (const key of ['v_ap', 'v_p1', 'v_stationary']) {
         const rel = Math.abs(row[key] - cli[key]) / Math.abs(cli[key]);
-        t.diagnostic(`ξ0 = ${row.xi0}, a_IC² = ${row.aic2}: ${key} ${row[key]} vs native ${cli[key]} (${rel.toExponential(1)})`);
-        assert.ok(rel <= 1e-6, `ξ0 = ${row.xi0}, a_IC² = ${row.aic2}: ${key} ${row[key]} vs native ${cli[key]}`);
+        const tolerance = key === 'v_p1' && FLAT_AP(row.xi0) ? 1e-4 : 1e-6;
+        t.diagnostic(`ξ0 = ${row.xi0}, a_IC² = ${row.aic2}: ${key} ${row[key]} vs native ${cli[key]} (${rel.toExponential(1)}; tolerance ${tolerance})`);
+        assert.ok(rel <= tolerance, `ξ0 = ${row.xi0}, a_IC² = ${row.aic2}: ${key} ${row[key]} vs native ${cli[key]}`);
       }
       // P1 starts from AP's optimum, where its cost is V(AP), and L-BFGS only descends.
       assert.ok(row.v_p1 <= row.v_ap * (1 + 1e-12), `ξ0 = ${row.xi0}, a_IC² = ${row.aic2}: V(P1) ${row.v_p1} > V(AP) ${row.v_ap}`);
