@@ -111,7 +111,8 @@ export function logTicks(lo, hi) {
 export function tickLabel(v) {
   if (v === 0) return '0';
   const a = Math.abs(v);
-  if (a >= 1e4 || a < 1e-3) return v.toExponential(0).replace('e+', 'e');
+  // Three significant digits at most, so a tick at 2.5e-4 does not read as 3e-4.
+  if (a >= 1e4 || a < 1e-3) return Number(v.toPrecision(3)).toExponential().replace('e+', 'e');
   return String(Number(v.toPrecision(4)));
 }
 

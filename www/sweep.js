@@ -6,7 +6,7 @@
 // app.workers of them in flight, so each worker solves its own point, as the CLI gives each
 // core its own.
 
-import { SERIES_COLOURS, axes, createCanvasView, extent, legend, polyline, scale, tickLabel, ticks, zeroLine } from './chart.js';
+import { SERIES_COLOURS, axes, createCanvasView, extent, legend, polyline, scale, ticks, zeroLine } from './chart.js';
 import { sig } from './format.js';
 
 // At 2–10 s a point on one worker, 200 points keep two workers busy for several minutes;
@@ -108,8 +108,6 @@ function groups(run) {
   return run.aic2.map((aic2) => ({ aic2, colour: colourOf(run, aic2), rows: run.rows.filter((r) => r?.aic2 === aic2) }));
 }
 
-// The gap near the walls is ~1e-10: tickLabel's one-digit exponents would label 2.5e-4 as 3e-4.
-const yLabelOf = (v) => (v !== 0 && Math.abs(v) < 1e-3 ? Number(v.toPrecision(3)).toExponential().replace('e+', 'e') : tickLabel(v));
 
 // What both charts share: the legend on top, ξ0 across over the run's grid, `values` up from
 // 0, then `paint({rect, x, y})` clipped to the plot. Returns the plot rectangle, or null
@@ -124,7 +122,7 @@ function chart(ctx, w, h, theme, run, { items, values, yLabel }, paint) {
   const y = scale(lo, hi, rect.y + rect.h, rect.y);
   const xTicks = ticks(x0, x1, Math.max(3, Math.round(rect.w / 70)));
   const yTicks = ticks(lo, hi, Math.max(2, Math.round(rect.h / 40)));
-  axes(ctx, rect, theme, { x, y, xTicks, yTicks, xLabel: 'initial position ξ0', yLabel, yFormat: yLabelOf });
+  axes(ctx, rect, theme, { x, y, xTicks, yTicks, xLabel: 'initial position ξ0', yLabel });
   lg.draw(rect.x, 8);
   if (!values.length) return null;
   ctx.save();

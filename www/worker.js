@@ -5,7 +5,9 @@
 //      {type: 'solve', id, scenario, knownIc, multistart, warmStart?, first?, stride?}
 //      {type: 'cancel', id}
 //      {type: 'simulate', id, scenario, knownIc, guidance, worstCaseIc, gridPoints, profilePoints}
-//      Tasks, which run beside a solve (both are sliced, so they share the worker):
+//      Tasks, which run beside a solve (optimize and compare are sliced, so they share the
+//      worker with it; placement is one call, a coordinate search that cannot be cancelled,
+//      which takes about 0.2 s per actuator in the paper's example):
 //      {type: 'optimize', id, scenario, knownIc, multistart, warmStart?}   one whole solve
 //      {type: 'placement', id, scenario, knownIc}     the best stationary placement
 //      {type: 'compare', id, scenario}                one point of Fig. 1, as the CLI's sweep:
