@@ -12,7 +12,8 @@ const MiB = (n) => `${(n / (1 << 20)).toFixed(1)} MiB`;
 
 // ---------------------------------------------------------------- files out
 
-function download(blob, name) {
+/** Saves `blob` as a file called `name` (the browser's download). */
+export function download(blob, name) {
   const url = URL.createObjectURL(blob);
   const a = document.createElement('a');
   a.href = url;

@@ -6,6 +6,7 @@
 // app.workers of them in flight, so each worker solves its own point, as the CLI gives each
 // core its own.
 
+import { download } from './exports.js';
 import { SERIES_COLOURS, axes, createCanvasView, extent, legend, polyline, scale, ticks, zeroLine } from './chart.js';
 import { sig } from './format.js';
 
@@ -83,14 +84,6 @@ function pointScenario(base, { xi0, aic2 }) {
   s.actuators[0].start = xi0;
   s.ic_norm_squared = aic2;
   return JSON.stringify(s);
-}
-
-// A data: URL (at most 200 rows, some 20 KB) needs no object URL to revoke afterwards.
-function downloadCsv(name, text) {
-  const a = document.createElement('a');
-  a.href = `data:text/csv;charset=utf-8,${encodeURIComponent(text)}`;
-  a.download = name;
-  a.click();
 }
 
 // "8 s", "2 min 05 s".
@@ -416,6 +409,6 @@ export function setupSweep(app) {
     setState('cancelling', `Cancelling… ${run.done} of ${run.points.length} points done.`);
   });
   ui.csv.addEventListener('click', () => {
-    if (run?.done) downloadCsv('sweep.csv', csv(run.rows.filter(Boolean)));
+    if (run?.done) download(new Blob([csv(run.rows.filter(Boolean))], { type: 'text/csv' }), 'sweep.csv');
   });
 }
