@@ -3,13 +3,15 @@
 // show it are redrawn. <body data-state> is one of loading, ready (before the first solve),
 // solving, done, cancelled, invalid, error, failed.
 
+import { fillAbout, openAbout } from './about.js';
 import { setupCompare } from './compare.js';
 import { createEditor } from './editor.js';
 import { setupExports } from './exports.js';
 import { duration, sig } from './format.js';
 import { attachStartDragging } from './interact.js';
 import { createPool } from './pool.js';
-import { LinkError, MAX_SCENARIO_BYTES, PRESETS, decodeLink, oversize, diffFromDefaults, draftFromScenario, encodeLink, scenarioFromDraft } from './scenario.js';
+import { LinkError, MAX_SCENARIO_BYTES, PRESETS, decodeLink, oversize, diffFromDefaults, draftFromScenario, encodeLink, hasEmbedFlag, presetIndex, scenarioFromDraft, withEmbed } from './scenario.js';
+import { attachShortcuts } from './shortcuts.js';
 import { setupSweep } from './sweep.js';
 import { createCostView, createInitialView, createMapView, createNormView, createProfileView } from './views.js';
 
@@ -26,6 +28,9 @@ const ui = {
   cancel: $('cancel'),
   progress: $('progress'),
   preset: $('preset'),
+  presetCaption: $('preset-caption'),
+  openFull: $('open-full'),
+  about: $('about'),
   json: $('scenario-json'),
   jsonError: $('json-error'),
   useWorst: $('use-worst'),
@@ -122,11 +127,18 @@ function throttle() {
   }
 }
 
-for (const preset of PRESETS) ui.preset.append(new Option(preset.name, preset.name));
+PRESETS.forEach((preset, i) => ui.preset.append(new Option(preset.name, String(i))));
 ui.preset.addEventListener('change', () => {
-  const preset = PRESETS.find((p) => p.name === ui.preset.value);
-  if (preset) loadScenario(JSON.stringify(preset.scenario), preset.knownIc, { cold: true });
+  const i = Number(ui.preset.value); // the "your own scenario" entry cannot be chosen
+  showPreset(i);
+  loadScenario(JSON.stringify(PRESETS[i].scenario), PRESETS[i].knownIc, { cold: true });
 });
+
+// The select names the preset the shown scenario is (after any edit or link), or none.
+function showPreset(index) {
+  ui.preset.value = index < 0 ? '' : String(index);
+  ui.presetCaption.textContent = index < 0 ? 'Edited: not one of the presets.' : PRESETS[index].caption;
+}
 
 // Loads scenario text into the editor (after validating it) and solves it.
 async function loadScenario(text, knownIc, { cold = false, errorAt = null } = {}) {
@@ -410,28 +422,52 @@ function showResult(r) {
   );
 }
 
-// The share link and the JSON box follow every valid edit.
+// The share link, the full explorer's link (in the embed view) and the JSON box follow every
+// valid edit; so does the preset select.
 async function updateLink(complete, knownIc) {
   const seq = ++linkSeq;
   const diff = diffFromDefaults(complete);
   if (document.activeElement !== ui.json) ui.json.value = JSON.stringify(diff, null, 1);
+  showPreset(presetIndex(diff, knownIc));
   const hash = await encodeLink(diff, knownIc);
   if (seq !== linkSeq) return;
-  const url = `${location.pathname}${location.search}${hash ? `#${hash}` : ''}`;
-  if (url !== `${location.pathname}${location.search}${location.hash}`) history.replaceState(null, '', url);
+  const base = `${location.pathname}${location.search}`;
+  ui.openFull.href = `${base}${hash ? `#${hash}` : ''}`;
+  const shown = embed ? withEmbed(hash) : hash;
+  const url = `${base}${shown ? `#${shown}` : ''}`;
+  if (url !== `${base}${location.hash}`) history.replaceState(null, '', url);
 }
 
-ui.solve.addEventListener('click', () => requestSolve({ cold: true }));
-ui.cancel.addEventListener('click', () => {
+// The embed view (a link's &embed flag): the views without the editor, for an iframe.
+let embed = false;
+function setEmbed(on) {
+  embed = on;
+  document.body.toggleAttribute('data-embed', on);
+  ui.openFull.hidden = !on;
+}
+
+function cancelSolve() {
   if (!current) return;
   pool.cancel();
   setProgress('Cancelling…');
-});
-document.addEventListener('keydown', (event) => {
-  if (event.key === 'Escape' && current) {
-    pool.cancel();
-    setProgress('Cancelling…');
-  }
+}
+ui.solve.addEventListener('click', () => requestSolve({ cold: true }));
+ui.cancel.addEventListener('click', cancelSolve);
+
+// ---------------------------------------------------------------- about and shortcuts
+
+fillAbout(ui.about);
+$('about-open').addEventListener('click', () => openAbout(ui.about));
+$('about-close').addEventListener('click', () => ui.about.close());
+attachShortcuts(document, {
+  togglePlay: () => setPlaying(!playing),
+  back: () => stepTime(-1),
+  forward: () => stepTime(1),
+  solve: () => {
+    if (!ui.solve.disabled) requestSolve({ cold: true });
+  },
+  cancel: cancelSolve,
+  help: () => openAbout(ui.about, 'about-shortcuts-heading'),
 });
 
 // ---------------------------------------------------------------- time player
@@ -480,6 +516,11 @@ function tick(now) {
   else requestAnimationFrame(tick);
 }
 
+function stepTime(dk) {
+  setPlaying(false);
+  setTime(model.time + dk);
+}
+
 ui.play.addEventListener('click', () => setPlaying(!playing));
 ui.time.addEventListener('input', () => {
   setPlaying(false);
@@ -509,10 +550,7 @@ for (const view of [views.map, views.norms]) {
       setPlaying(false);
       setTime((t / r.scenario.horizon) * r.scenario.intervals);
     },
-    step(dk) {
-      setPlaying(false);
-      setTime(model.time + dk);
-    },
+    step: stepTime,
     togglePlay: () => setPlaying(!playing),
   });
 }
@@ -525,16 +563,20 @@ for (const view of [views.map, views.norms]) {
  * `fallback` (what it shows, or the paper example on start-up).
  */
 async function openLink(fallback) {
+  const hash = location.hash;
+  setEmbed(hasEmbedFlag(hash));
   let link;
   try {
-    link = await decodeLink(location.hash);
+    link = await decodeLink(hash);
   } catch (e) {
     const why = e instanceof LinkError ? e.message : 'its data could not be decoded';
     showBanner(`The link was not loaded: ${why}. Showing ${fallback}.`);
     return false;
   }
-  if (!link) {
-    if (location.hash.length > 1) showBanner(`The link holds no scenario (it has no z= or j= part). Showing ${fallback}.`);
+  if (!link) return false;
+  const unknown = link.unknown.length ? `this page does not know ${link.unknown.length === 1 ? 'this part' : 'these parts'} of it: ${quoted(link.unknown)}` : '';
+  if (link.text === null) {
+    if (unknown) showBanner(`The link holds no scenario (it has no z= or j= part; ${unknown}). Showing ${fallback}.`);
     return false;
   }
   const v = await pool.validate(link.text).catch(() => ({ ok: false, message: 'the solver stopped' }));
@@ -542,8 +584,15 @@ async function openLink(fallback) {
     showBanner(`The scenario in the link is not valid (${v.message}). Showing ${fallback}.`);
     return false;
   }
-  ui.banner.hidden = true;
+  if (unknown) showBanner(`The link's scenario is loaded, but ${unknown} (ignored; a newer release may use ${link.unknown.length === 1 ? 'it' : 'them'}).`);
+  else ui.banner.hidden = true;
   return loadScenario(link.text, link.knownIc, { cold: true });
+}
+
+// '"a"', '"a", "b"', '"a", "b" and 3 more': names from a link, for a message (shown as text).
+function quoted(names) {
+  const shown = names.slice(0, 2).map((n) => `"${n}"`).join(', ');
+  return names.length > 2 ? `${shown} and ${names.length - 2} more` : shown;
 }
 
 // ---------------------------------------------------------------- panels
@@ -585,6 +634,8 @@ const pool = createPool(WORKERS, (event) => {
 
 editor.setDraft(draftFromScenario({}));
 model.starts = editor.starts();
+showPreset(presetIndex({}, false));
+setEmbed(hasEmbedFlag(location.hash)); // at once, so an iframe never shows the editor
 
 pool.ready.then(
   async (version) => {

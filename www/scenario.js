@@ -2,51 +2,179 @@
 // plain data, and the share link (only what differs from the defaults, compressed).
 // Validation is not here: the worker runs the library's own `validateScenario`.
 
-/** Top-level numeric fields, in the order the editor shows them. */
+/**
+ * Top-level numeric fields, in the order the editor shows them: `symbol` as in the paper,
+ * `meaning` (the editor's label), `detail` (the About panel's sentence), `def` (the default).
+ */
 export const TOP_FIELDS = [
-  { key: 'modes', symbol: 'N', meaning: 'sine modes (Galerkin)', def: 14, step: 1 },
-  { key: 'intervals', symbol: 'K', meaning: 'guidance intervals', def: 100, step: 10 },
-  { key: 'diffusivity', symbol: 'a', meaning: 'diffusivity', def: 0.01, step: 0.001 },
-  { key: 'horizon', symbol: 't_f', meaning: 'horizon (final time)', def: 1, step: 0.1 },
-  { key: 'state_weight', symbol: 'Q', meaning: 'state weight (times I)', def: 1, step: 0.1 },
-  { key: 'terminal_weight', symbol: 'Q_f', meaning: 'terminal state weight (times I)', def: 1, step: 0.1 },
-  { key: 'ic_norm_squared', symbol: 'a_IC^2', meaning: 'squared norm of the unknown z₀', def: 1, step: 1 },
+  {
+    key: 'modes', symbol: 'N', meaning: 'sine modes (Galerkin)', def: 14, step: 1,
+    detail: 'Number of sine modes φₙ(x) = √2 sin(nπx) in the Galerkin model: Z(t) holds their N coefficients, and the Riccati matrix is N × N.',
+  },
+  {
+    key: 'intervals', symbol: 'K', meaning: 'guidance intervals', def: 100, step: 10,
+    detail: 'The guidance p(t) is constant on each of K equal intervals of the horizon (the paper’s basis ψₙ); the optimiser’s unknowns are these K·m values.',
+  },
+  {
+    key: 'diffusivity', symbol: 'a', meaning: 'diffusivity', def: 0.01, step: 0.001,
+    detail: 'Diffusion coefficient: left alone, mode n decays like e^(−a n²π² t).',
+  },
+  {
+    key: 'horizon', symbol: 't_f', meaning: 'horizon (final time)', def: 1, step: 0.1,
+    detail: 'Final time: the costs are integrals from t = 0 to this time.',
+  },
+  {
+    key: 'state_weight', symbol: 'Q', meaning: 'state weight (times I)', def: 1, step: 0.1,
+    detail: 'Running state cost ∫⟨Z, QZ⟩ dt, with Q this number times the identity (the paper’s kernel χ(x, y)).',
+  },
+  {
+    key: 'terminal_weight', symbol: 'Q_f', meaning: 'terminal state weight (times I)', def: 1, step: 0.1,
+    detail: 'Terminal state cost: the same form at the final time, with this number times the identity.',
+  },
+  {
+    key: 'ic_norm_squared', symbol: 'a_IC^2', meaning: 'squared norm of the unknown z₀', def: 1, step: 1,
+    detail: 'Squared norm ‖z₀‖² of the unknown initial condition: AP’s PDE cost is this times the largest eigenvalue of the Riccati matrix at t = 0.',
+  },
 ];
 
-/** Fields of one actuator (its motion ξ' = αξ + βp, footprint and costs). */
+/** Fields of one actuator (its motion ξ' = αξ + βp, footprint and costs), as TOP_FIELDS. */
 export const ACTUATOR_FIELDS = [
-  { key: 'start', symbol: 'ξ_0', meaning: 'start position', def: 0.5, step: 0.01 },
-  { key: 'half_width', symbol: 'w', meaning: 'footprint half width (height 1/2w)', def: 0.005, step: 0.001 },
-  { key: 'gain', symbol: 'b', meaning: 'input gain', def: 1, step: 0.1 },
-  { key: 'control_weight', symbol: 'R', meaning: 'control weight', def: 0.1, step: 0.01 },
-  { key: 'drift', symbol: 'α', meaning: 'drift in ξ′ = αξ + βp', def: 0, step: 0.1 },
-  { key: 'steering', symbol: 'β', meaning: 'steering gain in ξ′ = αξ + βp', def: 1, step: 0.1 },
-  { key: 'guidance_weight', symbol: 'γ', meaning: 'guidance weight, ∫γp² dt', def: 0.1, step: 0.01 },
-  { key: 'position_weight', symbol: 'q', meaning: 'position weight, ∫qξ² dt', def: 0, step: 0.1 },
-  { key: 'terminal_position_weight', symbol: 'q_f', meaning: 'terminal position weight', def: 0, step: 0.1 },
-  { key: 'target', symbol: 'ξ_f', meaning: 'terminal target', def: 0.5, step: 0.01 },
+  {
+    key: 'start', symbol: 'ξ_0', meaning: 'start position', def: 0.5, step: 0.01,
+    detail: 'Where the actuator is at t = 0.',
+  },
+  {
+    key: 'half_width', symbol: 'w', meaning: 'footprint half width (height 1/2w)', def: 0.005, step: 0.001,
+    detail: 'The footprint Kᵢ is 1/(2w) within w of ξᵢ and 0 elsewhere (the paper: w = 1/200, height 100).',
+  },
+  {
+    key: 'gain', symbol: 'b', meaning: 'input gain', def: 1, step: 0.1,
+    detail: 'Input gain bᵢ of the control uᵢ(t) in the PDE.',
+  },
+  {
+    key: 'control_weight', symbol: 'R', meaning: 'control weight', def: 0.1, step: 0.01,
+    detail: 'Weight of uᵢ² in the LQ cost ∫uᵀRu dt (R diagonal): a larger R makes actuating dearer.',
+  },
+  {
+    key: 'drift', symbol: 'α', meaning: 'drift in ξ′ = αξ + βp', def: 0, step: 0.1,
+    detail: 'Drift of the motion ξ′ = αξ + βp (0 in the paper).',
+  },
+  {
+    key: 'steering', symbol: 'β', meaning: 'steering gain in ξ′ = αξ + βp', def: 1, step: 0.1,
+    detail: 'Steering gain: the speed a unit of guidance p gives the actuator.',
+  },
+  {
+    key: 'guidance_weight', symbol: 'γ', meaning: 'guidance weight, ∫γp² dt', def: 0.1, step: 0.01,
+    detail: 'Cost of moving, ∫γp² dt in the mobility cost.',
+  },
+  {
+    key: 'position_weight', symbol: 'q', meaning: 'position weight, ∫qξ² dt', def: 0, step: 0.1,
+    detail: 'Cost of being away from x = 0, ∫qξ² dt in the mobility cost (0 in the paper).',
+  },
+  {
+    key: 'terminal_position_weight', symbol: 'q_f', meaning: 'terminal position weight', def: 0, step: 0.1,
+    detail: 'Cost of ending away from the target: the weight of the squared distance between the final position and the target (0 in the paper).',
+  },
+  {
+    key: 'target', symbol: 'ξ_f', meaning: 'terminal target', def: 0.5, step: 0.01,
+    detail: 'The position the terminal term of the mobility cost pulls the actuator to.',
+  },
+];
+
+/** The two ways of giving a known initial condition (`initial_condition.<key>`, for P1). */
+export const IC_FIELDS = [
+  {
+    key: 'coefficients', symbol: 'Z_0',
+    detail: 'A known z₀ as its N mode coefficients ⟨z₀, φₙ⟩.',
+  },
+  {
+    key: 'samples', symbol: 'z_0',
+    detail: 'A known z₀ as values on a uniform grid of [0, 1], endpoints included (at least 2), projected onto the modes.',
+  },
 ];
 
 export const MAX_ACTUATORS = 8;
 
 const ACTUATOR_DEFAULTS = Object.fromEntries(ACTUATOR_FIELDS.map((f) => [f.key, f.def]));
 
-/** Presets: plain scenario objects (what differs from the paper's example) and the problem. */
+/** The scenario format version this page reads and writes (the library's FORMAT_VERSION). */
+export const FORMAT_VERSION = 1;
+
+// A bump of unit norm centred at x = 0.3: (1 − ((x − 0.3)/0.15)²)², scaled, on x = 0, 0.025, …, 1.
+const BUMP = [
+  0, 0, 0, 0, 0, 0, 0, 0.267, 0.884, 1.611, 2.263, 2.707, 2.864, 2.707, 2.263, 1.611, 0.884, 0.267,
+  ...Array(23).fill(0),
+];
+
+/**
+ * Presets, for teaching: `scenario` is what differs from the paper's example (exactly what
+ * `diffFromDefaults` gives for it, so a loaded preset is recognised), `knownIc` chooses P1,
+ * `caption` says in one line what to look at. Each solves in a few seconds.
+ */
 export const PRESETS = [
-  { name: 'Paper example (a_IC² = 1, ξ₀ = 0.5)', scenario: {}, knownIc: false },
-  { name: 'Paper example, a_IC² = 10', scenario: { ic_norm_squared: 10 }, knownIc: false },
-  { name: 'Start near the wall (ξ₀ = 0.1)', scenario: { actuators: [{ start: 0.1 }] }, knownIc: false },
   {
-    name: 'Two actuators (ξ₀ = 0.3, 0.7)',
-    scenario: { actuators: [{ start: 0.3 }, { start: 0.7 }] },
+    name: 'Paper example (Fig. 2), a_IC² = 1',
+    caption: 'The actuator leaves the middle, where it cannot touch the even modes; the worst-case z₀ is below.',
+    scenario: {},
     knownIc: false,
   },
   {
-    name: 'Known z₀ = √2 sin(πx) (P1)',
-    scenario: { initial_condition: { coefficients: [1, ...Array(13).fill(0)] } },
+    name: 'Paper example (Fig. 2), a_IC² = 10',
+    caption: 'A larger unknown z₀ weighs more against the cost of moving: the actuator travels further than at a_IC² = 1.',
+    scenario: { ic_norm_squared: 10 },
+    knownIc: false,
+  },
+  {
+    name: 'Off-centre start: ξ₀ = 0.1',
+    caption: 'From near the wall the path sweeps across the domain, and J is lower than from the middle (Fig. 1).',
+    scenario: { actuators: [{ start: 0.1 }] },
+    knownIc: false,
+  },
+  {
+    name: 'Two actuators: ξ₀ = 0.25, 0.75',
+    caption: 'Two actuators share the work: both head for the middle, and J is well below one actuator’s.',
+    scenario: { actuators: [{ start: 0.25 }, { start: 0.75 }] },
+    knownIc: false,
+  },
+  {
+    name: 'Three actuators: mixed speeds, costs',
+    caption: 'Actuator 1 moves fast and cheaply (β = 2, γ = 0.05); 3 is slow and dear (β = 0.5, γ = 0.2, R = 0.4): who travels?',
+    scenario: {
+      modes: 10,
+      intervals: 50,
+      actuators: [
+        { start: 0.2, steering: 2, guidance_weight: 0.05 },
+        { control_weight: 0.2 },
+        { start: 0.8, control_weight: 0.4, steering: 0.5, guidance_weight: 0.2 },
+      ],
+    },
+    knownIc: false,
+  },
+  {
+    name: 'Known bump z₀ at x = 0.3 (P1)',
+    caption: 'P1 knows where the heat is: from ξ₀ = 0.7 the actuator heads for the bump. Untick P1 to compare AP.',
+    scenario: { actuators: [{ start: 0.7 }], initial_condition: { samples: BUMP } },
     knownIc: true,
   },
+  {
+    name: 'Stationary versus mobile: ξ₀ = 0.2',
+    caption: 'Moving pays: from ξ₀ = 0.2, J is under half that of the best fixed place, x = 0.5 (see Mobile versus stationary).',
+    scenario: { actuators: [{ start: 0.2 }] },
+    knownIc: false,
+  },
 ];
+
+// JSON with every object's keys sorted, so that equal scenarios compare equal as text.
+const canonical = (value) =>
+  JSON.stringify(value, (_, v) =>
+    v && typeof v === 'object' && !Array.isArray(v) ? Object.fromEntries(Object.entries(v).sort(([a], [b]) => (a < b ? -1 : 1))) : v,
+  );
+
+/** The index of the preset a scenario diff and problem are, or -1. */
+export function presetIndex(diff, knownIc) {
+  const key = canonical(diff);
+  return PRESETS.findIndex((p) => p.knownIc === knownIc && canonical(p.scenario) === key);
+}
 
 /**
  * The scenario object for the editor's text values. An empty text leaves the field out (its
@@ -121,7 +249,10 @@ export function diffFromDefaults(s) {
 
 // ---------------------------------------------------------------- share link
 // #z=<base64url(deflate-raw(JSON))> (or #j=<base64url(JSON)> where CompressionStream is
-// missing), then &p1 when the known-initial-condition problem is chosen.
+// missing), then the flags &p1 (the known-initial-condition problem) and &embed (the embed
+// view). The JSON is {"version": FORMAT_VERSION, …what differs from the defaults}; the paper's
+// example is the page's plain address. Deflate rather than lz-string: the browser's own
+// CompressionStream, no dependency, and its output can be read a chunk at a time under a cap.
 
 const b64url = (bytes) => {
   let bin = '';
@@ -198,7 +329,7 @@ export function oversize(text) {
 export async function encodeLink(diff, knownIc) {
   const parts = [];
   if (Object.keys(diff).length > 0) {
-    const json = new TextEncoder().encode(JSON.stringify(diff));
+    const json = new TextEncoder().encode(JSON.stringify({ version: FORMAT_VERSION, ...diff }));
     parts.push(
       typeof CompressionStream === 'function'
         ? `z=${b64url(await pipe(json, new CompressionStream('deflate-raw')))}`
@@ -209,28 +340,85 @@ export async function encodeLink(diff, knownIc) {
   return parts.join('&');
 }
 
+/** The embed view's hash for a hash from `encodeLink`. */
+export const withEmbed = (hash) => (hash ? `${hash}&embed` : 'embed');
+
+// The parts of a hash: the scenario parts (z= or j=), the flags, and the names of the parts
+// this page does not know (decoded for display where they are percent-encoded).
+function parseHash(raw) {
+  const out = { payloads: [], knownIc: false, embed: false, unknown: [] };
+  for (const part of raw.split('&')) {
+    const eq = part.indexOf('=');
+    const name = eq < 0 ? part : part.slice(0, eq);
+    if (name === 'z' || name === 'j') out.payloads.push({ name, data: eq < 0 ? '' : part.slice(eq + 1) });
+    else if (part === 'p1') out.knownIc = true;
+    else if (part === 'embed') out.embed = true;
+    else if (part !== '') out.unknown.push(readable(part));
+  }
+  return out;
+}
+
+function readable(part) {
+  let text = part;
+  try {
+    text = decodeURIComponent(part);
+  } catch {
+    // Not valid percent-encoding: shown as it is.
+  }
+  return text.length > 40 ? `${text.slice(0, 40)}…` : text;
+}
+
+/** Whether a hash asks for the embed view (also for a link whose scenario is refused). */
+export const hasEmbedFlag = (hash) => hash.length <= MAX_LINK_CHARS + 1 && parseHash(hash.replace(/^#/, '')).embed;
+
+// A link made by a newer release would be read with this release's meaning of its fields, so
+// it is refused by its version before any field is read. A text that is not JSON is left to
+// the library's validation, which says where it breaks.
+function checkVersion(text) {
+  let value;
+  try {
+    value = JSON.parse(text);
+  } catch {
+    return;
+  }
+  if (value === null || typeof value !== 'object' || Array.isArray(value) || !Object.hasOwn(value, 'version')) return;
+  const v = value.version;
+  if (v === FORMAT_VERSION) return;
+  if (Number.isInteger(v) && v > FORMAT_VERSION) {
+    throw new LinkError(`it was made by a newer version of the explorer (scenario format version ${v}; this page reads version ${FORMAT_VERSION})`);
+  }
+  const what =
+    typeof v === 'string' ? `the string ${JSON.stringify(readable(v))}` : typeof v === 'number' ? String(v) : v === null ? 'null' : Array.isArray(v) ? 'a list' : typeof v === 'object' ? 'an object' : String(v);
+  throw new LinkError(`its scenario format version is ${what}, which is not a version of the format (this page reads version ${FORMAT_VERSION})`);
+}
+
 /**
- * The scenario JSON text and problem in a URL hash, or null when it holds none. Throws a
- * LinkError, before any decoding work, for a hash over MAX_LINK_CHARS, and while inflating
- * as soon as the scenario passes MAX_SCENARIO_BYTES.
+ * What a URL hash holds: `{text, knownIc, embed, unknown}`, `text` the scenario JSON (null
+ * when the hash has no scenario part; '{}' for P1 on the defaults), `unknown` the names of the
+ * parts the page ignores; null for an empty hash. Throws a LinkError, before any decoding
+ * work, for a hash over MAX_LINK_CHARS, while inflating as soon as the scenario passes
+ * MAX_SCENARIO_BYTES, and for a version other than FORMAT_VERSION.
  */
 export async function decodeLink(hash) {
   const raw = hash.replace(/^#/, '');
   if (raw.length > MAX_LINK_CHARS) {
     throw new LinkError(`it is too long (${KiB(raw.length)} of link data; the limit is ${KiB(MAX_LINK_CHARS)})`);
   }
-  const params = new URLSearchParams(raw);
-  const knownIc = params.has('p1');
-  let text = '{}';
-  if (params.has('z')) {
+  if (raw === '') return null;
+  const { payloads, knownIc, embed, unknown } = parseHash(raw);
+  if (payloads.length > 1) {
+    throw new LinkError(`it has ${payloads.length} scenario parts (${payloads.map((p) => `${p.name}=`).join(', ')}); a link holds one`);
+  }
+  let text = payloads.length === 0 && knownIc ? '{}' : null;
+  const [payload] = payloads;
+  if (payload?.name === 'z') {
     if (typeof DecompressionStream !== 'function') throw new LinkError('this browser cannot decompress it');
-    text = utf8(await inflateCapped(unb64url(params.get('z')), MAX_SCENARIO_BYTES));
-  } else if (params.has('j')) {
-    const bytes = unb64url(params.get('j'));
+    text = utf8(await inflateCapped(unb64url(payload.data), MAX_SCENARIO_BYTES));
+  } else if (payload?.name === 'j') {
+    const bytes = unb64url(payload.data);
     if (bytes.byteLength > MAX_SCENARIO_BYTES) throw new LinkError(`its scenario is larger than ${KiB(MAX_SCENARIO_BYTES)}`);
     text = utf8(bytes);
-  } else if (!knownIc) {
-    return null;
   }
-  return { text, knownIc };
+  if (text !== null) checkVersion(text);
+  return { text, knownIc, embed, unknown };
 }

@@ -1,0 +1,79 @@
+// The About panel (a dialog in index.html, whose equations are MathML there): its parameter
+// table is built from the scenario field list and its shortcut table from the shortcut list,
+// so neither can drift from what the page does.
+
+import { ACTUATOR_FIELDS, IC_FIELDS, TOP_FIELDS } from './scenario.js';
+import { CANVAS_KEYS, SHORTCUTS } from './shortcuts.js';
+
+const MATHML = 'http://www.w3.org/1998/Math/MathML';
+
+function mathNode(tag, ...children) {
+  const node = document.createElementNS(MATHML, tag);
+  node.append(...children);
+  return node;
+}
+
+// A token: numbers as <mn>, the rest as <mi> (one letter italic, longer names upright).
+const token = (text) => mathNode(/^[0-9.]+$/.test(text) ? 'mn' : 'mi', text);
+
+// "a_IC^2" -> <math><msubsup><mi>a</mi><mi>IC</mi><mn>2</mn></msubsup></math>, from nodes.
+function symbolMath(spec) {
+  const [, base, lower, upper] = /^([^_^]+)(?:_([^^]+))?(?:\^(.+))?$/.exec(spec);
+  let node = token(base);
+  if (lower && upper) node = mathNode('msubsup', node, token(lower), token(upper));
+  else if (lower) node = mathNode('msub', node, token(lower));
+  else if (upper) node = mathNode('msup', node, token(upper));
+  return mathNode('math', node);
+}
+
+function row(...cells) {
+  const tr = document.createElement('tr');
+  for (const [i, content] of cells.entries()) {
+    const cell = document.createElement(i === 0 ? 'th' : 'td');
+    if (i === 0) cell.scope = 'row';
+    cell.append(content);
+    tr.append(cell);
+  }
+  return tr;
+}
+
+function code(text) {
+  const node = document.createElement('code');
+  node.textContent = text;
+  return node;
+}
+
+function keys(names) {
+  const span = document.createElement('span');
+  names.forEach((name, i) => {
+    const kbd = document.createElement('kbd');
+    kbd.textContent = name;
+    span.append(...(i > 0 ? [' or ', kbd] : [kbd]));
+  });
+  return span;
+}
+
+/** Fills the About dialog's tables. */
+export function fillAbout(dialog) {
+  dialog.querySelector('#about-parameters tbody').replaceChildren(
+    ...TOP_FIELDS.map((f) => row(symbolMath(f.symbol), code(f.key), f.detail, String(f.def))),
+    ...ACTUATOR_FIELDS.map((f) => row(symbolMath(f.symbol), code(`actuators[i].${f.key}`), f.detail, String(f.def))),
+    ...IC_FIELDS.map((f) => row(symbolMath(f.symbol), code(`initial_condition.${f.key}`), f.detail, 'not given')),
+  );
+  dialog.querySelector('#about-shortcuts tbody').replaceChildren(
+    ...SHORTCUTS.map((s) => row(keys(s.names), s.does)),
+    ...CANVAS_KEYS.map((s) => row(keys(s.names), `on the map or trajectory view (Tab to it): ${s.does}`)),
+  );
+}
+
+/** Opens the About dialog, scrolled to the element with id `at` when given. */
+export function openAbout(dialog, at) {
+  if (!dialog.open) dialog.showModal();
+  const target = at ? dialog.querySelector(`#${at}`) : null;
+  if (target) {
+    target.scrollIntoView({ block: 'start' });
+    target.focus({ preventScroll: true });
+  } else {
+    dialog.scrollTop = 0;
+  }
+}
