@@ -2,43 +2,21 @@
 // message that says what was wrong (shown as text: markup in the input appears literally and
 // creates no element), nothing runs (`window.__pwned` stays undefined), and the page goes on
 // with the paper example (on opening) or the scenario it had (a link pasted into the open
-// page). Also: the Content-Security-Policy is sent and enforced.
+// page). A link whose scenario is good but which has parts the page does not know is loaded,
+// with a message naming them. Also: the Content-Security-Policy is sent and enforced.
 //
-//   node --test tests/e2e/        (needs www/pkg from scripts/build.sh)
+//   node --test tests/e2e/security.test.mjs     (needs www/pkg from scripts/build.sh)
 //
 // Console policy: any console error or warning, in the page or a worker, fails a test, except
 // in the CSP test, where exactly the violation reports the test provokes are expected.
 
-import { after, before, test } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { existsSync } from 'node:fs';
 import { deflateRawSync } from 'node:zlib';
-import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
-import { startServer } from '../../scripts/serve.mjs';
+import { openPage, solved, total, useBrowser, waitForState } from './harness.mjs';
 
-const ROOT = fileURLToPath(new URL('../../', import.meta.url));
-const SOLVE_TIMEOUT = 180_000;
-
-let server;
-let url;
-let browser;
+const { url } = useBrowser();
 let defaultCost = null;
-
-before(async () => {
-  assert.ok(existsSync(`${ROOT}www/pkg/diffusion_guidance_bg.wasm`), 'www/pkg is missing: run `bash scripts/build.sh` first');
-  ({ server, url } = await startServer({ port: 0 }));
-  browser = await chromium.launch({
-    executablePath: '/usr/bin/chromium',
-    headless: true,
-    args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--no-first-run', '--disable-sync'],
-  });
-});
-
-after(async () => {
-  await browser?.close();
-  await new Promise((resolve) => (server ? server.close(resolve) : resolve()));
-});
 
 // ---------------------------------------------------------------- links
 
@@ -55,39 +33,85 @@ const ACTUATOR = [
 ];
 
 const valid = zLink('{"modes":10}');
+// A longer link (a P1 scenario with 41 samples), to cut at several places.
+const long = zLink(JSON.stringify({ version: 1, actuators: [{ start: 0.7 }], initial_condition: { samples: Array.from({ length: 41 }, (_, i) => Math.round(Math.sin(i) * 1000) / 1000) } }));
 const bombJson = `{"modes":10${' '.repeat(16 << 20)}}`; // 16 MiB inflated
 const bomb = zLink(bombJson);
+const version = (v) => zLink(`{"version":${v},"modes":10}`);
+const NOT_A_VERSION = 'which is not a version of the format (this page reads version 1)';
 
 // Opened as the page's first address. `expect`: what the banner must contain (literally).
 const OPENING = [
+  // Cut off or altered on the way.
   { name: 'truncated z= payload', hash: valid.slice(0, 3 + 8), expect: 'The link was not loaded: its data is not valid compressed data' },
+  { name: 'a z= payload cut in half', hash: long.slice(0, Math.floor(long.length / 2)), expect: 'its data is not valid compressed data (the link may have been cut off or altered)' },
+  { name: 'a z= payload missing its last character', hash: long.slice(0, -1), expect: 'its data is not valid compressed data' },
+  { name: 'a z= payload missing its last two characters', hash: long.slice(0, -2), expect: 'its data is not valid base64url (the link may have been cut off or altered)' },
+  { name: 'an empty z= payload', hash: '#z=', expect: 'its data is not valid compressed data' },
   { name: 'garbled base64', hash: '#z=@@@!!~~', expect: 'its data is not valid base64url' },
+  { name: 'percent-encoded markup as the payload', hash: '#z=%3Cscript%3Ewindow.__pwned%3D1%3C%2Fscript%3E', expect: 'its data is not valid base64url' },
   { name: 'a javascript: URL as the payload', hash: '#z=javascript:window.__pwned=1', expect: 'its data is not valid base64url' },
   { name: 'valid base64 that is not deflate data', hash: `#z=${b64url(Buffer.from('not deflate at all, just text'))}`, expect: 'its data is not valid compressed data' },
   { name: 'j= that is not UTF-8', hash: `#j=${b64url(Buffer.from([0x7b, 0xff, 0xfe, 0x7d]))}`, expect: 'its scenario is not UTF-8 text' },
-  { name: 'a hash without a scenario', hash: `#${encodeURIComponent(IMG)}`, expect: 'The link holds no scenario' },
-  { name: 'version 2', hash: zLink('{"version":2}'), expect: 'version: got 2 (this is format version 1' },
+  { name: 'a z= that inflates to markup, not JSON', hash: zLink('<b>not json</b>'), expect: 'scenario is not valid JSON: expected value at line 1 column 1' },
+  { name: 'a z= that inflates to cut-off JSON', hash: zLink('{"modes":'), expect: 'scenario is not valid JSON: EOF while parsing a value' },
+  { name: 'j= holding a JavaScript object, not JSON', hash: jLink('{modes: 10}'), expect: 'scenario is not valid JSON: key must be a string' },
+  { name: 'two z= parts', hash: `${valid}&${valid.slice(1)}`, expect: 'it has 2 scenario parts (z=, z=); a link holds one' },
+  { name: 'a z= and a j= part', hash: `${valid}&j=e30`, expect: 'it has 2 scenario parts (z=, j=)' },
+  // No scenario at all.
+  { name: 'a hash without a scenario', hash: `#${encodeURIComponent(IMG)}`, expect: `The link holds no scenario (it has no z= or j= part; this page does not know this part of it: "${IMG}")` },
+  { name: 'only unknown flags', hash: '#foo&bar=1&baz', expect: 'this page does not know these parts of it: "foo", "bar=1" and 1 more' },
+  // Another format version.
+  { name: 'version 2', hash: zLink('{"version":2}'), expect: 'The link was not loaded: it was made by a newer version of the explorer (scenario format version 2; this page reads version 1)' },
+  { name: 'version 99 with fields this page does not know', hash: zLink('{"version":99,"colour":"red"}'), expect: 'made by a newer version of the explorer (scenario format version 99;' },
+  { name: 'version as a string', hash: version('"2"'), expect: `its scenario format version is the string "2", ${NOT_A_VERSION}` },
+  { name: 'version holding markup', hash: zLink(JSON.stringify({ version: IMG })), expect: `its scenario format version is the string "${IMG}", ${NOT_A_VERSION}` },
+  { name: 'version 0', hash: version('0'), expect: `its scenario format version is 0, ${NOT_A_VERSION}` },
+  { name: 'version -1', hash: version('-1'), expect: `its scenario format version is -1, ${NOT_A_VERSION}` },
+  { name: 'version 1.5', hash: version('1.5'), expect: `its scenario format version is 1.5, ${NOT_A_VERSION}` },
+  { name: 'version 1e999', hash: version('1e999'), expect: `its scenario format version is Infinity, ${NOT_A_VERSION}` },
+  { name: 'version null', hash: version('null'), expect: `its scenario format version is null, ${NOT_A_VERSION}` },
+  // Numbers the library refuses.
   { name: 'a number out of range (1e999)', hash: zLink('{"modes":1e999}'), expect: 'number out of range' },
   { name: '"NaN" as a number', hash: zLink('{"horizon":"NaN"}'), expect: 'horizon: got the string "NaN"' },
   { name: '"Infinity" as a number', hash: jLink('{"diffusivity":"Infinity"}'), expect: 'diffusivity: got the string "Infinity"' },
   { name: '-1e999 in an actuator', hash: zLink('{"actuators":[{"start":-1e999}]}'), expect: 'number out of range' },
+  { name: 'a huge mode count (1e300)', hash: zLink('{"modes":1e300}'), expect: 'modes: got 1e300; allowed: a whole number in [1, 64]' },
+  { name: 'a huge diffusivity (1e308)', hash: zLink('{"diffusivity":1e308}'), expect: 'diffusivity: got 1e308; allowed: a number in (0, 1]' },
+  { name: 'a negative diffusivity', hash: zLink('{"diffusivity":-0.01}'), expect: 'diffusivity: got -0.01; allowed: a number in (0, 1]' },
+  { name: 'a negative interval count', hash: zLink('{"intervals":-5}'), expect: 'intervals: got -5; allowed: a whole number in [1, 1000]' },
+  { name: 'a zero footprint', hash: zLink('{"actuators":[{"half_width":0}]}'), expect: 'actuators[0].half_width: got 0; allowed: a number in [0.0001, 0.5]' },
+  { name: 'more work than the sweep may do', hash: zLink('{"modes":64,"intervals":1000}'), expect: 'allowed: modes² × RK4 steps ≤' },
+  // Too much of something.
   { name: 'a huge sample array', hash: zLink(JSON.stringify({ initial_condition: { samples: Array(200_000).fill(0) } })), expect: 'initial_condition.samples: got 200000 values' },
   { name: 'a huge actuator list', hash: zLink(JSON.stringify({ actuators: Array(5000).fill({}) })), expect: 'actuators: got 5000 actuators' },
+  { name: 'nine actuators', hash: zLink(JSON.stringify({ actuators: Array(9).fill({}) })), expect: 'actuators: got 9 actuators; allowed: a list of 1 to 8 actuator objects' },
   { name: 'a payload over the 64 KiB cap', hash: `#j=${'A'.repeat(70_000)}`, expect: 'it is too long (69 KiB of link data; the limit is 64 KiB)' },
   { name: `a decompression bomb (${bomb.length} characters, 16 MiB inflated)`, hash: bomb, expect: 'its scenario is larger than 1024 KiB once decompressed' },
+  { name: 'a 40 000-character field name', hash: jLink(`{"${'x'.repeat(40_000)}":1}`), expect: `${'x'.repeat(40)}: unknown field` },
+  { name: 'deeply nested JSON', hash: jLink(`{"actuators":${'['.repeat(5000)}${']'.repeat(5000)}}`), expect: 'recursion limit exceeded' },
+  // Markup and script where the format has names and values.
   { name: 'an unknown field named with an img tag', hash: zLink(`{"${IMG}":1}`), expect: `${IMG}: unknown field` },
   { name: 'an unknown field named with a script tag', hash: zLink(`{"${SCRIPT.replaceAll('/', '\\/')}":1}`), expect: `${SCRIPT}: unknown field` },
   { name: 'an unknown actuator field with markup', hash: zLink(JSON.stringify({ actuators: [{ [IMG]: 1 }] })), expect: `actuators[0].${IMG}: unknown field` },
-  { name: 'deeply nested JSON', hash: jLink(`{"actuators":${'['.repeat(5000)}${']'.repeat(5000)}}`), expect: 'recursion limit exceeded' },
   { name: 'a javascript: URL as a value', hash: zLink('{"actuators":[{"start":"javascript:window.__pwned=1"}]}'), expect: 'actuators[0].start: got the string "javascript:window.__pwned=1"' },
   { name: 'a scenario that is a string of markup', hash: zLink(JSON.stringify(IMG)), expect: `scenario: got the string "${IMG}"` },
+  { name: 'a scenario that is null', hash: zLink('null'), expect: 'scenario: got null; allowed: a JSON object' },
+  { name: 'a scenario that is a list', hash: zLink('[1,2]'), expect: 'scenario: got a list of 2 values; allowed: a JSON object' },
+];
+
+// A good scenario with parts the page does not know: loaded, and the parts are named.
+const IGNORED = [
+  { name: 'an unknown flag', hash: `${zLink('{"version":1,"modes":10}')}&view=map`, expect: 'this page does not know this part of it: "view=map" (ignored; a newer release may use it)' },
+  { name: 'a part named with markup', hash: `${zLink('{"version":1,"modes":10}')}&${encodeURIComponent(IMG)}`, expect: `this page does not know this part of it: "${IMG}"` },
+  { name: 'a misspelt flag and a flag with a value', hash: `${zLink('{"version":1,"modes":10}')}&p2&embed=yes`, expect: 'these parts of it: "p2", "embed=yes" (ignored; a newer release may use them)' },
 ];
 
 // Pasted into the address bar of the open page (a hashchange): markup in every field.
 const PASTED = [
   ...TOP.map((k) => ({ name: k, json: { [k]: IMG }, expect: `${k}: got the string "${IMG}"` })),
   ...ACTUATOR.map((k) => ({ name: `actuators[0].${k}`, json: { actuators: [{ [k]: SCRIPT }] }, expect: `actuators[0].${k}: got the string "${SCRIPT}"` })),
-  { name: 'version', json: { version: IMG }, expect: `version: got the string "${IMG}"` },
+  { name: 'version', json: { version: IMG }, expect: `its scenario format version is the string "${IMG}"` },
   { name: 'actuators', json: { actuators: IMG }, expect: `actuators: got the string "${IMG}"` },
   { name: 'actuators[0]', json: { actuators: [IMG] }, expect: `actuators[0]: got the string "${IMG}"` },
   { name: 'initial_condition', json: { initial_condition: IMG }, expect: `initial_condition: got the string "${IMG}"` },
@@ -100,35 +124,7 @@ const PASTED = [
 
 // ---------------------------------------------------------------- helpers
 
-// Opens the page and records every console error and warning, uncaught exception, failed
-// request and HTTP error, in the page and in its workers.
-async function openPage(hash = '') {
-  const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
-  const page = await context.newPage();
-  const problems = [];
-  const consoleMessages = [];
-  const watch = (where) => (msg) => {
-    if (msg.type() === 'error' || msg.type() === 'warning') consoleMessages.push(`console ${msg.type()} (${where}): ${msg.text()}`);
-  };
-  page.on('console', watch('page'));
-  page.on('worker', (worker) => worker.on('console', watch('worker')));
-  page.on('pageerror', (err) => problems.push(`page error: ${err.message}`));
-  page.on('requestfailed', (req) => problems.push(`request failed: ${req.url()} ${req.failure()?.errorText}`));
-  page.on('response', (res) => {
-    if (res.status() >= 400) problems.push(`HTTP ${res.status()}: ${res.url()}`);
-  });
-  const response = await page.goto(url + hash);
-  return { page, context, problems, consoleMessages, response };
-}
-
-async function waitForDone(page) {
-  await page.waitForFunction(() => /^Solver ready/.test(document.getElementById('status').textContent), null, { timeout: 60_000 });
-  await page.waitForFunction(() => !['loading', 'ready', 'solving'].includes(document.body.dataset.state), null, { timeout: SOLVE_TIMEOUT });
-  const ended = await page.locator('body').getAttribute('data-state');
-  assert.equal(ended, 'done', `the page ended in ${ended}: ${await page.textContent('#progress')}`);
-}
-
-const total = async (page) => Number(await page.getAttribute('#cost-total', 'data-value'));
+const open = (hash = '') => openPage({ path: hash, warnings: true });
 
 // Nothing the input carried became markup or ran.
 async function assertInert(page, label) {
@@ -152,9 +148,10 @@ async function bannerText(page) {
 // ---------------------------------------------------------------- tests
 
 test('the page response carries the CSP header and the CSP is enforced on injected inline script', async () => {
-  const { page, context, problems, consoleMessages, response } = await openPage();
+  const response = await fetch(url());
+  const { page, context, problems } = await open();
   try {
-    const csp = response.headers()['content-security-policy'];
+    const csp = response.headers.get('content-security-policy');
     assert.ok(csp, 'no Content-Security-Policy header');
     const directives = Object.fromEntries(csp.split(';').map((d) => d.trim().split(/\s+/)).map(([k, ...v]) => [k, v]));
     assert.deepEqual(directives['script-src'], ["'self'", "'wasm-unsafe-eval'"]);
@@ -167,7 +164,7 @@ test('the page response carries the CSP header and the CSP is enforced on inject
     // The meta element holds the same policy less frame-ancestors (ignored in a meta element).
     const meta = await page.getAttribute('meta[http-equiv="Content-Security-Policy"]', 'content');
     assert.equal(meta, csp.split(';').map((d) => d.trim()).filter((d) => !d.startsWith('frame-ancestors')).join('; '));
-    await waitForDone(page);
+    await solved(page);
 
     // The test itself injects inline script, an inline handler and a javascript: URL.
     await page.evaluate(() => {
@@ -187,9 +184,10 @@ test('the page response carries the CSP header and the CSP is enforced on inject
     assert.equal(await page.evaluate(() => typeof window.__pwned), 'undefined', 'injected script ran');
     // (eval cannot be checked from here: code run through the DevTools protocol, as
     // page.evaluate is, is exempt from the page's CSP.)
-    assert.deepEqual(problems, []);
     // Exactly the violations provoked here, reported by Chromium as console errors.
-    assert.ok(consoleMessages.length >= 1, `expected the CSP violations in the console: ${consoleMessages.join('\n')}`);
+    const consoleMessages = problems.filter((m) => m.startsWith('console '));
+    assert.deepEqual(problems.filter((m) => !m.startsWith('console ')), []);
+    assert.ok(consoleMessages.length >= 1, `expected the CSP violations in the console: ${problems.join('\n')}`);
     for (const m of consoleMessages) assert.match(m, /Content Security Policy/, `an unexpected console message: ${m}`);
   } finally {
     await context.close();
@@ -197,13 +195,13 @@ test('the page response carries the CSP header and the CSP is enforced on inject
 });
 
 test('the paper example for reference', async () => {
-  const { page, context, problems, consoleMessages } = await openPage();
+  const { page, context, problems } = await open();
   try {
-    await waitForDone(page);
+    await solved(page);
     defaultCost = await total(page);
     assert.ok(Number.isFinite(defaultCost));
     assert.equal(await page.locator('#banner').isVisible(), false);
-    assert.deepEqual([...problems, ...consoleMessages], []);
+    assert.deepEqual(problems, []);
   } finally {
     await context.close();
   }
@@ -212,27 +210,60 @@ test('the paper example for reference', async () => {
 for (const c of OPENING) {
   test(`a link with ${c.name} is refused with a message, and the page shows the paper example`, async () => {
     assert.ok(defaultCost !== null, 'the reference test did not run');
-    const { page, context, problems, consoleMessages } = await openPage(c.hash);
+    const { page, context, problems } = await open(c.hash);
     try {
-      await waitForDone(page);
+      await solved(page);
       const text = await bannerText(page);
       assert.ok(text.includes(c.expect), `the banner says:\n${text}\nexpected it to contain:\n${c.expect}`);
+      assert.ok(text.endsWith('Showing the paper example.'), text);
       assert.ok(text.length < 2000, `the banner is ${text.length} characters long`);
       await assertInert(page, c.name);
       assert.equal(await total(page), defaultCost, 'the paper example is not what is shown');
       assert.equal(await page.evaluate(() => location.hash), '', 'the refused link is still in the address bar');
-      assert.deepEqual([...problems, ...consoleMessages], []);
+      assert.deepEqual(problems, []);
     } finally {
       await context.close();
     }
   });
 }
 
+for (const c of IGNORED) {
+  test(`a good link with ${c.name} is loaded, and the message names what was ignored`, async () => {
+    const { page, context, problems } = await open(c.hash);
+    try {
+      await solved(page);
+      const text = await bannerText(page);
+      assert.ok(text.startsWith("The link's scenario is loaded, but") && text.includes(c.expect), `the banner says:\n${text}\nexpected it to contain:\n${c.expect}`);
+      await assertInert(page, c.name);
+      assert.equal(await page.inputValue('#f-modes'), '10');
+      // The address bar holds the shown scenario's own link, without the ignored parts.
+      assert.match(await page.evaluate(() => location.hash), /^#z=[\w-]+$/);
+      assert.deepEqual(problems, []);
+    } finally {
+      await context.close();
+    }
+  });
+}
+
+test('a refused link with the embed flag keeps the embed view and says why', async () => {
+  const { page, context, problems } = await open(`${version(2)}&embed`);
+  try {
+    await solved(page);
+    assert.match(await bannerText(page), /made by a newer version of the explorer/);
+    assert.equal(await page.locator('#editor').isVisible(), false);
+    assert.equal(await page.evaluate(() => location.hash), '#embed');
+    assert.equal(await total(page), defaultCost);
+    assert.deepEqual(problems, []);
+  } finally {
+    await context.close();
+  }
+});
+
 test('links with markup in every field, pasted into the open page, are refused and the previous scenario stays', async () => {
   const start = zLink('{"intervals":40,"actuators":[{"start":0.3}]}');
-  const { page, context, problems, consoleMessages } = await openPage(start);
+  const { page, context, problems } = await open(start);
   try {
-    await waitForDone(page);
+    await solved(page);
     const hash = await page.evaluate(() => location.hash);
     const cost = await total(page);
     assert.equal(await page.inputValue('#f-intervals'), '40');
@@ -263,18 +294,18 @@ test('links with markup in every field, pasted into the open page, are refused a
       location.hash = h;
     }, zLink('{"intervals":40,"actuators":[{"start":0.7}]}'));
     await page.waitForFunction(() => document.getElementById('f-actuators-0-start')?.value === '0.7', null, { timeout: 30_000 });
-    await waitForDone(page);
+    await waitForState(page, 'done');
     assert.equal(await page.locator('#banner').isVisible(), false);
-    assert.deepEqual([...problems, ...consoleMessages], []);
+    assert.deepEqual(problems, []);
   } finally {
     await context.close();
   }
 });
 
 test('pasted scenario JSON: markup shows as text, and over 1 MiB is refused before it is parsed', async () => {
-  const { page, context, problems, consoleMessages } = await openPage();
+  const { page, context, problems } = await open();
   try {
-    await waitForDone(page);
+    await solved(page);
     const cost = await total(page);
     await page.click('#json-details summary');
     for (const [json, expect] of [
@@ -295,7 +326,7 @@ test('pasted scenario JSON: markup shows as text, and over 1 MiB is refused befo
       assert.equal(await page.locator('body').getAttribute('data-state'), 'done');
       assert.equal(await total(page), cost);
     }
-    assert.deepEqual([...problems, ...consoleMessages], []);
+    assert.deepEqual(problems, []);
   } finally {
     await context.close();
   }
