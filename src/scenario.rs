@@ -421,7 +421,8 @@ impl Scenario {
         let d = Scenario::default();
         let version = match obj.get("version") {
             None => FORMAT_VERSION,
-            Some(v) if v.as_u64() == Some(FORMAT_VERSION as u64) => FORMAT_VERSION,
+            // 1.0 is 1, as for every whole-number field (a JavaScript writer may not tell them apart).
+            Some(v) if v.as_f64() == Some(f64::from(FORMAT_VERSION)) => FORMAT_VERSION,
             Some(v) => {
                 return Err(Error::invalid(
                     "version",
@@ -665,6 +666,11 @@ mod tests {
     }
 
     #[test]
+    fn version_one_may_be_written_as_a_float() {
+        assert_eq!(Scenario::from_json(r#"{"version": 1.0}"#).unwrap(), Scenario::default());
+    }
+
+    #[test]
     fn written_scenario_reads_back_identically() {
         let mut s = Scenario::default();
         s.actuators.push(Actuator {
@@ -724,6 +730,10 @@ mod tests {
             (
                 r#"{"version": 2}"#,
                 "version: got 2 (this is format version 1",
+            ),
+            (
+                r#"{"version": 1.5}"#,
+                "version: got 1.5 (this is format version 1",
             ),
             (
                 r#"{"colour": 1}"#,
