@@ -116,6 +116,17 @@ export function tickLabel(v) {
   return String(Number(v.toPrecision(4)));
 }
 
+/** A muted line of text in the middle of `rect`: what an empty chart is waiting for. */
+export function message(ctx, rect, theme, text) {
+  ctx.save();
+  ctx.fillStyle = theme.muted;
+  ctx.font = `13px ${theme.font}`;
+  ctx.textAlign = 'center';
+  ctx.textBaseline = 'middle';
+  ctx.fillText(text, rect.x + rect.w / 2, rect.y + rect.h / 2);
+  ctx.restore();
+}
+
 /** A nice range [lo, hi] around data values (padded, and including 0 when asked). */
 export function extent(values, { zero = false, pad = 0.05, symmetric = false } = {}) {
   let lo = Infinity;

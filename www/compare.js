@@ -10,7 +10,7 @@
 // solve: a solve starting cancels it, and it is redone for the result shown once the solve
 // has ended, so a newer result always replaces a stale comparison.
 
-import { ACTUATOR_COLOURS, SERIES_COLOURS, axes, createCanvasView, extent, legend, polyline, scale, ticks, zeroLine } from './chart.js';
+import { ACTUATOR_COLOURS, SERIES_COLOURS, axes, createCanvasView, extent, legend, message, polyline, scale, ticks, zeroLine } from './chart.js';
 import { duration, sig } from './format.js';
 
 // A drag lands a warm result every ~200 ms, and typing re-solves 150 ms after the last key:
@@ -60,7 +60,7 @@ function put(el, text, value) {
 /**
  * A panel's work for one input at a time. `run(key, work)` starts `work(job)` unless work for
  * `key` is running or finished, cancelling any other; `stop()` cancels unfinished work (the
- * next `run` with its key redoes it) and says whether there was any. `job.task(message,
+ * next `run` with its key redoes it) and says whether there was any. `job.task(request,
  * progress)` is pool.task's promise, cancelled with the job; after each await, `job.live()`
  * says whether the job still counts.
  */
@@ -77,8 +77,8 @@ function createJobs(app, onError) {
     stop();
     const j = { key, stopped: false, finished: false, tasks: new Set() };
     j.live = () => job === j && !j.stopped;
-    j.task = (message, progress) => {
-      const t = app.pool.task(message, progress);
+    j.task = (request, progress) => {
+      const t = app.pool.task(request, progress);
       j.tasks.add(t);
       return t.promise.finally(() => j.tasks.delete(t));
     };
@@ -111,7 +111,7 @@ function strokeSeries(ctx, dashed, colour, xs, ys, x, y) {
  * ‖Z(t)‖ above ξ(t) for closed loops drawn one solid and one dashed (the paper's Fig. 2).
  * `get()` returns {horizon, m, series: [{label, dashed, sim, trajectory}]} or null.
  */
-function createPairView(canvas, get) {
+function createPairView(canvas, get, empty) {
   return createCanvasView(canvas, (ctx, w, h, theme) => {
     const data = get();
     const series = data?.series ?? [];
@@ -134,7 +134,10 @@ function createPairView(canvas, get) {
     axes(ctx, upper, theme, { x, y: yn, xTicks: tTicks, yTicks: ticks(0, nMax, 3), yLabel: '‖Z(t)‖', xTickLabels: false });
     axes(ctx, lower, theme, { x, y, xTicks: tTicks, yTicks: ticks(0, 1, 4), xLabel: 'time t', yLabel: 'position ξ' });
     key.draw(left, 8);
-    if (!series.length) return null;
+    if (!series.length) {
+      message(ctx, upper, theme, empty);
+      return null;
+    }
     ctx.save();
     ctx.lineJoin = 'round';
     for (const s of series) strokeSeries(ctx, s.dashed, theme.ink, s.sim.times, s.sim.norms, x, yn);
@@ -213,6 +216,7 @@ function knownVersusUnknown(app) {
         { label: 'P1: z₀ known', dashed: true, sim: shown.sim, trajectory: shown.p1.best.trajectory },
       ],
     },
+    'Both closed loops appear after the first AP solve.',
   );
   const jobs = createJobs(app, (e) => setStatus(section, ui.status, `P1 at the worst case failed: ${e.message}`, 'error'));
 
@@ -378,6 +382,7 @@ function paintedInitialCondition(app) {
         { label: 'P1 for this z₀', dashed: true, sim: shown.p1Sim, trajectory: shown.p1.best.trajectory },
       ],
     },
+    'Paint z₀ above, or pick a shape.',
   );
 
   const jobs = createJobs(app, (e) => setStatus(section, ui.status, `The painted z₀ could not be solved: ${e.message}`, 'error'));

@@ -7,7 +7,7 @@
 // core its own.
 
 import { download } from './exports.js';
-import { SERIES_COLOURS, axes, createCanvasView, extent, legend, polyline, scale, ticks, zeroLine } from './chart.js';
+import { SERIES_COLOURS, axes, createCanvasView, extent, legend, message, polyline, scale, ticks, zeroLine } from './chart.js';
 import { sig } from './format.js';
 
 // At 2–10 s a point on one worker, 200 points keep two workers busy for several minutes;
@@ -117,7 +117,10 @@ function chart(ctx, w, h, theme, run, { items, values, yLabel }, paint) {
   const yTicks = ticks(lo, hi, Math.max(2, Math.round(rect.h / 40)));
   axes(ctx, rect, theme, { x, y, xTicks, yTicks, xLabel: 'initial position ξ0', yLabel });
   lg.draw(rect.x, 8);
-  if (!values.length) return null;
+  if (!values.length) {
+    message(ctx, rect, theme, run ? 'The first point is on its way.' : 'Press Run sweep to compute it.');
+    return null;
+  }
   ctx.save();
   ctx.beginPath();
   // A little beyond the frame, so the marks on it are whole.

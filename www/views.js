@@ -18,6 +18,7 @@ import {
   extent,
   legend,
   logTicks,
+  message,
   polyline,
   zeroLine,
   rightAxis,
@@ -32,16 +33,6 @@ const HANDLE_RADIUS = 7;
 // Left margin of the views with drag handles: the handle sits on the axis, so the tick labels
 // move left of it, and the axis label further still.
 const HANDLE_LEFT = 64;
-
-function message(ctx, rect, theme, text) {
-  ctx.save();
-  ctx.fillStyle = theme.muted;
-  ctx.font = `13px ${theme.font}`;
-  ctx.textAlign = 'center';
-  ctx.textBaseline = 'middle';
-  ctx.fillText(text, rect.x + rect.w / 2, rect.y + rect.h / 2);
-  ctx.restore();
-}
 
 function timeMarker(ctx, rect, x, t, theme) {
   ctx.save();
