@@ -667,7 +667,10 @@ mod tests {
 
     #[test]
     fn version_one_may_be_written_as_a_float() {
-        assert_eq!(Scenario::from_json(r#"{"version": 1.0}"#).unwrap(), Scenario::default());
+        assert_eq!(
+            Scenario::from_json(r#"{"version": 1.0}"#).unwrap(),
+            Scenario::default()
+        );
     }
 
     #[test]
