@@ -165,6 +165,9 @@ test('a z₀ painted with a mouse and a finger is projected and solved, and P1 b
   const { page, context, problems } = await openPage();
   try {
     await solved(page);
+    // The panel above grows when its comparison lands, which moves the paint canvas: let it
+    // land before the strokes are placed.
+    await panelDone(page, 'compare-known', await seqShown(page));
     // Where data point (x, v) is on the screen now (the panels above grow as their results land).
     let at;
     const measure = async () => {
