@@ -80,66 +80,272 @@ pub fn parked_at_start(s: &Scenario, criterion: Criterion) -> Result<Parked> {
     Parking::new(s, criterion)?.cost(&starts)
 }
 
-/// The best stationary placement in [0, 1]^m, from the actuators' starts (clamped to [0, 1]).
+/// The best stationary placement in [0, 1]^m, from the actuators' starts (clamped to [0, 1]):
+/// [`PlacementSearch`] run to the end.
 pub fn best_placement(s: &Scenario, criterion: Criterion) -> Result<Parked> {
-    let mut parking = Parking::new(s, criterion)?;
-    let mut x: Vec<f64> = s
-        .actuators
-        .iter()
-        .map(|a| a.start.clamp(0.0, 1.0))
-        .collect();
-    let mut best = parking.cost(&x)?;
-    for _ in 0..MAX_SWEEPS {
-        let before = best.total;
-        for i in 0..x.len() {
-            let mut f = |v: f64, x: &mut Vec<f64>| -> Result<f64> {
-                x[i] = v;
-                Ok(parking.cost(x)?.total)
-            };
-            let (mut arg, mut val) = (x[i], best.total);
-            for j in 0..SCAN_POINTS {
+    let mut search = PlacementSearch::new(s, criterion)?;
+    while !search.step()? {}
+    Ok(search.best().clone())
+}
+
+/// Where a [`PlacementSearch`] is in its coordinate sweep over actuator `i`.
+enum Phase {
+    /// Scanning position `j` of [`SCAN_POINTS`]; (`arg`, `val`) is the best so far.
+    Scan { j: usize, arg: f64, val: f64 },
+    /// Golden-section search on [lo, hi] with inner points c < d; `fc` once c is evaluated,
+    /// and the search proper once d is too.
+    Golden {
+        lo: f64,
+        hi: f64,
+        c: f64,
+        d: f64,
+        fc: Option<f64>,
+        fd: Option<f64>,
+        arg: f64,
+        val: f64,
+    },
+    /// The midpoint of the final bracket, against the best point so far (`arg`, `val`).
+    Mid { mid: f64, arg: f64, val: f64 },
+    /// Actuator `i` moves to `arg` and the team is evaluated there.
+    Commit { arg: f64 },
+}
+
+/// The best stationary placement as a search that can be driven one cost evaluation at a
+/// time (so that a browser worker can slice it and cancel it between two evaluations).
+///
+/// Coordinate sweeps minimise J(ξ) = a_IC² λ_max(S_N(0; ξ)) + parked mobility cost (or the
+/// P1 cost) over ξ ∈ [0, 1]^m: for each actuator in turn, a scan of [`SCAN_POINTS`]
+/// equally spaced positions, then a golden-section search to 1e-9 on the bracket around the
+/// best scanned one, keeping the best point seen; at most [`MAX_SWEEPS`] sweeps, stopping when
+/// a sweep improves J by no more than 1e-12 (1 + |J|). A sweep costs about
+/// (SCAN_POINTS + 40) · m evaluations, each one Riccati sweep.
+pub struct PlacementSearch {
+    parking: Parking,
+    x: Vec<f64>,
+    best: Parked,
+    before: f64,
+    sweep: usize,
+    i: usize,
+    phase: Phase,
+    evaluations: usize,
+    done: bool,
+}
+
+impl PlacementSearch {
+    /// Starts from the actuators' starts (clamped to [0, 1]), evaluating the team there.
+    pub fn new(s: &Scenario, criterion: Criterion) -> Result<PlacementSearch> {
+        let mut parking = Parking::new(s, criterion)?;
+        let x: Vec<f64> = s
+            .actuators
+            .iter()
+            .map(|a| a.start.clamp(0.0, 1.0))
+            .collect();
+        let best = parking.cost(&x)?;
+        Ok(PlacementSearch {
+            phase: Phase::Scan {
+                j: 0,
+                arg: x[0],
+                val: best.total,
+            },
+            before: best.total,
+            parking,
+            x,
+            best,
+            sweep: 0,
+            i: 0,
+            evaluations: 1,
+            done: false,
+        })
+    }
+
+    /// The best placement found so far (the answer once [`step`](Self::step) has returned
+    /// true).
+    pub fn best(&self) -> &Parked {
+        &self.best
+    }
+
+    /// Cost evaluations so far.
+    pub fn evaluations(&self) -> usize {
+        self.evaluations
+    }
+
+    /// The sweep under way (0-based) and the actuator it is moving.
+    pub fn position(&self) -> (usize, usize) {
+        (self.sweep, self.i)
+    }
+
+    /// The cost with actuator `i` at `v` and the others where they are.
+    fn at(&mut self, v: f64) -> Result<f64> {
+        self.x[self.i] = v;
+        self.evaluations += 1;
+        Ok(self.parking.cost(&self.x)?.total)
+    }
+
+    /// Does one cost evaluation; true when the search has finished (then a no-op).
+    pub fn step(&mut self) -> Result<bool> {
+        if self.done {
+            return Ok(true);
+        }
+        let step = 1.0 / (SCAN_POINTS - 1) as f64;
+        let golden = 0.5 * (5f64.sqrt() - 1.0);
+        self.phase = match self.phase {
+            Phase::Scan {
+                j,
+                mut arg,
+                mut val,
+            } => {
                 let v = j as f64 / (SCAN_POINTS - 1) as f64;
-                let c = f(v, &mut x)?;
+                let c = self.at(v)?;
                 if c < val {
                     (arg, val) = (v, c);
                 }
-            }
-            // Golden-section search on the bracket around the best scanned point.
-            let step = 1.0 / (SCAN_POINTS - 1) as f64;
-            let (mut lo, mut hi) = ((arg - step).max(0.0), (arg + step).min(1.0));
-            let g = 0.5 * (5f64.sqrt() - 1.0);
-            let (mut c, mut d) = (hi - g * (hi - lo), lo + g * (hi - lo));
-            let (mut fc, mut fd) = (f(c, &mut x)?, f(d, &mut x)?);
-            while hi - lo > 1e-9 {
-                if fc < fd {
-                    (hi, d, fd) = (d, c, fc);
-                    c = hi - g * (hi - lo);
-                    fc = f(c, &mut x)?;
+                if j + 1 < SCAN_POINTS {
+                    Phase::Scan { j: j + 1, arg, val }
                 } else {
-                    (lo, c, fc) = (c, d, fd);
-                    d = lo + g * (hi - lo);
-                    fd = f(d, &mut x)?;
+                    let (lo, hi) = ((arg - step).max(0.0), (arg + step).min(1.0));
+                    Phase::Golden {
+                        lo,
+                        hi,
+                        c: hi - golden * (hi - lo),
+                        d: lo + golden * (hi - lo),
+                        fc: None,
+                        fd: None,
+                        arg,
+                        val,
+                    }
                 }
             }
-            let mid = 0.5 * (lo + hi);
-            let fm = f(mid, &mut x)?;
-            if fm < val {
-                (arg, val) = (mid, fm);
+            Phase::Golden {
+                mut lo,
+                mut hi,
+                mut c,
+                mut d,
+                fc,
+                fd,
+                arg,
+                val,
+            } => {
+                let (fc, fd) = match (fc, fd) {
+                    (None, _) => (Some(self.at(c)?), None),
+                    (Some(fc), None) => (Some(fc), Some(self.at(d)?)),
+                    (Some(mut fc), Some(mut fd)) => {
+                        if fc < fd {
+                            (hi, d, fd) = (d, c, fc);
+                            c = hi - golden * (hi - lo);
+                            fc = self.at(c)?;
+                        } else {
+                            (lo, c, fc) = (c, d, fd);
+                            d = lo + golden * (hi - lo);
+                            fd = self.at(d)?;
+                        }
+                        (Some(fc), Some(fd))
+                    }
+                };
+                if fd.is_some() && hi - lo <= 1e-9 {
+                    Phase::Mid {
+                        mid: 0.5 * (lo + hi),
+                        arg,
+                        val,
+                    }
+                } else {
+                    Phase::Golden {
+                        lo,
+                        hi,
+                        c,
+                        d,
+                        fc,
+                        fd,
+                        arg,
+                        val,
+                    }
+                }
             }
-            x[i] = arg;
-            best = parking.cost(&x)?;
-            debug_assert!(best.total <= val + 1e-12);
-        }
-        if before - best.total <= 1e-12 * (1.0 + best.total.abs()) {
-            break;
-        }
+            Phase::Mid { mid, arg, val } => {
+                let fm = self.at(mid)?;
+                Phase::Commit {
+                    arg: if fm < val { mid } else { arg },
+                }
+            }
+            Phase::Commit { arg } => {
+                self.x[self.i] = arg;
+                self.evaluations += 1;
+                self.best = self.parking.cost(&self.x)?;
+                self.i += 1;
+                if self.i == self.x.len() {
+                    self.i = 0;
+                    self.sweep += 1;
+                    let tol = 1e-12 * (1.0 + self.best.total.abs());
+                    if self.before - self.best.total <= tol || self.sweep == MAX_SWEEPS {
+                        self.done = true;
+                        return Ok(true);
+                    }
+                    self.before = self.best.total;
+                }
+                Phase::Scan {
+                    j: 0,
+                    arg: self.x[self.i],
+                    val: self.best.total,
+                }
+            }
+        };
+        Ok(false)
     }
-    Ok(best)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn team(starts: &[f64]) -> Scenario {
+        Scenario {
+            actuators: starts
+                .iter()
+                .map(|&x| crate::scenario::Actuator {
+                    start: x,
+                    ..Default::default()
+                })
+                .collect(),
+            ..Scenario::default()
+        }
+    }
+
+    #[test]
+    fn each_step_is_one_evaluation_and_a_finished_search_stays_put() {
+        let mut search = PlacementSearch::new(&team(&[0.1, 0.7]), Criterion::WorstCase).unwrap();
+        assert_eq!(search.evaluations(), 1);
+        let mut steps = 0;
+        while !search.step().unwrap() {
+            steps += 1;
+            assert_eq!(search.evaluations(), 1 + steps);
+        }
+        let (best, evaluations) = (search.best().clone(), search.evaluations());
+        assert!(search.step().unwrap());
+        assert_eq!((search.best(), search.evaluations()), (&best, evaluations));
+        assert_eq!(
+            best,
+            best_placement(&team(&[0.1, 0.7]), Criterion::WorstCase).unwrap()
+        );
+    }
+
+    #[test]
+    fn two_actuators_placed_no_worse_than_the_best_of_a_grid() {
+        let s = team(&[0.1, 0.7]);
+        let best = best_placement(&s, Criterion::WorstCase).unwrap();
+        let mut parking = Parking::new(&s, Criterion::WorstCase).unwrap();
+        let mut grid_best = f64::INFINITY;
+        for i in 0..=20 {
+            for j in 0..=20 {
+                let x = [i as f64 / 20.0, j as f64 / 20.0];
+                grid_best = grid_best.min(parking.cost(&x).unwrap().total);
+            }
+        }
+        assert!(
+            best.total <= grid_best * (1.0 + 1e-12),
+            "coordinate search {} at {:?}, grid {grid_best}",
+            best.total,
+            best.positions
+        );
+    }
 
     #[test]
     fn best_single_placement_of_the_paper_example_is_central_and_beats_off_centre() {

@@ -292,6 +292,53 @@ pub fn best_placement(json: &str, known_ic: bool) -> Result<JsValue, JsError> {
     to_js(&crate::stationary::best_placement(&s, c).map_err(js)?)
 }
 
+#[derive(Serialize)]
+struct PlacementReport {
+    done: bool,
+    evaluations: usize,
+    sweep: usize,
+    actuator: usize,
+    best_total: f64,
+}
+
+/// The best stationary placement driven one cost evaluation at a time, so that a worker can
+/// slice it and cancel it ([`crate::stationary::PlacementSearch`]).
+#[wasm_bindgen]
+pub struct Placement {
+    search: crate::stationary::PlacementSearch,
+}
+
+#[wasm_bindgen]
+impl Placement {
+    /// Starts the search for a scenario (JSON text); `known_ic` uses its initial condition.
+    #[wasm_bindgen(constructor)]
+    pub fn new(json: &str, known_ic: bool) -> Result<Placement, JsError> {
+        let s = Scenario::from_json(json).map_err(js)?;
+        let c = criterion_for(&s, known_ic).map_err(js)?;
+        let search = crate::stationary::PlacementSearch::new(&s, c).map_err(js)?;
+        Ok(Placement { search })
+    }
+
+    /// One cost evaluation: `{done, evaluations, sweep, actuator, best_total}`.
+    pub fn step(&mut self) -> Result<JsValue, JsError> {
+        let done = self.search.step().map_err(js)?;
+        let (sweep, actuator) = self.search.position();
+        to_js(&PlacementReport {
+            done,
+            evaluations: self.search.evaluations(),
+            sweep,
+            actuator,
+            best_total: self.search.best().total,
+        })
+    }
+
+    /// The best placement so far (the answer once `step` has reported done):
+    /// `{positions, total, pde, lambda_max}`.
+    pub fn result(&self) -> Result<JsValue, JsError> {
+        to_js(self.search.best())
+    }
+}
+
 /// z(x) = Σ c_n √2 sin(nπx) at `points` equally spaced x in [0, 1] (at most 10001).
 #[wasm_bindgen(js_name = fieldProfile)]
 pub fn field_profile(coefficients: Vec<f64>, points: usize) -> Result<Vec<f64>, JsError> {

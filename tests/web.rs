@@ -50,3 +50,37 @@ fn wasm_solver_steps_and_reports_progress() {
         .unwrap();
     assert!(total.is_finite() && total > 0.0);
 }
+
+#[wasm_bindgen_test]
+fn placement_stepped_in_the_browser_is_the_one_call_placement() {
+    use diffusion_guidance::wasm::{best_placement, Placement};
+    let json = r#"{"intervals": 10, "modes": 6, "actuators": [{"start": 0.1}, {"start": 0.7}]}"#;
+    let get = |v: &wasm_bindgen::JsValue, k: &str| js_sys::Reflect::get(v, &k.into()).unwrap();
+    let mut search = Placement::new(json, false).unwrap();
+    let mut steps = 0;
+    loop {
+        let report = search.step().unwrap();
+        steps += 1;
+        assert_eq!(
+            get(&report, "evaluations").as_f64(),
+            Some(1.0 + steps as f64)
+        );
+        if get(&report, "done").as_bool() == Some(true) {
+            break;
+        }
+    }
+    let stepped = search.result().unwrap();
+    let whole = best_placement(json, false).unwrap();
+    assert_eq!(
+        get(&stepped, "total").as_f64(),
+        get(&whole, "total").as_f64()
+    );
+    let positions = |v: &wasm_bindgen::JsValue| {
+        js_sys::Array::from(&get(v, "positions"))
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(positions(&stepped), positions(&whole));
+    assert_eq!(positions(&whole).len(), 2);
+}

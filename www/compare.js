@@ -603,7 +603,13 @@ function mobileVersusStationary(app) {
 
   async function place(job, r) {
     setStatus(section, ui.status, 'Finding the best stationary placement…', 'solving');
-    const { placement, seconds } = await job.task({ type: 'placement', scenario: JSON.stringify(r.scenario), knownIc: r.knownIc });
+    const m = r.scenario.actuators.length;
+    const progress = (p) => {
+      if (!job.live()) return;
+      const where = m > 1 ? `, sweep ${p.sweep + 1}, actuator ${p.actuator + 1} of ${m}` : '';
+      setStatus(section, ui.status, `Finding the best stationary placement: ${p.evaluations} evaluations${where}, best so far ${sig(p.cost, 6)}…`, 'solving');
+    };
+    const { placement, seconds } = await job.task({ type: 'placement', scenario: JSON.stringify(r.scenario), knownIc: r.knownIc }, progress);
     if (!job.live()) return;
     shown = { r, placement };
     render();

@@ -5,9 +5,8 @@
 //      {type: 'solve', id, scenario, knownIc, multistart, warmStart?, first?, stride?}
 //      {type: 'cancel', id}
 //      {type: 'simulate', id, scenario, knownIc, guidance, worstCaseIc, gridPoints, profilePoints}
-//      Tasks, which run beside a solve (optimize and compare are sliced, so they share the
-//      worker with it; placement is one call, a coordinate search that cannot be cancelled,
-//      which takes about 0.2 s per actuator in the paper's example):
+//      Tasks, which run beside a solve (all are sliced, so they share the worker with it and
+//      stop between two slices when cancelled):
 //      {type: 'optimize', id, scenario, knownIc, multistart, warmStart?}   one whole solve
 //      {type: 'placement', id, scenario, knownIc}     the best stationary placement
 //      {type: 'compare', id, scenario}                one point of Fig. 1, as the CLI's sweep:
@@ -25,7 +24,9 @@
 //      {type: 'result', id, result, seconds}
 //      {type: 'cancelled', id}
 //      {type: 'simulated', id, simulation, worstProfile, givenProfile, parked, seconds}
-//      {type: 'task-progress', id, phase, finished, starts}   at most one per 100 ms
+//      {type: 'task-progress', id, phase, finished, starts}   at most one per 100 ms (for
+//                                               placement: phase 'placement', evaluations,
+//                                               sweep, actuator, cost)
 //      {type: 'optimized', id, result, seconds}
 //      {type: 'placed', id, placement, seconds}
 //      {type: 'compared', id, ap, p1, parked, seconds}   ap, p1: solve results
@@ -33,8 +34,8 @@
 //                                               id is null when the module failed to load.
 
 import init, {
+  Placement,
   Solver,
-  bestPlacement,
   fieldProfile,
   parkedCost,
   projectSamples,
@@ -196,6 +197,32 @@ async function drive(solver, task, phase) {
   }
 }
 
+// The best stationary placement, one cost evaluation per step.
+async function place(task, scenario, knownIc) {
+  const search = new Placement(scenario, Boolean(knownIc));
+  try {
+    let lastPost = -Infinity;
+    for (;;) {
+      const sliceEnd = performance.now() + SLICE_MS;
+      let report;
+      do {
+        report = search.step();
+      } while (!report.done && performance.now() < sliceEnd);
+      const now = performance.now();
+      if (report.done || now - lastPost >= TASK_POST_MS) {
+        const { evaluations, sweep, actuator, best_total: cost } = report;
+        postMessage({ type: 'task-progress', id: task.id, phase: 'placement', evaluations, sweep, actuator, cost });
+        lastPost = now;
+      }
+      if (report.done) return search.result();
+      await nextTask();
+      if (task.cancelled) throw new Cancelled();
+    }
+  } finally {
+    search.free();
+  }
+}
+
 async function optimizeOnce(task, phase, scenario, knownIc, multistart, warmStart) {
   const warm = warmStart ? Float64Array.from(warmStart) : undefined;
   const solver = new Solver(scenario, Boolean(knownIc), Boolean(multistart), warm);
@@ -219,7 +246,7 @@ async function runTask(data) {
         break;
       }
       case 'placement': {
-        const placement = bestPlacement(data.scenario, Boolean(data.knownIc));
+        const placement = await place(task, data.scenario, data.knownIc);
         postMessage({ type: 'placed', id: task.id, placement, seconds: seconds() });
         break;
       }
