@@ -176,61 +176,46 @@ const tasks = new Map(); // id -> {cancelled}
 
 class Cancelled extends Error {}
 
-// Runs a solver to the end in slices, yielding between them; throws Cancelled when the
-// task was cancelled meanwhile. `phase` names it in progress messages.
-async function drive(solver, task, phase) {
-  let lastPost = -Infinity;
-  for (;;) {
-    const sliceEnd = performance.now() + SLICE_MS;
-    let report;
-    do {
-      report = solver.step();
-    } while (!report.done && performance.now() < sliceEnd);
-    const now = performance.now();
-    if (report.done || now - lastPost >= TASK_POST_MS) {
-      postMessage({ type: 'task-progress', id: task.id, phase, finished: report.finished, starts: report.starts, cost: report.best_cost ?? report.cost });
-      lastPost = now;
-    }
-    if (report.done) return solver.result();
-    await nextTask();
-    if (task.cancelled) throw new Cancelled();
-  }
-}
-
-// The best stationary placement, one cost evaluation per step.
-async function place(task, scenario, knownIc) {
-  const search = new Placement(scenario, Boolean(knownIc));
+// Runs a stepper (a Solver or a Placement: `step()` returns a report with `done`, `result()`
+// the answer) to the end in slices, yielding between them, and frees it; throws Cancelled
+// when the task was cancelled meanwhile. `describe(report)` is the progress message's content.
+async function drive(stepper, task, describe) {
   try {
     let lastPost = -Infinity;
     for (;;) {
       const sliceEnd = performance.now() + SLICE_MS;
       let report;
       do {
-        report = search.step();
+        report = stepper.step();
       } while (!report.done && performance.now() < sliceEnd);
       const now = performance.now();
       if (report.done || now - lastPost >= TASK_POST_MS) {
-        const { evaluations, sweep, actuator, best_total: cost } = report;
-        postMessage({ type: 'task-progress', id: task.id, phase: 'placement', evaluations, sweep, actuator, cost });
+        postMessage({ type: 'task-progress', id: task.id, ...describe(report) });
         lastPost = now;
       }
-      if (report.done) return search.result();
+      if (report.done) return stepper.result();
       await nextTask();
       if (task.cancelled) throw new Cancelled();
     }
   } finally {
-    search.free();
+    stepper.free();
   }
 }
 
-async function optimizeOnce(task, phase, scenario, knownIc, multistart, warmStart) {
+// The best stationary placement, one cost evaluation per step.
+const place = (task, scenario, knownIc) =>
+  drive(new Placement(scenario, Boolean(knownIc)), task, ({ evaluations, sweep, actuator, best_total: cost }) => ({
+    phase: 'placement',
+    evaluations,
+    sweep,
+    actuator,
+    cost,
+  }));
+
+function optimizeOnce(task, phase, scenario, knownIc, multistart, warmStart) {
   const warm = warmStart ? Float64Array.from(warmStart) : undefined;
   const solver = new Solver(scenario, Boolean(knownIc), Boolean(multistart), warm);
-  try {
-    return await drive(solver, task, phase);
-  } finally {
-    solver.free();
-  }
+  return drive(solver, task, (r) => ({ phase, finished: r.finished, starts: r.starts, cost: r.best_cost ?? r.cost }));
 }
 
 async function runTask(data) {
