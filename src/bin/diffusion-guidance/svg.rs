@@ -481,18 +481,24 @@ impl Axes {
         ));
         for (i, (style, text)) in entries.iter().enumerate() {
             let ly = y + 5.0 + row * (i as f64 + 0.5);
-            svg.raw(&format!(
-                r#"<path d="M{},{} L{},{}" {}/>"#,
-                c(x + 8.0),
-                c(ly),
-                c(x + 36.0),
-                c(ly),
-                style.stroke_attrs()
-            ));
-            style.marker_at(svg, x + 22.0, ly);
-            svg.text(x + 42.0, ly + 4.5, 13.0, "start", text, None, None);
+            legend_entry(svg, style, text, x + 8.0, 28.0, ly);
         }
     }
+}
+
+/// One legend entry at height `y`: a `length`-long stroke from `x` with its marker in the
+/// middle, and the text 6 px after it.
+fn legend_entry(svg: &mut Svg, style: &Style, text: &str, x: f64, length: f64, y: f64) {
+    svg.raw(&format!(
+        r#"<path d="M{},{} L{},{}" {}/>"#,
+        c(x),
+        c(y),
+        c(x + length),
+        c(y),
+        style.stroke_attrs()
+    ));
+    style.marker_at(svg, x + length / 2.0, y);
+    svg.text(x + length + 6.0, y + 4.5, 13.0, "start", text, None, None);
 }
 
 /// A legend laid out in one row, centred at (`cx`, `y`), without a box.
@@ -504,16 +510,7 @@ pub fn legend_row(svg: &mut Svg, entries: &[(Style, String)], cx: f64, y: f64) {
     let total: f64 = widths.iter().sum::<f64>() - 24.0;
     let mut x = cx - total / 2.0;
     for ((style, text), w) in entries.iter().zip(&widths) {
-        svg.raw(&format!(
-            r#"<path d="M{},{} L{},{}" {}/>"#,
-            c(x),
-            c(y),
-            c(x + 34.0),
-            c(y),
-            style.stroke_attrs()
-        ));
-        style.marker_at(svg, x + 17.0, y);
-        svg.text(x + 40.0, y + 4.5, 13.0, "start", text, None, None);
+        legend_entry(svg, style, text, x, 34.0, y);
         x += w;
     }
 }
