@@ -1,7 +1,9 @@
 // UI wiring: the editor's edits go to the worker pool (validate, then a warm or cold solve,
 // then the closed-loop simulation); what comes back is put in the model and the views that
 // show it are redrawn. <body data-state> is one of loading, ready (before the first solve),
-// solving, done, cancelled, invalid, error, failed.
+// solving, done, cancelled, invalid, error, failed. <body data-pending> marks an edit whose
+// solve has not started yet (debounced, or being validated): data-state is still the previous
+// solve's until then.
 
 import { fillAbout, openAbout } from './about.js';
 import { setupCompare } from './compare.js';
@@ -84,6 +86,10 @@ function setState(state) {
   ui.cancel.disabled = state !== 'solving';
 }
 
+function setPending(on) {
+  document.body.toggleAttribute('data-pending', on);
+}
+
 function setProgress(text, kind = '') {
   ui.progress.textContent = text;
   ui.progress.className = `progress ${kind}`.trim();
@@ -114,11 +120,13 @@ const editor = createEditor($('editor'), {
 
 let timer = 0;
 function debounce() {
+  setPending(true);
   clearTimeout(timer);
   timer = setTimeout(() => requestSolve(), DEBOUNCE_MS);
 }
 // While dragging: at most one re-solve per DEBOUNCE_MS, and one when the drag ends.
 function throttle() {
+  setPending(true);
   if (!timer) {
     timer = setTimeout(() => {
       timer = 0;
@@ -202,6 +210,7 @@ let linkSeq = 0;
 async function requestSolve({ cold = false } = {}) {
   clearTimeout(timer);
   timer = 0;
+  setPending(true); // until this edit has a state of its own (below, or a newer edit's)
   const seq = ++editSeq;
   const text = JSON.stringify(scenarioFromDraft(editor.draft));
   const knownIc = editor.knownIc;
@@ -210,9 +219,13 @@ async function requestSolve({ cold = false } = {}) {
   try {
     v = await pool.validate(text);
   } catch {
+    if (seq === editSeq) setPending(Boolean(timer));
     return; // the worker died; the pool has said so
   }
   if (seq !== editSeq) return;
+  // Each branch below sets the state or keeps the one that holds; an edit typed meanwhile
+  // is still pending (its debounce timer is running).
+  setPending(Boolean(timer));
   if (!v.ok) {
     editor.showError(v.message);
     if (current) {
@@ -250,6 +263,7 @@ function startSolve({ key, scenario, text, knownIc, warmStart, t0 }) {
   model.bestCost = null;
   model.live = null;
   ui.progress.dataset.count = '0';
+  delete ui.progress.dataset.starts;
   setState('solving');
   setProgress(rec.warm ? 'Re-solving from the previous optimum…' : `Multistart on ${WORKERS} worker${WORKERS === 1 ? '' : 's'}…`);
   redraw('cost');
@@ -293,6 +307,7 @@ function onProgress(rec, summary, report) {
   rec.count += 1;
   rec.summary = summary;
   ui.progress.dataset.count = String(rec.count);
+  if (summary.starts != null) ui.progress.dataset.starts = String(summary.starts);
   let added = false;
   for (const [start, label, iteration, cost] of report.history) {
     let series = model.history.get(label);
