@@ -637,15 +637,23 @@ setupSweep(app);
 
 // ---------------------------------------------------------------- start-up
 
-const pool = createPool(WORKERS, (event) => {
-  if (event.type === 'failed') {
-    setState('failed');
-    showBanner(`The solver worker keeps failing to start (${event.message}). Reload the page.`);
-  } else if (!event.interrupted) {
-    // An idle worker died (a solve it was running reports that itself).
-    showBanner(`A solver worker stopped (${event.message}) and has been restarted; your scenario and the last result are kept.`);
-  }
-});
+const pool = createPool(
+  WORKERS,
+  (event) => {
+    if (event.type === 'failed') {
+      setState('failed');
+      showBanner(`The solver worker keeps failing to start (${event.message}). Reload the page.`);
+    } else if (!event.interrupted) {
+      // An idle worker died (a solve it was running reports that itself).
+      showBanner(`A solver worker stopped (${event.message}) and has been restarted; your scenario and the last result are kept.`);
+    }
+  },
+  // The pool's state on its status line, for tools and tests: a replacement worker ready,
+  // the panels' tasks all answered.
+  ({ workers, ready, tasks }) => {
+    Object.assign(ui.status.dataset, { workers: String(workers), ready: String(ready), tasks: String(tasks) });
+  },
+);
 
 editor.setDraft(draftFromScenario({}));
 model.starts = editor.starts();

@@ -11,9 +11,13 @@ const WORKER_URL = './worker.js';
  * @param {(event: {type: 'restarted' | 'failed', message: string, interrupted: boolean}) => void} onRestart
  *        told when a worker was replaced (or could not be); `interrupted` when a solve it was
  *        running has failed (that solve's error handler has been told first)
+ * @param {(status: {workers: number, ready: number, tasks: number}) => void} [onStatus]
+ *        told when a worker becomes ready or dies and when a task starts or ends: how many
+ *        workers are ready, and how many tasks they are running (a cancelled task counts
+ *        until its worker has acknowledged the cancel)
  * @returns the pool: {ready, version, size, validate, solve, cancel, simulate, task, busy}
  */
-export function createPool(size, onRestart) {
+export function createPool(size, onRestart, onStatus = () => {}) {
   let nextId = 1;
   const slots = [];
   let job = null; // the running solve: {id, parts, handlers, ...}
@@ -26,6 +30,11 @@ export function createPool(size, onRestart) {
     rejectReady = reject;
   });
   const pool = { ready, version: null, size };
+  const report = () => {
+    let tasks = 0;
+    for (const w of waiting.values()) if (w.task) tasks += 1;
+    onStatus({ workers: size, ready: slots.filter((s) => s.ready).length, tasks });
+  };
 
   function spawn(index, failures = 0) {
     const worker = new Worker(WORKER_URL, { type: 'module' });
@@ -62,15 +71,19 @@ export function createPool(size, onRestart) {
       else failed.handlers.cancelled?.();
     }
     const failures = slot.ready ? 0 : slot.failures + 1;
+    slot.ready = false;
     if (pool.version === null) {
+      report();
       rejectReady(new Error(message));
       return;
     }
     if (failures > 3) {
+      report();
       onRestart({ type: 'failed', message, interrupted });
       return;
     }
     spawn(slot.index, failures);
+    report();
     onRestart({ type: 'restarted', message, interrupted });
   }
 
@@ -79,6 +92,7 @@ export function createPool(size, onRestart) {
       slot.ready = true;
       pool.version = data.version;
       slot.failures = 0;
+      report();
       if (slots.every((s) => s.ready)) resolveReady(data.version);
       return;
     }
@@ -98,6 +112,7 @@ export function createPool(size, onRestart) {
         return;
       }
       waiting.delete(data.id);
+      if (w.task) report();
       if (data.type === 'error') w.reject(new Error(data.message));
       else if (data.type === 'cancelled') w.reject(cancelledError());
       else w.resolve(data);
@@ -114,6 +129,7 @@ export function createPool(size, onRestart) {
     const w = waiting.get(data.id);
     if (w) {
       waiting.delete(data.id);
+      if (w.task) report();
       w.reject(new Error(data.message));
       return false;
     }
@@ -278,6 +294,7 @@ export function createPool(size, onRestart) {
       waiting.set(id, { slot, resolve, reject, progress, task: true });
       slot.worker.postMessage({ ...message, id });
     });
+    report();
     const cancel = () => {
       if (waiting.has(id)) slot.worker.postMessage({ type: 'cancel', id });
     };
