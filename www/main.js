@@ -490,6 +490,7 @@ attachShortcuts(document, {
 let playing = false;
 let lastFrame = 0;
 let position = 0; // fractional index while playing
+let frames = 0;
 
 function showTime() {
   const sim = model.result?.sim;
@@ -523,6 +524,7 @@ function setPlaying(on) {
 
 function tick(now) {
   if (!playing || !model.result) return;
+  ui.play.dataset.frames = String(++frames); // so a stopped player can be told from a slow one
   const K = model.result.scenario.intervals;
   position += ((now - lastFrame) / 1000 / PLAY_SECONDS) * K;
   lastFrame = now;
