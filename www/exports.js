@@ -130,6 +130,14 @@ export function setupExports(app) {
   let refusal = null; // the banner text of the last refused import
   let pending = null; // the last import: {key, name, what, cost}, until its solve is shown
   let importSeq = 0;
+  let settled = 0;
+
+  // How the last import ended ('refused', or 'accepted': its scenario is loaded and solved) and
+  // how many have ended, on the status line: after a refusal nothing is loaded or solved.
+  const settle = (outcome) => {
+    status.dataset.import = outcome;
+    status.dataset.imports = String(++settled);
+  };
 
   const say = (text, kind = '') => {
     status.textContent = text;
@@ -214,6 +222,7 @@ export function setupExports(app) {
     app.showBanner(refusal);
     say('');
     banner.scrollIntoView({ block: 'nearest' });
+    settle('refused');
   }
 
   async function importFile(file) {
@@ -260,6 +269,7 @@ export function setupExports(app) {
     refusal = null;
     pending = { key: JSON.stringify([v.scenario, knownIc]), name, what: found.what, cost: found.cost };
     say(`Imported ${name} (${found.what}${found.cost === null ? '' : `, J = ${sig(found.cost, 10)}`}); solving it…`);
+    settle('accepted');
     // A cold multistart, as the CLI's `solve` runs: it reproduces a multistart result's optimum
     // exactly, with its minima and every start, instead of trusting the file's numbers.
     await app.loadScenario(JSON.stringify(v.scenario), knownIc, { cold: true });
