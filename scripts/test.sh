@@ -58,7 +58,7 @@ layer fmt - cargo fmt --all -- --check
 layer clippy - cargo clippy --all-targets -- -D warnings
 layer doc - env RUSTDOCFLAGS="-D warnings" cargo doc --no-deps
 layer native cargo_passed cargo test --release
-layer wasm cargo_passed wasm_env wasm-pack test --headless --chrome --release -- --test web
+layer wasm cargo_passed wasm_env wasm-pack test --headless --chrome --release -- --lib --test web --test numerics
 layer build - bash scripts/build.sh
 layer e2e node_passed node --test tests/e2e/
 

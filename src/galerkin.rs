@@ -113,6 +113,9 @@ pub fn project_samples(samples: &[f64], modes: usize) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    // In the browser build the same tests run under wasm-bindgen-test (see lib.rs).
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     /// Reference ⟨φ_n, K(ξ)⟩ by composite Simpson quadrature on the clipped footprint.
     fn quadrature(n: usize, w: f64, xi: f64) -> f64 {

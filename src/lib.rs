@@ -26,5 +26,11 @@ pub mod stationary;
 pub mod wasm;
 
 pub use error::{Error, Result};
+
+// The unit tests run natively and, compiled for wasm32, in headless Chromium
+// (`wasm-pack test --headless --chrome -- --lib`): each test module imports
+// wasm-bindgen-test's attribute as `test` on that target.
+#[cfg(all(test, target_arch = "wasm32"))]
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 pub use objective::{Criterion, Evaluation, Objective};
 pub use scenario::{Actuator, InitialCondition, Scenario};

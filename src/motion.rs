@@ -231,7 +231,10 @@ impl Motion {
 #[cfg(test)]
 mod tests {
     use super::*;
+    // In the browser build the same tests run under wasm-bindgen-test (see lib.rs).
     use crate::scenario::Actuator;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn interval_integrals_agree_across_the_series_switch() {

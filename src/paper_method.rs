@@ -258,7 +258,10 @@ pub fn paper_descent(s: &Scenario, start: &[f64], max_iterations: usize) -> Resu
 #[cfg(test)]
 mod tests {
     use super::*;
+    // In the browser build the same tests run under wasm-bindgen-test (see lib.rs).
     use crate::scenario::Actuator;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn directional_derivatives_equal_the_adjoint_gradient() {

@@ -267,7 +267,10 @@ pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    // In the browser build the same tests run under wasm-bindgen-test (see lib.rs).
     use crate::scenario::{Actuator, Scenario};
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     /// A parked actuator (positions fixed), N = 1: the scalar Riccati equation
     /// −ṡ = 2λs + q − g s², g = B²/R, s(T) = q_f, has the closed form

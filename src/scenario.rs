@@ -652,6 +652,9 @@ impl Scenario {
 #[cfg(test)]
 mod tests {
     use super::*;
+    // In the browser build the same tests run under wasm-bindgen-test (see lib.rs).
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     fn err(text: &str) -> String {
         Scenario::from_json(text).unwrap_err().to_string()

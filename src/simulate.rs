@@ -206,7 +206,10 @@ pub fn simulate(
 #[cfg(test)]
 mod tests {
     use super::*;
+    // In the browser build the same tests run under wasm-bindgen-test (see lib.rs).
     use crate::optimize::default_starts;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn closed_loop_cost_equals_the_riccati_prediction() {

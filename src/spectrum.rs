@@ -113,6 +113,9 @@ impl Spectrum {
 #[cfg(test)]
 mod tests {
     use super::*;
+    // In the browser build the same tests run under wasm-bindgen-test (see lib.rs).
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn eigenvalues_come_sorted_with_the_gap() {

@@ -254,7 +254,7 @@ fn solve_reads_standard_input_and_solves_p1() {
     let r: Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(r["problem"], "P1");
     assert!(stderr(&o).contains("P1"), "the summary goes to stderr");
-    // V(P1) for z0 is at most the parked cost of the same z0 ... and positive.
+    // V(P1) for a nonzero z0 is positive.
     assert!(r["cost"]["total"].as_f64().unwrap() > 0.0);
 }
 
@@ -271,8 +271,26 @@ fn compare_writes_both_costs_and_the_gap() {
     assert!(stdout(&o).contains("gap V(AP) − V(P1)"));
     let c = json(&out);
     let (ap, p1) = (c["v_ap"].as_f64().unwrap(), c["v_p1"].as_f64().unwrap());
-    assert!(p1 <= ap * (1.0 + 1e-12), "{p1} > {ap}");
     assert!(rel(c["gap"].as_f64().unwrap(), ap - p1) < 1e-9);
+    // `compare` starts P1 at AP's optimum too, so V(P1) ≤ V(AP) holds there by construction.
+    // Proposition 1 as an outcome: `solve` on P1's half (its own starts only) ends at or
+    // below V(AP) as well.
+    let p1_scenario = write(&d, "p1.json", &c["p1"]["scenario"].to_string());
+    let own = d.join("own.json");
+    ok(&[
+        "solve",
+        &p1_scenario,
+        "--known-ic",
+        "--out",
+        own.to_str().unwrap(),
+    ]);
+    let own = json(&own);
+    assert_eq!(own["problem"], "P1");
+    let v_own = own["cost"]["total"].as_f64().unwrap();
+    assert!(
+        v_own <= ap * (1.0 + 1e-9),
+        "P1 from its own starts {v_own} > V(AP) {ap}"
+    );
     assert_eq!(c["ap"]["cost"]["total"], c["v_ap"]);
     assert_eq!(c["p1"]["problem"], "P1");
     // P1's scenario carries AP's worst-case initial condition, so its half simulates.
@@ -294,7 +312,7 @@ fn compare_writes_both_costs_and_the_gap() {
 }
 
 #[test]
-fn sweep_is_symmetric_in_xi0_with_p1_at_most_ap() {
+fn sweep_is_symmetric_in_xi0_and_agrees_with_compare() {
     let d = dir("sweep");
     let small = write(&d, "small.json", SMALL);
     let out = d.join("sweep.csv");
@@ -360,16 +378,16 @@ fn sweep_is_symmetric_in_xi0_with_p1_at_most_ap() {
         .map(|v| v.parse().unwrap())
         .collect();
     assert_eq!(row[..6], rows[2][..6]);
+    // Mobility pays on this scenario: the optimum is well below parking (which is one of the
+    // nine starts, so "no worse" would hold by construction).
     for r in &rows {
         assert!(
-            r[3] <= r[2] * (1.0 + 1e-12),
-            "V(P1) {} > V(AP) {}",
-            r[3],
-            r[2]
-        );
-        assert!(
-            r[2] <= r[4] * (1.0 + 1e-12),
-            "moving is no worse than parking"
+            r[2] < 0.8 * r[4],
+            "ξ0 = {}, a_IC² = {}: V(AP) {} vs parked {}",
+            r[0],
+            r[1],
+            r[2],
+            r[4]
         );
     }
 }

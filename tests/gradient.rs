@@ -1,10 +1,13 @@
 //! The discrete-adjoint gradient against central finite differences of the same discrete
-//! objective, over random valid scenarios (proptest, fixed seed via the default config).
+//! objective, over random valid scenarios (proptest with a fixed seed, so a failure is
+//! reproduced by running the test again; `PROPTEST_RNG_SEED` is not read).
+//! tests/numerics.rs checks a fixed set natively and in the browser.
 
 #![cfg(not(target_arch = "wasm32"))]
 
 use diffusion_guidance::{Actuator, Criterion, Objective, Scenario};
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 
 fn actuator() -> impl Strategy<Value = Actuator> {
     (
@@ -78,7 +81,12 @@ fn fd_mismatch(obj: &mut Objective, p: &[f64]) -> (f64, f64) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 60, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig {
+        cases: 60,
+        failure_persistence: None,
+        rng_seed: RngSeed::Fixed(0x5eed_0011),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn adjoint_gradient_matches_central_differences(s in scenario(), seed in 0u64..1000) {

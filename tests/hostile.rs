@@ -1,35 +1,73 @@
-//! Random valid scenarios over the whole documented ranges: every entry point returns a
-//! finite result or a typed error — never a panic, never a NaN in a result. Half the draws
-//! use moderate gains, weights and sizes so that most cases get past validation.
+//! Random scenarios, as a file or a link could carry them: every entry point returns a finite
+//! result or an error of the kind that fits — never a panic, never a NaN in a result.
+//!
+//! A quarter of the draws span the whole documented ranges (most of them are refused: the
+//! drift × horizon and Riccati-work bounds reject stiff or huge scenarios), and three quarters
+//! stay in moderate ranges, so that at least half of all cases pass validation and reach every
+//! solver. The test prints the fractions and fails if fewer than half reach the solvers.
+//!
+//! What "fits" means:
+//! - a refused scenario is an [`Error::InvalidField`] naming one of the format's fields, and
+//!   its message reads `field: problem; allowed: range`;
+//! - a scenario that passed validation is never refused later (no `InvalidField`,
+//!   `UnknownField` or `Json` from a solver); a solver may only fail numerically
+//!   (`NonFinite`, `EigenNotConverged`, `Optimizer`).
 
 #![cfg(not(target_arch = "wasm32"))]
+
+use std::cell::Cell;
 
 use diffusion_guidance::optimize::{Options, Run};
 use diffusion_guidance::simulate::simulate;
 use diffusion_guidance::stationary::parked_at_start;
 use diffusion_guidance::{Actuator, Criterion, Error, Objective, Scenario};
 use proptest::prelude::*;
+use proptest::test_runner::{RngSeed, TestCaseError, TestRunner};
 
 /// Log-uniform in [lo, hi].
 fn logu(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
     (lo.ln()..hi.ln()).prop_map(f64::exp)
 }
 
-fn actuator() -> impl Strategy<Value = Actuator> {
+/// 0 or log-uniform in [lo, hi].
+fn weight(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
+    prop_oneof![Just(0.0), logu(lo, hi)]
+}
+
+#[allow(clippy::type_complexity)]
+fn actuator(full: bool) -> impl Strategy<Value = Actuator> {
+    let (gain, r, drift, steer, gamma, q, w) = if full {
+        // the format's ranges
+        (
+            1e3,
+            (1e-6, 1e6),
+            50.0,
+            1e3,
+            (1e-6, 1e6),
+            (1e-6, 1e6),
+            (1e-4, 0.5),
+        )
+    } else {
+        (
+            5.0,
+            (1e-2, 10.0),
+            3.0,
+            5.0,
+            (1e-3, 10.0),
+            (1e-3, 10.0),
+            (1e-3, 0.5),
+        )
+    };
     (
         (
             -1.0..2.0f64,
-            -1e3..1e3f64,
-            logu(1e-6, 1e6),
-            -50.0..50.0f64,
-            -1e3..1e3f64,
+            -gain..gain,
+            logu(r.0, r.1),
+            -drift..drift,
+            -steer..steer,
         ),
-        (
-            logu(1e-6, 1e6),
-            prop_oneof![Just(0.0), logu(1e-6, 1e6)],
-            prop_oneof![Just(0.0), logu(1e-6, 1e6)],
-        ),
-        (0.0..1.0f64, logu(1e-4, 0.5)),
+        (logu(gamma.0, gamma.1), weight(q.0, q.1), weight(q.0, q.1)),
+        (0.0..1.0f64, logu(w.0, w.1)),
     )
         .prop_map(
             |((start, gain, r, drift, steering), (gamma, q, qf), (target, w))| Actuator {
@@ -47,20 +85,16 @@ fn actuator() -> impl Strategy<Value = Actuator> {
         )
 }
 
-fn scenario() -> impl Strategy<Value = Scenario> {
+fn scenario_in(full: bool) -> impl Strategy<Value = Scenario> {
+    let (modes, a, t, k, m, wt) = if full {
+        (64, (1e-6, 1.0), (1e-3, 100.0), 1000, 8, (1e-6, 1e6))
+    } else {
+        (16, (1e-4, 0.05), (0.1, 3.0), 60, 3, (1e-2, 10.0))
+    };
     (
-        (
-            1usize..=64,
-            logu(1e-6, 1.0),
-            logu(1e-3, 100.0),
-            1usize..=1000,
-        ),
-        (
-            prop_oneof![Just(0.0), logu(1e-6, 1e6)],
-            prop_oneof![Just(0.0), logu(1e-6, 1e6)],
-            logu(1e-6, 1e6),
-        ),
-        prop::collection::vec(actuator(), 1..=8),
+        (1usize..=modes, logu(a.0, a.1), logu(t.0, t.1), 1usize..=k),
+        (weight(wt.0, wt.1), weight(wt.0, wt.1), logu(wt.0, wt.1)),
+        prop::collection::vec(actuator(full), 1..=m),
     )
         .prop_map(|((modes, a, t, k), (w, wf, aic2), actuators)| Scenario {
             modes,
@@ -75,45 +109,151 @@ fn scenario() -> impl Strategy<Value = Scenario> {
         })
 }
 
-fn typed(e: &Error) -> bool {
-    !e.to_string().is_empty()
+fn scenario() -> impl Strategy<Value = Scenario> {
+    prop_oneof![1 => scenario_in(true), 3 => scenario_in(false)]
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 128, failure_persistence: None, ..ProptestConfig::default() })]
+const TOP: &[&str] = &[
+    "modes",
+    "diffusivity",
+    "horizon",
+    "intervals",
+    "state_weight",
+    "terminal_weight",
+    "ic_norm_squared",
+];
+const ACTUATOR: &[&str] = &[
+    "start",
+    "gain",
+    "control_weight",
+    "drift",
+    "steering",
+    "guidance_weight",
+    "position_weight",
+    "terminal_position_weight",
+    "target",
+    "half_width",
+];
 
-    #[test]
-    fn every_entry_point_is_finite_or_a_typed_error(s in scenario(), seed in 0u64..1000) {
+/// A refusal names a field of the format (`modes`, `actuators[3].drift`, …) and reads
+/// `field: problem; allowed: …`.
+fn refusal_fits(e: &Error, s: &Scenario) -> std::result::Result<(), TestCaseError> {
+    let Error::InvalidField {
+        field,
+        problem,
+        allowed,
+    } = e
+    else {
+        return Err(TestCaseError::fail(format!("refused with {e:?}")));
+    };
+    let known = TOP.contains(&field.as_str())
+        || field
+            .strip_prefix("actuators[")
+            .and_then(|rest| rest.split_once("]."))
+            .is_some_and(|(i, key)| {
+                i.parse::<usize>().is_ok_and(|i| i < s.m()) && ACTUATOR.contains(&key)
+            });
+    prop_assert!(known, "the refusal names no field of the format: {e}");
+    prop_assert!(!problem.is_empty() && !allowed.is_empty(), "{e:?}");
+    prop_assert_eq!(
+        e.to_string(),
+        format!("{field}: {problem}; allowed: {allowed}")
+    );
+    Ok(())
+}
+
+/// A solver on a validated scenario may fail only numerically.
+fn solver_error_fits(e: &Error, what: &str) -> std::result::Result<(), TestCaseError> {
+    prop_assert!(
+        matches!(
+            e,
+            Error::NonFinite { .. } | Error::EigenNotConverged { .. } | Error::Optimizer { .. }
+        ),
+        "{what} refused a validated scenario: {e:?}"
+    );
+    Ok(())
+}
+
+#[test]
+fn every_entry_point_is_finite_or_an_error_that_fits() {
+    let config = ProptestConfig {
+        cases: 160,
+        failure_persistence: None,
+        rng_seed: RngSeed::Fixed(0x4057_11e5),
+        ..ProptestConfig::default()
+    };
+    let (refused, too_big, reached) = (Cell::new(0), Cell::new(0), Cell::new(0));
+    let mut runner = TestRunner::new(config);
+    let outcome = runner.run(&(scenario(), 0u64..1000), |(s, seed)| {
         // The scenario as a file would carry it.
-        let parsed = Scenario::from_json(&s.to_json());
-        let s = match parsed {
+        let s = match Scenario::from_json(&s.to_json()) {
             Ok(s) => s,
-            Err(e) => { prop_assert!(typed(&e)); return Ok(()); }
+            Err(e) => {
+                refused.set(refused.get() + 1);
+                return refusal_fits(&e, &s);
+            }
         };
         // Keep each case to a fraction of a second: the largest valid sweeps are measured in
         // the docs, not here.
         if s.modes * s.modes * s.time_steps() * s.m() > 3_000_000 {
-                        return Ok(());
+            too_big.set(too_big.get() + 1);
+            return Ok(());
         }
+        reached.set(reached.get() + 1);
         let dim = s.intervals * s.m();
-        let p: Vec<f64> = (0..dim).map(|i| 10.0 * ((i as f64 + 1.0) * (seed as f64 + 0.5)).sin()).collect();
-        let z0: Vec<f64> = (0..s.modes).map(|i| ((i as u64 + seed) as f64).cos()).collect();
+        let p: Vec<f64> = (0..dim)
+            .map(|i| 10.0 * ((i as f64 + 1.0) * (seed as f64 + 0.5)).sin())
+            .collect();
+        let z0: Vec<f64> = (0..s.modes)
+            .map(|i| ((i as u64 + seed) as f64).cos())
+            .collect();
         match Objective::new(&s, Criterion::WorstCase).and_then(|mut o| o.evaluate(&p)) {
-            Ok(ev) => prop_assert!(ev.total.is_finite() && ev.lambda_max.is_finite() && ev.top_vector.iter().all(|v| v.is_finite())),
-            Err(e) => prop_assert!(typed(&e)),
+            Ok(ev) => prop_assert!(
+                ev.total.is_finite()
+                    && ev.lambda_max.is_finite()
+                    && ev.top_vector.iter().all(|v| v.is_finite())
+            ),
+            Err(e) => solver_error_fits(&e, "the AP cost")?,
         }
         match simulate(&s, &p, &z0, 5) {
-            Ok(sim) => prop_assert!(sim.cost.is_finite() && sim.norms.iter().all(|v| v.is_finite())),
-            Err(e) => prop_assert!(typed(&e)),
+            Ok(sim) => {
+                prop_assert!(sim.cost.is_finite() && sim.norms.iter().all(|v| v.is_finite()))
+            }
+            Err(e) => solver_error_fits(&e, "the closed loop")?,
         }
         match parked_at_start(&s, Criterion::Known(z0.clone())) {
             Ok(c) => prop_assert!(c.total.is_finite()),
-            Err(e) => prop_assert!(typed(&e)),
+            Err(e) => solver_error_fits(&e, "the parked cost")?,
         }
-        let options = Options { max_iterations: 2, ..Options::default() };
-        match Objective::new(&s, Criterion::WorstCase).and_then(|o| Run::new(o, &p, options)).and_then(|mut r| r.run_to_end().map(|pr| (pr, r.guidance().to_vec()))) {
+        let options = Options {
+            max_iterations: 2,
+            ..Options::default()
+        };
+        let run = Objective::new(&s, Criterion::WorstCase)
+            .and_then(|o| Run::new(o, &p, options))
+            .and_then(|mut r| r.run_to_end().map(|pr| (pr, r.guidance().to_vec())));
+        match run {
             Ok((pr, g)) => prop_assert!(pr.cost.is_finite() && g.iter().all(|v| v.is_finite())),
-            Err(e) => prop_assert!(typed(&e)),
+            Err(e) => solver_error_fits(&e, "an L-BFGS run")?,
         }
+        Ok(())
+    });
+    let total = refused.get() + too_big.get() + reached.get();
+    let fraction = reached.get() as f64 / total as f64;
+    println!(
+        "{total} cases: {} reached every solver ({:.0} %), {} refused by validation, {} valid but \
+         over this test's time budget",
+        reached.get(),
+        100.0 * fraction,
+        refused.get(),
+        too_big.get()
+    );
+    if let Err(e) = outcome {
+        panic!("{e}");
     }
+    assert!(
+        fraction >= 0.5,
+        "only {:.0} % of the cases reached the solvers",
+        100.0 * fraction
+    );
 }

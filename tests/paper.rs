@@ -1,5 +1,6 @@
-//! The paper's example (Section IV-A): symmetry, V(P1) ≤ V(AP), the closed loop at the
-//! optimum, what mobility buys, and the convergence study in time step and modes.
+//! The paper's example (Section IV-A): symmetry, Proposition 1 (V(P1) ≤ V(AP), with P1
+//! solved from its own starts), the closed loop at the optimum, what mobility buys, and the
+//! convergence study in time step and modes.
 
 #![cfg(not(target_arch = "wasm32"))]
 
@@ -49,32 +50,40 @@ fn worst_case_cost_is_symmetric_about_the_midpoint() {
     }
 }
 
+/// Proposition 1 (V(P1) ≤ V(AP)) where it says something. `compare` starts P1 at AP's
+/// optimum, where both costs are equal, so there it holds by construction; here P1 is solved
+/// from its own starts only and still ends at or below V(AP), at the minimum `compare` finds,
+/// and strictly below where knowing z0 lets the actuator do better (0.35 ≤ ξ0 ≤ 0.65).
 #[test]
-fn known_worst_case_initial_condition_costs_no_more_than_the_worst_case() {
+fn p1_from_its_own_starts_costs_no_more_than_the_worst_case() {
     for aic2 in [1.0, 10.0] {
-        for i in 1..=9 {
-            let s = paper(i as f64 / 10.0, aic2);
-            let ap = solve(&s, Criterion::WorstCase, &[], Options::default())
-                .unwrap()
-                .best;
+        for xi0 in [0.2, 0.35, 0.5] {
+            let s = paper(xi0, aic2);
+            let (ap, p1) = optimize::compare(&s, Options::default()).unwrap();
+            let (ap, p1) = (ap.best, p1.best);
             let z0 = ap.worst_case_ic.clone();
             // a_IC v has norm a_IC, and Z0ᵀ S(0) Z0 at AP's guidance equals V(AP)'s PDE part.
             let norm2: f64 = z0.iter().map(|v| v * v).sum();
             assert!((norm2 - aic2).abs() < 1e-10 * aic2);
-            let p1 = solve_from(
-                &s,
-                Criterion::Known(z0),
-                &ap.flat_guidance(),
-                Options::default(),
-            )
-            .unwrap();
+            let own = solve(&s, Criterion::Known(z0), &[], Options::default())
+                .unwrap()
+                .best;
+            let (v_ap, v_own) = (ap.cost.total, own.cost.total);
             assert!(
-                p1.cost.total <= ap.cost.total * (1.0 + 1e-12),
-                "xi0={}: V(P1)={} > V(AP)={}",
-                s.actuators[0].start,
-                p1.cost.total,
-                ap.cost.total
+                v_own <= v_ap * (1.0 + 1e-9),
+                "xi0={xi0}, a_IC²={aic2}: P1 from its own starts {v_own} > V(AP) {v_ap}"
             );
+            assert!(
+                (v_own - p1.cost.total).abs() <= 1e-9 * v_own,
+                "xi0={xi0}, a_IC²={aic2}: P1 from its own starts {v_own}, from AP's optimum too {}",
+                p1.cost.total
+            );
+            if xi0 >= 0.35 {
+                assert!(
+                    v_own < 0.99 * v_ap,
+                    "xi0={xi0}, a_IC²={aic2}: knowing z0 should pay: {v_own} vs {v_ap}"
+                );
+            }
         }
     }
 }
@@ -96,9 +105,16 @@ fn parked_start_at_the_centre_is_a_stationary_point_and_other_starts_do_better()
         parked.total
     );
     assert!(ms.minima.len() >= 2, "several local minima are expected");
-    // The best stationary placement of one actuator is no better than the centre's here.
+    // The best stationary placement of one actuator is the centre here.
     let best_static = best_placement(&s, Criterion::WorstCase).unwrap();
-    assert!(best_static.total <= parked.total + 1e-12);
+    assert!(
+        (best_static.positions[0] - 0.5).abs() < 1e-3
+            && (best_static.total - parked.total).abs() <= 1e-9 * parked.total,
+        "best placement {:?} at {} vs the centre's {}",
+        best_static.positions,
+        best_static.total,
+        parked.total
+    );
     assert!(ms.best.cost.total < best_static.total);
 }
 

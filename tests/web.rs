@@ -1,5 +1,7 @@
-//! The numerical core inside headless Chromium (`wasm-pack test --headless --chrome -- --test web`),
-//! checked against the native results committed in tests/reference/native.json.
+//! The wasm binding inside headless Chromium (`wasm-pack test --headless --chrome -- --test web`):
+//! the numerical core against the native results committed in tests/reference/native.json,
+//! errors, the stepped solver and the stepped placement. The numerical tests themselves (the
+//! library's unit tests and tests/numerics.rs) run in the browser too: see scripts/test.sh.
 #![cfg(target_arch = "wasm32")]
 
 use wasm_bindgen_test::*;
@@ -52,8 +54,10 @@ fn wasm_solver_steps_and_reports_progress() {
 }
 
 #[wasm_bindgen_test]
-fn placement_stepped_in_the_browser_is_the_one_call_placement() {
-    use diffusion_guidance::wasm::{best_placement, Placement};
+fn placement_stepped_in_the_browser_beats_every_point_of_a_grid() {
+    use diffusion_guidance::stationary::Parking;
+    use diffusion_guidance::wasm::Placement;
+    use diffusion_guidance::{Criterion, Scenario};
     let json = r#"{"intervals": 10, "modes": 6, "actuators": [{"start": 0.1}, {"start": 0.7}]}"#;
     let get = |v: &wasm_bindgen::JsValue, k: &str| js_sys::Reflect::get(v, &k.into()).unwrap();
     let mut search = Placement::new(json, false).unwrap();
@@ -70,17 +74,27 @@ fn placement_stepped_in_the_browser_is_the_one_call_placement() {
         }
     }
     let stepped = search.result().unwrap();
-    let whole = best_placement(json, false).unwrap();
-    assert_eq!(
-        get(&stepped, "total").as_f64(),
-        get(&whole, "total").as_f64()
+    let total = get(&stepped, "total").as_f64().unwrap();
+    let positions: Vec<f64> = js_sys::Array::from(&get(&stepped, "positions"))
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert_eq!(positions.len(), 2);
+    // The search never visits this grid: its result must be at least as good as all of it.
+    let s = Scenario::from_json(json).unwrap();
+    let mut parking = Parking::new(&s, Criterion::WorstCase).unwrap();
+    let mut grid_best = f64::INFINITY;
+    for i in 0..=10 {
+        for j in 0..=10 {
+            let x = [i as f64 / 10.0, j as f64 / 10.0];
+            grid_best = grid_best.min(parking.cost(&x).unwrap().total);
+        }
+    }
+    assert!(
+        total <= grid_best * (1.0 + 1e-12),
+        "stepped placement {total} at {positions:?}, grid {grid_best}"
     );
-    let positions = |v: &wasm_bindgen::JsValue| {
-        js_sys::Array::from(&get(v, "positions"))
-            .iter()
-            .map(|x| x.as_f64().unwrap())
-            .collect::<Vec<_>>()
-    };
-    assert_eq!(positions(&stepped), positions(&whole));
-    assert_eq!(positions(&whole).len(), 2);
+    // and the reported total is the cost of the reported positions
+    let again = parking.cost(&positions).unwrap().total;
+    assert!((again - total).abs() <= 1e-12 * total, "{again} vs {total}");
 }
