@@ -9,7 +9,7 @@ import assert from 'node:assert/strict';
 import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { SOLVE_TIMEOUT, ink, nextFrames, openPage, runCli, solved, total, useBrowser, waitForNewResult } from './harness.mjs';
+import { SOLVE_TIMEOUT, ink, nextFrames, openPage, runCli, shownSeq, solved, total, useBrowser, waitForResult } from './harness.mjs';
 
 useBrowser();
 
@@ -90,9 +90,9 @@ test('known versus unknown: P1 at the worst case gives V(P1) ≤ V(AP), the nati
 
     // From the page's own worst-case z₀ (copied into the editor, which solves P1 for it), the
     // native P1 multistart gives the panel's V(P1) to solver precision.
-    const before = await total(page);
+    const before = await shownSeq(page);
     await page.click('#use-worst');
-    await waitForNewResult(page, before);
+    await waitForResult(page, before);
     const coefficients = (await page.inputValue('#ic-values')).split(/[\s,]+/).map(Number);
     assert.equal(coefficients.length, 14);
     const p1 = await native(['solve', '--known-ic'], JSON.stringify({ initial_condition: { coefficients } }));
@@ -124,33 +124,33 @@ test('known versus unknown: a newer result replaces the comparison, and a P1 res
 
     // Two edits in a row: the panel ends on the last result, for its own AP cost.
     await page.focus('#map');
-    let before = await total(page);
+    let before = await shownSeq(page);
     await page.keyboard.press('ArrowDown');
-    await waitForNewResult(page, before);
-    before = await total(page);
+    await waitForResult(page, before);
+    before = await shownSeq(page);
     await page.keyboard.press('ArrowDown');
-    await waitForNewResult(page, before);
+    await waitForResult(page, before);
     await panelDone(page, 'compare-known', await seqShown(page));
     assert.equal(await value(page, 'known-v-ap'), await total(page));
     assert.notEqual(await value(page, 'known-v-p1'), first, 'P1 was solved again for the new worst case');
     assert.ok((await value(page, 'known-v-p1')) <= (await value(page, 'known-v-ap')));
 
     // P1 after a change of the start: no AP solution of that scenario exists.
-    before = await total(page);
+    before = await shownSeq(page);
     await page.click('#use-worst');
-    await waitForNewResult(page, before);
-    before = await total(page);
+    await waitForResult(page, before);
+    before = await shownSeq(page);
     await page.focus('#map');
     await page.keyboard.press('ArrowUp');
-    await waitForNewResult(page, before);
-    await page.waitForFunction(() => document.getElementById('compare-known').dataset.state === 'unavailable');
+    await waitForResult(page, before);
+    await page.waitForFunction(() => document.getElementById('compare-known').dataset.state === 'unavailable', null, { timeout: SOLVE_TIMEOUT });
     assert.equal(await page.isVisible('#known-body'), false);
     assert.match(await page.textContent('#known-note'), /no AP solution of this scenario/);
 
     // Back to AP: the comparison is redone for it.
-    before = await total(page);
+    before = await shownSeq(page);
     await page.click('#known-ic');
-    await waitForNewResult(page, before);
+    await waitForResult(page, before);
     await panelDone(page, 'compare-known', await seqShown(page));
     assert.equal(await page.isVisible('#known-body'), true);
     assert.equal(await page.isVisible('#known-note'), false);
@@ -227,9 +227,9 @@ test('a z₀ painted with a mouse and a finger is projected and solved, and P1 b
     // The projection the panel solved, as the editor receives it, is that of the two strokes.
     const painted = Array.from({ length: 101 }, (_, j) => (j >= 30 && j <= 50 ? -1 : j >= 20 && j <= 80 ? 1 : 0));
     const want = projection(painted, 14);
-    const before = await total(page);
+    const before = await shownSeq(page);
     await page.click('#paint-to-editor');
-    await waitForNewResult(page, before);
+    await waitForResult(page, before);
     const got = (await page.inputValue('#ic-values')).split(/[\s,]+/).map(Number);
     assert.equal(got.length, 14);
     assert.ok(got.some((c) => Math.abs(c) > 0.05), `projected coefficients ${got}`);
@@ -273,12 +273,12 @@ test('mobile versus stationary: the best placement is no worse than parking at t
     assert.ok((await ink(page, 'stationary-plot')).fraction > 0.02);
 
     // Parking the actuator at the best position costs what the placement says.
-    const before = await total(page);
+    const before = await shownSeq(page);
     const moved = Buffer.from(JSON.stringify({ actuators: [{ start: where }] })).toString('base64url');
     await page.evaluate((h) => {
       location.hash = `j=${h}`;
     }, moved);
-    await waitForNewResult(page, before);
+    await waitForResult(page, before);
     const there = Number(await page.getAttribute('#parked', 'data-value'));
     assert.ok(Math.abs(there - best) <= 1e-6 * best, `parked at ξ = ${where}: ${there} vs the placement's ${best}`);
 

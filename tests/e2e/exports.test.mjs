@@ -11,7 +11,7 @@ import assert from 'node:assert/strict';
 import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { nextFrames, openPage, runCli, solved, state, total, useBrowser, waitForNewResult } from './harness.mjs';
+import { nextFrames, openPage, runCli, shownSeq, solved, state, total, useBrowser, waitForResult } from './harness.mjs';
 
 useBrowser();
 
@@ -264,9 +264,9 @@ test('an exported JSON imported by the file picker or dropped on the page restor
     assertClose(native.columns.norm, shown.columns.norm, 1e-9, 'P1 norm');
 
     // The picker: the two-actuator AP result of the shared page.
-    let before = await total(page);
+    let before = await shownSeq(page);
     await page.setInputFiles('#import-file', { name: 'two-actuators.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(fromShared)) });
-    await waitForNewResult(page, before);
+    await waitForResult(page, before);
     assert.equal(await total(page), fromShared.cost.total, 'the picked file’s cost');
     assert.equal(await page.isChecked('#known-ic'), false, 'an AP result is solved as AP');
     assert.deepEqual((await exportedJson(page)).scenario, fromShared.scenario);
@@ -281,18 +281,18 @@ test('an exported JSON imported by the file picker or dropped on the page restor
     assert.equal(await dragging(), false, 'the highlight goes when the drag leaves');
 
     // A drop: the P1 result exported above.
-    before = await total(page);
+    before = await shownSeq(page);
     await dropFiles(page, [{ name: 'p1.json', text: JSON.stringify(p1) }]);
-    await waitForNewResult(page, before);
+    await waitForResult(page, before);
     assert.equal(await total(page), p1.cost.total, 'the dropped file’s cost');
     assert.equal(await page.isChecked('#known-ic'), true, 'a P1 result is solved as P1');
     assert.deepEqual((await exportedJson(page)).scenario, p1.scenario);
     assert.equal(await page.evaluate(() => 'dropping' in document.body.dataset), false);
 
     // A compare result {ap, p1}: its AP half.
-    before = await total(page);
+    before = await shownSeq(page);
     await dropFiles(page, [{ name: 'compare.json', text: JSON.stringify({ scenario: fromShared.scenario, ap: fromShared, p1 }) }]);
-    await waitForNewResult(page, before);
+    await waitForResult(page, before);
     assert.equal(await total(page), fromShared.cost.total);
     assert.equal(await page.isChecked('#known-ic'), false);
     assert.match(await page.textContent('#export-status'), /^Imported compare\.json \(the AP half of a compare result\): re-solved to the file's cost/);

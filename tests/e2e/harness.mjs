@@ -65,19 +65,74 @@ export async function openPage({ viewport = { width: 1280, height: 800 }, device
 
 export const state = (page) => page.locator('body').getAttribute('data-state');
 export const total = async (page) => Number(await page.getAttribute('#cost-total', 'data-value'));
+/** The sequence number of the shown result (#cost-total's data-seq), -1 before the first. */
+export const shownSeq = async (page) => Number((await page.getAttribute('#cost-total', 'data-seq')) ?? -1);
 
-/** Waits until the page leaves `solving` (or `loading`) and checks it ended in `wanted`. */
+// The page's state and progress line, read at once; `settled` when no solve is running or due
+// (an edit is pending until its debounced solve has started: data-state is the last solve's).
+// With `until`, returns them only once they show: 'settled', or 'result' (settled and done,
+// with a result newer than `after` shown); null until then.
+function pageNow({ until = null, after = -1 } = {}) {
+  const b = document.body;
+  const now = {
+    state: b.dataset.state,
+    pending: b.hasAttribute('data-pending'),
+    settled: !b.hasAttribute('data-pending') && !['loading', 'ready', 'solving'].includes(b.dataset.state),
+    seq: Number(document.getElementById('cost-total').dataset.seq ?? -1),
+    progress: document.getElementById('progress').textContent,
+  };
+  const shown = { settled: now.settled, result: now.settled && now.state === 'done' && now.seq > after }[until] ?? true;
+  return shown ? now : null;
+}
+
+// Waits for pageNow(arg) and returns it: the state that was waited for, not a second read.
+async function waitForPage(page, arg, timeout, what) {
+  try {
+    return await (await page.waitForFunction(pageNow, arg, { timeout })).jsonValue();
+  } catch (e) {
+    const now = await page.evaluate(pageNow).catch(() => null);
+    throw new Error(`${what}: ${e.message.split('\n')[0]}; the page: ${JSON.stringify(now)}`);
+  }
+}
+
+/** Waits until no solve is running or due and checks the page ended in `wanted`; returns pageNow(). */
 export async function waitForState(page, wanted, timeout = SOLVE_TIMEOUT) {
-  await page.waitForFunction(() => !['loading', 'ready', 'solving'].includes(document.body.dataset.state), null, {
-    timeout,
-  });
-  const ended = await state(page);
-  assert.equal(ended, wanted, `the page ended in ${ended}: ${await page.textContent('#progress')}`);
+  const now = await waitForPage(page, { until: 'settled' }, timeout, `waiting for ${wanted}`);
+  assert.equal(now.state, wanted, `the page ended in ${now.state}: ${now.progress}`);
+  return now;
+}
+
+/**
+ * Waits until a result newer than `after` (a shownSeq) is shown, no solve is running or due,
+ * and the page is done: the result of an edit made after `after` was read. Returns pageNow().
+ */
+export function waitForResult(page, after, timeout = SOLVE_TIMEOUT) {
+  return waitForPage(page, { until: 'result', after }, timeout, `waiting for a result after #${after}`);
+}
+
+/** Waits until every worker of the pool is ready (#status's data-ready, written by the pool). */
+export async function waitForWorkers(page, timeout = SOLVE_TIMEOUT) {
+  await page.waitForFunction(
+    () => {
+      const s = document.getElementById('status').dataset;
+      return s.workers !== undefined && s.ready === s.workers;
+    },
+    null,
+    { timeout },
+  );
+}
+
+/**
+ * Waits until the workers run no task: each one answered, or its cancel acknowledged by its
+ * worker (#status's data-tasks, written by the pool). After that no task result can arrive.
+ */
+export async function waitForNoTasks(page, timeout = SOLVE_TIMEOUT) {
+  await page.waitForFunction(() => document.getElementById('status').dataset.tasks === '0', null, { timeout });
 }
 
 export async function waitForReady(page) {
   await page.waitForFunction(() => /^Solver ready \(v\d+\.\d+\.\d+, \d+ workers?\)$/.test(document.getElementById('status').textContent), null, {
-    timeout: 60_000,
+    timeout: 120_000, // two workers compiling the module on a busy machine
   });
 }
 
@@ -85,15 +140,6 @@ export async function waitForReady(page) {
 export async function solved(page) {
   await waitForReady(page);
   await waitForState(page, 'done');
-}
-
-/** Waits until the shown result differs from `before` (a new solve has landed) and the page is done. */
-export async function waitForNewResult(page, before) {
-  await page.waitForFunction(
-    (old) => document.getElementById('cost-total').dataset.value !== old && document.body.dataset.state === 'done',
-    String(before),
-    { timeout: SOLVE_TIMEOUT },
-  );
 }
 
 export const nextFrames = (page) => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));

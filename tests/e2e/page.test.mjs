@@ -12,7 +12,7 @@ import assert from 'node:assert/strict';
 import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { ARTIFACTS, ink, nextFrames, openPage, runCli, solved, state, total, useBrowser, waitForNewResult, waitForState } from './harness.mjs';
+import { ARTIFACTS, SOLVE_TIMEOUT, ink, nextFrames, openPage, runCli, shownSeq, solved, state, total, useBrowser, waitForResult, waitForState, waitForWorkers } from './harness.mjs';
 
 const { url } = useBrowser();
 
@@ -77,21 +77,35 @@ test('a cold solve reports progress, and Cancel stops it keeping the previous re
     const shown = await page.textContent('#cost-total');
     const drawsBefore = (await ink(page, 'cost-plot')).draws;
     await page.click('#solve');
-    await page.waitForFunction(() => Number(document.getElementById('progress').dataset.count) >= 3, null, {
-      timeout: 60_000,
-    });
-    assert.equal(await state(page), 'solving', 'the solve finished before it could be cancelled');
-    assert.match(await page.textContent('#progress'), /^Multistart · \d\/9 starts done.* · running .*iteration \d+, cost /);
+    // Progress from every worker (the number of starts is known once each has reported), or
+    // the end of the solve; read in one go.
+    const running = await (
+      await page.waitForFunction(
+        () => {
+          const p = document.getElementById('progress');
+          const solving = document.body.dataset.state === 'solving';
+          const ready = p.dataset.starts !== undefined && Number(p.dataset.count) >= 3;
+          return (!solving || ready) && { state: document.body.dataset.state, text: p.textContent, starts: p.dataset.starts, cancel: !document.getElementById('cancel').disabled };
+        },
+        null,
+        { timeout: SOLVE_TIMEOUT },
+      )
+    ).jsonValue();
+    assert.equal(running.state, 'solving', `the solve finished before it could be cancelled: ${running.text}`);
+    assert.equal(running.starts, '9');
+    assert.match(running.text, /^Multistart · \d\/9 starts done.* · running .*iteration \d+, cost /);
+    assert.equal(running.cancel, true, 'Cancel is enabled while solving');
     assert.ok((await ink(page, 'cost-plot')).draws > drawsBefore, 'the cost plot grows while solving');
     assert.equal(await page.textContent('#cost-total'), shown, 'the previous result stays on screen');
-    assert.equal(await page.isEnabled('#cancel'), true);
 
-    await page.click('#cancel');
-    await waitForState(page, 'cancelled', 30_000);
-    assert.match(await page.textContent('#progress'), /^Cancelled after \d of 9 starts/);
-    const count = await page.locator('#progress').getAttribute('data-count');
-    await page.waitForTimeout(1500);
-    assert.equal(await state(page), 'cancelled');
+    // The progress count at the moment of the click, read in the same task as the click.
+    const count = await page.evaluate(() => {
+      document.getElementById('cancel').click();
+      return document.getElementById('progress').dataset.count;
+    });
+    // Cancelled once every worker has acknowledged the cancel: nothing can arrive after that.
+    const cancelled = await waitForState(page, 'cancelled');
+    assert.match(cancelled.progress, /^Cancelled after \d of 9 starts/);
     assert.equal(await page.locator('#progress').getAttribute('data-count'), count, 'progress after the cancel');
     assert.equal(await page.textContent('#cost-total'), shown, 'no result replaced the cancelled solve');
     assert.equal(await page.isEnabled('#cancel'), false);
@@ -144,8 +158,9 @@ test('editing a field re-solves from the previous optimum, and the link restores
   try {
     await solved(page);
     const before = await total(page);
+    let seq = await shownSeq(page);
     await page.fill('#f-actuators-0-start', '0.51');
-    await waitForNewResult(page, before);
+    await waitForResult(page, seq);
     assert.equal(await page.getAttribute('#solve-time', 'data-mode'), 'warm');
     assert.deepEqual(await page.locator('#runs tbody td:first-child').allTextContents(), ['warm start']);
     assert.notEqual(await total(page), before);
@@ -155,8 +170,10 @@ test('editing a field re-solves from the previous optimum, and the link restores
 
     // A new K changes the guidance's shape: a cold multistart.
     const warm = await total(page);
+    seq = await shownSeq(page);
     await page.fill('#f-intervals', '50');
-    await waitForNewResult(page, warm);
+    await waitForResult(page, seq);
+    assert.notEqual(await total(page), warm);
     assert.match(await page.getAttribute('#solve-time', 'data-mode'), /^cold-\d$/);
     assert.equal(await page.locator('#runs tbody tr').count(), 9);
     assert.deepEqual(problems, []);
@@ -200,10 +217,12 @@ test('an invalid value shows its message next to the field and keeps the previou
       assert.equal(await page.textContent('#cost-total'), shown, 'the last good result stays');
       assert.match(await page.textContent('#progress'), /^Not solved: /);
 
+      const seq = await shownSeq(page);
       await page.fill(input, original);
       await error.waitFor({ state: 'hidden', timeout: 30_000 });
-      await page.waitForFunction(() => document.body.dataset.state === 'done');
-      assert.equal(await page.textContent('#cost-total'), shown, 'back to the solved scenario, nothing to re-solve');
+      await waitForState(page, 'done');
+      assert.equal(await shownSeq(page), seq, 'back to the solved scenario, nothing to re-solve');
+      assert.equal(await page.textContent('#cost-total'), shown);
     }
     assert.deepEqual(problems, []);
   } finally {
@@ -216,20 +235,24 @@ test('adding an actuator re-solves with a cold multistart, and removing it bring
   try {
     await solved(page);
     const before = await total(page);
+    let seq = await shownSeq(page);
     await page.click('#add-actuator');
     assert.equal(await page.locator('#actuator-list fieldset').count(), 2);
     assert.equal(await page.inputValue('#f-actuators-1-start'), '0.25');
-    await waitForNewResult(page, before);
+    await waitForResult(page, seq);
     assert.match(await page.getAttribute('#solve-time', 'data-mode'), /^cold-\d$/);
     const two = await total(page);
     assert.ok(two < before, `two actuators (${two}) do better than one (${before})`);
     const map = await ink(page, 'map');
     assert.ok(map.fraction > 0.95, JSON.stringify(map));
 
+    seq = await shownSeq(page);
     await page.click('[aria-label="Remove actuator 2"]');
     assert.equal(await page.locator('#actuator-list fieldset').count(), 1);
     assert.equal(await page.isDisabled('[aria-label="Remove actuator 1"]'), true, 'the last actuator cannot be removed');
-    await waitForNewResult(page, two);
+    await waitForResult(page, seq);
+    assert.match(await page.getAttribute('#solve-time', 'data-mode'), /^cold-\d$/);
+    assert.ok(Math.abs((await total(page)) - before) <= 1e-9 * before, `one actuator again: ${await total(page)} vs ${before}`);
     assert.deepEqual(problems, []);
   } finally {
     await context.close();
@@ -247,7 +270,8 @@ test('dragging a start on the map (mouse or touch) and the arrow keys move it an
       const [x, y, h] = (await page.getAttribute(`#${id}`, 'data-handles')).split(',').map(Number);
       return { x: box.x + x, y: box.y + y + (1 - xi) * h };
     };
-    let before = await total(page);
+    let before = await shownSeq(page);
+    let cost = await total(page);
     const from = await at('map', 0.5);
     const to = await at('map', 0.3);
     await page.mouse.move(from.x, from.y);
@@ -255,11 +279,13 @@ test('dragging a start on the map (mouse or touch) and the arrow keys move it an
     for (let k = 1; k <= 10; k++) await page.mouse.move(from.x, from.y + ((to.y - from.y) * k) / 10);
     await page.mouse.up();
     assert.ok(Math.abs(Number(await page.inputValue('#f-actuators-0-start')) - 0.3) <= 0.006);
-    await waitForNewResult(page, before);
+    await waitForResult(page, before);
     assert.equal(await page.getAttribute('#solve-time', 'data-mode'), 'warm');
+    assert.notEqual(await total(page), cost, 'the result is for the dragged start');
 
     // A finger on the other view that shows the starts.
-    before = await total(page);
+    before = await shownSeq(page);
+    cost = await total(page);
     const start = await at('norms', Number(await page.inputValue('#f-actuators-0-start')));
     const end = await at('norms', 0.7);
     await page.evaluate(
@@ -274,14 +300,17 @@ test('dragging a start on the map (mouse or touch) and the arrow keys move it an
       [start, end],
     );
     assert.ok(Math.abs(Number(await page.inputValue('#f-actuators-0-start')) - 0.7) <= 0.006);
-    await waitForNewResult(page, before);
+    await waitForResult(page, before);
+    assert.notEqual(await total(page), cost, 'the result is for the start moved by touch');
 
-    before = await total(page);
+    before = await shownSeq(page);
+    cost = await total(page);
     const xi = Number(await page.inputValue('#f-actuators-0-start'));
     await page.focus('#map');
     await page.keyboard.press('ArrowUp');
     assert.equal(Number(await page.inputValue('#f-actuators-0-start')), Number((xi + 0.01).toFixed(3)));
-    await waitForNewResult(page, before);
+    await waitForResult(page, before);
+    assert.notEqual(await total(page), cost, 'the result is for the start moved by the key');
     assert.deepEqual(problems, []);
   } finally {
     await context.close();
@@ -294,6 +323,26 @@ test('a worker that traps or dies is restarted, and the scenario and the last re
     await solved(page);
     const shown = await page.textContent('#cost-total');
     const solvers = () => page.workers().filter((w) => w.url().endsWith('/worker.js'));
+    // Every worker of the pool ready (a replacement has loaded its module), and page.workers()
+    // down to the live ones (a terminated worker leaves it when its target has closed).
+    const workersSettled = async () => {
+      await waitForWorkers(page);
+      const size = Number(await page.getAttribute('#status', 'data-workers'));
+      const deadline = Date.now() + 60_000; // a ceiling
+      while (solvers().length > size) {
+        const left = deadline - Date.now();
+        assert.ok(left > 0, `${solvers().length} solver workers listed for a pool of ${size}`);
+        let ceiling;
+        await Promise.race([
+          ...solvers().map((w) => new Promise((resolve) => w.once('close', resolve))),
+          new Promise((resolve) => {
+            ceiling = setTimeout(resolve, left);
+          }),
+        ]);
+        clearTimeout(ceiling);
+      }
+      assert.equal(solvers().length, size);
+    };
 
     // A wasm trap inside a warm re-solve, caught and reported by the worker: make the first
     // call into the solve path trap. Every solver worker is primed, since the order of
@@ -308,7 +357,7 @@ test('a worker that traps or dies is restarted, and the scenario and the last re
     }
     await page.fill('#f-ic_norm_squared', '2');
     await page
-      .waitForFunction(() => document.body.dataset.state === 'error', null, { timeout: 30_000 })
+      .waitForFunction(() => document.body.dataset.state === 'error', null, { timeout: SOLVE_TIMEOUT })
       .catch(async (e) => assert.fail(`${e.message}: the page is ${await state(page)}: ${await page.textContent('#progress')}`));
     assert.match(await page.textContent('#banner-text'), /^The solver worker stopped \(unreachable\)\. It has been restarted; your scenario and the last result are kept/);
     assert.equal(await page.textContent('#cost-total'), shown);
@@ -319,9 +368,10 @@ test('a worker that traps or dies is restarted, and the scenario and the last re
       }).catch(() => {}); // a worker being replaced may be gone
     }
     await page.click('#banner-close');
-    let before = await total(page);
+    let before = await shownSeq(page);
     await page.press('#f-ic_norm_squared', 'Enter');
-    await waitForNewResult(page, before);
+    await waitForResult(page, before);
+    await workersSettled();
 
     // An idle worker dies (an error escaping to the top level).
     const crash = () =>
@@ -337,19 +387,26 @@ test('a worker that traps or dies is restarted, and the scenario and the last re
     assert.equal(await page.textContent('#cost-total'), kept);
     await page.click('#banner-close');
 
-    // One dies in the middle of a multistart.
-    await page.waitForTimeout(1000); // the replacement loads its module
+    // One dies in the middle of a multistart, once every worker has reported on its part.
+    await workersSettled();
     await page.click('#solve');
-    await page.waitForFunction(() => Number(document.getElementById('progress').dataset.count) >= 2, null, { timeout: 60_000 });
+    await page.waitForFunction(
+      () => {
+        const p = document.getElementById('progress').dataset;
+        return p.starts !== undefined && Number(p.count) >= 2;
+      },
+      null,
+      { timeout: SOLVE_TIMEOUT },
+    );
     await crash();
-    await waitForState(page, 'error', 30_000);
+    await waitForState(page, 'error');
     assert.match(await page.textContent('#banner-text'), /^The solver worker stopped \(.*unreachable\)\. It has been restarted/);
     assert.equal(await page.textContent('#cost-total'), kept);
 
     // The restarted pool solves again.
-    before = await total(page);
+    before = await shownSeq(page);
     await page.fill('#f-ic_norm_squared', '3');
-    await waitForNewResult(page, before);
+    await waitForResult(page, before);
     assert.deepEqual(
       problems.filter((p) => !/unreachable/.test(p)),
       [],
@@ -372,8 +429,9 @@ test('P1 at the worst-case z₀ of the AP optimum costs no more than AP (the pap
     assert.equal(await state(page), 'error');
     assert.equal(await total(page), ap, 'the AP result stays');
 
+    const seq = await shownSeq(page);
     await page.click('#use-worst');
-    await waitForNewResult(page, ap);
+    await waitForResult(page, seq);
     assert.equal(await page.textContent('#problem'), 'P1 (given z₀)');
     assert.equal(await page.inputValue('#ic-kind'), 'coefficients');
     assert.equal((await page.inputValue('#ic-values')).split(',').length, 14);

@@ -13,7 +13,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { deflateRawSync } from 'node:zlib';
-import { openPage, solved, total, useBrowser, waitForState } from './harness.mjs';
+import { openPage, shownSeq, solved, total, useBrowser, waitForResult } from './harness.mjs';
 
 const { url } = useBrowser();
 let defaultCost = null;
@@ -290,11 +290,12 @@ test('links with markup in every field, pasted into the open page, are refused a
       assert.equal(await page.inputValue('#f-intervals'), '40', `${c.name}: the editor changed`);
     }
     // And a valid link pasted afterwards is loaded.
+    const before = await shownSeq(page);
     await page.evaluate((h) => {
       location.hash = h;
     }, zLink('{"intervals":40,"actuators":[{"start":0.7}]}'));
     await page.waitForFunction(() => document.getElementById('f-actuators-0-start')?.value === '0.7', null, { timeout: 30_000 });
-    await waitForState(page, 'done');
+    await waitForResult(page, before);
     assert.equal(await page.locator('#banner').isVisible(), false);
     assert.deepEqual(problems, []);
   } finally {

@@ -9,7 +9,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { deflateRawSync } from 'node:zlib';
-import { ARTIFACTS, nextFrames, openPage, solved, state, total, useBrowser, waitForState } from './harness.mjs';
+import { ARTIFACTS, nextFrames, openPage, shownSeq as seq, solved, total, useBrowser, waitForResult, waitForState } from './harness.mjs';
 import { ACTUATOR_FIELDS, FORMAT_VERSION, IC_FIELDS, LinkError, PRESETS, TOP_FIELDS, decodeLink, encodeLink, withEmbed } from '../../www/scenario.js';
 import { CANVAS_KEYS, SHORTCUTS } from '../../www/shortcuts.js';
 
@@ -17,12 +17,7 @@ const { url } = useBrowser();
 
 const PRESET_TIMEOUT = 120_000; // "a few seconds" each, on a busy 2-core machine
 const zLink = (value) => `#z=${deflateRawSync(Buffer.from(JSON.stringify(value))).toString('base64url')}`;
-const seq = async (page) => Number((await page.getAttribute('#cost-total', 'data-seq')) ?? -1);
-
-// Waits for a result newer than `before` (a data-seq) and the page done.
-async function nextResult(page, before, timeout = PRESET_TIMEOUT) {
-  await page.waitForFunction((old) => Number(document.getElementById('cost-total').dataset.seq ?? -1) > old && document.body.dataset.state === 'done', before, { timeout });
-}
+const nextResult = (page, before) => waitForResult(page, before, PRESET_TIMEOUT);
 
 const shownScenario = async (page) => ({
   diff: JSON.parse(await page.inputValue('#scenario-json')),
@@ -220,9 +215,10 @@ test('the About panel has the model in MathML, a row for every scenario field an
     await page.screenshot({ path: `${ARTIFACTS}/about-1280x800.png` });
 
     // Escape closes it (the dialog's own key) and cancels nothing.
+    const shown = await seq(page);
     await page.keyboard.press('Escape');
     await page.waitForFunction(() => !document.getElementById('about').open);
-    assert.equal(await state(page), 'done');
+    assert.equal((await waitForState(page, 'done')).seq, shown, 'Escape started or cancelled a solve');
     await page.click('#about-open');
     assert.equal(await page.evaluate(() => document.getElementById('about').open), true);
     await page.click('#about-close');
@@ -257,10 +253,13 @@ test('shortcuts play, step and solve outside text fields, Escape cancels, and ty
     await page.click('#json-details summary');
     await page.focus('#scenario-json');
     await page.keyboard.press('End');
+    const shown = await seq(page);
     await page.keyboard.type('k.,s');
     assert.ok((await page.inputValue('#scenario-json')).endsWith('k.,s'));
     assert.equal(await pressed(), 'false');
-    assert.equal(await state(page), 'done');
+    // A solve asked for marks the page pending at once; none was.
+    assert.deepEqual(await page.evaluate(() => [document.body.dataset.state, document.body.hasAttribute('data-pending')]), ['done', false], 's in a text field solved');
+    assert.equal(await seq(page), shown);
     // Space on a button presses that button, not the player.
     await page.focus('#copy-link');
     await page.keyboard.press(' ');
@@ -269,7 +268,7 @@ test('shortcuts play, step and solve outside text fields, Escape cancels, and ty
     // s solves from the nine starts; Escape cancels; Ctrl+Enter solves again.
     await page.locator('h1').click();
     await page.keyboard.press('s');
-    await page.waitForFunction(() => document.body.dataset.state === 'solving');
+    await page.waitForFunction(() => document.body.dataset.state === 'solving', null, { timeout: PRESET_TIMEOUT });
     await page.keyboard.press('Escape');
     await waitForState(page, 'cancelled');
     const before = await seq(page);
@@ -286,8 +285,9 @@ test('every button, input, select, textarea and canvas has an accessible name', 
   const { page, context, problems } = await openPage();
   try {
     await solved(page);
+    const before = await seq(page);
     await page.click('#add-actuator');
-    await waitForState(page, 'done');
+    await nextResult(page, before); // the re-solve with two actuators, whose form is checked
     await page.evaluate(() => document.querySelectorAll('details').forEach((d) => (d.open = true)));
     const cdp = await context.newCDPSession(page);
     const CONTROLS = 'button, input, select, textarea, canvas';
