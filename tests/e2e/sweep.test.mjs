@@ -10,7 +10,7 @@ import assert from 'node:assert/strict';
 import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { SOLVE_TIMEOUT, ink, nextFrames, openPage, runCli, solved, useBrowser } from './harness.mjs';
+import { SOLVE_TIMEOUT, ink, nextFrames, openPage, runCli, solved, useBrowser, waitForNoTasks } from './harness.mjs';
 
 useBrowser();
 
@@ -120,7 +120,9 @@ test('Cancel stops the sweep: progress says cancelled, the points done stay draw
     const done = await pointsDone(page);
     assert.ok(done >= 1 && done < 34, `${done} points done`);
     assert.match(await page.textContent('#sweep-progress'), new RegExp(`^Cancelled after ${done} of 34 points \\(\\d+ s\\); the points done stay\\.$`));
-    await page.waitForTimeout(2000);
+    // The sweep says cancelled once its points in flight have settled; the pool agrees once
+    // every worker has answered or acknowledged its cancel, and no point can arrive after that.
+    await waitForNoTasks(page);
     assert.equal(await pointsDone(page), done, 'a point arrived after the cancel');
     assert.equal(await page.locator('#sweep-table tbody tr').count(), done);
     assert.equal(await sweepState(page), 'cancelled');
@@ -141,7 +143,7 @@ test('a bad grid input, too many points or a scenario with two actuators is refu
     const refused = async (grid, input, message) => {
       await setGrid(page, { ...GRID, ...grid });
       await page.click('#sweep-run');
-      await page.waitForFunction(() => document.getElementById('sweep-progress').dataset.state === 'invalid');
+      await page.waitForFunction(() => document.getElementById('sweep-progress').dataset.state === 'invalid', null, { timeout: 30_000 });
       assert.match(await page.textContent('#sweep-error'), message);
       assert.equal(await page.isVisible('#sweep-error'), true);
       if (input) assert.equal(await page.getAttribute(input, 'aria-invalid'), 'true');
