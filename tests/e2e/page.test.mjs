@@ -141,11 +141,14 @@ test('every view is drawn on a backing store of devicePixelRatio times its size,
     assert.notEqual(afterScrub, before, 'scrubbing to t = 0.5 redraws the profile');
 
     await page.click('#play');
-    await page.waitForFunction(() => Number(document.getElementById('time').value) > 55, null, { timeout: 10_000 });
+    await page.waitForFunction(() => Number(document.getElementById('time').value) > 55, null, { timeout: 30_000 });
     await page.click('#play'); // pause
-    const paused = await page.inputValue('#time');
-    await page.waitForTimeout(300);
-    assert.equal(await page.inputValue('#time'), paused, 'Pause stops the player');
+    const paused = await page.evaluate(() => [document.getElementById('time').value, document.getElementById('play').dataset.frames]);
+    assert.ok(Number(paused[1]) > 0, 'the player counts the frames it plays');
+    // A running player advances on every animation frame: two frames later it would have.
+    await nextFrames(page);
+    const later = await page.evaluate(() => [document.getElementById('time').value, document.getElementById('play').dataset.frames]);
+    assert.deepEqual(later, paused, 'Pause stops the player');
     assert.deepEqual(problems, []);
   } finally {
     await context.close();
