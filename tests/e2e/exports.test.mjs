@@ -63,6 +63,7 @@ function assertClose(got, want, rel, what) {
 // The page as a failed import must leave it.
 const snapshot = async (page) => ({
   state: await state(page),
+  pending: await page.evaluate(() => document.body.hasAttribute('data-pending')),
   total: await page.getAttribute('#cost-total', 'data-value'),
   seq: await page.getAttribute('#cost-total', 'data-seq'),
   scenario: await page.inputValue('#scenario-json'),
@@ -218,6 +219,8 @@ test('a bad file (not JSON, too large, wrong shape, invalid field, P1 without zâ
   const { page, problems } = await sharedPage();
   const exported = await exportedJson(page);
   const before = await snapshot(page);
+  const imports = async () => Number((await page.getAttribute('#export-status', 'data-imports')) ?? 0);
+  const first = await imports();
   const invalidField = structuredClone(exported);
   invalidField.scenario.actuators[1].half_width = 0;
   const { initial_condition: _, ...noZ0 } = exported.scenario;
@@ -231,18 +234,26 @@ test('a bad file (not JSON, too large, wrong shape, invalid field, P1 without zâ
     { name: 'huge.json', size: (8 << 20) + 1, says: 'huge.json: it is 8.0 MiB; the limit is 8.0 MiB', drop: true },
     { name: 'two', files: [{ name: 'a.json', text: '{}' }, { name: 'b.json', text: '{}' }], says: '2 files: drop one scenario or result JSON at a time' },
   ];
-  for (const c of cases) {
+  for (const [i, c] of cases.entries()) {
     if (c.files) await dropFiles(page, c.files);
     else if (c.drop) await dropFiles(page, [c]);
     else await page.setInputFiles('#import-file', { name: c.name, mimeType: 'application/json', buffer: Buffer.from(c.text) });
-    await page.waitForFunction((text) => document.getElementById('banner-text').textContent.includes(text), c.says, { timeout: 10_000 });
-    const banner = await page.textContent('#banner-text');
-    assert.ok(banner.startsWith(`Not imported: ${c.says}`) && banner.endsWith('. The scenario and result shown are kept.'), banner);
+    // This import has ended (the page counts them), and how: a refused one loads nothing.
+    const ended = await (
+      await page.waitForFunction(
+        (n) => {
+          const s = document.getElementById('export-status').dataset;
+          return Number(s.imports ?? 0) >= n && { imports: Number(s.imports), outcome: s.import, banner: document.getElementById('banner-text').textContent };
+        },
+        first + i + 1,
+        { timeout: 30_000 },
+      )
+    ).jsonValue();
+    assert.deepEqual([ended.imports, ended.outcome], [first + i + 1, 'refused'], `${c.name}: ${ended.banner}`);
+    assert.ok(ended.banner.startsWith(`Not imported: ${c.says}`) && ended.banner.endsWith('. The scenario and result shown are kept.'), ended.banner);
     assert.equal(await page.isVisible('#banner'), true, `${c.name}: the banner shows`);
-    assert.deepEqual(await snapshot(page), before, `${c.name}: the page is unchanged`);
+    assert.deepEqual(await snapshot(page), before, `${c.name}: the page is unchanged, no solve due`);
   }
-  await page.waitForTimeout(500); // a solve would have started by now
-  assert.deepEqual(await snapshot(page), before, 'no solve followed a refused file');
   await page.click('#banner-close');
   assert.deepEqual(problems, []);
 });
