@@ -147,7 +147,7 @@ async function bannerText(page) {
 
 // ---------------------------------------------------------------- tests
 
-test('the page response carries the CSP header and the CSP is enforced on injected inline script', async () => {
+test('the page response carries the CSP header and the CSP is enforced on injected inline script', async (t) => {
   const response = await fetch(url());
   const { page, context, problems } = await open();
   try {
@@ -166,7 +166,12 @@ test('the page response carries the CSP header and the CSP is enforced on inject
     assert.equal(meta, csp.split(';').map((d) => d.trim()).filter((d) => !d.startsWith('frame-ancestors')).join('; '));
     await solved(page);
 
-    // The test itself injects inline script, an inline handler and a javascript: URL.
+    // The test itself injects inline script, an inline handler and a javascript: URL; the
+    // browser fires a securitypolicyviolation event on the document for each one it blocks.
+    await page.evaluate(() => {
+      window.__violations = [];
+      document.addEventListener('securitypolicyviolation', (e) => window.__violations.push({ directive: e.effectiveDirective, policy: e.originalPolicy }));
+    });
     await page.evaluate(() => {
       const s = document.createElement('script');
       s.textContent = 'window.__pwned = "inline script"';
@@ -180,15 +185,43 @@ test('the page response carries the CSP header and the CSP is enforced on inject
       document.body.append(a);
       a.click();
     });
-    await page.waitForTimeout(500);
+    // One violation each, of each of the two policies (the header's and the meta element's):
+    // the script element, the inline onerror handler (once the image has failed to load) and
+    // the javascript: URL. Whatever they would have run has been refused once all are reported.
+    const violations = await (
+      await page.waitForFunction(() => window.__violations.length >= 6 && window.__violations, null, { timeout: 30_000 })
+    ).jsonValue();
+    const policies = [...new Set(violations.map((v) => v.policy))];
+    assert.equal(policies.length, 2, JSON.stringify(violations));
+    for (const policy of policies) {
+      const directives = violations.filter((v) => v.policy === policy).map((v) => v.directive);
+      assert.deepEqual(directives.sort(), ['script-src-attr', 'script-src-elem', 'script-src-elem'], policy);
+    }
     assert.equal(await page.evaluate(() => typeof window.__pwned), 'undefined', 'injected script ran');
     // (eval cannot be checked from here: code run through the DevTools protocol, as
     // page.evaluate is, is exempt from the page's CSP.)
-    // Exactly the violations provoked here, reported by Chromium as console errors.
-    const consoleMessages = problems.filter((m) => m.startsWith('console '));
+    // Exactly the violations provoked here, each reported by Chromium as a console error too
+    // (those messages travel separately from the events: wait for all of them).
+    const reports = () => problems.filter((m) => m.startsWith('console '));
+    let ceiling;
+    await new Promise((resolve) => {
+      const check = () => {
+        if (reports().length < violations.length) return;
+        page.off('console', check);
+        clearTimeout(ceiling);
+        resolve();
+      };
+      ceiling = setTimeout(() => {
+        page.off('console', check);
+        resolve();
+      }, 30_000);
+      page.on('console', check);
+      check();
+    });
     assert.deepEqual(problems.filter((m) => !m.startsWith('console ')), []);
-    assert.ok(consoleMessages.length >= 1, `expected the CSP violations in the console: ${problems.join('\n')}`);
-    for (const m of consoleMessages) assert.match(m, /Content Security Policy/, `an unexpected console message: ${m}`);
+    t.diagnostic(`${violations.length} violation events, ${reports().length} console reports`);
+    assert.equal(reports().length, violations.length, `expected one console report per violation: ${problems.join('\n')}`);
+    for (const m of reports()) assert.match(m, /Content Security Policy/, `an unexpected console message: ${m}`);
   } finally {
     await context.close();
   }
