@@ -475,6 +475,7 @@ function paintedInitialCondition(app) {
     const vP1 = p1.best.cost.total;
     const bound = a.best.lambda_max * z2 + a.best.cost.mobility;
     section.dataset.seq = String(a.seq);
+    section.dataset.version = String(shown.version); // of the painting solved
     put(ui.norm, `${sig(Math.sqrt(z2), 6)} (a_IC = ${sig(aIc, 6)})`, Math.sqrt(z2));
     put(ui.vP1, sig(vP1, 10), vP1);
     put(ui.apCost, sig(apCost, 10), apCost);

@@ -189,6 +189,7 @@ test('a z₀ painted with a mouse and a finger is projected and solved, and P1 b
     await page.mouse.move(p.x, p.y);
     await page.mouse.up();
     await panelDone(page, 'compare-paint', await seqShown(page));
+    const mouseVersion = Number(await page.getAttribute('#compare-paint', 'data-version'));
     const mouseP1 = await value(page, 'paint-v-p1');
     const mouseAp = await value(page, 'paint-ap-cost');
     assert.ok(mouseP1 <= mouseAp, `V(P1) ${mouseP1} > AP's guidance ${mouseAp}`);
@@ -214,7 +215,15 @@ test('a z₀ painted with a mouse and a finger is projected and solved, and P1 b
     await touch('touchEnd');
     const types = (await page.getAttribute('#paint', 'data-pointer-types')).trim().split(' ');
     assert.ok(types.length >= 3 && types.every((k) => k === 'touch'), `pointer events of the finger stroke: ${types}`);
-    await page.waitForFunction((old) => document.getElementById('paint-v-p1').dataset.value !== old, String(mouseP1), { timeout: SOLVE_TIMEOUT });
+    // The panel's solve of a later painting (data-version: the painting it solved).
+    await page.waitForFunction(
+      (old) => {
+        const s = document.getElementById('compare-paint').dataset;
+        return Number(s.version) > old && s.state === 'done';
+      },
+      mouseVersion,
+      { timeout: SOLVE_TIMEOUT },
+    );
     await panelDone(page, 'compare-paint', await seqShown(page));
     const vP1 = await value(page, 'paint-v-p1');
     const apCost = await value(page, 'paint-ap-cost');
