@@ -2,7 +2,8 @@
 //! JS exception carrying the same message.
 //!
 //! ```js
-//! const solver = new Solver(scenarioJson, { knownIc: false, multistart: true, warmStart: null });
+//! // scenario JSON, knownIc, multistart, warmStart (K·m values or undefined), first, stride
+//! const solver = new Solver(scenarioJson, false, true, undefined, 0, 1);
 //! let p;
 //! do { p = solver.step(); postMessage(p); } while (!p.done);   // or solver.solve()
 //! const result = solver.result();
@@ -282,14 +283,6 @@ pub fn parked_cost(json: &str, known_ic: bool) -> Result<JsValue, JsError> {
     let s = Scenario::from_json(json).map_err(js)?;
     let c = criterion_for(&s, known_ic).map_err(js)?;
     to_js(&crate::stationary::parked_at_start(&s, c).map_err(js)?)
-}
-
-/// The best stationary placement (Remark 3): `{positions, total, pde, lambda_max}`.
-#[wasm_bindgen(js_name = bestPlacement)]
-pub fn best_placement(json: &str, known_ic: bool) -> Result<JsValue, JsError> {
-    let s = Scenario::from_json(json).map_err(js)?;
-    let c = criterion_for(&s, known_ic).map_err(js)?;
-    to_js(&crate::stationary::best_placement(&s, c).map_err(js)?)
 }
 
 #[derive(Serialize)]

@@ -2,7 +2,7 @@
 //!
 //! The points are shared out among one worker thread per core, each running single-threaded
 //! multistarts ([`compare_on_one_thread`]): a multistart's own threads idle while its longest
-//! run finishes, so keeping every core on its own point is faster (see `docs/cli.md`).
+//! run finishes, so keeping every core on its own point is faster.
 
 use std::fmt::Write as _;
 use std::sync::atomic::{AtomicUsize, Ordering};
