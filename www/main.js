@@ -204,8 +204,10 @@ let current = null; // the solve in flight: {seq, key, scenario, text, knownIc, 
 let linkSeq = 0;
 
 /**
- * Validates the draft and solves it: warm-started from the shown optimum when K and m are
- * unchanged (and `cold` is not asked for), else a multistart over the workers.
+ * Validates the draft and solves it: warm-started from the shown optimum when K, m and the
+ * problem (AP or P1) are unchanged (and `cold` is not asked for), else a multistart over the
+ * workers. A switch between AP and P1 is cold: AP's optimum is a stationary point of P1 at
+ * AP's worst-case z₀ (the two gradients coincide there), so a warm P1 would not move from it.
  */
 async function requestSolve({ cold = false } = {}) {
   clearTimeout(timer);
@@ -251,6 +253,7 @@ async function requestSolve({ cold = false } = {}) {
   const warm =
     !cold &&
     shown != null &&
+    shown.knownIc === knownIc &&
     shown.scenario.intervals === complete.intervals &&
     shown.scenario.actuators.length === complete.actuators.length;
   startSolve({ key, scenario: complete, text, knownIc, warmStart: warm ? shown.best.guidance.flat() : null, t0 });

@@ -419,7 +419,7 @@ test('a worker that traps or dies is restarted, and the scenario and the last re
   }
 });
 
-test('P1 at the worst-case z₀ of the AP optimum costs no more than AP (the paper\'s Proposition 1)', async () => {
+test('P1 at the worst-case z₀ of the AP optimum: the field\'s message, then the paper example\'s V(P1)', async () => {
   const { page, context, problems } = await openPage();
   try {
     await solved(page);
@@ -436,10 +436,15 @@ test('P1 at the worst-case z₀ of the AP optimum costs no more than AP (the pap
     await page.click('#use-worst');
     await waitForResult(page, seq);
     assert.equal(await page.textContent('#problem'), 'P1 (given z₀)');
+    // A multistart: warm from AP's optimum, P1 would stay there (its gradient is AP's).
+    assert.match(await page.getAttribute('#solve-time', 'data-mode'), /^cold-\d$/);
     assert.equal(await page.inputValue('#ic-kind'), 'coefficients');
     assert.equal((await page.inputValue('#ic-values')).split(',').length, 14);
     const p1 = await total(page);
-    assert.ok(p1 <= ap * (1 + 1e-12), `V(P1) = ${p1} > V(AP) = ${ap}`);
+    // The value tests/numerics.rs pins (README: dg compare), to the 1e-5 by which the flat AP
+    // minimum's two end points give different worst cases (docs/testing.md).
+    assert.ok(Math.abs(p1 - 0.4536922483) <= 1e-5 * 0.4536922483, `V(P1) = ${p1}, pinned 0.4536922483`);
+    assert.ok(p1 < 0.8 * ap, `knowing z₀ should pay: V(P1) = ${p1}, V(AP) = ${ap}`);
     assert.ok((await ink(page, 'initial')).fraction > 0.005);
     assert.deepEqual(problems, []);
   } finally {

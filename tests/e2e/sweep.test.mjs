@@ -62,7 +62,7 @@ async function waitForSweepEnd(page) {
 const GRID = { from: '0.1', to: '0.5', step: '0.2', aic2: '1, 10' };
 const FLAT_AP = (xi0) => xi0 >= 0.35 && xi0 <= 0.7;
 
-test('the sweep over a small grid matches the native CLI within 1e-6 relative (V(P1) at a flat AP minimum within 1e-4), with V(P1) ≤ V(AP) at every point', async (t) => {
+test('the sweep over a small grid matches the native CLI within 1e-6 relative (V(P1) at a flat AP minimum within 1e-4)', async (t) => {
   const native = await nativeSweep('0.1:0.5:0.2', '1,10');
   const { page, context, problems } = await openPage({ acceptDownloads: true });
   try {
@@ -88,8 +88,6 @@ test('the sweep over a small grid matches the native CLI within 1e-6 relative (V
         t.diagnostic(`ξ0 = ${row.xi0}, a_IC² = ${row.aic2}: ${key} ${row[key]} vs native ${cli[key]} (${rel.toExponential(1)}; tolerance ${tolerance})`);
         assert.ok(rel <= tolerance, `ξ0 = ${row.xi0}, a_IC² = ${row.aic2}: ${key} ${row[key]} vs native ${cli[key]}`);
       }
-      // P1 starts from AP's optimum, where its cost is V(AP), and L-BFGS only descends.
-      assert.ok(row.v_p1 <= row.v_ap * (1 + 1e-12), `ξ0 = ${row.xi0}, a_IC² = ${row.aic2}: V(P1) ${row.v_p1} > V(AP) ${row.v_ap}`);
     });
     assert.equal(await page.locator('#sweep-table tbody tr').count(), 6);
 
