@@ -70,13 +70,24 @@ test('the default page solves the paper example to the native cost within 1e-9 r
   }
 });
 
+// A multistart that lasts minutes on any machine (N = 64, K = 200: about 0.25 s a cost and
+// gradient natively, 9 starts of about 100 iterations), so the tests that act in the middle of
+// one cannot lose a race with a fast solve. Loaded from the JSON box: one cold multistart.
+async function loadJson(page, scenario) {
+  await page.evaluate(() => (document.getElementById('json-details').open = true));
+  await page.fill('#scenario-json', JSON.stringify(scenario));
+  await page.click('#load-json');
+}
+const startLongMultistart = (page) => loadJson(page, LONG);
+const LONG = { modes: 64, intervals: 200 };
+
 test('a cold solve reports progress, and Cancel stops it keeping the previous result', async () => {
   const { page, context, problems } = await openPage();
   try {
     await solved(page);
     const shown = await page.textContent('#cost-total');
     const drawsBefore = (await ink(page, 'cost-plot')).draws;
-    await page.click('#solve');
+    await startLongMultistart(page);
     // Progress from every worker (the number of starts is known once each has reported), or
     // the end of the solve; read in one go.
     const running = await (
@@ -392,7 +403,7 @@ test('a worker that traps or dies is restarted, and the scenario and the last re
 
     // One dies in the middle of a multistart, once every worker has reported on its part.
     await workersSettled();
-    await page.click('#solve');
+    await startLongMultistart(page);
     await page.waitForFunction(
       () => {
         const p = document.getElementById('progress').dataset;
@@ -406,10 +417,11 @@ test('a worker that traps or dies is restarted, and the scenario and the last re
     assert.match(await page.textContent('#banner-text'), /^The solver worker stopped \(.*unreachable\)\. It has been restarted/);
     assert.equal(await page.textContent('#cost-total'), kept);
 
-    // The restarted pool solves again.
+    // The restarted pool solves again (the paper example again, with a_IC² = 3).
     before = await shownSeq(page);
-    await page.fill('#f-ic_norm_squared', '3');
+    await loadJson(page, { ic_norm_squared: 3 });
     await waitForResult(page, before);
+    assert.equal(await page.inputValue('#f-ic_norm_squared'), '3');
     assert.deepEqual(
       problems.filter((p) => !/unreachable/.test(p)),
       [],
