@@ -137,7 +137,8 @@ impl Objective {
         &self.bounds
     }
 
-    /// ∂f/∂ξ0 from the last gradient evaluation (used for stationary placement).
+    /// ∂f/∂ξ0, one value per actuator, from the last gradient evaluation (checked against
+    /// central differences in tests/numerics.rs).
     pub fn gradient_start(&self) -> &[f64] {
         &self.g_xi0
     }

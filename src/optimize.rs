@@ -384,14 +384,6 @@ impl Solution {
     pub fn flat_guidance(&self) -> Vec<f64> {
         self.guidance.iter().flatten().copied().collect()
     }
-
-    /// The worst-case initial condition's profile at `points` equally spaced x in [0, 1].
-    pub fn worst_case_profile(&self, points: usize) -> Vec<f64> {
-        let xs: Vec<f64> = (0..points)
-            .map(|j| j as f64 / (points.max(2) - 1) as f64)
-            .collect();
-        galerkin::field(&self.worst_case_ic, &xs)
-    }
 }
 
 fn rows(flat: &[f64], m: usize) -> Vec<Vec<f64>> {

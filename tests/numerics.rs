@@ -338,6 +338,36 @@ fn smoothed_ap_gradient_matches_central_differences_everywhere() {
 }
 
 #[test]
+fn start_gradient_matches_central_differences() {
+    // ∂f/∂ξ0 from the same reverse pass (what a dragged start's sensitivity is made of).
+    for (c, s) in gradient_cases().iter().enumerate() {
+        let z0: Vec<f64> = (0..s.modes).map(|i| (i as f64 * 0.7 + 0.1).sin()).collect();
+        let p = guidance(s, 0.9);
+        let mut o = Objective::new(s, Criterion::Known(z0)).unwrap();
+        let mut g = vec![0.0; p.len()];
+        o.evaluate_with_gradient(&p, &mut g).unwrap();
+        let g_start = o.gradient_start().to_vec();
+        assert_eq!(g_start.len(), s.m());
+        let e = 1e-6;
+        for (i, &g_i) in g_start.iter().enumerate() {
+            let mut moved = s.clone();
+            moved.actuators[i].start += e;
+            o.set_starts(&moved);
+            let fp = o.evaluate(&p).unwrap().objective;
+            moved.actuators[i].start -= 2.0 * e;
+            o.set_starts(&moved);
+            let fm = o.evaluate(&p).unwrap().objective;
+            o.set_starts(s);
+            let fd = (fp - fm) / (2.0 * e);
+            assert!(
+                (g_i - fd).abs() <= 1e-6 * (1.0 + fd.abs()),
+                "case {c}, actuator {i}: ∂f/∂ξ0 {g_i} vs {fd}"
+            );
+        }
+    }
+}
+
+#[test]
 fn p1_gradient_at_the_worst_case_initial_condition_is_the_ap_gradient() {
     // With z0 = a_IC v and λ_max simple, ∂(z0ᵀ S z0) = a_IC² vᵀ ∂S v = a_IC² ∂λ_max: the two
     // objectives share value and gradient at every guidance, not only at an optimum.

@@ -6,7 +6,8 @@
 //   model.starts    the editor's start positions ξᵢ(0) (drag handles)
 //   model.time      the player's index into sim.field_times
 //   model.selected  the actuator the keyboard moves
-//   model.history   Map label -> [[iteration, cost], …] of the current or last solve
+//   model.history   Map label -> {start, points: [[iteration, cost], …]} of the current or
+//                   last solve, in start order
 
 import {
   ACTUATOR_COLOURS,
