@@ -172,7 +172,8 @@ impl Range {
     }
 }
 
-const TOP_FIELDS: &[&str] = &[
+/// The keys of a scenario object, in the format's order.
+pub const TOP_FIELDS: &[&str] = &[
     "version",
     "modes",
     "diffusivity",
@@ -184,7 +185,8 @@ const TOP_FIELDS: &[&str] = &[
     "actuators",
     "initial_condition",
 ];
-const ACTUATOR_FIELDS: &[&str] = &[
+/// The keys of an actuator object (`actuators[i]`).
+pub const ACTUATOR_FIELDS: &[&str] = &[
     "start",
     "gain",
     "control_weight",

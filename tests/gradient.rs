@@ -9,6 +9,10 @@ use diffusion_guidance::{Actuator, Criterion, Objective, Scenario};
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
 
+#[path = "common/fd.rs"]
+mod fd;
+use fd::fd_mismatch;
+
 fn actuator() -> impl Strategy<Value = Actuator> {
     (
         prop_oneof![0.0..1.0f64, Just(0.02), Just(0.98)], // starts, some with footprints over the boundary
@@ -60,24 +64,6 @@ fn scenario() -> impl Strategy<Value = Scenario> {
             actuators,
             ..Scenario::default()
         })
-}
-
-/// max |g − g_FD| / max |g| for the objective at guidance p.
-fn fd_mismatch(obj: &mut Objective, p: &[f64]) -> (f64, f64) {
-    let mut g = vec![0.0; p.len()];
-    obj.evaluate_with_gradient(p, &mut g).unwrap();
-    let e = 1e-6;
-    let mut worst = 0.0f64;
-    for i in 0..p.len() {
-        let mut pp = p.to_vec();
-        pp[i] += e;
-        let fp = obj.evaluate(&pp).unwrap().objective;
-        pp[i] -= 2.0 * e;
-        let fm = obj.evaluate(&pp).unwrap().objective;
-        worst = worst.max((g[i] - (fp - fm) / (2.0 * e)).abs());
-    }
-    let gmax = g.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    (worst, gmax)
 }
 
 proptest! {

@@ -18,6 +18,7 @@
 use std::cell::Cell;
 
 use diffusion_guidance::optimize::{Options, Run};
+use diffusion_guidance::scenario::{ACTUATOR_FIELDS, TOP_FIELDS};
 use diffusion_guidance::simulate::simulate;
 use diffusion_guidance::stationary::parked_at_start;
 use diffusion_guidance::{Actuator, Criterion, Error, Objective, Scenario};
@@ -113,28 +114,6 @@ fn scenario() -> impl Strategy<Value = Scenario> {
     prop_oneof![1 => scenario_in(true), 3 => scenario_in(false)]
 }
 
-const TOP: &[&str] = &[
-    "modes",
-    "diffusivity",
-    "horizon",
-    "intervals",
-    "state_weight",
-    "terminal_weight",
-    "ic_norm_squared",
-];
-const ACTUATOR: &[&str] = &[
-    "start",
-    "gain",
-    "control_weight",
-    "drift",
-    "steering",
-    "guidance_weight",
-    "position_weight",
-    "terminal_position_weight",
-    "target",
-    "half_width",
-];
-
 /// A refusal names a field of the format (`modes`, `actuators[3].drift`, …) and reads
 /// `field: problem; allowed: …`.
 fn refusal_fits(e: &Error, s: &Scenario) -> std::result::Result<(), TestCaseError> {
@@ -146,12 +125,12 @@ fn refusal_fits(e: &Error, s: &Scenario) -> std::result::Result<(), TestCaseErro
     else {
         return Err(TestCaseError::fail(format!("refused with {e:?}")));
     };
-    let known = TOP.contains(&field.as_str())
+    let known = TOP_FIELDS.contains(&field.as_str())
         || field
             .strip_prefix("actuators[")
             .and_then(|rest| rest.split_once("]."))
             .is_some_and(|(i, key)| {
-                i.parse::<usize>().is_ok_and(|i| i < s.m()) && ACTUATOR.contains(&key)
+                i.parse::<usize>().is_ok_and(|i| i < s.m()) && ACTUATOR_FIELDS.contains(&key)
             });
     prop_assert!(known, "the refusal names no field of the format: {e}");
     prop_assert!(!problem.is_empty() && !allowed.is_empty(), "{e:?}");

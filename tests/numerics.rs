@@ -23,17 +23,12 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-/// The paper example (Section IV-A) with ξ0 and a_IC².
-fn paper(xi0: f64, aic2: f64) -> Scenario {
-    Scenario {
-        ic_norm_squared: aic2,
-        actuators: vec![Actuator {
-            start: xi0,
-            ..Actuator::default()
-        }],
-        ..Scenario::default()
-    }
-}
+#[path = "common/fd.rs"]
+mod fd;
+#[path = "common/paper.rs"]
+mod paper;
+use fd::fd_mismatch;
+use paper::paper;
 
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
@@ -266,23 +261,6 @@ fn gradient_cases() -> Vec<Scenario> {
             ..Scenario::default()
         },
     ]
-}
-
-/// max |g − g_FD| and max |g| for the objective at p.
-fn fd_mismatch(obj: &mut Objective, p: &[f64]) -> (f64, f64) {
-    let mut g = vec![0.0; p.len()];
-    obj.evaluate_with_gradient(p, &mut g).unwrap();
-    let e = 1e-6;
-    let mut worst = 0.0f64;
-    for i in 0..p.len() {
-        let mut pp = p.to_vec();
-        pp[i] += e;
-        let fp = obj.evaluate(&pp).unwrap().objective;
-        pp[i] -= 2.0 * e;
-        let fm = obj.evaluate(&pp).unwrap().objective;
-        worst = worst.max((g[i] - (fp - fm) / (2.0 * e)).abs());
-    }
-    (worst, g.iter().fold(0.0f64, |m, x| m.max(x.abs())))
 }
 
 fn guidance(s: &Scenario, seed: f64) -> Vec<f64> {

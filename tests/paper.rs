@@ -7,18 +7,11 @@
 use diffusion_guidance::optimize::{self, default_starts, solve, solve_from, Options};
 use diffusion_guidance::simulate::simulate;
 use diffusion_guidance::stationary::{best_placement, parked_at_start};
-use diffusion_guidance::{Actuator, Criterion, Objective, Scenario};
+use diffusion_guidance::{Criterion, Objective, Scenario};
 
-fn paper(xi0: f64, aic2: f64) -> Scenario {
-    Scenario {
-        ic_norm_squared: aic2,
-        actuators: vec![Actuator {
-            start: xi0,
-            ..Actuator::default()
-        }],
-        ..Scenario::default()
-    }
-}
+#[path = "common/paper.rs"]
+mod paper;
+use paper::paper;
 
 #[test]
 fn worst_case_cost_is_symmetric_about_the_midpoint() {
