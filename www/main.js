@@ -86,8 +86,12 @@ function setState(state) {
   ui.cancel.disabled = state !== 'solving';
 }
 
-function setPending(on) {
-  document.body.toggleAttribute('data-pending', on);
+// An edit is pending while its debounce timer runs, while a loaded scenario (preset, link,
+// JSON box, file) is validated, or while an edit is validated; recomputed from those three.
+let validatingLoads = 0;
+let validatingEdit = false;
+function setPending() {
+  document.body.toggleAttribute('data-pending', Boolean(timer) || validatingLoads > 0 || validatingEdit);
 }
 
 function setProgress(text, kind = '') {
@@ -120,19 +124,19 @@ const editor = createEditor($('editor'), {
 
 let timer = 0;
 function debounce() {
-  setPending(true);
   clearTimeout(timer);
   timer = setTimeout(() => requestSolve(), DEBOUNCE_MS);
+  setPending();
 }
 // While dragging: at most one re-solve per DEBOUNCE_MS, and one when the drag ends.
 function throttle() {
-  setPending(true);
   if (!timer) {
     timer = setTimeout(() => {
       timer = 0;
       requestSolve();
     }, DEBOUNCE_MS);
   }
+  setPending();
 }
 
 PRESETS.forEach((preset, i) => ui.preset.append(new Option(preset.name, String(i))));
@@ -150,7 +154,11 @@ function showPreset(index) {
 
 // Loads scenario text into the editor (after validating it) and solves it.
 async function loadScenario(text, knownIc, { cold = false, errorAt = null } = {}) {
+  validatingLoads += 1;
+  setPending();
   const v = await pool.validate(text).catch(() => null);
+  validatingLoads -= 1;
+  setPending(); // requestSolve below marks its own validation
   if (!v) return false;
   if (!v.ok) {
     if (errorAt) {
@@ -212,8 +220,9 @@ let linkSeq = 0;
 async function requestSolve({ cold = false } = {}) {
   clearTimeout(timer);
   timer = 0;
-  setPending(true); // until this edit has a state of its own (below, or a newer edit's)
   const seq = ++editSeq;
+  validatingEdit = true; // until this edit has a state of its own (below, or a newer edit's)
+  setPending();
   const text = JSON.stringify(scenarioFromDraft(editor.draft));
   const knownIc = editor.knownIc;
   const t0 = performance.now();
@@ -221,13 +230,17 @@ async function requestSolve({ cold = false } = {}) {
   try {
     v = await pool.validate(text);
   } catch {
-    if (seq === editSeq) setPending(Boolean(timer));
+    if (seq === editSeq) {
+      validatingEdit = false;
+      setPending();
+    }
     return; // the worker died; the pool has said so
   }
   if (seq !== editSeq) return;
   // Each branch below sets the state or keeps the one that holds; an edit typed meanwhile
   // is still pending (its debounce timer is running).
-  setPending(Boolean(timer));
+  validatingEdit = false;
+  setPending();
   if (!v.ok) {
     editor.showError(v.message);
     if (current) {

@@ -94,9 +94,10 @@ test('a cold solve reports progress, and Cancel stops it keeping the previous re
       await page.waitForFunction(
         () => {
           const p = document.getElementById('progress');
+          const pending = document.body.hasAttribute('data-pending'); // the JSON being validated
           const solving = document.body.dataset.state === 'solving';
           const ready = p.dataset.starts !== undefined && Number(p.dataset.count) >= 3;
-          return (!solving || ready) && { state: document.body.dataset.state, text: p.textContent, starts: p.dataset.starts, cancel: !document.getElementById('cancel').disabled };
+          return !pending && (!solving || ready) && { state: document.body.dataset.state, text: p.textContent, starts: p.dataset.starts, cancel: !document.getElementById('cancel').disabled };
         },
         null,
         { timeout: SOLVE_TIMEOUT },
@@ -407,7 +408,8 @@ test('a worker that traps or dies is restarted, and the scenario and the last re
     await page.waitForFunction(
       () => {
         const p = document.getElementById('progress').dataset;
-        return p.starts !== undefined && Number(p.count) >= 2;
+        const b = document.body;
+        return !b.hasAttribute('data-pending') && b.dataset.state === 'solving' && p.starts !== undefined && Number(p.count) >= 2;
       },
       null,
       { timeout: SOLVE_TIMEOUT },
