@@ -1,6 +1,7 @@
 //! Typed errors. A failed run is an error; "did not converge" or "cancelled" are outcomes of
 //! a run (see [`crate::optimize::Termination`]), not errors.
 
+use serde::Serialize;
 use thiserror::Error;
 
 /// Everything that can go wrong between a scenario's bytes and a result.
@@ -71,6 +72,50 @@ impl Error {
             field: field.into(),
             problem: problem.into(),
             allowed: allowed.into(),
+        }
+    }
+}
+
+/// An error as it crosses to the page: the field's path when one is to blame, what was
+/// given and what is allowed, each in words, and the whole message.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ErrorReport {
+    /// Path of the field to blame (`actuators[1].half_width`), if any.
+    pub path: Option<String>,
+    /// What is wrong with what was given ("got 0", "unknown field").
+    pub got: Option<String>,
+    /// The allowed values, in words.
+    pub allowed: Option<String>,
+    /// The whole message, as [`enum@Error`]'s `Display` writes it.
+    pub message: String,
+}
+
+impl Error {
+    /// The error's parts (see [`ErrorReport`]).
+    pub fn report(&self) -> ErrorReport {
+        let (path, got, allowed) = match self {
+            Error::InvalidField {
+                field,
+                problem,
+                allowed,
+            } => (
+                Some(field.clone()),
+                Some(problem.clone()),
+                Some(allowed.clone()),
+            ),
+            Error::UnknownField { field, allowed } => (
+                Some(field.clone()),
+                Some("unknown field".to_string()),
+                Some(format!("the fields {allowed}")),
+            ),
+            Error::Json { message } => (None, Some(message.clone()), None),
+            _ => (None, None, None),
+        };
+        ErrorReport {
+            path,
+            got,
+            allowed,
+            message: self.to_string(),
         }
     }
 }

@@ -5,7 +5,7 @@
 //! initial condition is unknown except for its norm (problem AP) or known (problem P1).
 //!
 //! The modules follow the mathematics:
-//! [`scenario`] (the input format), [`galerkin`] (sine-mode model), [`motion`] (actuator
+//! [`scenario`] (the input format, its fields in [`schema`]; the sweep's grids in [`grid`]), [`galerkin`] (sine-mode model), [`motion`] (actuator
 //! motion and mobility cost), [`riccati`] (the backward sweep), [`adjoint`] (its reverse
 //! sweep), [`spectrum`] (λ_max and its smoothing), [`objective`] (AP and P1 costs and
 //! gradients), [`optimize`] (L-BFGS runs and the multistart), [`stationary`] (parked
@@ -14,12 +14,14 @@
 pub mod adjoint;
 pub mod error;
 pub mod galerkin;
+pub mod grid;
 pub mod motion;
 pub mod objective;
 pub mod optimize;
 pub mod paper_method;
 pub mod riccati;
 pub mod scenario;
+pub mod schema;
 pub mod simulate;
 pub mod spectrum;
 pub mod stationary;

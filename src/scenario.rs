@@ -21,6 +21,7 @@ use serde::Serialize;
 use serde_json::{Map, Value};
 
 use crate::error::{Error, Result};
+use crate::schema::{self, fmt_num, Field};
 
 /// The format version this library reads and writes.
 pub const FORMAT_VERSION: u32 = 1;
@@ -61,22 +62,33 @@ pub struct Actuator {
     pub target: f64,
     /// Half width of the rectangular footprint; its height is 1/(2·half_width).
     pub half_width: f64,
+    /// A field that only the field table reads (the `probe-field` feature, for the tests
+    /// that show a new field reaching the page with no other change).
+    #[cfg(feature = "probe-field")]
+    pub probe: f64,
 }
 
 impl Default for Actuator {
+    /// The paper's actuator: every field at its default in [`crate::schema::actuator_fields`].
     fn default() -> Self {
-        Actuator {
-            start: 0.5,
-            gain: 1.0,
-            control_weight: 0.1,
+        let mut a = Actuator {
+            start: 0.0,
+            gain: 0.0,
+            control_weight: 0.0,
             drift: 0.0,
-            steering: 1.0,
-            guidance_weight: 0.1,
+            steering: 0.0,
+            guidance_weight: 0.0,
             position_weight: 0.0,
             terminal_position_weight: 0.0,
-            target: 0.5,
-            half_width: 1.0 / 200.0,
+            target: 0.0,
+            half_width: 0.0,
+            #[cfg(feature = "probe-field")]
+            probe: 0.0,
+        };
+        for f in schema::actuator_fields() {
+            f.set(&mut a, f.default);
         }
+        a
     }
 }
 
@@ -117,100 +129,44 @@ pub struct Scenario {
 }
 
 impl Default for Scenario {
+    /// The paper's numerical example: every field at its default in
+    /// [`crate::schema::top_fields`], one default actuator, no initial condition.
     fn default() -> Self {
-        Scenario {
+        let mut s = Scenario {
             version: FORMAT_VERSION,
-            modes: 14,
-            diffusivity: 0.01,
-            horizon: 1.0,
-            intervals: 100,
-            state_weight: 1.0,
-            terminal_weight: 1.0,
-            ic_norm_squared: 1.0,
+            modes: 0,
+            diffusivity: 0.0,
+            horizon: 0.0,
+            intervals: 0,
+            state_weight: 0.0,
+            terminal_weight: 0.0,
+            ic_norm_squared: 0.0,
             actuators: vec![Actuator::default()],
             initial_condition: None,
+        };
+        for f in schema::top_fields() {
+            f.set(&mut s, f.default);
         }
+        s
     }
 }
 
-/// A numeric range with a human description, used by the field readers.
-struct Range {
-    lo: f64,
-    hi: f64,
-    lo_open: bool,
+/// The keys of a scenario object: `version`, the numeric fields of
+/// [`crate::schema::top_fields`], `actuators` and `initial_condition`.
+pub fn top_keys() -> Vec<&'static str> {
+    let mut keys = vec!["version"];
+    keys.extend(schema::top_fields().iter().map(|f| f.key));
+    keys.extend(["actuators", "initial_condition"]);
+    keys
 }
-
-impl Range {
-    const fn closed(lo: f64, hi: f64) -> Self {
-        Range {
-            lo,
-            hi,
-            lo_open: false,
-        }
-    }
-    const fn left_open(lo: f64, hi: f64) -> Self {
-        Range {
-            lo,
-            hi,
-            lo_open: true,
-        }
-    }
-    fn contains(&self, x: f64) -> bool {
-        (if self.lo_open {
-            x > self.lo
-        } else {
-            x >= self.lo
-        }) && x <= self.hi
-    }
-    fn describe(&self) -> String {
-        format!(
-            "a number in {}{}, {}]",
-            if self.lo_open { "(" } else { "[" },
-            fmt_num(self.lo),
-            fmt_num(self.hi)
-        )
-    }
+/// The keys of an actuator object (`actuators[i]`): [`crate::schema::actuator_fields`].
+pub fn actuator_keys() -> Vec<&'static str> {
+    schema::actuator_fields().iter().map(|f| f.key).collect()
 }
-
-/// The keys of a scenario object, in the format's order.
-pub const TOP_FIELDS: &[&str] = &[
-    "version",
-    "modes",
-    "diffusivity",
-    "horizon",
-    "intervals",
-    "state_weight",
-    "terminal_weight",
-    "ic_norm_squared",
-    "actuators",
-    "initial_condition",
-];
-/// The keys of an actuator object (`actuators[i]`).
-pub const ACTUATOR_FIELDS: &[&str] = &[
-    "start",
-    "gain",
-    "control_weight",
-    "drift",
-    "steering",
-    "guidance_weight",
-    "position_weight",
-    "terminal_position_weight",
-    "target",
-    "half_width",
-];
 const IC_FIELDS: &[&str] = &["coefficients", "samples"];
 
 /// Largest |drift|·horizon, so that e^{α t_f} stays far from overflow.
 pub const MAX_DRIFT_HORIZON: f64 = 50.0;
-
-/// A number as people write it: 0.005, 1e300, -1.
-fn fmt_num(x: f64) -> String {
-    if x != 0.0 && (x.abs() >= 1e6 || x.abs() < 1e-4) {
-        format!("{x:e}")
-    } else {
-        format!("{x}")
-    }
-}
 
 fn describe_value(v: &Value) -> String {
     let s = match v {
@@ -227,7 +183,7 @@ fn describe_value(v: &Value) -> String {
     format!("got {s}")
 }
 
-fn check_keys(obj: &Map<String, Value>, allowed: &[&str], prefix: &str) -> Result<()> {
+fn check_keys(obj: &Map<String, Value>, allowed: &[&'static str], prefix: &str) -> Result<()> {
     for key in obj.keys() {
         if !allowed.contains(&key.as_str()) {
             let short: String = key.chars().take(40).collect();
@@ -240,56 +196,38 @@ fn check_keys(obj: &Map<String, Value>, allowed: &[&str], prefix: &str) -> Resul
     Ok(())
 }
 
-fn read_number(
-    obj: &Map<String, Value>,
-    key: &str,
-    path: &str,
-    range: Range,
-    default: f64,
-) -> Result<f64> {
-    match obj.get(key) {
-        None => Ok(default),
-        Some(v) => {
-            let x = v
-                .as_f64()
-                .ok_or_else(|| Error::invalid(path, describe_value(v), range.describe()))?;
-            if !x.is_finite() || !range.contains(x) {
-                return Err(Error::invalid(
-                    path,
-                    format!("got {}", fmt_num(x)),
-                    range.describe(),
-                ));
-            }
-            Ok(x)
-        }
+/// Reads the numeric field `f` of `obj` (its default when absent); `prefix` is the object's
+/// path (`actuators[1].`).
+fn read_field<T>(obj: &Map<String, Value>, f: &Field<T>, prefix: &str) -> Result<f64> {
+    let Some(v) = obj.get(f.key) else {
+        return Ok(f.default);
+    };
+    let path = || format!("{prefix}{}", f.key);
+    let x = v
+        .as_f64()
+        .ok_or_else(|| Error::invalid(path(), describe_value(v), f.allowed.clone()))?;
+    if !f.range.contains(x) {
+        return Err(Error::invalid(
+            path(),
+            format!("got {}", fmt_num(x)),
+            f.allowed.clone(),
+        ));
     }
+    Ok(x)
 }
 
-fn read_count(
+/// Reads every field of `table` from `obj` into `target`.
+fn read_fields<T>(
     obj: &Map<String, Value>,
-    key: &str,
-    lo: usize,
-    hi: usize,
-    default: usize,
-) -> Result<usize> {
-    match obj.get(key) {
-        None => Ok(default),
-        Some(v) => {
-            let allowed = format!("a whole number in [{lo}, {hi}]");
-            match v.as_u64() {
-                Some(n) if (lo as u64..=hi as u64).contains(&n) => Ok(n as usize),
-                _ => {
-                    // Accept 14.0 as 14; reject 14.5.
-                    if let Some(x) = v.as_f64() {
-                        if x.fract() == 0.0 && x >= lo as f64 && x <= hi as f64 {
-                            return Ok(x as usize);
-                        }
-                    }
-                    Err(Error::invalid(key, describe_value(v), allowed))
-                }
-            }
-        }
+    table: &[Field<T>],
+    prefix: &str,
+    target: &mut T,
+) -> Result<()> {
+    for f in table {
+        let x = read_field(obj, f, prefix)?;
+        f.set(target, x);
     }
+    Ok(())
 }
 
 fn read_numbers(v: &Value, path: &str, min_len: usize, max_len: usize) -> Result<Vec<f64>> {
@@ -326,69 +264,10 @@ fn parse_actuator(v: &Value, i: usize) -> Result<Actuator> {
             "an object with the actuator's fields",
         )
     })?;
-    check_keys(obj, ACTUATOR_FIELDS, &prefix)?;
-    let d = Actuator::default();
-    let p = |k: &str| format!("{prefix}{k}");
-    Ok(Actuator {
-        start: read_number(obj, "start", &p("start"), Range::closed(-1.0, 2.0), d.start)?,
-        gain: read_number(obj, "gain", &p("gain"), Range::closed(-1e3, 1e3), d.gain)?,
-        control_weight: read_number(
-            obj,
-            "control_weight",
-            &p("control_weight"),
-            Range::closed(1e-6, 1e6),
-            d.control_weight,
-        )?,
-        drift: read_number(
-            obj,
-            "drift",
-            &p("drift"),
-            Range::closed(-50.0, 50.0),
-            d.drift,
-        )?,
-        steering: read_number(
-            obj,
-            "steering",
-            &p("steering"),
-            Range::closed(-1e3, 1e3),
-            d.steering,
-        )?,
-        guidance_weight: read_number(
-            obj,
-            "guidance_weight",
-            &p("guidance_weight"),
-            Range::closed(1e-6, 1e6),
-            d.guidance_weight,
-        )?,
-        position_weight: read_number(
-            obj,
-            "position_weight",
-            &p("position_weight"),
-            Range::closed(0.0, 1e6),
-            d.position_weight,
-        )?,
-        terminal_position_weight: read_number(
-            obj,
-            "terminal_position_weight",
-            &p("terminal_position_weight"),
-            Range::closed(0.0, 1e6),
-            d.terminal_position_weight,
-        )?,
-        target: read_number(
-            obj,
-            "target",
-            &p("target"),
-            Range::closed(0.0, 1.0),
-            d.target,
-        )?,
-        half_width: read_number(
-            obj,
-            "half_width",
-            &p("half_width"),
-            Range::closed(1e-4, 0.5),
-            d.half_width,
-        )?,
-    })
+    check_keys(obj, &actuator_keys(), &prefix)?;
+    let mut a = Actuator::default();
+    read_fields(obj, schema::actuator_fields(), &prefix, &mut a)?;
+    Ok(a)
 }
 
 impl Scenario {
@@ -419,8 +298,7 @@ impl Scenario {
         if let (Some(inner), Some(_)) = (obj.get("scenario"), obj.get("cost")) {
             return Scenario::from_value(inner);
         }
-        check_keys(obj, TOP_FIELDS, "")?;
-        let d = Scenario::default();
+        check_keys(obj, &top_keys(), "")?;
         let version = match obj.get("version") {
             None => FORMAT_VERSION,
             // 1.0 is 1, as for every whole-number field (a JavaScript writer may not tell them apart).
@@ -436,10 +314,14 @@ impl Scenario {
                 ))
             }
         };
-        let modes = read_count(obj, "modes", 1, MAX_MODES, d.modes)?;
-        let intervals = read_count(obj, "intervals", 1, MAX_INTERVALS, d.intervals)?;
+        let mut scenario = Scenario {
+            version,
+            ..Scenario::default()
+        };
+        read_fields(obj, schema::top_fields(), "", &mut scenario)?;
+        let modes = scenario.modes;
         let actuators = match obj.get("actuators") {
-            None => d.actuators.clone(),
+            None => scenario.actuators.clone(),
             Some(v) => {
                 let allowed = format!("a list of 1 to {MAX_ACTUATORS} actuator objects");
                 let arr = v.as_array().ok_or_else(|| {
@@ -489,48 +371,8 @@ impl Scenario {
                 }
             }
         };
-        let scenario = Scenario {
-            version,
-            modes,
-            diffusivity: read_number(
-                obj,
-                "diffusivity",
-                "diffusivity",
-                Range::left_open(0.0, 1.0),
-                d.diffusivity,
-            )?,
-            horizon: read_number(
-                obj,
-                "horizon",
-                "horizon",
-                Range::left_open(0.0, 100.0),
-                d.horizon,
-            )?,
-            intervals,
-            state_weight: read_number(
-                obj,
-                "state_weight",
-                "state_weight",
-                Range::closed(0.0, 1e6),
-                d.state_weight,
-            )?,
-            terminal_weight: read_number(
-                obj,
-                "terminal_weight",
-                "terminal_weight",
-                Range::closed(0.0, 1e6),
-                d.terminal_weight,
-            )?,
-            ic_norm_squared: read_number(
-                obj,
-                "ic_norm_squared",
-                "ic_norm_squared",
-                Range::left_open(0.0, 1e6),
-                d.ic_norm_squared,
-            )?,
-            actuators,
-            initial_condition,
-        };
+        scenario.actuators = actuators;
+        scenario.initial_condition = initial_condition;
         scenario.validate()?;
         Ok(scenario)
     }

@@ -29,11 +29,30 @@ fn to_js<T: Serialize>(v: &T) -> Result<JsValue, JsError> {
         .map_err(|e| JsError::new(&e.to_string()))
 }
 
-/// Validates a scenario and returns it complete (defaults filled in), or throws the
-/// validation message.
+#[derive(Serialize)]
+#[serde(rename_all = "snake_case")]
+enum Validation {
+    Scenario(Scenario),
+    Error(crate::error::ErrorReport),
+}
+
+/// Validates a scenario for a problem (`known_ic`: P1, which needs its initial condition):
+/// `{"scenario": …}` complete (defaults filled in), or `{"error": {path, got, allowed,
+/// message}}` naming the field to blame. Never throws for a bad scenario.
 #[wasm_bindgen(js_name = validateScenario)]
-pub fn validate_scenario(json: &str) -> Result<String, JsError> {
-    Ok(Scenario::from_json(json).map_err(js)?.to_json())
+pub fn validate_scenario(json: &str, known_ic: bool) -> Result<JsValue, JsError> {
+    let checked = Scenario::from_json(json)
+        .and_then(|s| criterion_for(&s, known_ic).map(|_| s))
+        .map_or_else(|e| Validation::Error(e.report()), Validation::Scenario);
+    to_js(&checked)
+}
+
+/// The scenario format: every numeric field's key, symbol, meaning, unit, default and allowed
+/// range, the ways of giving z₀, the size limits and the sweep's grid
+/// ([`crate::schema::schema`]).
+#[wasm_bindgen(js_name = scenarioSchema)]
+pub fn scenario_schema() -> Result<JsValue, JsError> {
+    to_js(&crate::schema::schema())
 }
 
 /// The library version.

@@ -18,7 +18,7 @@
 use std::cell::Cell;
 
 use diffusion_guidance::optimize::{Options, Run};
-use diffusion_guidance::scenario::{ACTUATOR_FIELDS, TOP_FIELDS};
+use diffusion_guidance::scenario::{actuator_keys, top_keys};
 use diffusion_guidance::simulate::simulate;
 use diffusion_guidance::stationary::parked_at_start;
 use diffusion_guidance::{Actuator, Criterion, Error, Objective, Scenario};
@@ -125,12 +125,12 @@ fn refusal_fits(e: &Error, s: &Scenario) -> std::result::Result<(), TestCaseErro
     else {
         return Err(TestCaseError::fail(format!("refused with {e:?}")));
     };
-    let known = TOP_FIELDS.contains(&field.as_str())
+    let known = top_keys().contains(&field.as_str())
         || field
             .strip_prefix("actuators[")
             .and_then(|rest| rest.split_once("]."))
             .is_some_and(|(i, key)| {
-                i.parse::<usize>().is_ok_and(|i| i < s.m()) && ACTUATOR_FIELDS.contains(&key)
+                i.parse::<usize>().is_ok_and(|i| i < s.m()) && actuator_keys().contains(&key)
             });
     prop_assert!(known, "the refusal names no field of the format: {e}");
     prop_assert!(!problem.is_empty() && !allowed.is_empty(), "{e:?}");

@@ -1,8 +1,8 @@
 // The About panel (a dialog in index.html, whose equations are MathML there): its parameter
-// table is built from the scenario field list and its shortcut table from the shortcut list,
-// so neither can drift from what the page does.
+// table is built from the library's scenario format and its shortcut table from the shortcut
+// list, so neither can drift from what the solver and the page do.
 
-import { ACTUATOR_FIELDS, IC_FIELDS, TOP_FIELDS } from './scenario.js';
+import { actuatorFields, icFields, topFields } from './scenario.js';
 import { CANVAS_KEYS, SHORTCUTS } from './shortcuts.js';
 
 const MATHML = 'http://www.w3.org/1998/Math/MathML';
@@ -53,12 +53,15 @@ function keys(names) {
   return span;
 }
 
-/** Fills the About dialog's tables. */
+// "a number in (0, 1]" -> "(0, 1]"; "a whole number in [1, 64]" -> "whole, [1, 64]".
+const allowed = (f) => f.allowed.replace(/^a number in /, '').replace(/^a whole number in /, 'whole, ');
+
+/** Fills the About dialog's tables (the parameter table once the format is known). */
 export function fillAbout(dialog) {
   dialog.querySelector('#about-parameters tbody').replaceChildren(
-    ...TOP_FIELDS.map((f) => row(symbolMath(f.symbol), code(f.key), f.detail, String(f.def))),
-    ...ACTUATOR_FIELDS.map((f) => row(symbolMath(f.symbol), code(`actuators[i].${f.key}`), f.detail, String(f.def))),
-    ...IC_FIELDS.map((f) => row(symbolMath(f.symbol), code(`initial_condition.${f.key}`), f.detail, 'not given')),
+    ...topFields().map((f) => row(symbolMath(f.symbol), code(f.key), f.detail, String(f.default), allowed(f))),
+    ...actuatorFields().map((f) => row(symbolMath(f.symbol), code(`actuators[i].${f.key}`), f.detail, String(f.default), allowed(f))),
+    ...icFields().map((f) => row(symbolMath(f.symbol), code(`initial_condition.${f.key}`), f.detail, 'not given', '')),
   );
   dialog.querySelector('#about-shortcuts tbody').replaceChildren(
     ...SHORTCUTS.map((s) => row(keys(s.names), s.does)),

@@ -3,7 +3,7 @@
 // next to the field it names. It holds the draft (the texts typed); it never validates.
 
 import { ACTUATOR_COLOURS } from './chart.js';
-import { ACTUATOR_FIELDS, MAX_ACTUATORS, TOP_FIELDS, newActuator } from './scenario.js';
+import { actuatorFields, limits, newActuator, topFields } from './scenario.js';
 
 const el = (tag, props = {}, ...children) => {
   const node = document.createElement(tag);
@@ -47,10 +47,10 @@ export function createEditor(root, { onChange, onSelect }) {
     const input = el('input', {
       id,
       type: 'text',
-      inputMode: f.key === 'modes' || f.key === 'intervals' ? 'numeric' : 'decimal',
+      inputMode: f.range.whole ? 'numeric' : 'decimal',
       autocomplete: 'off',
       spellcheck: false,
-      placeholder: String(f.def),
+      placeholder: String(f.default),
       value,
       dataset: { path, step: String(f.step) },
       'aria-describedby': `${id}-error`,
@@ -73,7 +73,7 @@ export function createEditor(root, { onChange, onSelect }) {
       return;
     }
     if (event.key !== 'ArrowUp' && event.key !== 'ArrowDown') return;
-    const x = Number(input.value.trim() === '' ? f.def : input.value);
+    const x = Number(input.value.trim() === '' ? f.default : input.value);
     if (!Number.isFinite(x)) return;
     event.preventDefault();
     const step = f.step * (event.shiftKey ? 10 : event.altKey ? 0.1 : 1) * (event.key === 'ArrowUp' ? 1 : -1);
@@ -84,7 +84,7 @@ export function createEditor(root, { onChange, onSelect }) {
 
   function renderTop() {
     topBox.replaceChildren(
-      ...TOP_FIELDS.map((f) =>
+      ...topFields().map((f) =>
         field(f.key, f, draft.top[f.key], (v) => {
           draft.top[f.key] = v;
         }),
@@ -112,7 +112,7 @@ export function createEditor(root, { onChange, onSelect }) {
         const swatch = el('span', { className: 'swatch', 'aria-hidden': 'true' });
         swatch.style.setProperty('--swatch', ACTUATOR_COLOURS[i % ACTUATOR_COLOURS.length]);
         const legendEl = el('legend', {}, swatch, `Actuator ${i + 1}`);
-        const fields = ACTUATOR_FIELDS.map((f) =>
+        const fields = actuatorFields().map((f) =>
           field(`${path}.${f.key}`, f, a[f.key], (v) => {
             a[f.key] = v;
           }),
@@ -123,7 +123,7 @@ export function createEditor(root, { onChange, onSelect }) {
         return box;
       }),
     );
-    addButton.disabled = m >= MAX_ACTUATORS;
+    addButton.disabled = m >= limits().actuators;
   }
 
   function renderIc() {
@@ -181,12 +181,13 @@ export function createEditor(root, { onChange, onSelect }) {
       renderIc();
     },
     /**
-     * Shows a library message next to the field its path names (`actuators[1].half_width:
-     * got 0; …`), or above the form when it names none. Returns the element showing it.
+     * Shows a library error ({path, message}) next to the field its path names
+     * (`actuators[1].half_width`), or above the form when it names none. Returns the element
+     * showing it.
      */
-    showError(message) {
+    showError({ path, message }) {
       editor.clearErrors();
-      const target = errorTarget(message);
+      const target = errorTarget(path);
       const node = target ?? general;
       node.textContent = message;
       node.hidden = false;
@@ -204,12 +205,10 @@ export function createEditor(root, { onChange, onSelect }) {
     },
   };
 
-  // The error element for the longest prefix of the message's field path that the form has:
+  // The error element for the longest prefix of the field path that the form has:
   // actuators[1].half_width, then actuators[1], then actuators.
-  function errorTarget(message) {
-    const match = /^([a-z_]+(?:\[\d+\])?(?:\.[a-z_]+)?(?:\[\d+\])?): /.exec(message);
-    if (!match) return null;
-    let path = match[1];
+  function errorTarget(path) {
+    if (!path) return null;
     for (;;) {
       const node = [...root.querySelectorAll('.field-error')].find((n) => n.dataset.errorFor === path);
       if (node) return node;

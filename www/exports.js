@@ -3,7 +3,7 @@
 // read it back), and importing such a file, or a plain scenario, by a file picker or a drop.
 
 import { sig } from './format.js';
-import { MAX_SCENARIO_BYTES, oversize } from './scenario.js';
+import { oversize, sizeMessage } from './scenario.js';
 
 /** Largest file read for an import (an exported result at K = 1000, m = 8 is under 1 MiB). */
 const MAX_IMPORT_BYTES = 8 << 20;
@@ -251,12 +251,10 @@ export function setupExports(app) {
       found = readValue(value);
       const scenarioText = JSON.stringify(found.scenario);
       const size = oversize(scenarioText);
-      if (size !== null) throw new Refused(`${found.prefix.replace(/\.$/, '') || 'the scenario'} is ${Math.ceil(size / 1024)} KiB; the limit is ${MAX_SCENARIO_BYTES / 1024} KiB`);
-      v = await app.pool.validate(scenarioText).catch(() => ({ ok: false, message: 'the solver stopped before it could check the scenario' }));
+      if (size !== null) throw new Refused(`${found.prefix.replace(/\.$/, '') || 'the scenario'} is ${sizeMessage(size)}`);
+      // A P1 result is checked as P1: the library then requires its initial condition.
+      v = await app.pool.validate(scenarioText, found.problem === 'P1').catch(() => ({ ok: false, message: 'the solver stopped before it could check the scenario' }));
       if (!v.ok) throw new Refused(`${found.prefix}${v.message}`);
-      if (found.problem === 'P1' && !v.scenario.initial_condition) {
-        throw new Refused(`${found.prefix}initial_condition: missing in a P1 result; allowed: coefficients or samples`);
-      }
     } catch (e) {
       if (!(e instanceof Refused)) throw e;
       if (seq === importSeq) refuse(name, e.message);

@@ -12,7 +12,7 @@ import { setupExports } from './exports.js';
 import { duration, sig } from './format.js';
 import { attachStartDragging } from './interact.js';
 import { createPool } from './pool.js';
-import { LinkError, MAX_SCENARIO_BYTES, PRESETS, decodeLink, oversize, diffFromDefaults, draftFromScenario, encodeLink, hasEmbedFlag, presetIndex, scenarioFromDraft, withEmbed } from './scenario.js';
+import { LinkError, PRESETS, decodeLink, oversize, diffFromDefaults, draftFromScenario, encodeLink, hasEmbedFlag, presetIndex, scenarioFromDraft, sizeMessage, useSchema, withEmbed } from './scenario.js';
 import { attachShortcuts } from './shortcuts.js';
 import { setupSweep } from './sweep.js';
 import { createCostView, createInitialView, createMapView, createNormView, createProfileView } from './views.js';
@@ -156,7 +156,7 @@ function showPreset(index) {
 async function loadScenario(text, knownIc, { cold = false, errorAt = null } = {}) {
   validatingLoads += 1;
   setPending();
-  const v = await pool.validate(text).catch(() => null);
+  const v = await pool.validate(text, knownIc).catch(() => null);
   validatingLoads -= 1;
   setPending(); // requestSolve below marks its own validation
   if (!v) return false;
@@ -165,7 +165,7 @@ async function loadScenario(text, knownIc, { cold = false, errorAt = null } = {}
       errorAt.textContent = v.message;
       errorAt.hidden = false;
     } else {
-      editor.showError(v.message);
+      editor.showError(v.error);
     }
     return false;
   }
@@ -183,7 +183,7 @@ $('load-json').addEventListener('click', () => {
   const text = ui.json.value.trim() || '{}';
   const size = oversize(text);
   if (size !== null) {
-    ui.jsonError.textContent = `The scenario is too large (${Math.ceil(size / 1024)} KiB; the limit is ${MAX_SCENARIO_BYTES / 1024} KiB). Nothing was loaded.`;
+    ui.jsonError.textContent = `The scenario is too large (${sizeMessage(size)}). Nothing was loaded.`;
     ui.jsonError.hidden = false;
     return;
   }
@@ -228,7 +228,7 @@ async function requestSolve({ cold = false } = {}) {
   const t0 = performance.now();
   let v;
   try {
-    v = await pool.validate(text);
+    v = await pool.validate(text, knownIc);
   } catch {
     if (seq === editSeq) {
       validatingEdit = false;
@@ -242,7 +242,7 @@ async function requestSolve({ cold = false } = {}) {
   validatingEdit = false;
   setPending();
   if (!v.ok) {
-    editor.showError(v.message);
+    editor.showError(v.error);
     if (current) {
       pool.cancel();
       current = null;
@@ -310,9 +310,9 @@ function startSolve({ key, scenario, text, knownIc, warmStart, t0 }) {
           setProgress('The solver stopped unexpectedly; the result shown is the previous one.', 'error');
           showBanner(`The solver worker stopped (${message}). It has been restarted; your scenario and the last result are kept. Press Solve to try again.`);
         } else {
+          // The scenario was validated for its problem first, so no field is to blame here.
           setProgress(`Error: ${message}`, 'error');
-          if (/^[a-z_]+(\[\d+\])?(\.[a-z_]+)?(\[\d+\])?: /.test(message)) editor.showError(message);
-          else showBanner(`The solver failed: ${message}`);
+          showBanner(`The solver failed: ${message}`);
         }
       },
     },
@@ -487,7 +487,6 @@ ui.cancel.addEventListener('click', cancelSolve);
 
 // ---------------------------------------------------------------- about and shortcuts
 
-fillAbout(ui.about);
 $('about-open').addEventListener('click', () => openAbout(ui.about));
 $('about-close').addEventListener('click', () => ui.about.close());
 attachShortcuts(document, {
@@ -612,7 +611,7 @@ async function openLink(fallback) {
     if (unknown) showBanner(`The link holds no scenario (it has no z= or j= part; ${unknown}). Showing ${fallback}.`);
     return false;
   }
-  const v = await pool.validate(link.text).catch(() => ({ ok: false, message: 'the solver stopped' }));
+  const v = await pool.validate(link.text, link.knownIc).catch(() => ({ ok: false, message: 'the solver stopped' }));
   if (!v.ok) {
     showBanner(`The scenario in the link is not valid (${v.message}). Showing ${fallback}.`);
     return false;
@@ -633,7 +632,12 @@ function quoted(names) {
 // the pool, the model, the editor, and each shown result (model.result, after its simulation).
 
 const resultListeners = new Set();
+let resolveFormat;
 const app = {
+  /** Resolves once the library's scenario format is known (scenario.js can be used). */
+  formatKnown: new Promise((resolve) => {
+    resolveFormat = resolve;
+  }),
   get pool() {
     return pool;
   },
@@ -673,13 +677,17 @@ const pool = createPool(
   },
 );
 
-editor.setDraft(draftFromScenario({}));
-model.starts = editor.starts();
-showPreset(presetIndex({}, false));
 setEmbed(hasEmbedFlag(location.hash)); // at once, so an iframe never shows the editor
 
 pool.ready.then(
   async (version) => {
+    // The library's scenario format: the editor, the About panel and the panels are built from it.
+    useSchema(pool.schema);
+    fillAbout(ui.about);
+    editor.setDraft(draftFromScenario({}));
+    model.starts = editor.starts();
+    showPreset(presetIndex({}, false));
+    resolveFormat();
     ui.status.textContent = `Solver ready (v${version}, ${WORKERS} worker${WORKERS === 1 ? '' : 's'})`;
     setState('ready');
     if (!(await openLink('the paper example'))) requestSolve({ cold: true });

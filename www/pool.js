@@ -15,7 +15,8 @@ const WORKER_URL = './worker.js';
  *        told when a worker becomes ready or dies and when a task starts or ends: how many
  *        workers are ready, and how many tasks they are running (a cancelled task counts
  *        until its worker has acknowledged the cancel)
- * @returns the pool: {ready, version, size, validate, solve, cancel, simulate, task, busy}
+ * @returns the pool: {ready, version, schema (the library's scenarioSchema(), once ready), size,
+ *          validate, solve, cancel, simulate, task, busy}
  */
 export function createPool(size, onRestart, onStatus = () => {}) {
   let nextId = 1;
@@ -29,7 +30,7 @@ export function createPool(size, onRestart, onStatus = () => {}) {
     resolveReady = resolve;
     rejectReady = reject;
   });
-  const pool = { ready, version: null, size };
+  const pool = { ready, version: null, schema: null, size };
   const report = () => {
     let tasks = 0;
     for (const w of waiting.values()) if (w.task) tasks += 1;
@@ -91,6 +92,7 @@ export function createPool(size, onRestart, onStatus = () => {}) {
     if (data.type === 'ready') {
       slot.ready = true;
       pool.version = data.version;
+      pool.schema = data.schema;
       slot.failures = 0;
       report();
       if (slots.every((s) => s.ready)) resolveReady(data.version);
@@ -228,10 +230,14 @@ export function createPool(size, onRestart, onStatus = () => {}) {
     return slots.find((s) => !busy.has(s)) ?? slots[0];
   }
 
-  /** Resolves to {ok: true, scenario} (complete) or {ok: false, message}. */
-  pool.validate = async (text) => {
-    const reply = await request(freeSlot(), { type: 'validate', scenario: text });
-    return reply.type === 'valid' ? { ok: true, scenario: reply.scenario } : { ok: false, message: reply.message };
+  /**
+   * Validates scenario text for a problem (`knownIc`: P1). Resolves to {ok: true, scenario}
+   * (complete) or {ok: false, message, error}, `error` the library's {path, got, allowed,
+   * message}.
+   */
+  pool.validate = async (text, knownIc = false) => {
+    const reply = await request(freeSlot(), { type: 'validate', scenario: text, knownIc });
+    return reply.type === 'valid' ? { ok: true, scenario: reply.scenario } : { ok: false, message: reply.error.message, error: reply.error };
   };
 
   /**

@@ -1,104 +1,36 @@
-// The scenario as the page edits it: the field list (symbol, meaning, default), presets as
-// plain data, and the share link (only what differs from the defaults, compressed).
-// Validation is not here: the worker runs the library's own `validateScenario`.
+// The scenario as the page edits it: the library's description of the format (its fields,
+// defaults, ranges and limits, from `scenarioSchema()` in a worker), presets as plain data,
+// and the share link (only what differs from the defaults, compressed). Validation is not
+// here: the worker runs the library's own `validateScenario`. No default or limit is written
+// in this file: each comes from the schema, which `useSchema` sets once the solver is ready.
+
+let format = null;
+
+/** Sets the library's scenario format (the worker's `scenarioSchema()`), once, at start-up. */
+export function useSchema(schema) {
+  format = schema;
+}
+const need = () => {
+  if (!format) throw new Error('the scenario format is not known before the solver is ready');
+  return format;
+};
 
 /**
- * Top-level numeric fields, in the order the editor shows them: `symbol` as in the paper,
- * `meaning` (the editor's label), `detail` (the About panel's sentence), `def` (the default).
+ * The scenario's numeric fields, in the editor's order: {key, symbol (as in the paper, `_`
+ * subscript, `^` superscript), meaning (the editor's label), detail (the About panel's
+ * sentence), unit, default, range {min, max, min_open, whole}, allowed (in words), step}.
  */
-export const TOP_FIELDS = [
-  {
-    key: 'modes', symbol: 'N', meaning: 'sine modes (Galerkin)', def: 14, step: 1,
-    detail: 'Number of sine modes φₙ(x) = √2 sin(nπx) in the Galerkin model: Z(t) holds their N coefficients, and the Riccati matrix is N × N.',
-  },
-  {
-    key: 'intervals', symbol: 'K', meaning: 'guidance intervals', def: 100, step: 10,
-    detail: 'The guidance p(t) is constant on each of K equal intervals of the horizon (the paper’s basis ψₙ); the optimiser’s unknowns are these K·m values.',
-  },
-  {
-    key: 'diffusivity', symbol: 'a', meaning: 'diffusivity', def: 0.01, step: 0.001,
-    detail: 'Diffusion coefficient: left alone, mode n decays like e^(−a n²π² t).',
-  },
-  {
-    key: 'horizon', symbol: 't_f', meaning: 'horizon (final time)', def: 1, step: 0.1,
-    detail: 'Final time: the costs are integrals from t = 0 to this time.',
-  },
-  {
-    key: 'state_weight', symbol: 'Q', meaning: 'state weight (times I)', def: 1, step: 0.1,
-    detail: 'Running state cost ∫⟨Z, QZ⟩ dt, with Q this number times the identity (the paper’s kernel χ(x, y)).',
-  },
-  {
-    key: 'terminal_weight', symbol: 'Q_f', meaning: 'terminal state weight (times I)', def: 1, step: 0.1,
-    detail: 'Terminal state cost: the same form at the final time, with this number times the identity.',
-  },
-  {
-    key: 'ic_norm_squared', symbol: 'a_IC^2', meaning: 'squared norm of the unknown z₀', def: 1, step: 1,
-    detail: 'Squared norm ‖z₀‖² of the unknown initial condition: AP’s PDE cost is this times the largest eigenvalue of the Riccati matrix at t = 0.',
-  },
-];
-
-/** Fields of one actuator (its motion ξ' = αξ + βp, footprint and costs), as TOP_FIELDS. */
-export const ACTUATOR_FIELDS = [
-  {
-    key: 'start', symbol: 'ξ_0', meaning: 'start position', def: 0.5, step: 0.01,
-    detail: 'Where the actuator is at t = 0.',
-  },
-  {
-    key: 'half_width', symbol: 'w', meaning: 'footprint half width (height 1/2w)', def: 0.005, step: 0.001,
-    detail: 'The footprint Kᵢ is 1/(2w) within w of ξᵢ and 0 elsewhere (the paper: w = 1/200, height 100).',
-  },
-  {
-    key: 'gain', symbol: 'b', meaning: 'input gain', def: 1, step: 0.1,
-    detail: 'Input gain bᵢ of the control uᵢ(t) in the PDE.',
-  },
-  {
-    key: 'control_weight', symbol: 'R', meaning: 'control weight', def: 0.1, step: 0.01,
-    detail: 'Weight of uᵢ² in the LQ cost ∫uᵀRu dt (R diagonal): a larger R makes actuating dearer.',
-  },
-  {
-    key: 'drift', symbol: 'α', meaning: 'drift in ξ′ = αξ + βp', def: 0, step: 0.1,
-    detail: 'Drift of the motion ξ′ = αξ + βp (0 in the paper).',
-  },
-  {
-    key: 'steering', symbol: 'β', meaning: 'steering gain in ξ′ = αξ + βp', def: 1, step: 0.1,
-    detail: 'Steering gain: the speed a unit of guidance p gives the actuator.',
-  },
-  {
-    key: 'guidance_weight', symbol: 'γ', meaning: 'guidance weight, ∫γp² dt', def: 0.1, step: 0.01,
-    detail: 'Cost of moving, ∫γp² dt in the mobility cost.',
-  },
-  {
-    key: 'position_weight', symbol: 'q', meaning: 'position weight, ∫qξ² dt', def: 0, step: 0.1,
-    detail: 'Cost of being away from x = 0, ∫qξ² dt in the mobility cost (0 in the paper).',
-  },
-  {
-    key: 'terminal_position_weight', symbol: 'q_f', meaning: 'terminal position weight', def: 0, step: 0.1,
-    detail: 'Cost of ending away from the target: the weight of the squared distance between the final position and the target (0 in the paper).',
-  },
-  {
-    key: 'target', symbol: 'ξ_f', meaning: 'terminal target', def: 0.5, step: 0.01,
-    detail: 'The position the terminal term of the mobility cost pulls the actuator to.',
-  },
-];
-
-/** The two ways of giving a known initial condition (`initial_condition.<key>`, for P1). */
-export const IC_FIELDS = [
-  {
-    key: 'coefficients', symbol: 'Z_0',
-    detail: 'A known z₀ as its N mode coefficients ⟨z₀, φₙ⟩.',
-  },
-  {
-    key: 'samples', symbol: 'z_0',
-    detail: 'A known z₀ as values on a uniform grid of [0, 1], endpoints included (at least 2), projected onto the modes.',
-  },
-];
-
-export const MAX_ACTUATORS = 8;
-
-const ACTUATOR_DEFAULTS = Object.fromEntries(ACTUATOR_FIELDS.map((f) => [f.key, f.def]));
-
+export const topFields = () => need().top;
+/** An actuator's numeric fields (`actuators[i].<key>`), as topFields. */
+export const actuatorFields = () => need().actuator;
+/** The ways of giving a known initial condition (`initial_condition.<key>`, for P1). */
+export const icFields = () => need().initial_condition;
+/** Size limits: {scenario_bytes, link_chars, actuators, samples}. */
+export const limits = () => need().limits;
 /** The scenario format version this page reads and writes (the library's FORMAT_VERSION). */
-export const FORMAT_VERSION = 1;
+export const formatVersion = () => need().version;
+/** Figure 1's sweep: {from, to, step, xi0 (range), aic2 (defaults), aic2_range, max_points}. */
+export const sweepSpec = () => need().sweep;
 
 // A bump of unit norm centred at x = 0.3: (1 − ((x − 0.3)/0.15)²)², scaled, on x = 0, 0.025, …, 1.
 const BUMP = [
@@ -183,13 +115,13 @@ export function presetIndex(diff, knownIc) {
  */
 export function scenarioFromDraft(draft) {
   const out = {};
-  for (const f of TOP_FIELDS) {
+  for (const f of topFields()) {
     const v = parseValue(draft.top[f.key]);
     if (v !== undefined) out[f.key] = v;
   }
   out.actuators = draft.actuators.map((a) => {
     const o = {};
-    for (const f of ACTUATOR_FIELDS) {
+    for (const f of actuatorFields()) {
       const v = parseValue(a[f.key]);
       if (v !== undefined) o[f.key] = v;
     }
@@ -215,9 +147,9 @@ function parseValue(text) {
 /** The editor's text values for a complete scenario (as `validateScenario` returns it). */
 export function draftFromScenario(s) {
   const text = (x) => (x === undefined ? '' : String(x));
-  const top = Object.fromEntries(TOP_FIELDS.map((f) => [f.key, text(s[f.key] ?? f.def)]));
+  const top = Object.fromEntries(topFields().map((f) => [f.key, text(s[f.key] ?? f.default)]));
   const actuators = (s.actuators?.length ? s.actuators : [{}]).map((a) =>
-    Object.fromEntries(ACTUATOR_FIELDS.map((f) => [f.key, text(a[f.key] ?? f.def)])),
+    Object.fromEntries(actuatorFields().map((f) => [f.key, text(a[f.key] ?? f.default)])),
   );
   let ic = { kind: 'none', text: '' };
   const given = s.initial_condition;
@@ -228,7 +160,7 @@ export function draftFromScenario(s) {
 
 /** A new actuator's text values: the defaults, started at `start`. */
 export function newActuator(start) {
-  const a = Object.fromEntries(ACTUATOR_FIELDS.map((f) => [f.key, String(f.def)]));
+  const a = Object.fromEntries(actuatorFields().map((f) => [f.key, String(f.default)]));
   a.start = String(start);
   return a;
 }
@@ -236,10 +168,10 @@ export function newActuator(start) {
 /** What a complete scenario changes from the defaults (the share link's content). */
 export function diffFromDefaults(s) {
   const out = {};
-  for (const f of TOP_FIELDS) if (s[f.key] !== f.def) out[f.key] = s[f.key];
+  for (const f of topFields()) if (s[f.key] !== f.default) out[f.key] = s[f.key];
   const acts = s.actuators.map((a) => {
     const o = {};
-    for (const [k, d] of Object.entries(ACTUATOR_DEFAULTS)) if (a[k] !== d) o[k] = a[k];
+    for (const f of actuatorFields()) if (a[f.key] !== f.default) o[f.key] = a[f.key];
     return o;
   });
   if (!(acts.length === 1 && Object.keys(acts[0]).length === 0)) out.actuators = acts;
@@ -259,9 +191,8 @@ const b64url = (bytes) => {
   for (const b of bytes) bin += String.fromCharCode(b);
   return btoa(bin).replaceAll('+', '-').replaceAll('/', '_').replace(/=+$/, '');
 };
-/** Caps on what a share link or a pasted scenario may hold (the library's MAX_SCENARIO_BYTES). */
-export const MAX_LINK_CHARS = 64 * 1024; // the hash text, before any decoding
-export const MAX_SCENARIO_BYTES = 1 << 20; // the scenario JSON, after decompression (UTF-8 bytes)
+// Caps on what a share link or a pasted scenario may hold: limits().link_chars of hash text
+// before any decoding, limits().scenario_bytes of scenario JSON (UTF-8) after decompression.
 
 /** A share link the page refuses; its message says why (it never holds the link's text). */
 export class LinkError extends Error {}
@@ -316,20 +247,24 @@ function utf8(bytes) {
   }
 }
 
-/** The size of a scenario text in UTF-8 bytes, or null when it is within MAX_SCENARIO_BYTES. */
+/** The size of a scenario text in UTF-8 bytes, or null when it is within the limit. */
 export function oversize(text) {
+  const max = limits().scenario_bytes;
   // Cheap bounds first: a UTF-16 unit is 1 to 3 UTF-8 bytes.
-  if (text.length * 3 <= MAX_SCENARIO_BYTES) return null;
-  if (text.length > MAX_SCENARIO_BYTES) return text.length;
+  if (text.length * 3 <= max) return null;
+  if (text.length > max) return text.length;
   const n = new TextEncoder().encode(text).byteLength;
-  return n > MAX_SCENARIO_BYTES ? n : null;
+  return n > max ? n : null;
 }
+
+/** An oversize text's message: "400 KiB; the limit is 1024 KiB". */
+export const sizeMessage = (size) => `${KiB(size)}; the limit is ${KiB(limits().scenario_bytes)}`;
 
 /** The URL hash (without '#') for a scenario diff and problem; '' for the paper's example. */
 export async function encodeLink(diff, knownIc) {
   const parts = [];
   if (Object.keys(diff).length > 0) {
-    const json = new TextEncoder().encode(JSON.stringify({ version: FORMAT_VERSION, ...diff }));
+    const json = new TextEncoder().encode(JSON.stringify({ version: formatVersion(), ...diff }));
     parts.push(
       typeof CompressionStream === 'function'
         ? `z=${b64url(await pipe(json, new CompressionStream('deflate-raw')))}`
@@ -368,13 +303,17 @@ function readable(part) {
   return text.length > 40 ? `${text.slice(0, 40)}…` : text;
 }
 
-/** Whether a hash asks for the embed view (also for a link whose scenario is refused). */
-export const hasEmbedFlag = (hash) => hash.length <= MAX_LINK_CHARS + 1 && parseHash(hash.replace(/^#/, '')).embed;
+/**
+ * Whether a hash asks for the embed view (also for a link whose scenario is refused). It
+ * needs no schema, so the page can hide the editor before the solver is ready.
+ */
+export const hasEmbedFlag = (hash) => hash.replace(/^#/, '').split('&').includes('embed');
 
 // A link made by a newer release would be read with this release's meaning of its fields, so
 // it is refused by its version before any field is read. A text that is not JSON is left to
 // the library's validation, which says where it breaks.
 function checkVersion(text) {
+  const FORMAT_VERSION = formatVersion();
   let value;
   try {
     value = JSON.parse(text);
@@ -396,11 +335,12 @@ function checkVersion(text) {
  * What a URL hash holds: `{text, knownIc, embed, unknown}`, `text` the scenario JSON (null
  * when the hash has no scenario part; '{}' for P1 on the defaults), `unknown` the names of the
  * parts the page ignores; null for an empty hash. Throws a LinkError, before any decoding
- * work, for a hash over MAX_LINK_CHARS, while inflating as soon as the scenario passes
- * MAX_SCENARIO_BYTES, and for a version other than FORMAT_VERSION.
+ * work, for a hash over limits().link_chars, while inflating as soon as the scenario passes
+ * limits().scenario_bytes, and for a version other than the format's.
  */
 export async function decodeLink(hash) {
   const raw = hash.replace(/^#/, '');
+  const { link_chars: MAX_LINK_CHARS, scenario_bytes: MAX_SCENARIO_BYTES } = limits();
   if (raw.length > MAX_LINK_CHARS) {
     throw new LinkError(`it is too long (${KiB(raw.length)} of link data; the limit is ${KiB(MAX_LINK_CHARS)})`);
   }

@@ -9,14 +9,10 @@
 import { download } from './exports.js';
 import { SERIES_COLOURS, axes, createCanvasView, extent, legend, message, polyline, scale, ticks, zeroLine } from './chart.js';
 import { sig } from './format.js';
+import { sweepSpec } from './scenario.js';
 
-// At 2–10 s a point on one worker, 200 points keep two workers busy for several minutes;
-// a longer sweep is a job for the CLI.
-const MAX_POINTS = 200;
-// The domain: the library accepts starts in [-1, 2], but outside [0, 1] an actuator stops acting.
-const XI0_MIN = 0;
-const XI0_MAX = 1;
-const AIC2_MAX = 1e6; // the library's bound on ic_norm_squared
+// The grid's defaults and bounds are the library's (scenario.js sweepSpec: the most points,
+// ξ0 in the domain, a_IC² as the field ic_norm_squared).
 const CSV_HEADER = 'xi0,aic2,v_ap,v_p1,v_stationary,iterations,seconds';
 
 const $ = (id) => document.getElementById(id);
@@ -28,23 +24,29 @@ class InputError extends Error {
   }
 }
 
-// A number typed in `input`, in [lo, hi] (or (lo, hi] with `openLow`); the message names the
-// input as its label does and gives the range, in the library's words.
-function readNumber(input, name, lo, hi, { openLow = false } = {}) {
+// Whether x is in a library range {min, max, min_open}, and the range as the library writes it.
+const within = (r, x) => Number.isFinite(x) && (r.min_open ? x > r.min : x >= r.min) && x <= r.max;
+const interval = (r) => `${r.min_open ? '(' : '['}${r.min}, ${r.max}]`;
+// How many positions from, from + step, … up to `to` (included), as the CLI's grid counts them.
+const positions = (from, to, step) => Math.floor((to - from) / step + 1e-9) + 1;
+
+// A number typed in `input`, in the range `r`; the message names the input as its label does
+// and gives the range, in the library's words.
+function readNumber(input, name, r) {
   const text = input.value.trim();
   const x = text === '' ? NaN : Number(text);
-  if (Number.isFinite(x) && (openLow ? x > lo : x >= lo) && x <= hi) return x;
-  throw new InputError(input, `${name}: got ${text || 'nothing'}; allowed: a number in ${openLow ? '(' : '['}${lo}, ${hi}]`);
+  if (within(r, x)) return x;
+  throw new InputError(input, `${name}: got ${text || 'nothing'}; allowed: a number in ${interval(r)}`);
 }
 
-function readAic2(input) {
+function readAic2(input, range) {
   const parts = input.value.split(/[\s,;]+/).filter(Boolean);
-  const allowed = `allowed: numbers in (0, ${AIC2_MAX}], comma separated`;
+  const allowed = `allowed: numbers in ${interval(range)}, comma separated`;
   if (!parts.length) throw new InputError(input, `a_IC² values: got nothing; ${allowed}`);
   const values = [];
   for (const text of parts) {
     const x = Number(text);
-    if (!(Number.isFinite(x) && x > 0 && x <= AIC2_MAX)) throw new InputError(input, `a_IC² values: got ${text}; ${allowed}`);
+    if (!within(range, x)) throw new InputError(input, `a_IC² values: got ${text}; ${allowed}`);
     if (values.includes(x)) throw new InputError(input, `a_IC² values: ${text} is listed twice; ${allowed}, each once`);
     values.push(x);
   }
@@ -56,11 +58,13 @@ function readAic2(input) {
  * START:STOP:STEP (STOP included, each value rounded to 1e-9). Throws an InputError.
  */
 function readGrid(ui) {
-  const from = readNumber(ui.from, 'ξ0 from', XI0_MIN, XI0_MAX);
-  const to = readNumber(ui.to, 'ξ0 to', from, XI0_MAX);
-  const step = readNumber(ui.step, 'ξ0 step', 0, XI0_MAX, { openLow: true });
-  const aic2 = readAic2(ui.aic2);
-  const n = Math.floor((to - from) / step + 1e-9) + 1;
+  const spec = sweepSpec();
+  const { xi0: domain, max_points: MAX_POINTS } = spec;
+  const from = readNumber(ui.from, 'ξ0 from', domain);
+  const to = readNumber(ui.to, 'ξ0 to', { ...domain, min: from });
+  const step = readNumber(ui.step, 'ξ0 step', { min: 0, max: domain.max, min_open: true });
+  const aic2 = readAic2(ui.aic2, spec.aic2_range);
+  const n = positions(from, to, step);
   if (n * aic2.length > MAX_POINTS) {
     throw new InputError(
       ui.step,
@@ -215,6 +219,17 @@ export function setupSweep(app) {
   //  stopping, cancelled, failure}
   let run = null;
   const views = [createCostsView($('sweep-costs'), () => run), createGapView($('sweep-gap'), () => run)];
+
+  // The library's default grid in the inputs, and its size in the progress line.
+  app.formatKnown.then(() => {
+    const spec = sweepSpec();
+    ui.from.value = String(spec.from);
+    ui.to.value = String(spec.to);
+    ui.step.value = String(spec.step);
+    ui.aic2.value = spec.aic2.join(', ');
+    const points = positions(spec.from, spec.to, spec.step) * spec.aic2.length;
+    ui.progress.textContent = `At most ${spec.max_points} points. The default grid (${points} points) takes about a minute on two free cores.`;
+  });
 
   function setState(state, text) {
     ui.progress.dataset.state = state;

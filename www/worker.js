@@ -1,7 +1,7 @@
 // The solver worker: owns the wasm module and at most one running Solver, and answers
 // messages. Every number the page shows is computed here. Scenarios travel as JSON text.
 //
-// In:  {type: 'validate', id, scenario}
+// In:  {type: 'validate', id, scenario, knownIc}
 //      {type: 'solve', id, scenario, knownIc, multistart, warmStart?, first?, stride?}
 //      {type: 'cancel', id}
 //      {type: 'simulate', id, scenario, knownIc, guidance, worstCaseIc, gridPoints, profilePoints}
@@ -13,9 +13,9 @@
 //                                                     AP from the nine starts, P1 at AP's
 //                                                     worst-case z₀ from those and AP's
 //                                                     optimum, and the parked cost
-// Out: {type: 'ready', version}
+// Out: {type: 'ready', version, schema}        schema: the library's scenarioSchema()
 //      {type: 'valid', id, scenario}            the scenario with its defaults filled in
-//      {type: 'invalid', id, message}           the library's message, which names the field
+//      {type: 'invalid', id, error}             the library's {path, got, allowed, message}
 //      {type: 'started', id, scenario}
 //      {type: 'progress', id, ...step report, history}   at most one per POST_MS, and always
 //                                               the last; history = [start, label, iteration,
@@ -39,6 +39,7 @@ import init, {
   fieldProfile,
   parkedCost,
   projectSamples,
+  scenarioSchema,
   simulate,
   validateScenario,
   version,
@@ -70,7 +71,7 @@ let current = null; // {id, cancelled}
 
 const ready = init().then(
   () => {
-    postMessage({ type: 'ready', version: version() });
+    postMessage({ type: 'ready', version: version(), schema: scenarioSchema() });
     return true;
   },
   (e) => {
@@ -79,13 +80,20 @@ const ready = init().then(
   },
 );
 
-function validate({ id, scenario }) {
+function validate({ id, scenario, knownIc = false }) {
   try {
-    postMessage({ type: 'valid', id, scenario: JSON.parse(validateScenario(scenario)) });
+    const v = validateScenario(scenario, Boolean(knownIc));
+    postMessage(v.error ? { type: 'invalid', id, error: v.error } : { type: 'valid', id, scenario: v.scenario });
   } catch (e) {
-    if (isTrap(e)) fail(id, e);
-    else postMessage({ type: 'invalid', id, message: errorMessage(e) });
+    fail(id, e);
   }
+}
+
+// The complete scenario (defaults filled in); throws the library's message for a bad one.
+function complete(text) {
+  const v = validateScenario(text, false);
+  if (v.error) throw new Error(v.error.message);
+  return v.scenario;
 }
 
 async function solve({ id, scenario, knownIc = false, multistart = true, warmStart, first, stride }) {
@@ -95,7 +103,7 @@ async function solve({ id, scenario, knownIc = false, multistart = true, warmSta
   const t0 = performance.now();
   let solver;
   try {
-    const full = JSON.parse(validateScenario(scenario));
+    const full = complete(scenario);
     const warm = warmStart ? Float64Array.from(warmStart) : undefined;
     solver = new Solver(scenario, Boolean(knownIc), Boolean(multistart), warm, first, stride);
     postMessage({ type: 'started', id, scenario: full });
@@ -149,7 +157,7 @@ function initialCoefficients(full) {
 function runSimulation({ id, scenario, knownIc, guidance, worstCaseIc, gridPoints = 101, profilePoints = 201 }) {
   const t0 = performance.now();
   try {
-    const full = JSON.parse(validateScenario(scenario));
+    const full = complete(scenario);
     const given = initialCoefficients(full);
     const worst = Float64Array.from(worstCaseIc);
     const z0 = knownIc && given ? given : worst;

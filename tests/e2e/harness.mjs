@@ -21,11 +21,15 @@ export const NATIVE_TIMEOUT = 30 * 60_000; // cargo may have to build the CLI fi
 
 const env = { browser: null, server: null, url: null };
 
-/** Registers the hooks that start the server and the browser; returns {url(), browser()}. */
-export function useBrowser() {
+/**
+ * Registers the hooks that start the server and the browser; returns {url(), browser()}.
+ * `prepare` (async) may return another directory to serve instead of www/.
+ */
+export function useBrowser({ prepare } = {}) {
   before(async () => {
-    assert.ok(existsSync(`${ROOT}www/pkg/diffusion_guidance_bg.wasm`), 'www/pkg is missing: run `bash scripts/build.sh` first');
-    ({ server: env.server, url: env.url } = await startServer({ port: 0 }));
+    const root = prepare ? await prepare() : `${ROOT}www`;
+    assert.ok(existsSync(`${root}/pkg/diffusion_guidance_bg.wasm`), `${root}/pkg is missing: run \`bash scripts/build.sh\` first`);
+    ({ server: env.server, url: env.url } = await startServer({ port: 0, root }));
     env.browser = await chromium.launch({
       executablePath: '/usr/bin/chromium',
       headless: true,

@@ -439,11 +439,12 @@ test('P1 at the worst-case z₀ of the AP optimum: the field\'s message, then th
     await solved(page);
     const ap = await total(page);
 
-    // P1 needs a known initial condition: the solver's message goes next to that field.
+    // P1 needs a known initial condition: validated for P1, the library's message goes next
+    // to that field and nothing is solved.
     await page.check('#known-ic');
     await page.locator('#ic-error').waitFor({ state: 'visible', timeout: 30_000 });
     assert.match(await page.textContent('#ic-error'), /^initial_condition: is missing; allowed: coefficients or samples, required for P1/);
-    assert.equal(await state(page), 'error');
+    assert.equal(await state(page), 'invalid');
     assert.equal(await total(page), ap, 'the AP result stays');
 
     const seq = await shownSeq(page);

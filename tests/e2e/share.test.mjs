@@ -9,11 +9,17 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { deflateRawSync } from 'node:zlib';
-import { ARTIFACTS, nextFrames, openPage, shownSeq as seq, solved, total, useBrowser, waitForResult, waitForState } from './harness.mjs';
-import { ACTUATOR_FIELDS, FORMAT_VERSION, IC_FIELDS, LinkError, PRESETS, TOP_FIELDS, decodeLink, encodeLink, withEmbed } from '../../www/scenario.js';
+import { ARTIFACTS, nextFrames, openPage, runCli, shownSeq as seq, solved, total, useBrowser, waitForResult, waitForState } from './harness.mjs';
+import { LinkError, PRESETS, decodeLink, encodeLink, useSchema, withEmbed } from '../../www/scenario.js';
 import { CANVAS_KEYS, SHORTCUTS } from '../../www/shortcuts.js';
 
 const { url } = useBrowser();
+
+// The format as the native library describes it (`diffusion-guidance schema`): the link
+// functions in Node read it as the page reads the worker's, and the About panel must show it.
+const SCHEMA = JSON.parse(await runCli(['schema']));
+useSchema(SCHEMA);
+const FORMAT_VERSION = SCHEMA.version;
 
 const PRESET_TIMEOUT = 120_000; // "a few seconds" each, on a busy 2-core machine
 const zLink = (value) => `#z=${deflateRawSync(Buffer.from(JSON.stringify(value))).toString('base64url')}`;
@@ -202,9 +208,9 @@ test('the About panel has the model in MathML, a row for every scenario field an
 
     const rows = await page.locator('#about-parameters tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent)));
     const fields = [
-      ...TOP_FIELDS.map((f) => [f.symbol, f.key, f.detail, String(f.def)]),
-      ...ACTUATOR_FIELDS.map((f) => [f.symbol, `actuators[i].${f.key}`, f.detail, String(f.def)]),
-      ...IC_FIELDS.map((f) => [f.symbol, `initial_condition.${f.key}`, f.detail, 'not given']),
+      ...SCHEMA.top.map((f) => [f.symbol, f.key, f.detail, String(f.default), f.allowed.replace(/^a (whole )?number in /, (_, w) => (w ? 'whole, ' : ''))]),
+      ...SCHEMA.actuator.map((f) => [f.symbol, `actuators[i].${f.key}`, f.detail, String(f.default), f.allowed.replace(/^a (whole )?number in /, (_, w) => (w ? 'whole, ' : ''))]),
+      ...SCHEMA.initial_condition.map((f) => [f.symbol, `initial_condition.${f.key}`, f.detail, 'not given', '']),
     ];
     assert.deepEqual(
       rows,

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 
-use crate::sweep::Grid;
+use diffusion_guidance::grid::{Grid, DEFAULT_AIC2, DEFAULT_XI0};
 
 /// What went wrong, and which exit status it gets.
 #[derive(Debug)]
@@ -79,6 +79,9 @@ enum Command {
     Figures(FiguresArgs),
     /// The paper's method (fixed-step gradient descent) against ours, from the same start.
     Bench(BenchArgs),
+    /// Print the scenario format as JSON: every field's key, symbol, meaning, unit, default
+    /// and allowed range, the size limits and the sweep's default grid (what the page reads).
+    Schema,
 }
 
 #[derive(Debug, Args)]
@@ -109,10 +112,10 @@ pub struct SweepArgs {
     /// omitted.
     pub scenario: Option<String>,
     /// Initial positions ξ0 as START:STOP:STEP (STOP included), or a comma-separated list.
-    #[arg(long, value_name = "START:STOP:STEP", default_value = "0.1:0.9:0.05", value_parser = Grid::parse_xi0)]
+    #[arg(long, value_name = "START:STOP:STEP", default_value = DEFAULT_XI0, value_parser = Grid::parse_xi0)]
     pub xi0: Grid,
     /// Values of a_IC², comma separated.
-    #[arg(long, value_name = "LIST", default_value = "1,10", value_parser = Grid::parse_aic2)]
+    #[arg(long, value_name = "LIST", default_value = DEFAULT_AIC2, value_parser = Grid::parse_aic2)]
     pub aic2: Grid,
     /// Write the CSV to this file instead of standard output.
     #[arg(long, value_name = "FILE.csv")]
@@ -152,10 +155,10 @@ pub struct FiguresArgs {
     #[arg(long, value_name = "FILE.csv", conflicts_with = "csv")]
     pub from_csv: Option<PathBuf>,
     /// Initial positions ξ0 of the sweep, as for `sweep`.
-    #[arg(long, value_name = "START:STOP:STEP", default_value = "0.1:0.9:0.05", value_parser = Grid::parse_xi0)]
+    #[arg(long, value_name = "START:STOP:STEP", default_value = DEFAULT_XI0, value_parser = Grid::parse_xi0)]
     pub xi0: Grid,
     /// Values of a_IC², as for `sweep`; Fig. 2 shows each of them.
-    #[arg(long, value_name = "LIST", default_value = "1,10", value_parser = Grid::parse_aic2)]
+    #[arg(long, value_name = "LIST", default_value = DEFAULT_AIC2, value_parser = Grid::parse_aic2)]
     pub aic2: Grid,
     /// Initial position of Figs. 2 and 3.
     #[arg(long, default_value_t = 0.5, value_name = "XI0")]
@@ -206,6 +209,14 @@ pub fn main() -> ExitCode {
         Command::Simulate(a) => crate::simulate::run(&a),
         Command::Figures(a) => crate::figures::run(&a),
         Command::Bench(a) => crate::bench::run(&a),
+        Command::Schema => {
+            let schema = diffusion_guidance::schema::schema();
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&schema).expect("the schema serialises")
+            );
+            Ok(())
+        }
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

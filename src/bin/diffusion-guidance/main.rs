@@ -1,6 +1,6 @@
 //! `diffusion-guidance`: the command-line tool, a thin layer over the library.
 //!
-//! Subcommands: `solve`, `compare`, `sweep`, `simulate`, `figures`, `bench`. Bad input (a
+//! Subcommands: `solve`, `compare`, `sweep`, `simulate`, `figures`, `bench`, `schema`. Bad input (a
 //! missing file, malformed JSON, an invalid field, a bad option value) gives one line on
 //! stderr naming the problem and exit status 2; a computation that fails gives one line and
 //! exit status 1.

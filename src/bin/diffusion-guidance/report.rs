@@ -86,10 +86,7 @@ pub fn describe_scenario(name: &str, s: &Scenario) -> String {
     )
 }
 
-/// Rounds to 9 decimals (for printing grid values like 0.35 without float noise).
-pub fn round9(x: f64) -> f64 {
-    (x * 1e9).round() / 1e9
-}
+pub use diffusion_guidance::grid::round9;
 
 /// The readable summary of one multistart.
 pub fn summary(title: &str, ms: &Multistart, seconds: Option<f64>) -> String {

@@ -16,66 +16,7 @@ use diffusion_guidance::{Criterion, Scenario};
 use crate::cli::{CliError, CliResult, SweepArgs};
 use crate::input;
 use crate::progress::Progress;
-use crate::report::{round9, scenario_value};
-
-/// Largest number of values a grid option may expand to.
-const MAX_GRID_VALUES: usize = 10_000;
-
-/// A list of values given as START:STOP:STEP or as a comma-separated list.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Grid(pub Vec<f64>);
-
-impl Grid {
-    fn parse(text: &str) -> Result<Grid, String> {
-        let number = |t: &str| -> Result<f64, String> {
-            let t = t.trim();
-            match t.parse::<f64>() {
-                Ok(x) if x.is_finite() => Ok(x),
-                _ => Err(format!("{t:?} is not a finite number")),
-            }
-        };
-        let parts: Vec<&str> = text.split(':').collect();
-        let values = match parts.as_slice() {
-            [start, stop, step] => {
-                let (a, b, h) = (number(start)?, number(stop)?, number(step)?);
-                if h <= 0.0 {
-                    return Err("STEP must be positive".into());
-                }
-                if b < a {
-                    return Err("STOP must not be below START".into());
-                }
-                let n = ((b - a) / h + 1e-9).floor() + 1.0;
-                if n > MAX_GRID_VALUES as f64 {
-                    return Err(format!("more than {MAX_GRID_VALUES} values"));
-                }
-                (0..n as usize).map(|i| round9(a + i as f64 * h)).collect()
-            }
-            [list] => list
-                .split(',')
-                .map(number)
-                .collect::<Result<Vec<f64>, String>>()?,
-            _ => return Err("expected START:STOP:STEP or a comma-separated list".into()),
-        };
-        if values.is_empty() {
-            return Err("no values".into());
-        }
-        Ok(Grid(values))
-    }
-
-    /// Parser of `--xi0`.
-    pub fn parse_xi0(text: &str) -> Result<Grid, String> {
-        Grid::parse(text)
-    }
-
-    /// Parser of `--aic2`: positive values.
-    pub fn parse_aic2(text: &str) -> Result<Grid, String> {
-        let g = Grid::parse(text)?;
-        if let Some(x) = g.0.iter().find(|&&x| x <= 0.0) {
-            return Err(format!("a_IC² must be positive, got {x}"));
-        }
-        Ok(g)
-    }
-}
+use crate::report::scenario_value;
 
 /// One row of the sweep.
 #[derive(Debug, Clone, PartialEq)]
