@@ -42,8 +42,8 @@ for i in $(seq "$RUNS"); do
     took=$((SECONDS - start))
     kill "$sampler" 2>/dev/null
     load=$(sort -n "$OUT/load-$i.txt" | awk '{ v[NR] = $1; s += $1 } END { printf "load min %s, median %s, max %s", v[1], v[int((NR + 1) / 2)], v[NR] }')
-    # test.sh prints each layer's line when it ends and all of them again at the end: the last 7.
-    layers=$(grep -E '^\[test\] [a-z0-9]+ \.+ ' "$OUT/run-$i.log" | tail -n 7 | sed -E 's/^\[test\] ([a-z0-9]+) \.+ ([A-Z]+) \(([0-9]+) s.*/\1 \2 \3s/' | tr '\n' ';')
+    # test.sh prints each layer's line when it ends and all of them again at the end: the last 8.
+    layers=$(grep -E '^\[test\] [a-z0-9]+ \.+ ' "$OUT/run-$i.log" | tail -n 8 | sed -E 's/^\[test\] ([a-z0-9]+) \.+ ([A-Z]+) \(([0-9]+) s.*/\1 \2 \3s/' | tr '\n' ';')
     line="run $i: exit $rc, ${took} s, $load; $layers"
     echo "$line" | tee -a "$OUT/summary.txt"
     rm -rf "$clone"

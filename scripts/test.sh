@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Every test layer, in order (`npm test`). A failing layer does not stop the others; the exit
-# status is non-zero if any failed. A layer that runs no tests counts as failed.
+# Every test layer, in order (`npm test`): fmt, clippy, doc, native, wasm, build (`npm run
+# build`: www/pkg and the static site dist/), e2e, site (page tests against dist/). A failing
+# layer does not stop the others; the exit status is non-zero if any failed. A layer that runs
+# no tests counts as failed.
 # Each layer's output is also kept in target/test-logs/LAYER.log.
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -59,8 +61,11 @@ layer clippy - cargo clippy --all-targets -- -D warnings
 layer doc - env RUSTDOCFLAGS="-D warnings" cargo doc --no-deps
 layer native cargo_passed cargo test --release
 layer wasm cargo_passed wasm_env wasm-pack test --headless --chrome --release -- --lib --test web --test numerics
-layer build - bash scripts/build.sh
+layer build - npm run --silent build
 layer e2e node_passed node --test tests/e2e/
+# The built site (dist/) as a plain static host serves it under a sub-path: the page tests of
+# solving and the worker pool, share links and exports again (tests/e2e/harness.mjs DG_SITE).
+layer site node_passed env DG_SITE=dist node --test tests/e2e/page.test.mjs tests/e2e/share.test.mjs tests/e2e/exports.test.mjs
 
 printf '\n'
 printf '%s\n' "${SUMMARY[@]}"

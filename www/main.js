@@ -702,3 +702,9 @@ pool.ready.then(
     setState('failed');
   },
 );
+
+// The built site (scripts/dist.mjs stamps <html data-build>) opens and solves offline after
+// one visit; the development server's www/ has no service worker.
+if (document.documentElement.dataset.build && 'serviceWorker' in navigator) {
+  navigator.serviceWorker.register('./sw.js').catch((e) => console.warn(`offline use is not available: ${e.message}`));
+}

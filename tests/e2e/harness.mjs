@@ -8,8 +8,8 @@
 
 import { after, before } from 'node:test';
 import assert from 'node:assert/strict';
-import { execFile } from 'node:child_process';
-import { existsSync, mkdirSync } from 'node:fs';
+import { execFile, spawn } from 'node:child_process';
+import { cpSync, existsSync, mkdirSync, rmSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
 import { startServer } from '../../scripts/serve.mjs';
@@ -21,15 +21,46 @@ export const NATIVE_TIMEOUT = 30 * 60_000; // cargo may have to build the CLI fi
 
 const env = { browser: null, server: null, url: null };
 
+// DG_SITE=dist (a site written by scripts/dist.mjs) runs a test file against that site as a
+// static host serves it: Python's http.server (no headers of ours, no CSP header) under the
+// sub-path SITE_PATH, as a course page would put it.
+export const SITE = process.env.DG_SITE ? `${ROOT}${process.env.DG_SITE.replace(/\/$/, '')}` : null;
+export const SITE_PATH = '/course/explorer/';
+
+/** Serves `dir` under SITE_PATH with `python3 -m http.server`; resolves to {server, url}. */
+export const STATIC_HOST = `${ROOT}target/static-host`;
+export function serveStatic(dir) {
+  const top = STATIC_HOST;
+  rmSync(top, { recursive: true, force: true });
+  cpSync(dir, `${top}${SITE_PATH}`, { recursive: true });
+  const child = spawn('python3', ['-u', '-m', 'http.server', '0', '--bind', '127.0.0.1', '--directory', top], { stdio: ['ignore', 'pipe', 'ignore'] });
+  return new Promise((resolve, reject) => {
+    let out = '';
+    child.once('error', reject);
+    child.once('exit', (code) => reject(new Error(`python3 -m http.server exited (${code}): ${out}`)));
+    child.stdout.on('data', (chunk) => {
+      out += chunk;
+      const port = /port (\d+)/.exec(out)?.[1];
+      if (!port) return;
+      child.removeAllListeners('exit');
+      child.stdout.removeAllListeners('data');
+      child.stdout.resume();
+      const server = { close: (done) => (child.once('exit', () => done()), child.kill()) };
+      resolve({ server, url: `http://127.0.0.1:${port}${SITE_PATH}` });
+    });
+  });
+}
+
 /**
  * Registers the hooks that start the server and the browser; returns {url(), browser()}.
- * `prepare` (async) may return another directory to serve instead of www/.
+ * `prepare` (async) may return another directory to serve instead of www/ (or DG_SITE);
+ * `staticHost` serves it as a static host would, under SITE_PATH (see serveStatic).
  */
-export function useBrowser({ prepare } = {}) {
+export function useBrowser({ prepare, staticHost = Boolean(SITE) } = {}) {
   before(async () => {
-    const root = prepare ? await prepare() : `${ROOT}www`;
+    const root = prepare ? await prepare() : (SITE ?? `${ROOT}www`);
     assert.ok(existsSync(`${root}/pkg/diffusion_guidance_bg.wasm`), `${root}/pkg is missing: run \`bash scripts/build.sh\` first`);
-    ({ server: env.server, url: env.url } = await startServer({ port: 0, root }));
+    ({ server: env.server, url: env.url } = staticHost ? await serveStatic(root) : await startServer({ port: 0, root }));
     env.browser = await chromium.launch({
       executablePath: '/usr/bin/chromium',
       headless: true,

@@ -339,29 +339,31 @@ test('a worker that traps or dies is restarted, and the scenario and the last re
     const shown = await page.textContent('#cost-total');
     const solvers = () => page.workers().filter((w) => w.url().endsWith('/worker.js'));
     // Every worker of the pool ready (a replacement has loaded its module), and page.workers()
-    // down to the live ones (a terminated worker leaves it when its target has closed).
+    // listing exactly the live ones (a new worker joins it when Playwright has seen it start,
+    // a terminated one leaves it when its target has closed).
     const workersSettled = async () => {
       await waitForWorkers(page);
       const size = Number(await page.getAttribute('#status', 'data-workers'));
       const deadline = Date.now() + 60_000; // a ceiling
-      while (solvers().length > size) {
+      while (solvers().length !== size) {
         const left = deadline - Date.now();
         assert.ok(left > 0, `${solvers().length} solver workers listed for a pool of ${size}`);
         let ceiling;
         await Promise.race([
           ...solvers().map((w) => new Promise((resolve) => w.once('close', resolve))),
+          new Promise((resolve) => page.once('worker', resolve)),
           new Promise((resolve) => {
             ceiling = setTimeout(resolve, left);
           }),
         ]);
         clearTimeout(ceiling);
       }
-      assert.equal(solvers().length, size);
     };
 
     // A wasm trap inside a warm re-solve, caught and reported by the worker: make the first
     // call into the solve path trap. Every solver worker is primed, since the order of
     // page.workers() need not be the pool's order; the ones that do not trap are restored below.
+    await workersSettled();
     for (const w of solvers()) {
       await w.evaluate(() => {
         self.__from = Float64Array.from;
