@@ -487,6 +487,16 @@ ui.cancel.addEventListener('click', cancelSolve);
 
 // ---------------------------------------------------------------- about and shortcuts
 
+// On a narrow screen the editor is shown on request (style.css), so the result comes first.
+const editorToggle = $('editor-toggle');
+editorToggle.addEventListener('click', () => {
+  const open = !document.body.hasAttribute('data-editor-open');
+  document.body.toggleAttribute('data-editor-open', open);
+  editorToggle.setAttribute('aria-expanded', String(open));
+  editorToggle.textContent = open ? 'Hide the editor' : 'Edit the scenario';
+  if (open) $('editor').scrollIntoView({ block: 'start' });
+});
+
 $('about-open').addEventListener('click', () => openAbout(ui.about));
 $('about-close').addEventListener('click', () => ui.about.close());
 attachShortcuts(document, {

@@ -70,6 +70,44 @@ test('the default page solves the paper example to the native cost within 1e-9 r
   }
 });
 
+// Where an element is on the first screen: its box in CSS px from the top of the page.
+const box = (page, selector) => page.locator(selector).evaluate((el) => {
+  const r = el.getBoundingClientRect();
+  return { top: r.top + scrollY, bottom: r.bottom + scrollY, height: r.height, visible: r.height > 0 && getComputedStyle(el).display !== 'none' };
+});
+
+test('the picture first: the field map with the trajectories and the total cost fill the first screen; on a phone the editor is one tap away', async () => {
+  const { page, context, problems } = await openPage();
+  try {
+    await solved(page);
+    await nextFrames(page);
+    for (const id of ['#map', '#cost-total']) {
+      const b = await box(page, id);
+      assert.ok(b.visible && b.bottom <= 800, `${id} at 1280×800: ${JSON.stringify(b)}`);
+    }
+    assert.ok((await box(page, '#f-modes')).visible, 'the editor is beside the views');
+    await page.screenshot({ path: `${ARTIFACTS}/first-screen-1280x800.png` });
+
+    await page.setViewportSize({ width: 390, height: 844 });
+    await nextFrames(page);
+    const map = await box(page, '#map');
+    const cost = await box(page, '#cost-total');
+    assert.ok(map.visible && map.top < 844 && map.top + map.height / 2 <= 844, `#map at 390×844: ${JSON.stringify(map)}`);
+    assert.ok(cost.visible && cost.bottom <= 844, `#cost-total at 390×844: ${JSON.stringify(cost)}`);
+    assert.equal((await box(page, '#f-modes')).visible, false, 'the editor is folded away');
+    const toggle = await box(page, '#editor-toggle');
+    assert.ok(toggle.visible && toggle.bottom <= 844, `the editor's button: ${JSON.stringify(toggle)}`);
+    await page.screenshot({ path: `${ARTIFACTS}/first-screen-390x844.png` });
+    await page.click('#editor-toggle');
+    assert.equal(await page.getAttribute('#editor-toggle', 'aria-expanded'), 'true');
+    assert.ok((await box(page, '#f-modes')).visible, 'one tap shows the editor');
+    await page.screenshot({ path: `${ARTIFACTS}/editor-open-390x844.png` });
+    assert.deepEqual(problems, []);
+  } finally {
+    await context.close();
+  }
+});
+
 // A multistart that lasts minutes on any machine (N = 64, K = 200: about 0.25 s a cost and
 // gradient natively, 9 starts of about 100 iterations), so the tests that act in the middle of
 // one cannot lose a race with a fast solve. Loaded from the JSON box: one cold multistart.
