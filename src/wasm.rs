@@ -5,19 +5,17 @@
 //! // scenario JSON, knownIc, multistart, warmStart (K·m values or undefined), first, stride
 //! const solver = new Solver(scenarioJson, false, true, undefined, 0, 1);
 //! let p;
-//! do { p = solver.step(); postMessage(p); } while (!p.done);   // or solver.solve()
-//! const result = solver.result();
+//! do { p = solver.step(); } while (!p.done);   // or solver.solve(); solver.trajectory() to draw
+//! const result = solver.result();              // {best, minima, runs}
+//! const loop = solver.closedLoop(101, 201);    // {simulation, worstProfile, givenProfile, parked}
 //! ```
 
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
 use crate::error::Error;
-use crate::motion::Motion;
-use crate::objective::{Criterion, Objective};
-use crate::optimize::{
-    self, criterion_for, default_starts, Multistart, Options, Run, Solution, Start,
-};
+use crate::objective::Criterion;
+use crate::optimize::{self, criterion_for, Multistart, MultistartRun, Options, Problem};
 use crate::scenario::Scenario;
 
 fn js(e: Error) -> JsError {
@@ -61,36 +59,24 @@ pub fn version() -> String {
     env!("CARGO_PKG_VERSION").to_string()
 }
 
-#[derive(Serialize)]
-struct StepReport<'a> {
-    start: usize,
-    starts: usize,
-    finished: usize,
-    run: usize,
-    label: &'a str,
-    iteration: usize,
-    total_iterations: usize,
-    cost: f64,
-    best_cost: Option<f64>,
-    gradient_norm: f64,
-    evaluations: usize,
-    trajectory: Vec<Vec<f64>>,
-    done: bool,
-}
-
-/// A multistart solve driven one L-BFGS iteration at a time.
+/// A multistart solve (one share of it) driven one L-BFGS iteration at a time
+/// ([`optimize::MultistartRun`]); it keeps its scenario, so the closed loop and the parked
+/// cost of its result need no second parse.
 #[wasm_bindgen]
 pub struct Solver {
     scenario: Scenario,
-    proto: Objective,
-    motion: Motion,
-    starts: Vec<Start>,
-    options: Options,
-    current: usize,
-    run: Option<Run>,
-    solutions: Vec<Solution>,
-    total_iterations: usize,
-    result: Option<Multistart>,
+    criterion: Criterion,
+    run: MultistartRun,
+}
+
+#[derive(Serialize)]
+struct Chained {
+    simulation: crate::simulate::Simulation,
+    #[serde(rename = "worstProfile")]
+    worst_profile: Vec<f64>,
+    #[serde(rename = "givenProfile")]
+    given_profile: Option<Vec<f64>>,
+    parked: crate::stationary::Parked,
 }
 
 impl Solver {
@@ -103,71 +89,47 @@ impl Solver {
         stride: usize,
     ) -> Result<Solver, Error> {
         let scenario = Scenario::from_json(json)?;
-        let criterion: Criterion = criterion_for(&scenario, known_ic)?;
-        let proto = Objective::new(&scenario, criterion)?;
-        let mut starts = Vec::new();
-        if let Some(w) = warm {
-            if w.len() == proto.dim() && w.iter().all(|v| v.is_finite()) {
-                starts.push(Start {
-                    label: "warm start".into(),
-                    guidance: w,
-                });
-            }
-        }
-        if multistart || starts.is_empty() {
-            starts.extend(default_starts(&scenario));
-        }
-        let stride = stride.max(1);
-        let starts: Vec<Start> = starts.into_iter().skip(first).step_by(stride).collect();
-        if starts.is_empty() {
-            return Err(Error::Optimizer {
-                message: "this worker's share of the starts is empty".into(),
-            });
-        }
-        Ok(Solver {
-            motion: Motion::new(&scenario),
-            scenario,
-            proto,
+        let criterion = criterion_for(&scenario, known_ic)?;
+        let starts = optimize::starts_with_warm(&scenario, warm, multistart);
+        let run = MultistartRun::new(
+            &scenario,
+            criterion.clone(),
             starts,
-            options: Options::default(),
-            current: 0,
-            run: None,
-            solutions: Vec::new(),
-            total_iterations: 0,
-            result: None,
+            first,
+            stride,
+            Options::default(),
+        )?;
+        Ok(Solver {
+            scenario,
+            criterion,
+            run,
         })
     }
 
-    fn step_inner(&mut self) -> Result<bool, Error> {
-        if self.result.is_some() {
-            return Ok(true);
-        }
-        match &mut self.run {
-            None => {
-                let run = Run::new(
-                    self.proto.clone(),
-                    &self.starts[self.current].guidance,
-                    self.options,
-                )?;
-                self.run = Some(run);
-            }
-            Some(run) => {
-                run.step()?;
-                self.total_iterations += 1;
-            }
-        }
-        if self.run.as_ref().is_some_and(|r| r.is_done()) {
-            let run = self.run.take().expect("checked above");
-            let mut sol = optimize::finish(&self.scenario, run, self.options)?;
-            sol.start = self.starts[self.current].label.clone();
-            self.solutions.push(sol);
-            self.current += 1;
-            if self.current == self.starts.len() {
-                self.result = Some(optimize::gather(std::mem::take(&mut self.solutions))?);
-                return Ok(true);
-            }
-        }
-        Ok(false)
+    fn chained(&self, grid_points: usize, profile_points: usize) -> Result<Chained, Error> {
+        let best = &self
+            .run
+            .result()
+            .ok_or_else(|| Error::Optimizer {
+                message: "the solve has not finished".into(),
+            })?
+            .best;
+        let z0 = match &self.criterion {
+            Criterion::Known(z0) => z0,
+            Criterion::WorstCase => &best.worst_case_ic,
+        };
+        let s = &self.scenario;
+        let xs: Vec<f64> = (0..profile_points.max(2))
+            .map(|j| j as f64 / (profile_points.max(2) - 1) as f64)
+            .collect();
+        Ok(Chained {
+            simulation: crate::simulate::simulate(s, &best.flat_guidance(), z0, grid_points)?,
+            worst_profile: crate::galerkin::field(&best.worst_case_ic, &xs),
+            given_profile: s
+                .initial_coefficients()
+                .map(|c| crate::galerkin::field(&c, &xs)),
+            parked: crate::stationary::parked_at_start(s, self.criterion.clone())?,
+        })
     }
 }
 
@@ -176,7 +138,7 @@ impl Solver {
     /// Creates a solver for a scenario (JSON text). `known_ic` solves P1 with the scenario's
     /// `initial_condition`; `warm_start` (K·m values) is tried first; `multistart = false`
     /// runs the warm start alone. `first` and `stride` select every stride-th start from
-    /// `first`, so several workers can share one multistart.
+    /// `first`, so several workers can share one multistart ([`optimize::starts_with_warm`]).
     #[wasm_bindgen(constructor)]
     pub fn new(
         json: &str,
@@ -197,85 +159,123 @@ impl Solver {
         .map_err(js)
     }
 
-    /// Runs one L-BFGS iteration of the current start and reports progress:
-    /// `{start, starts, finished, run, label, iteration, total_iterations, cost, best_cost,
-    /// gradient_norm, evaluations, trajectory, done}`. `label`, `iteration` and `cost` belong
-    /// to start number `run`: right after a start finishes they are its final values (and
-    /// `start` already counts the next one), and once done they are the best start's;
-    /// `finished` is the number of starts done.
+    /// Runs one L-BFGS iteration of the current start and reports progress, scalars only:
+    /// `{run, label, iteration, cost, best_cost, finished, starts, done}`
+    /// ([`optimize::StepReport`]); the positions are [`Solver::trajectory`].
     pub fn step(&mut self) -> Result<JsValue, JsError> {
-        let done = self.step_inner().map_err(js)?;
-        let m = self.scenario.m();
-        let (label, iteration, cost, gradient_norm, evaluations, guidance) = match &self.run {
-            Some(run) => {
-                let p = run.progress();
-                (
-                    self.starts[self.current].label.as_str(),
-                    p.iteration,
-                    p.cost,
-                    p.gradient_norm,
-                    p.evaluations,
-                    run.guidance().to_vec(),
-                )
-            }
-            None => {
-                let last = self
-                    .result
-                    .as_ref()
-                    .map(|r| &r.best)
-                    .or(self.solutions.last())
-                    .expect("a start has finished");
-                (
-                    last.start.as_str(),
-                    last.iterations,
-                    last.cost.total,
-                    0.0,
-                    last.evaluations,
-                    last.flat_guidance(),
-                )
-            }
-        };
-        let mut bounds = vec![0.0; (self.scenario.intervals + 1) * m];
-        self.motion.boundaries(&guidance, &mut bounds);
-        let best_cost = self
-            .result
-            .as_ref()
-            .map(|r| r.best.cost.total)
-            .or_else(|| self.solutions.iter().map(|s| s.cost.total).reduce(f64::min));
-        to_js(&StepReport {
-            start: self.current.min(self.starts.len() - 1),
-            starts: self.starts.len(),
-            finished: if self.result.is_some() {
-                self.starts.len()
-            } else {
-                self.solutions.len()
-            },
-            run: self
-                .starts
-                .iter()
-                .position(|s| s.label == label)
-                .unwrap_or(self.current),
-            label,
-            iteration,
-            total_iterations: self.total_iterations,
-            cost,
-            best_cost,
-            gradient_norm,
-            evaluations,
-            trajectory: bounds.chunks(m).map(|c| c.to_vec()).collect(),
-            done,
-        })
+        self.run.step().map_err(js)?;
+        to_js(&self.run.report())
+    }
+
+    /// The positions ξ at the K + 1 interval boundaries (rows of m values) of the start the
+    /// last report describes.
+    pub fn trajectory(&self) -> Result<JsValue, JsError> {
+        to_js(&self.run.trajectory())
     }
 
     /// Runs every remaining start to the end and returns the result.
     pub fn solve(&mut self) -> Result<JsValue, JsError> {
-        while !self.step_inner().map_err(js)? {}
+        self.run.run_to_end().map_err(js)?;
         self.result()
     }
 
-    /// The multistart result `{best, minima, runs}` once done (else `undefined`).
+    /// The multistart result `{best, minima, runs}` once done (else `undefined`); `runs` are
+    /// `{start, cost, iterations}` in start order.
     pub fn result(&self) -> Result<JsValue, JsError> {
-        match &self.result {
+        match self.run.result() {
+            Some(r) => to_js(r),
+            None => Ok(JsValue::UNDEFINED),
+        }
+    }
+
+    /// The closed loop of the result's best guidance, from the scenario's z0 for P1 and from
+    /// the worst case for AP, the two z0 profiles on `profile_points` x, and the parked cost:
+    /// `{simulation, worstProfile, givenProfile, parked}`.
+    #[wasm_bindgen(js_name = closedLoop)]
+    pub fn closed_loop(
+        &self,
+        grid_points: usize,
+        profile_points: usize,
+    ) -> Result<JsValue, JsError> {
+        to_js(
+            &self
+                .chained(
+                    grid_points,
+                    profile_points.min(crate::scenario::MAX_SAMPLES),
+                )
+                .map_err(js)?,
+        )
+    }
+}
+
+/// Merges the results of the workers that shared one multistart (worker w of W ran starts
+/// w, w + W, …; [`optimize::merge_shares`]): `{best, minima, runs, part}`, `part` being the
+/// index of the worker whose result holds the best.
+#[wasm_bindgen(js_name = mergeResults)]
+pub fn merge_results(parts: JsValue) -> Result<JsValue, JsError> {
+    let parts: Vec<Multistart> =
+        serde_wasm_bindgen::from_value(parts).map_err(|e| JsError::new(&e.to_string()))?;
+    let (merged, part) = optimize::merge_shares(parts).map_err(js)?;
+    #[derive(Serialize)]
+    struct Merged {
+        #[serde(flatten)]
+        merged: Multistart,
+        part: usize,
+    }
+    to_js(&Merged { merged, part })
+}
+
+/// The relative eigen-gap below which λ_max's derivative is unreliable
+/// ([`optimize::GAP_TOLERANCE`]; `Solution::gap_small`).
+#[wasm_bindgen(js_name = gapTolerance)]
+pub fn gap_tolerance() -> f64 {
+    optimize::GAP_TOLERANCE
+}
+
+#[derive(Serialize)]
+struct PointReport {
+    done: bool,
+    phase: Problem,
+    finished: usize,
+    starts: usize,
+    cost: Option<f64>,
+}
+
+/// One point of Fig. 1 driven one L-BFGS iteration at a time ([`optimize::SweepPoint`]): AP
+/// from the default starts, P1 at AP's worst-case z0 from those and AP's optimum, and the
+/// parked cost.
+#[wasm_bindgen(js_name = SweepPoint)]
+pub struct SweepPointStepper {
+    point: optimize::SweepPoint,
+}
+
+#[wasm_bindgen(js_class = SweepPoint)]
+impl SweepPointStepper {
+    /// Prepares the point for a scenario (JSON text).
+    #[wasm_bindgen(constructor)]
+    pub fn new(json: &str) -> Result<SweepPointStepper, JsError> {
+        let s = Scenario::from_json(json).map_err(js)?;
+        let point = optimize::SweepPoint::new(&s, Options::default()).map_err(js)?;
+        Ok(SweepPointStepper { point })
+    }
+
+    /// One step: `{done, phase, finished, starts, cost}` (`phase` "AP" or "P1"; `cost` the
+    /// phase's best finished cost, else its running one).
+    pub fn step(&mut self) -> Result<JsValue, JsError> {
+        let done = self.point.step().map_err(js)?;
+        let report = self.point.report();
+        to_js(&PointReport {
+            done,
+            phase: self.point.problem(),
+            finished: report.as_ref().map_or(0, |r| r.finished),
+            starts: report.as_ref().map_or(0, |r| r.starts),
+            cost: report.map(|r| r.best_cost.unwrap_or(r.cost)),
+        })
+    }
+
+    /// The point once done: `{ap, p1, parked}`.
+    pub fn result(&self) -> Result<JsValue, JsError> {
+        match self.point.result() {
             Some(r) => to_js(r),
             None => Ok(JsValue::UNDEFINED),
         }

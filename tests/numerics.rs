@@ -13,7 +13,7 @@
 use std::f64::consts::{PI, SQRT_2};
 
 use diffusion_guidance::galerkin::{eigenvalues, field, input_column};
-use diffusion_guidance::optimize::{compare, default_starts, solve, Options};
+use diffusion_guidance::optimize::{compare, default_starts, solve, Options, Problem};
 use diffusion_guidance::simulate::simulate;
 use diffusion_guidance::{Actuator, Criterion, Objective, Scenario};
 
@@ -404,7 +404,7 @@ fn the_paper_example_ap_optimum_is_pinned_at_a_ic2_1() {
     .unwrap();
     let v = ms.best.cost.total;
     assert!(rel(v, V_AP_1) < 1e-9, "V(AP) = {v:.12} vs pinned {V_AP_1}");
-    assert_eq!(ms.best.problem, "AP");
+    assert_eq!(ms.best.problem, Problem::AP);
     // the pde and mobility parts add up, and the trajectory leaves the centre
     assert!(rel(ms.best.cost.pde + ms.best.cost.mobility, v) < 1e-14);
     let end = ms.best.trajectory.last().unwrap()[0];

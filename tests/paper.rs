@@ -85,10 +85,10 @@ fn p1_from_its_own_starts_costs_no_more_than_the_worst_case() {
 fn parked_start_at_the_centre_is_a_stationary_point_and_other_starts_do_better() {
     let s = paper(0.5, 1.0);
     let ms = solve(&s, Criterion::WorstCase, &[], Options::default()).unwrap();
-    let parked_run = ms.runs.iter().find(|r| r.0 == "parked").unwrap();
+    let parked_run = ms.runs.iter().find(|r| r.start == "parked").unwrap();
     let parked = parked_at_start(&s, Criterion::WorstCase).unwrap();
     assert!(
-        (parked_run.1 - parked.total).abs() < 1e-12 * parked.total,
+        (parked_run.cost - parked.total).abs() < 1e-12 * parked.total,
         "p ≡ 0 should not move"
     );
     assert!(

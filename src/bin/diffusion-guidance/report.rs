@@ -47,8 +47,8 @@ fn minima_value(ms: &Multistart) -> Value {
 fn reaching(ms: &Multistart, m: &Solution) -> Vec<String> {
     ms.runs
         .iter()
-        .filter(|(_, c, _)| (c - m.cost.total).abs() <= 1e-6 * (1.0 + m.cost.total.abs()))
-        .map(|(l, _, _)| l.clone())
+        .filter(|r| (r.cost - m.cost.total).abs() <= 1e-6 * (1.0 + m.cost.total.abs()))
+        .map(|r| r.start.clone())
         .collect()
 }
 
@@ -58,12 +58,7 @@ pub fn result_value(s: &Scenario, ms: &Multistart, seconds: f64) -> Value {
     let mut v = solution_value(&ms.best);
     v["scenario"] = scenario_value(s);
     v["minima"] = minima_value(ms);
-    v["runs"] = Value::Array(
-        ms.runs
-            .iter()
-            .map(|(l, c, i)| json!({"start": l, "cost": c, "iterations": i}))
-            .collect(),
-    );
+    v["runs"] = serde_json::to_value(&ms.runs).expect("runs serialise");
     v["seconds"] = json!(seconds);
     v
 }

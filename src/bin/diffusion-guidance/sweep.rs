@@ -1,7 +1,7 @@
 //! `sweep`: V(AP), V(P1) and the parked cost against ξ0 and a_IC² (the data of Fig. 1).
 //!
 //! The points are shared out among one worker thread per core, each running single-threaded
-//! multistarts ([`compare_on_one_thread`]): a multistart's own threads idle while its longest
+//! multistarts ([`optimize::SweepPoint`]): a multistart's own threads idle while its longest
 //! run finishes, so keeping every core on its own point is faster.
 
 use std::fmt::Write as _;
@@ -9,9 +9,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc;
 use std::time::Instant;
 
-use diffusion_guidance::optimize::{self, Multistart, Options, Start};
-use diffusion_guidance::stationary;
-use diffusion_guidance::{Criterion, Scenario};
+use diffusion_guidance::optimize::{self, Options};
+use diffusion_guidance::Scenario;
 
 use crate::cli::{CliError, CliResult, SweepArgs};
 use crate::input;
@@ -113,55 +112,20 @@ pub fn check_base(name: &str, base: &Scenario) -> CliResult<()> {
     Ok(())
 }
 
-/// [`optimize::solve`] on the calling thread: every default start (and `extra`), one after
-/// another, gathered the same way. Each run is deterministic, so the result equals `solve`'s.
-fn solve_on_one_thread(
-    s: &Scenario,
-    criterion: Criterion,
-    extra: &[Start],
-) -> diffusion_guidance::Result<Multistart> {
-    let mut starts = optimize::default_starts(s);
-    starts.extend_from_slice(extra);
-    let mut solutions = Vec::with_capacity(starts.len());
-    for st in &starts {
-        let mut sol = optimize::solve_from(s, criterion.clone(), &st.guidance, Options::default())?;
-        sol.start = st.label.clone();
-        solutions.push(sol);
-    }
-    optimize::gather(solutions)
-}
-
-/// [`optimize::compare`] on the calling thread: AP, then P1 at AP's worst-case initial
-/// condition, warm-started from AP's optimum.
-pub fn compare_on_one_thread(s: &Scenario) -> diffusion_guidance::Result<(Multistart, Multistart)> {
-    let ap = solve_on_one_thread(s, Criterion::WorstCase, &[])?;
-    let warm = Start {
-        label: "AP optimum".into(),
-        guidance: ap.best.flat_guidance(),
-    };
-    let p1 = solve_on_one_thread(s, Criterion::Known(ap.best.worst_case_ic.clone()), &[warm])?;
-    Ok((ap, p1))
-}
-
-/// One sweep point; `threaded`: with [`optimize::compare`]'s threads, else on this thread.
+/// One sweep point ([`optimize::sweep_point`]); `threaded`: each multistart on every core,
+/// else on this thread.
 fn point(x: f64, a: f64, s: &Scenario, threaded: bool) -> CliResult<Row> {
     let t0 = Instant::now();
     let what = format!("sweep point ξ0 = {x}, a_IC² = {a}");
-    let (ap, p1) = if threaded {
-        optimize::compare(s, Options::default())
-    } else {
-        compare_on_one_thread(s)
-    }
-    .map_err(|e| CliError::library(&what, e))?;
-    let parked = stationary::parked_at_start(s, Criterion::WorstCase)
+    let c = optimize::sweep_point(s, Options::default(), threaded)
         .map_err(|e| CliError::library(&what, e))?;
     Ok(Row {
         xi0: x,
         aic2: a,
-        v_ap: ap.best.cost.total,
-        v_p1: p1.best.cost.total,
-        v_stationary: parked.total,
-        iterations: ap.best.iterations,
+        v_ap: c.ap.best.cost.total,
+        v_p1: c.p1.best.cost.total,
+        v_stationary: c.parked.total,
+        iterations: c.ap.best.iterations,
         seconds: t0.elapsed().as_secs_f64(),
     })
 }

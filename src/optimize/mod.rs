@@ -1,0 +1,223 @@
+//! Optimal guidance: L-BFGS with a More–Thuente (strong Wolfe) line search from argmin,
+//! driven one iteration at a time, and a deterministic multistart.
+//!
+//! A [`Run`] minimises an [`Objective`](crate::objective::Objective) from one starting
+//! guidance; [`Run::step`] advances one L-BFGS iteration, so a caller can report progress and
+//! abandon the run between steps.
+//! A run stops by the paper's rule |f_{k+1} − f_k| ≤ tol·(1 + |f_k|) (tol = 10⁻⁶,
+//! Section IV-A), by ‖∇f‖ ≤ gradient tolerance, by the iteration cap, or when the line search
+//! can make no progress.
+//!
+//! # Nonconvexity
+//! The problem has several local minima (at ξ0 = 0.5, p ≡ 0 is a stationary point by
+//! symmetry), so [`solve`] runs from every start of [`default_starts`] and reports the best
+//! and the distinct minima. λ_max is not differentiable where the two largest eigenvalues of
+//! S_N(0) cross; when a run ends with a relative eigen-gap below [`GAP_TOLERANCE`], it is
+//! continued on the smoothed maximum f_μ of [`crate::spectrum`] with μ = 10⁻², 10⁻³, 10⁻⁴
+//! times λ_max, then polished on the exact λ_max; the better of the two end points (by the
+//! exact cost) is kept.
+//!
+//! # Modules
+//! [`run`] (one L-BFGS run through argmin, and the smoothing continuation), [`starts`] (the
+//! documented start set), [`multistart`] (the stepped, shardable multistart, its merge and its
+//! threads), [`compare`](mod@compare) (the paper's experiment, one sweep point).
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::objective::Criterion;
+use crate::scenario::Scenario;
+
+pub mod compare;
+pub mod multistart;
+pub mod run;
+pub mod starts;
+
+pub use compare::{compare, sweep_point, Comparison, SweepPoint};
+pub use multistart::{
+    gather, merge, merge_shares, same_minimum, solve, Multistart, MultistartRun, RunSummary,
+    StepReport,
+};
+pub use run::{finish, solve_from, Run};
+pub use starts::{default_starts, starts_with_warm, Start, START_DISPLACEMENT};
+
+/// Relative eigen-gap (λ₁ − λ₂)/λ₁ below which an AP run is continued with smoothing, and
+/// below which [`Solution::gap_small`] holds: the one threshold at which λ_max's derivative is
+/// treated as unreliable (the page warns at the same value).
+pub const GAP_TOLERANCE: f64 = 1e-4;
+
+/// Stopping rules of a run. The default tightens the paper's rule to 10⁻¹⁰: with 10⁻⁶ the
+/// runs stop while the cost still moves in its fifth digit (mirrored starts then disagree by
+/// 10⁻⁵); [`Options::paper`] keeps the paper's 10⁻⁶.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options {
+    /// The paper's rule: stop when |f_{k+1} − f_k| ≤ cost_tolerance·(1 + |f_k|).
+    pub cost_tolerance: f64,
+    /// Stop when ‖∇f‖ ≤ gradient_tolerance.
+    pub gradient_tolerance: f64,
+    /// Iteration cap.
+    pub max_iterations: usize,
+    /// Number of L-BFGS correction pairs.
+    pub memory: usize,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            cost_tolerance: 1e-10,
+            gradient_tolerance: 1e-9,
+            max_iterations: 1000,
+            memory: 20,
+        }
+    }
+}
+
+impl Options {
+    /// The paper's stopping rule, |f_{k+1} − f_k| ≤ 10⁻⁶ (1 + |f_k|).
+    pub fn paper() -> Options {
+        Options {
+            cost_tolerance: 1e-6,
+            ..Options::default()
+        }
+    }
+}
+
+/// Why a run stopped. Not converging is an outcome, not an error.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Termination {
+    /// The paper's relative cost-change rule.
+    CostChange,
+    /// The gradient norm fell below its tolerance.
+    Gradient,
+    /// The iteration cap was reached.
+    MaxIterations,
+    /// The line search could not decrease the cost (typical at a non-smooth point).
+    LineSearch,
+}
+
+impl Termination {
+    /// A short name for reports.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Termination::CostChange => "cost_change",
+            Termination::Gradient => "gradient",
+            Termination::MaxIterations => "max_iterations",
+            Termination::LineSearch => "line_search",
+        }
+    }
+}
+
+/// Progress after one iteration.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Progress {
+    /// Iterations done.
+    pub iteration: usize,
+    /// Current value of the optimised objective.
+    pub cost: f64,
+    /// Current gradient norm.
+    pub gradient_norm: f64,
+    /// Objective evaluations (each with its gradient) so far.
+    pub evaluations: usize,
+    /// Set when the run has stopped.
+    pub termination: Option<Termination>,
+}
+
+/// Cost split of a solution.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Cost {
+    /// PDE part + mobility part.
+    pub total: f64,
+    /// a_IC² λ_max (AP) or Z0ᵀ S_N(0) Z0 (P1).
+    pub pde: f64,
+    /// J_m.
+    pub mobility: f64,
+}
+
+/// Which problem a solution solves; serialised as `"AP"` or `"P1"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Problem {
+    /// The initial condition is unknown except for its norm: minimise the worst case,
+    /// a_IC² λ_max(S_N(0)) + J_m.
+    AP,
+    /// The initial condition Z0 is known: minimise Z0ᵀ S_N(0) Z0 + J_m.
+    P1,
+}
+
+impl Problem {
+    /// The problem a criterion defines.
+    pub fn of(criterion: &Criterion) -> Problem {
+        match criterion {
+            Criterion::WorstCase => Problem::AP,
+            Criterion::Known(_) => Problem::P1,
+        }
+    }
+}
+
+/// An optimal (locally) guidance and everything reported about it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Solution {
+    /// AP or P1.
+    pub problem: Problem,
+    /// Label of the start it was reached from.
+    pub start: String,
+    /// The guidance p, K rows of m values (row k is interval k).
+    pub guidance: Vec<Vec<f64>>,
+    /// The positions ξ at the K + 1 interval boundaries, rows of m values.
+    pub trajectory: Vec<Vec<f64>>,
+    /// The cost split (exact, never smoothed).
+    pub cost: Cost,
+    /// λ_max(S_N(0)).
+    pub lambda_max: f64,
+    /// λ₁ − λ₂ of S_N(0); the λ_max derivative is unreliable when this is small.
+    pub eigen_gap: f64,
+    /// The worst-case initial condition a_IC·v: its N mode coefficients.
+    pub worst_case_ic: Vec<f64>,
+    /// Its profile z0(x) at [`PROFILE_POINTS`] equally spaced x in [0, 1].
+    pub worst_case_profile: Vec<f64>,
+    /// L-BFGS iterations (all phases).
+    pub iterations: usize,
+    /// Cost-and-gradient evaluations (all phases).
+    pub evaluations: usize,
+    /// Why the last phase stopped.
+    pub termination: Termination,
+    /// Whether the smoothed-λ_max continuation produced this point.
+    pub smoothed: bool,
+}
+
+impl Solution {
+    /// The guidance as one flat vector (interval-major).
+    pub fn flat_guidance(&self) -> Vec<f64> {
+        self.guidance.iter().flatten().copied().collect()
+    }
+
+    /// Whether this is an AP solution whose relative eigen-gap (λ₁ − λ₂)/|λ₁| is below
+    /// [`GAP_TOLERANCE`], where λ_max is barely differentiable and the worst-case z0 may switch
+    /// between two shapes under a small edit (P1 does not use λ_max, so it never is).
+    pub fn gap_small(&self) -> bool {
+        self.problem == Problem::AP && self.eigen_gap < GAP_TOLERANCE * self.lambda_max.abs()
+    }
+}
+
+fn rows(flat: &[f64], m: usize) -> Vec<Vec<f64>> {
+    flat.chunks(m).map(|c| c.to_vec()).collect()
+}
+
+/// Points of the worst-case profile stored in a [`Solution`].
+pub const PROFILE_POINTS: usize = 101;
+
+/// The criterion a scenario asks for.
+pub fn criterion_for(s: &Scenario, known_ic: bool) -> Result<Criterion> {
+    if !known_ic {
+        return Ok(Criterion::WorstCase);
+    }
+    s.initial_coefficients()
+        .map(Criterion::Known)
+        .ok_or_else(|| {
+            Error::invalid(
+                "initial_condition",
+                "is missing",
+                "coefficients or samples, required for P1",
+            )
+        })
+}

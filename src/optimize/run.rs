@@ -1,0 +1,334 @@
+//! One L-BFGS run from one starting guidance, advanced one iteration at a time through argmin,
+//! and the smoothing continuation that finishes a run whose eigen-gap vanished.
+
+use std::cell::{Cell, RefCell};
+
+use argmin::core::{CostFunction, Gradient, IterState, Problem, Solver, State};
+use argmin::solver::linesearch::MoreThuenteLineSearch;
+use argmin::solver::quasinewton::LBFGS;
+use nalgebra::DVector;
+
+use super::PROFILE_POINTS;
+use super::{rows, Cost, Options, Problem as Which, Progress, Solution, Termination};
+use crate::error::{Error, Result};
+use crate::galerkin;
+use crate::objective::{Criterion, Evaluation, Objective};
+use crate::scenario::Scenario;
+
+/// The last point evaluated: guidance, evaluation, gradient.
+type Cached = (Vec<f64>, Evaluation, Vec<f64>);
+
+/// The objective as argmin sees it; caches the last cost-and-gradient, since the line search
+/// asks for the cost and then the gradient at the same point.
+struct Wrapped {
+    objective: RefCell<Objective>,
+    cache: RefCell<Option<Cached>>,
+    evaluations: Cell<usize>,
+}
+
+impl Wrapped {
+    fn eval(&self, p: &DVector<f64>) -> Result<(f64, Vec<f64>)> {
+        if let Some((x, ev, g)) = self.cache.borrow().as_ref() {
+            if x.as_slice() == p.as_slice() {
+                return Ok((ev.objective, g.clone()));
+            }
+        }
+        let mut obj = self.objective.borrow_mut();
+        let mut g = vec![0.0; obj.dim()];
+        let ev = obj.evaluate_with_gradient(p.as_slice(), &mut g)?;
+        self.evaluations.set(self.evaluations.get() + 1);
+        let f = ev.objective;
+        *self.cache.borrow_mut() = Some((p.as_slice().to_vec(), ev, g.clone()));
+        Ok((f, g))
+    }
+}
+
+impl CostFunction for Wrapped {
+    type Param = DVector<f64>;
+    type Output = f64;
+    fn cost(&self, p: &Self::Param) -> std::result::Result<f64, argmin::core::Error> {
+        Ok(self.eval(p)?.0)
+    }
+}
+
+impl Gradient for Wrapped {
+    type Param = DVector<f64>;
+    type Gradient = DVector<f64>;
+    fn gradient(&self, p: &Self::Param) -> std::result::Result<DVector<f64>, argmin::core::Error> {
+        Ok(DVector::from_vec(self.eval(p)?.1))
+    }
+}
+
+type Lbfgs =
+    LBFGS<MoreThuenteLineSearch<DVector<f64>, DVector<f64>, f64>, DVector<f64>, DVector<f64>, f64>;
+type LState = IterState<DVector<f64>, DVector<f64>, (), (), (), f64>;
+
+fn from_argmin(e: argmin::core::Error) -> Error {
+    match e.downcast::<Error>() {
+        Ok(e) => e,
+        Err(e) => Error::Optimizer {
+            message: e.to_string(),
+        },
+    }
+}
+
+/// One L-BFGS run from one starting guidance, advanced by [`Run::step`].
+pub struct Run {
+    problem: Problem<Wrapped>,
+    solver: Lbfgs,
+    state: Option<LState>,
+    options: Options,
+    iteration: usize,
+    current: Vec<f64>,
+    cost: f64,
+    gradient_norm: f64,
+    termination: Option<Termination>,
+}
+
+impl Run {
+    /// The objective being minimised.
+    pub fn objective(&self) -> std::cell::Ref<'_, Objective> {
+        self.wrapped().objective.borrow()
+    }
+
+    /// Starts a run at `start` (K·m guidance values); evaluates the objective once.
+    pub fn new(objective: Objective, start: &[f64], options: Options) -> Result<Run> {
+        if start.len() != objective.dim() {
+            return Err(Error::GuidanceLength {
+                got: start.len(),
+                expected: objective.dim(),
+            });
+        }
+        let wrapped = Wrapped {
+            objective: RefCell::new(objective),
+            cache: RefCell::new(None),
+            evaluations: Cell::new(0),
+        };
+        let linesearch = MoreThuenteLineSearch::new()
+            .with_c(1e-4, 0.9)
+            .map_err(from_argmin)?;
+        let mut solver: Lbfgs = LBFGS::new(linesearch, options.memory.max(1))
+            .with_tolerance_grad(0.0)
+            .map_err(from_argmin)?
+            .with_tolerance_cost(0.0)
+            .map_err(from_argmin)?;
+        let mut problem = Problem::new(wrapped);
+        let state = LState::new().param(DVector::from_column_slice(start));
+        let (mut state, _) = solver.init(&mut problem, state).map_err(from_argmin)?;
+        state.update();
+        let cost = state.get_cost();
+        let gradient_norm = state.get_gradient().map(|g| g.norm()).unwrap_or(f64::NAN);
+        let mut run = Run {
+            problem,
+            solver,
+            state: Some(state),
+            options,
+            iteration: 0,
+            current: start.to_vec(),
+            cost,
+            gradient_norm,
+            termination: None,
+        };
+        if gradient_norm <= options.gradient_tolerance {
+            run.termination = Some(Termination::Gradient);
+        } else if options.max_iterations == 0 {
+            run.termination = Some(Termination::MaxIterations);
+        }
+        Ok(run)
+    }
+
+    fn wrapped(&self) -> &Wrapped {
+        self.problem
+            .problem
+            .as_ref()
+            .expect("the problem is always returned by the solver")
+    }
+
+    /// Objective evaluations so far.
+    pub fn evaluations(&self) -> usize {
+        self.wrapped().evaluations.get()
+    }
+
+    /// The current guidance.
+    pub fn guidance(&self) -> &[f64] {
+        &self.current
+    }
+
+    /// The progress so far.
+    pub fn progress(&self) -> Progress {
+        Progress {
+            iteration: self.iteration,
+            cost: self.cost,
+            gradient_norm: self.gradient_norm,
+            evaluations: self.evaluations(),
+            termination: self.termination,
+        }
+    }
+
+    /// Whether the run has stopped.
+    pub fn is_done(&self) -> bool {
+        self.termination.is_some()
+    }
+
+    /// Advances one L-BFGS iteration (does nothing once the run has stopped).
+    pub fn step(&mut self) -> Result<Progress> {
+        if self.termination.is_some() {
+            return Ok(self.progress());
+        }
+        let state = self
+            .state
+            .take()
+            .expect("state is present until the run stops");
+        let (mut state, _) = self
+            .solver
+            .next_iter(&mut self.problem, state)
+            .map_err(from_argmin)?;
+        self.iteration += 1;
+        if state.terminated() || state.get_param().is_none() {
+            self.termination = Some(Termination::LineSearch);
+            return Ok(self.progress());
+        }
+        state.increment_iter();
+        state.update();
+        let new_cost = state.get_cost();
+        if new_cost.is_nan() || new_cost > self.cost {
+            // The line search returned no decrease: keep the last good point.
+            self.termination = Some(Termination::LineSearch);
+            return Ok(self.progress());
+        }
+        let change = (new_cost - self.cost).abs();
+        let tol = self.options.cost_tolerance * (1.0 + self.cost.abs());
+        self.current = state
+            .get_param()
+            .map(|p| p.as_slice().to_vec())
+            .unwrap_or_default();
+        self.gradient_norm = state.get_gradient().map(|g| g.norm()).unwrap_or(f64::NAN);
+        self.cost = new_cost;
+        self.termination = if self.gradient_norm <= self.options.gradient_tolerance {
+            Some(Termination::Gradient)
+        } else if change <= tol {
+            Some(Termination::CostChange)
+        } else if self.iteration >= self.options.max_iterations {
+            Some(Termination::MaxIterations)
+        } else {
+            None
+        };
+        self.state = Some(state);
+        Ok(self.progress())
+    }
+
+    /// Steps until the run stops.
+    pub fn run_to_end(&mut self) -> Result<Progress> {
+        while self.termination.is_none() {
+            self.step()?;
+        }
+        Ok(self.progress())
+    }
+
+    /// Gives back the objective (for re-use) and the final guidance.
+    pub fn into_parts(self) -> (Objective, Vec<f64>, usize, usize, Option<Termination>) {
+        let evaluations = self.evaluations();
+        let wrapped = self
+            .problem
+            .problem
+            .expect("the problem is always returned by the solver");
+        (
+            wrapped.objective.into_inner(),
+            self.current,
+            self.iteration,
+            evaluations,
+            self.termination,
+        )
+    }
+}
+
+/// Evaluates the exact cost of `guidance` and packages it as a [`Solution`]; the caller fills
+/// in the run statistics (iterations, evaluations, termination, start).
+fn describe(s: &Scenario, objective: &mut Objective, guidance: &[f64]) -> Result<Solution> {
+    let saved = objective.smoothing;
+    objective.smoothing = 0.0;
+    let ev = objective.evaluate(guidance);
+    objective.smoothing = saved;
+    let ev = ev?;
+    let a = s.ic_norm_squared.sqrt();
+    let worst_case_ic: Vec<f64> = ev.top_vector.iter().map(|v| a * v).collect();
+    let xs: Vec<f64> = (0..PROFILE_POINTS)
+        .map(|j| j as f64 / (PROFILE_POINTS - 1) as f64)
+        .collect();
+    Ok(Solution {
+        worst_case_profile: galerkin::field(&worst_case_ic, &xs),
+        problem: Which::of(objective.criterion()),
+        start: String::new(),
+        guidance: rows(guidance, s.m()),
+        trajectory: rows(objective.boundaries(), s.m()),
+        cost: Cost {
+            total: ev.total,
+            pde: ev.pde,
+            mobility: ev.mobility,
+        },
+        lambda_max: ev.lambda_max,
+        eigen_gap: ev.eigen_gap,
+        worst_case_ic,
+        iterations: 0,
+        evaluations: 1,
+        termination: Termination::Gradient,
+        smoothed: false,
+    })
+}
+
+/// Minimises from one start, with the smoothing continuation when the eigen-gap vanishes.
+pub fn solve_from(
+    s: &Scenario,
+    criterion: Criterion,
+    start: &[f64],
+    options: Options,
+) -> Result<Solution> {
+    solve_from_objective(s, Objective::new(s, criterion)?, start, options)
+}
+
+fn solve_from_objective(
+    s: &Scenario,
+    objective: Objective,
+    start: &[f64],
+    options: Options,
+) -> Result<Solution> {
+    let mut run = Run::new(objective, start, options)?;
+    run.run_to_end()?;
+    finish(s, run, options)
+}
+
+/// Turns a stopped run into a [`Solution`]; for AP, continues it on the smoothed λ_max when
+/// the relative eigen-gap is below [`GAP_TOLERANCE`](super::GAP_TOLERANCE) (see the module documentation).
+pub fn finish(s: &Scenario, run: Run, options: Options) -> Result<Solution> {
+    let (mut objective, p, iterations, evaluations, termination) = run.into_parts();
+    let mut best = describe(s, &mut objective, &p)?;
+    best.iterations = iterations;
+    best.evaluations = evaluations;
+    best.termination = termination.unwrap_or(Termination::MaxIterations);
+    if best.gap_small() {
+        let (mut its, mut evs) = (iterations, evaluations);
+        let mut p = p;
+        let mut last = Termination::MaxIterations;
+        for mu in [1e-2, 1e-3, 1e-4, 0.0] {
+            objective.smoothing = mu * best.lambda_max.abs();
+            let mut run = Run::new(objective, &p, options)?;
+            run.run_to_end()?;
+            let (o, q, i, e, t) = run.into_parts();
+            objective = o;
+            p = q;
+            its += i;
+            evs += e;
+            last = t.unwrap_or(Termination::MaxIterations);
+        }
+        objective.smoothing = 0.0;
+        let mut candidate = describe(s, &mut objective, &p)?;
+        if candidate.cost.total < best.cost.total {
+            candidate.smoothed = true;
+            candidate.termination = last;
+            best = candidate;
+        }
+        best.iterations = its;
+        best.evaluations = evs;
+    }
+    Ok(best)
+}
