@@ -209,8 +209,9 @@ impl Solver {
 }
 
 /// Merges the results of the workers that shared one multistart (worker w of W ran starts
-/// w, w + W, …; [`optimize::merge_shares`]): `{best, minima, runs, part}`, `part` being the
-/// index of the worker whose result holds the best.
+/// w, w + W, …; [`optimize::merge_shares`]): `{best, minima, runs, part, gap_small}`, `part`
+/// being the index of the worker whose result holds the best, `gap_small` whether the best's
+/// eigen-gap is below [`optimize::GAP_TOLERANCE`] ([`optimize::Solution::gap_small`]).
 #[wasm_bindgen(js_name = mergeResults)]
 pub fn merge_results(parts: JsValue) -> Result<JsValue, JsError> {
     let parts: Vec<Multistart> =
@@ -221,15 +222,14 @@ pub fn merge_results(parts: JsValue) -> Result<JsValue, JsError> {
         #[serde(flatten)]
         merged: Multistart,
         part: usize,
+        gap_small: bool,
     }
-    to_js(&Merged { merged, part })
-}
-
-/// The relative eigen-gap below which λ_max's derivative is unreliable
-/// ([`optimize::GAP_TOLERANCE`]; `Solution::gap_small`).
-#[wasm_bindgen(js_name = gapTolerance)]
-pub fn gap_tolerance() -> f64 {
-    optimize::GAP_TOLERANCE
+    let gap_small = merged.best.gap_small();
+    to_js(&Merged {
+        merged,
+        part,
+        gap_small,
+    })
 }
 
 #[derive(Serialize)]

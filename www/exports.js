@@ -64,7 +64,7 @@ function closedLoopCsv(sim) {
  */
 function resultValue(r, version) {
   // As report.rs `reaching`: the starts that ended at this minimum's cost.
-  const reaching = (cost) => r.runs.filter(([, c]) => Math.abs(c - cost) <= 1e-6 * (1 + Math.abs(cost))).map(([label]) => label);
+  const reaching = (cost) => r.runs.filter((run) => Math.abs(run.cost - cost) <= 1e-6 * (1 + Math.abs(cost))).map((run) => run.start);
   return {
     ...r.best,
     scenario: r.scenario,
@@ -78,7 +78,7 @@ function resultValue(r, version) {
       final_position: m.trajectory.at(-1) ?? [],
       starts_with_equal_cost: reaching(m.cost.total),
     })),
-    runs: r.runs.map(([start, cost, iterations]) => ({ start, cost, iterations })),
+    runs: r.runs,
     seconds: r.seconds,
     explorer: { version, workers: r.workers, warm_start: r.warm },
   };

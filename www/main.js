@@ -19,7 +19,6 @@ import { createCostView, createInitialView, createMapView, createNormView, creat
 
 const DEBOUNCE_MS = 150;
 const PLAY_SECONDS = 6; // the whole horizon plays in this long
-const GAP_WARNING = 1e-3; // relative eigen-gap below which λ_max's derivative is unreliable
 
 const $ = (id) => document.getElementById(id);
 const ui = {
@@ -349,45 +348,10 @@ function onProgress(rec, summary, report) {
   redraw('cost', 'norms');
 }
 
-async function onResult(rec, merged, seconds) {
-  let sim;
-  try {
-    sim = await pool.simulate({
-      scenario: rec.text,
-      knownIc: rec.knownIc,
-      guidance: merged.best.guidance.flat(),
-      worstCaseIc: merged.best.worst_case_ic,
-      gridPoints: 101,
-      profilePoints: 201,
-    });
-  } catch (e) {
-    if (current === rec) {
-      current = null;
-      setState('error');
-      setProgress(`Solved, but the closed-loop simulation failed: ${e.message}`, 'error');
-    }
-    return;
-  }
-  // A newer result may have been shown while this one was simulated.
-  if (model.result && model.result.seq > rec.seq) return;
+function onResult(rec, merged, seconds) {
   const latency = (performance.now() - rec.t0) / 1000;
-  model.result = {
-    seq: rec.seq,
-    key: rec.key,
-    scenario: rec.scenario,
-    knownIc: rec.knownIc,
-    best: merged.best,
-    runs: merged.runs,
-    minima: merged.minima,
-    workers: merged.workers,
-    warm: rec.warm,
-    seconds,
-    latency,
-    sim: sim.simulation,
-    worstProfile: sim.worstProfile,
-    givenProfile: sim.givenProfile,
-    parked: sim.parked,
-  };
+  const { best, runs, minima, workers, gapSmall, sim, worstProfile, givenProfile, parked } = merged;
+  model.result = { seq: rec.seq, key: rec.key, scenario: rec.scenario, knownIc: rec.knownIc, best, runs, minima, workers, gapSmall, warm: rec.warm, seconds, latency, sim, worstProfile, givenProfile, parked };
   const K = rec.scenario.intervals;
   model.time = Math.min(model.time, K);
   ui.time.max = String(K);
@@ -403,7 +367,7 @@ async function onResult(rec, merged, seconds) {
     current = null;
     model.live = null;
     setState('done');
-    const all = merged.runs.reduce((n, [, , iterations]) => n + iterations, 0);
+    const all = merged.runs.reduce((n, run) => n + run.iterations, 0);
     const how = rec.warm ? 'warm start from the previous optimum' : `${merged.runs.length} starts on ${merged.workers} worker${merged.workers === 1 ? '' : 's'}`;
     setProgress(`Done in ${duration(seconds)} (${how}, ${all} iterations).`, 'done');
   }
@@ -424,7 +388,7 @@ function showResult(r) {
   put(fields.eigenGap, `${sig(best.eigen_gap, 4)} (${sig(rel, 3)} of λmax)`, best.eigen_gap);
   put(fields.problem, best.problem === 'AP' ? 'AP (worst-case z₀)' : 'P1 (given z₀)');
   put(fields.start, best.smoothed ? `${best.start} (smoothed λmax)` : best.start);
-  const all = r.runs.reduce((n, [, , iterations]) => n + iterations, 0);
+  const all = r.runs.reduce((n, run) => n + run.iterations, 0);
   put(fields.iterations, `${best.iterations} / ${all}`);
   put(fields.termination, best.termination.replaceAll('_', ' '));
   put(fields.solveTime, `${duration(r.seconds)} (${r.warm ? 'warm start' : `multistart, ${r.workers} worker${r.workers === 1 ? '' : 's'}`})`, r.seconds);
@@ -434,13 +398,12 @@ function showResult(r) {
   const sim = r.sim;
   const err = Math.abs(sim.cost - sim.predicted_cost) / Math.max(1e-300, Math.abs(sim.predicted_cost));
   put(fields.closedLoop, `${sig(sim.cost, 8)} (${sig(err, 2)} relative)`, err);
-  const small = best.problem === 'AP' && best.eigen_gap < GAP_WARNING * Math.abs(best.lambda_max);
-  ui.gapWarning.hidden = !small;
-  ui.gapWarning.textContent = small
+  ui.gapWarning.hidden = !r.gapSmall; // the library's optimize::GAP_TOLERANCE, as its smoothing
+  ui.gapWarning.textContent = r.gapSmall
     ? `The eigen-gap is small (${sig(rel, 2)} of λmax): the two largest eigenvalues of S_N(0) nearly cross, so λmax is barely differentiable here and the worst-case z₀ may switch between two shapes under a small edit.`
     : '';
   ui.runs.replaceChildren(
-    ...r.runs.map(([label, cost, iterations]) => {
+    ...r.runs.map(({ start: label, cost, iterations }) => {
       const tr = document.createElement('tr');
       for (const text of [label, sig(cost, 10), String(iterations)]) {
         const td = document.createElement('td');

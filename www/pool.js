@@ -4,6 +4,8 @@
 // dies (an uncaught error, or a wasm trap it reports) is replaced, and whoever was waiting on
 // it is told.
 
+import init, { mergeResults } from './pkg/diffusion_guidance.js';
+
 const WORKER_URL = './worker.js';
 
 /**
@@ -26,10 +28,12 @@ export function createPool(size, onRestart, onStatus = () => {}) {
 
   let resolveReady;
   let rejectReady;
-  const ready = new Promise((resolve, reject) => {
+  const workersReady = new Promise((resolve, reject) => {
     resolveReady = resolve;
     rejectReady = reject;
   });
+  // The module here only merges the workers' shares (mergeResults).
+  const ready = Promise.all([workersReady, init()]).then(([version]) => version);
   const pool = { ready, version: null, schema: null, size };
   const report = () => {
     let tasks = 0;
@@ -142,9 +146,6 @@ export function createPool(size, onRestart, onStatus = () => {}) {
 
   function onPart(j, part, data) {
     switch (data.type) {
-      case 'started':
-        if (!j.scenario) j.scenario = data.scenario;
-        break;
       case 'progress':
         part.report = data;
         if (!j.cancelling) j.handlers.progress?.(summarise(j), part.index, data);
@@ -152,11 +153,11 @@ export function createPool(size, onRestart, onStatus = () => {}) {
       case 'result':
       case 'cancelled':
         part.finished = true;
-        if (data.type === 'result') part.result = data.result;
+        if (data.type === 'result') part.result = data;
         if (j.parts.every((p) => p.finished)) {
           job = null;
           if (j.cancelling) j.handlers.cancelled?.();
-          else j.handlers.result?.(merge(j), (performance.now() - j.t0) / 1000);
+          else merged(j);
         }
         break;
       case 'error':
@@ -194,20 +195,19 @@ export function createPool(size, onRestart, onStatus = () => {}) {
     };
   }
 
-  // The best over the workers is the overall best; runs go back into start order.
-  function merge(j) {
-    const results = j.parts.map((p) => p.result);
-    const best = results.map((r) => r.best).reduce((a, b) => (b.cost.total < a.cost.total ? b : a));
-    const stride = j.parts.length;
-    const runs = [];
-    const longest = Math.max(...results.map((r) => r.runs.length));
-    for (let k = 0; k < longest; k++) {
-      for (let w = 0; w < stride; w++) if (k < results[w].runs.length) runs.push(results[w].runs[k]);
+  // The library merges the shares (runs back in start order, the minima told apart again);
+  // the closed loop is the one the share holding the best chained onto its result.
+  function merged(j) {
+    let m;
+    try {
+      m = mergeResults(j.parts.map((p) => p.result.result));
+    } catch (e) {
+      j.handlers.error?.({ message: e instanceof Error ? e.message : String(e), crashed: false });
+      return;
     }
-    const minima = results.flatMap((r) => r.minima).sort((a, b) => a.cost.total - b.cost.total);
-    const distinct = [];
-    for (const s of minima) if (!distinct.some((d) => sameMinimum(d, s))) distinct.push(s);
-    return { best, minima: distinct, runs, scenario: j.scenario, workers: stride };
+    const { simulation, worstProfile, givenProfile, parked } = j.parts[m.part].result;
+    const result = { best: m.best, minima: m.minima, runs: m.runs, gapSmall: m.gap_small, workers: j.parts.length };
+    j.handlers.result?.({ ...result, sim: simulation, worstProfile, givenProfile, parked }, (performance.now() - j.t0) / 1000);
   }
 
   function cancelParts(j) {
@@ -243,7 +243,8 @@ export function createPool(size, onRestart, onStatus = () => {}) {
   /**
    * Starts a solve, replacing any running one. `workers` > 1 shares a multistart.
    * handlers: progress(summary, worker, report), result(merged, seconds), cancelled(),
-   * error({message, crashed}).
+   * error({message, crashed}); merged = {best, minima, runs, gapSmall, workers, sim,
+   * worstProfile, givenProfile, parked}.
    */
   pool.solve = ({ scenario, knownIc, multistart, warmStart, workers = 1 }, handlers) => {
     if (job) {
@@ -252,7 +253,7 @@ export function createPool(size, onRestart, onStatus = () => {}) {
       job = null;
     }
     const count = multistart ? Math.max(1, Math.min(workers, slots.length)) : 1;
-    const j = { handlers, parts: [], t0: performance.now(), scenario: null };
+    const j = { handlers, parts: [], t0: performance.now() };
     for (let w = 0; w < count; w++) {
       const part = { id: nextId++, index: w, slot: slots[w], finished: false, report: null, result: null };
       j.parts.push(part);
@@ -320,10 +321,4 @@ function cancelledError() {
   const e = new Error('cancelled');
   e.cancelled = true;
   return e;
-}
-
-// As optimize::same_minimum: costs within 1e-6 relative and trajectories within 1e-3.
-function sameMinimum(a, b) {
-  if (Math.abs(a.cost.total - b.cost.total) > 1e-6 * (1 + Math.abs(a.cost.total))) return false;
-  return a.trajectory.every((row, k) => row.every((x, i) => Math.abs(x - b.trajectory[k][i]) <= 1e-3));
 }

@@ -9,19 +9,19 @@
 //      stop between two slices when cancelled):
 //      {type: 'optimize', id, scenario, knownIc, multistart, warmStart?}   one whole solve
 //      {type: 'placement', id, scenario, knownIc}     the best stationary placement
-//      {type: 'compare', id, scenario}                one point of Fig. 1, as the CLI's sweep:
-//                                                     AP from the nine starts, P1 at AP's
-//                                                     worst-case z₀ from those and AP's
-//                                                     optimum, and the parked cost
+//      {type: 'compare', id, scenario}                one point of Fig. 1, the library's
+//                                                     SweepPoint (as the CLI's sweep)
 // Out: {type: 'ready', version, schema}        schema: the library's scenarioSchema()
 //      {type: 'valid', id, scenario}            the scenario with its defaults filled in
 //      {type: 'invalid', id, error}             the library's {path, got, allowed, message}
-//      {type: 'started', id, scenario}
-//      {type: 'progress', id, ...step report, history}   at most one per POST_MS, and always
-//                                               the last; history = [start, label, iteration,
-//                                               cost] of every step since the previous post,
-//                                               start numbered in the whole multistart
-//      {type: 'result', id, result, seconds}
+//      {type: 'progress', id, run, label, iteration, cost, best_cost, finished, starts, done,
+//                         trajectory, history}   at most one per POST_MS, and always the last;
+//                                               history = [run, label, iteration, cost] of
+//                                               every step since the previous post, run
+//                                               numbered in the whole multistart
+//      {type: 'result', id, result, simulation, worstProfile, givenProfile, parked, seconds}
+//                                               this share's result and the closed loop of its
+//                                               best (the Solver keeps its scenario)
 //      {type: 'cancelled', id}
 //      {type: 'simulated', id, simulation, worstProfile, givenProfile, parked, seconds}
 //      {type: 'task-progress', id, phase, finished, starts}   at most one per 100 ms (for
@@ -36,6 +36,7 @@
 import init, {
   Placement,
   Solver,
+  SweepPoint,
   fieldProfile,
   parkedCost,
   projectSamples,
@@ -103,31 +104,19 @@ async function solve({ id, scenario, knownIc = false, multistart = true, warmSta
   const t0 = performance.now();
   let solver;
   try {
-    const full = complete(scenario);
     const warm = warmStart ? Float64Array.from(warmStart) : undefined;
     solver = new Solver(scenario, Boolean(knownIc), Boolean(multistart), warm, first, stride);
-    postMessage({ type: 'started', id, scenario: full });
     let lastPost = -Infinity;
     let history = [];
-    let result;
-    const global = (run) => (first ?? 0) + run * (stride ?? 1);
     for (;;) {
       const sliceEnd = performance.now() + SLICE_MS;
       let report;
       do {
         report = solver.step();
-        if (report.done) {
-          // The last start's final point (a done report describes the best start).
-          result = solver.result();
-          const { runs } = result;
-          const [label, cost, iterations] = runs.at(-1);
-          history.push([global(runs.length - 1), label, iterations, cost]);
-        } else {
-          history.push([global(report.run), report.label, report.iteration, report.cost]);
-        }
+        history.push([report.run, report.label, report.iteration, report.cost]);
         const now = performance.now();
         if (report.done || now - lastPost >= POST_MS) {
-          postMessage({ type: 'progress', id, ...report, history });
+          postMessage({ type: 'progress', id, ...report, trajectory: solver.trajectory(), history });
           history = [];
           lastPost = now;
         }
@@ -139,7 +128,9 @@ async function solve({ id, scenario, knownIc = false, multistart = true, warmSta
         return;
       }
     }
-    postMessage({ type: 'result', id, result, seconds: (performance.now() - t0) / 1000 });
+    const result = solver.result();
+    const loop = solver.closedLoop(101, 201);
+    postMessage({ type: 'result', id, result, ...loop, seconds: (performance.now() - t0) / 1000 });
   } catch (e) {
     fail(id, e);
   } finally {
@@ -184,8 +175,8 @@ const tasks = new Map(); // id -> {cancelled}
 
 class Cancelled extends Error {}
 
-// Runs a stepper (a Solver or a Placement: `step()` returns a report with `done`, `result()`
-// the answer) to the end in slices, yielding between them, and frees it; throws Cancelled
+// Runs a stepper (a Solver, Placement or SweepPoint: `step()` returns a report with `done`,
+// `result()` the answer) to the end in slices, yielding between them, and frees it; throws Cancelled
 // when the task was cancelled meanwhile. `describe(report)` is the progress message's content.
 async function drive(stepper, task, describe) {
   try {
@@ -220,10 +211,10 @@ const place = (task, scenario, knownIc) =>
     cost,
   }));
 
-function optimizeOnce(task, phase, scenario, knownIc, multistart, warmStart) {
+function optimizeOnce(task, scenario, knownIc, multistart, warmStart) {
   const warm = warmStart ? Float64Array.from(warmStart) : undefined;
   const solver = new Solver(scenario, Boolean(knownIc), Boolean(multistart), warm);
-  return drive(solver, task, (r) => ({ phase, finished: r.finished, starts: r.starts, cost: r.best_cost ?? r.cost }));
+  return drive(solver, task, (r) => ({ phase: 'solve', finished: r.finished, starts: r.starts, cost: r.best_cost ?? r.cost }));
 }
 
 async function runTask(data) {
@@ -234,7 +225,7 @@ async function runTask(data) {
   try {
     switch (data.type) {
       case 'optimize': {
-        const result = await optimizeOnce(task, 'solve', data.scenario, data.knownIc, data.multistart ?? true, data.warmStart);
+        const result = await optimizeOnce(task, data.scenario, data.knownIc, data.multistart ?? true, data.warmStart);
         postMessage({ type: 'optimized', id: task.id, result, seconds: seconds() });
         break;
       }
@@ -244,11 +235,8 @@ async function runTask(data) {
         break;
       }
       case 'compare': {
-        const ap = await optimizeOnce(task, 'AP', data.scenario, false, true);
-        const withIc = JSON.parse(data.scenario);
-        withIc.initial_condition = { coefficients: ap.best.worst_case_ic };
-        const p1 = await optimizeOnce(task, 'P1', JSON.stringify(withIc), true, true, ap.best.guidance.flat());
-        const parked = parkedCost(data.scenario, false);
+        const describe = ({ phase, finished, starts, cost }) => ({ phase, finished, starts, cost });
+        const { ap, p1, parked } = await drive(new SweepPoint(data.scenario), task, describe);
         postMessage({ type: 'compared', id: task.id, ap, p1, parked, seconds: seconds() });
         break;
       }

@@ -135,7 +135,7 @@ pub fn merge(parts: Vec<Multistart>) -> Result<Multistart> {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StepReport<'a> {
     /// The start the next fields describe, numbered in the whole list (`first + stride·j`):
-    /// the running one, else the one that just finished, and once done the best one.
+    /// the running one, else the one that finished last (its final values).
     pub run: usize,
     /// Its label.
     pub label: &'a str,
@@ -166,8 +166,6 @@ pub struct MultistartRun {
     current: usize,
     run: Option<Run>,
     solutions: Vec<Solution>,
-    /// Index in `solutions` of the best, once done.
-    best: Option<usize>,
     result: Option<Multistart>,
 }
 
@@ -200,7 +198,6 @@ impl MultistartRun {
             current: 0,
             run: None,
             solutions: Vec::new(),
-            best: None,
             result: None,
         })
     }
@@ -227,14 +224,6 @@ impl MultistartRun {
             self.solutions.push(sol);
             self.current += 1;
             if self.current == self.starts.len() {
-                // gather's best: the first of the lowest cost.
-                self.best = (0..self.solutions.len()).reduce(|a, b| {
-                    if self.solutions[b].cost.total < self.solutions[a].cost.total {
-                        b
-                    } else {
-                        a
-                    }
-                });
                 self.result = Some(gather(self.solutions.clone())?);
                 return Ok(true);
             }
@@ -260,8 +249,8 @@ impl MultistartRun {
 
     /// The progress after the last step.
     pub fn report(&self) -> StepReport<'_> {
-        let (index, label, iteration, cost) = match (&self.run, self.best) {
-            (Some(run), _) => {
+        let (index, label, iteration, cost) = match &self.run {
+            Some(run) => {
                 let p = run.progress();
                 (
                     self.current,
@@ -270,8 +259,8 @@ impl MultistartRun {
                     p.cost,
                 )
             }
-            (None, b) => {
-                let i = b.unwrap_or(self.solutions.len().saturating_sub(1));
+            None => {
+                let i = self.solutions.len().saturating_sub(1);
                 match self.solutions.get(i) {
                     Some(s) => (i, s.start.as_str(), s.iterations, s.cost.total),
                     None => (0, self.starts[0].label.as_str(), 0, f64::NAN),
@@ -294,18 +283,15 @@ impl MultistartRun {
     /// guidance the report describes.
     pub fn trajectory(&self) -> Vec<Vec<f64>> {
         let flat;
-        let guidance: &[f64] = match (&self.run, self.best) {
-            (Some(run), _) => run.guidance(),
-            (None, b) => {
-                let i = b.unwrap_or(self.solutions.len().saturating_sub(1));
-                match self.solutions.get(i) {
-                    Some(s) => {
-                        flat = s.flat_guidance();
-                        &flat
-                    }
-                    None => &self.starts[0].guidance,
+        let guidance: &[f64] = match &self.run {
+            Some(run) => run.guidance(),
+            None => match self.solutions.last() {
+                Some(s) => {
+                    flat = s.flat_guidance();
+                    &flat
                 }
-            }
+                None => &self.starts[0].guidance,
+            },
         };
         let m = self.scenario.m();
         let mut bounds = vec![0.0; (self.scenario.intervals + 1) * m];
@@ -449,7 +435,7 @@ mod tests {
     }
 
     #[test]
-    fn a_finished_share_reports_its_best_start() {
+    fn a_finished_share_reports_its_last_start_numbered_in_the_whole_list() {
         let s = small();
         let starts = default_starts(&s);
         let mut run =
@@ -458,11 +444,23 @@ mod tests {
         let r = run.report();
         assert!(r.done);
         assert_eq!(r.finished, 3);
-        assert_eq!(r.label, result.best.start);
-        assert_eq!(r.cost, result.best.cost.total);
-        let k = result.runs.iter().position(|x| x.start == r.label).unwrap();
-        assert_eq!(r.run, 1 + 3 * k);
-        assert_eq!(run.trajectory(), result.best.trajectory);
+        // starts 1, 4, 7 of the nine: the last is number 7, "sine 3 +"
+        assert_eq!(r.run, 7);
+        assert_eq!(r.label, "sine 3 +");
+        let last = result.runs.last().unwrap();
+        assert_eq!(
+            (r.label, r.cost, r.iteration),
+            (last.start.as_str(), last.cost, last.iterations)
+        );
+        // the positions drawn are that start's own optimum
+        let own = crate::optimize::solve_from(
+            &s,
+            Criterion::WorstCase,
+            &default_starts(&s)[7].guidance,
+            Options::default(),
+        )
+        .unwrap();
+        assert_eq!(run.trajectory(), own.trajectory);
     }
 
     #[test]
