@@ -79,7 +79,7 @@ pub struct Motion {
 impl Motion {
     /// Precomputes the interval constants.
     pub fn new(s: &Scenario) -> Motion {
-        Motion::with_steps_per_interval(s, s.steps_per_interval())
+        Motion::with_steps_per_interval(s, crate::riccati::steps_per_interval(s))
     }
 
     /// The motion sampled for `n_sub` RK4 steps per interval (see [`crate::riccati::Tape`]).

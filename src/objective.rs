@@ -65,7 +65,7 @@ pub struct Objective {
 impl Objective {
     /// Builds the evaluator for a validated scenario.
     pub fn new(s: &Scenario, criterion: Criterion) -> Result<Objective> {
-        Objective::with_steps_per_interval(s, criterion, s.steps_per_interval())
+        Objective::with_steps_per_interval(s, criterion, crate::riccati::steps_per_interval(s))
     }
 
     /// The objective with `n_sub` RK4 steps per guidance interval instead of the automatic

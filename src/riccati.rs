@@ -27,9 +27,60 @@ use crate::scenario::Scenario;
 
 /// Fewest RK4 steps per guidance interval (the accuracy floor; see the convergence study).
 pub const MIN_STEPS_PER_INTERVAL: usize = 5;
-/// Largest h·ρ allowed for the stiffness bound ρ of [`Scenario::stiffness`] (classical RK4 is
+/// Largest h·ρ allowed for the stiffness bound ρ of [`stiffness`] (classical RK4 is
 /// stable up to about 2.78 on the negative real axis).
 pub const MAX_STIFF_STEP: f64 = 2.4;
+
+/// Stiffness bound ρ of the Riccati right-hand side, split into its diffusion part
+/// 2a(Nπ)² and its quadratic part 2‖S‖‖G‖, with ‖S(t)‖ ≤ w_f + w·t_f (the cost without
+/// control bounds it) and ‖G‖ ≤ Σ_i b_i² max_ξ ‖B̂_i(ξ)‖² / R_i, B̂_i the unit-gain input
+/// column. The maximum over ξ ∈ [0, 1] is taken on 16N + 64 equally spaced positions (so the
+/// highest harmonic turns by at most π/16 between them and the sampled maximum is within
+/// about 2 % of the true one) and enlarged by 10 %; it never exceeds min(2N, 1/(2w_i))
+/// (|⟨φ_n, K_i⟩| ≤ √2, and Bessel's inequality).
+pub fn stiffness(s: &Scenario) -> (f64, f64) {
+    let n = s.modes as f64 * std::f64::consts::PI;
+    let diffusion = 2.0 * s.diffusivity * n * n;
+    let s_bound = s.terminal_weight + s.state_weight * s.horizon;
+    let mut col = vec![0.0; s.modes];
+    let g_bound: f64 = s
+        .actuators
+        .iter()
+        .map(|a| {
+            let mut max_norm2 = 0.0f64;
+            let grid = 16 * s.modes + 64;
+            for j in 0..=grid {
+                let xi = j as f64 / grid as f64;
+                galerkin::input_column(1.0, a.half_width, xi, &mut col, None);
+                max_norm2 = max_norm2.max(col.iter().map(|c| c * c).sum());
+            }
+            let bound = (1.1 * max_norm2).min((2.0 * s.modes as f64).min(0.5 / a.half_width));
+            a.gain * a.gain * bound / a.control_weight
+        })
+        .sum();
+    (diffusion, 2.0 * s_bound * g_bound)
+}
+
+/// RK4 steps per guidance interval: at least [`MIN_STEPS_PER_INTERVAL`]
+/// (accuracy, see the convergence study in the README), and enough that h·ρ ≤
+/// [`MAX_STIFF_STEP`] for the stiffness bound ρ of [`stiffness`],
+/// which keeps every step inside classical RK4's stability region.
+pub fn steps_per_interval(s: &Scenario) -> usize {
+    let interval = s.horizon / s.intervals as f64;
+    let (d, q) = stiffness(s);
+    let by_stability = (interval * (d + q) / MAX_STIFF_STEP).ceil();
+    let by_stability = if by_stability.is_finite() && by_stability < 1e9 {
+        by_stability as usize
+    } else {
+        usize::MAX / 4
+    };
+    by_stability.max(MIN_STEPS_PER_INTERVAL)
+}
+
+/// Total RK4 steps of the Riccati sweep, K · [`steps_per_interval`].
+pub fn time_steps(s: &Scenario) -> usize {
+    steps_per_interval(s).saturating_mul(s.intervals)
+}
 
 /// Recorded Riccati sweep: the model, the input matrices at every node, and every stage.
 #[derive(Debug, Clone)]
@@ -60,11 +111,11 @@ pub struct Tape {
 impl Tape {
     /// Allocates a tape for the scenario.
     pub fn new(s: &Scenario) -> Tape {
-        Tape::with_steps_per_interval(s, s.steps_per_interval())
+        Tape::with_steps_per_interval(s, steps_per_interval(s))
     }
 
     /// Allocates a tape with a given number of RK4 steps per guidance interval (for
-    /// convergence studies; [`Tape::new`] uses [`Scenario::steps_per_interval`]).
+    /// convergence studies; [`Tape::new`] uses [`steps_per_interval`]).
     pub fn with_steps_per_interval(s: &Scenario, n_sub: usize) -> Tape {
         let n = s.modes;
         let m = s.m();
@@ -349,5 +400,19 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn paper_example_time_step_is_set_by_accuracy_not_stability() {
+        let s = Scenario::default();
+        assert_eq!(steps_per_interval(&s), MIN_STEPS_PER_INTERVAL);
+        let stiff = Scenario {
+            diffusivity: 1.0,
+            modes: 32,
+            ..Scenario::default()
+        };
+        let h = stiff.horizon / (time_steps(&stiff) as f64);
+        let (d, q) = stiffness(&stiff);
+        assert!(d > q && h * (d + q) <= MAX_STIFF_STEP + 1e-12);
     }
 }

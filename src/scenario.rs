@@ -389,10 +389,10 @@ impl Scenario {
                 ));
             }
         }
-        let steps = self.time_steps();
+        let steps = crate::riccati::time_steps(self);
         let entries = steps.saturating_mul(self.modes * self.modes);
         if entries > MAX_TAPE_ENTRIES {
-            let (diffusion, quadratic) = self.stiffness();
+            let (diffusion, quadratic) = crate::riccati::stiffness(self);
             let field = if diffusion >= quadratic {
                 "diffusivity".to_string()
             } else {
@@ -425,58 +425,6 @@ impl Scenario {
     /// Number of actuators m.
     pub fn m(&self) -> usize {
         self.actuators.len()
-    }
-
-    /// Stiffness bound ρ of the Riccati right-hand side, split into its diffusion part
-    /// 2a(Nπ)² and its quadratic part 2‖S‖‖G‖, with ‖S(t)‖ ≤ w_f + w·t_f (the cost without
-    /// control bounds it) and ‖G‖ ≤ Σ_i b_i² max_ξ ‖B̂_i(ξ)‖² / R_i, B̂_i the unit-gain input
-    /// column. The maximum over ξ ∈ [0, 1] is taken on 16N + 64 equally spaced positions (so the
-    /// highest harmonic turns by at most π/16 between them and the sampled maximum is within
-    /// about 2 % of the true one) and enlarged by 10 %; it never exceeds min(2N, 1/(2w_i))
-    /// (|⟨φ_n, K_i⟩| ≤ √2, and Bessel's inequality).
-    pub fn stiffness(&self) -> (f64, f64) {
-        let n = self.modes as f64 * std::f64::consts::PI;
-        let diffusion = 2.0 * self.diffusivity * n * n;
-        let s_bound = self.terminal_weight + self.state_weight * self.horizon;
-        let mut col = vec![0.0; self.modes];
-        let g_bound: f64 = self
-            .actuators
-            .iter()
-            .map(|a| {
-                let mut max_norm2 = 0.0f64;
-                let grid = 16 * self.modes + 64;
-                for j in 0..=grid {
-                    let xi = j as f64 / grid as f64;
-                    crate::galerkin::input_column(1.0, a.half_width, xi, &mut col, None);
-                    max_norm2 = max_norm2.max(col.iter().map(|c| c * c).sum());
-                }
-                let bound =
-                    (1.1 * max_norm2).min((2.0 * self.modes as f64).min(0.5 / a.half_width));
-                a.gain * a.gain * bound / a.control_weight
-            })
-            .sum();
-        (diffusion, 2.0 * s_bound * g_bound)
-    }
-
-    /// RK4 steps per guidance interval: at least [`crate::riccati::MIN_STEPS_PER_INTERVAL`]
-    /// (accuracy, see the convergence study in the README), and enough that h·ρ ≤
-    /// [`crate::riccati::MAX_STIFF_STEP`] for the stiffness bound ρ of [`Scenario::stiffness`],
-    /// which keeps every step inside classical RK4's stability region.
-    pub fn steps_per_interval(&self) -> usize {
-        let interval = self.horizon / self.intervals as f64;
-        let (d, q) = self.stiffness();
-        let by_stability = (interval * (d + q) / crate::riccati::MAX_STIFF_STEP).ceil();
-        let by_stability = if by_stability.is_finite() && by_stability < 1e9 {
-            by_stability as usize
-        } else {
-            usize::MAX / 4
-        };
-        by_stability.max(crate::riccati::MIN_STEPS_PER_INTERVAL)
-    }
-
-    /// Total RK4 steps of the Riccati sweep.
-    pub fn time_steps(&self) -> usize {
-        self.steps_per_interval().saturating_mul(self.intervals)
     }
 
     /// The scenario as JSON, every field written out.
@@ -693,22 +641,5 @@ mod tests {
     fn a_result_file_is_read_through_its_scenario_field() {
         let text = r#"{"scenario": {"modes": 6}, "cost": {"total": 1}}"#;
         assert_eq!(Scenario::from_json(text).unwrap().modes, 6);
-    }
-
-    #[test]
-    fn paper_example_time_step_is_set_by_accuracy_not_stability() {
-        let s = Scenario::default();
-        assert_eq!(
-            s.steps_per_interval(),
-            crate::riccati::MIN_STEPS_PER_INTERVAL
-        );
-        let stiff = Scenario {
-            diffusivity: 1.0,
-            modes: 32,
-            ..Scenario::default()
-        };
-        let h = stiff.horizon / (stiff.time_steps() as f64);
-        let (d, q) = stiff.stiffness();
-        assert!(d > q && h * (d + q) <= crate::riccati::MAX_STIFF_STEP + 1e-12);
     }
 }

@@ -174,7 +174,7 @@ fn every_entry_point_is_finite_or_an_error_that_fits() {
         };
         // Keep each case to a fraction of a second: the largest valid sweeps are measured in
         // the docs, not here.
-        if s.modes * s.modes * s.time_steps() * s.m() > 3_000_000 {
+        if s.modes * s.modes * diffusion_guidance::riccati::time_steps(&s) * s.m() > 3_000_000 {
             too_big.set(too_big.get() + 1);
             return Ok(());
         }

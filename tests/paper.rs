@@ -147,7 +147,7 @@ fn cost_converges_in_time_step_and_modes() {
         .unwrap()
         .best;
     let p = ap.flat_guidance();
-    let default_sub = s.steps_per_interval();
+    let default_sub = diffusion_guidance::riccati::steps_per_interval(&s);
     println!("time-step study (N = 14, K = 100, AP optimum at xi0 = 0.5, a_IC^2 = 10):");
     let mut prev: Option<f64> = None;
     let mut changes = Vec::new();

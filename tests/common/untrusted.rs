@@ -17,7 +17,7 @@ pub fn check(data: &[u8]) {
     };
     // A valid scenario writes and reads back unchanged.
     assert_eq!(Scenario::from_json(&s.to_json()).as_ref(), Ok(&s));
-    if s.modes * s.modes * s.time_steps() * s.m() > SOLVE_BUDGET {
+    if s.modes * s.modes * diffusion_guidance::riccati::time_steps(&s) * s.m() > SOLVE_BUDGET {
         return;
     }
     let criterion = match s.initial_coefficients() {
