@@ -123,7 +123,7 @@ fn bad_input_gives_one_line_and_status_2() {
     bad(&["simulate", &small], &["guidance", "missing"]);
     // Options.
     bad(&["sweep", "--xi0", "0.9:0.1:0.1"], &["--xi0", "STOP"]);
-    bad(&["sweep", "--aic2", "1,-1"], &["--aic2", "positive"]);
+    bad(&["sweep", "--aic2", "1,-1"], &["--aic2", "got -1; allowed: a number in (0, 1e6]"]);
     bad(
         &["sweep", "--xi0", "0.5,3"],
         &["actuators[0].start", "got 3"],
