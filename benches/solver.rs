@@ -1,9 +1,11 @@
-//! Criterion benchmarks of the paper example (ξ0 = 0.5, a_IC² = 10): one cost, one
-//! cost-and-gradient, one single-start AP solve and the full multistart.
-//! Run with `cargo bench --bench solver`.
+//! Criterion benchmarks of the paper example (ξ0 = 0.5, a_IC² = 10): one cost and one
+//! cost-and-gradient with each time scheme (`rk4`, today's default there, and `splitting`),
+//! one single-start AP solve and the full multistart; and the largest scenarios, N = 64 with
+//! both schemes. Run with `cargo bench --bench solver`; figures in docs/performance.md.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion as Bench};
 use diffusion_guidance::optimize::{default_starts, solve, solve_from, Options};
+use diffusion_guidance::riccati::{self, Scheme};
 use diffusion_guidance::{Criterion, Objective, Scenario};
 
 fn paper() -> Scenario {
@@ -13,21 +15,43 @@ fn paper() -> Scenario {
     }
 }
 
+/// The objective with `scheme` at that scheme's own step count.
+fn with_scheme(s: &Scenario, scheme: Scheme) -> Objective {
+    let n_sub = riccati::steps_per_interval(s, scheme);
+    Objective::with_scheme(s, Criterion::WorstCase, scheme, n_sub).unwrap()
+}
+
+fn name(scheme: Scheme) -> &'static str {
+    match scheme {
+        Scheme::Rk4 => "rk4",
+        Scheme::Splitting => "splitting",
+    }
+}
+
 fn benches(c: &mut Bench) {
     let s = paper();
     let start = default_starts(&s)[1].guidance.clone(); // "constant +"
-    let mut obj = Objective::new(&s, Criterion::WorstCase).unwrap();
-    let mut grad = vec![0.0; obj.dim()];
-    c.bench_function("cost", |b| {
-        b.iter(|| obj.evaluate(black_box(&start)).unwrap().total)
-    });
-    c.bench_function("cost_and_gradient", |b| {
-        b.iter(|| {
-            obj.evaluate_with_gradient(black_box(&start), &mut grad)
-                .unwrap()
-                .total
-        })
-    });
+    let mut cost = c.benchmark_group("cost");
+    for scheme in [Scheme::Rk4, Scheme::Splitting] {
+        let mut obj = with_scheme(&s, scheme);
+        cost.bench_function(name(scheme), |b| {
+            b.iter(|| obj.evaluate(black_box(&start)).unwrap().total)
+        });
+    }
+    cost.finish();
+    let mut both = c.benchmark_group("cost_and_gradient");
+    for scheme in [Scheme::Rk4, Scheme::Splitting] {
+        let mut obj = with_scheme(&s, scheme);
+        let mut grad = vec![0.0; obj.dim()];
+        both.bench_function(name(scheme), |b| {
+            b.iter(|| {
+                obj.evaluate_with_gradient(black_box(&start), &mut grad)
+                    .unwrap()
+                    .total
+            })
+        });
+    }
+    both.finish();
     let mut group = c.benchmark_group("solve");
     group.sample_size(10);
     group.bench_function("single_start_ap", |b| {
@@ -63,8 +87,8 @@ fn limits(c: &mut Bench) {
             .collect()
     };
     let cases: [(&str, Scenario); 2] = [
-        // N = 64: the tape bound allows 2048 steps; the stiffness needs about 1400 for one
-        // default actuator, whatever K (at most 200 would fit at 5 steps per interval).
+        // N = 64: RK4's stability bound asks for 14 steps per interval (2800 steps); the
+        // splitting's step is set by accuracy (riccati::steps_per_interval).
         (
             "modes64_k200_m1",
             Scenario {
@@ -84,14 +108,16 @@ fn limits(c: &mut Bench) {
     ];
     let mut group = c.benchmark_group("limits");
     group.sample_size(10);
-    for (name, s) in cases {
+    for (case, s) in cases {
         s.validate().expect("at the bounds, still valid");
-        let mut obj = Objective::new(&s, Criterion::WorstCase).unwrap();
         let p = default_starts(&s)[1].guidance.clone();
-        let mut g = vec![0.0; obj.dim()];
-        group.bench_function(name, |b| {
-            b.iter(|| obj.evaluate_with_gradient(&p, &mut g).unwrap().total)
-        });
+        for scheme in [Scheme::Rk4, Scheme::Splitting] {
+            let mut obj = with_scheme(&s, scheme);
+            let mut g = vec![0.0; obj.dim()];
+            group.bench_function(format!("{case}/{}", name(scheme)), |b| {
+                b.iter(|| obj.evaluate_with_gradient(&p, &mut g).unwrap().total)
+            });
+        }
     }
     group.finish();
 }

@@ -1,139 +1,276 @@
-//! Discrete adjoint (reverse sweep) of the RK4 Riccati sweep in [`crate::riccati`].
+//! Discrete adjoint (reverse sweep) of the Riccati sweep in [`crate::riccati`].
 //!
 //! Given L₀ = ∂φ/∂S_0 for a terminal functional φ(S_0) (λ_max, its smoothing, or Z0ᵀS_0Z0),
 //! this returns ∂φ/∂ξ_i at every node at which B(ξ) was evaluated: the exact derivative of
-//! the computed S_0, not of the continuous equation (cf. paper, eqs. 19–21).
+//! the computed S_0, not of the continuous equation (cf. paper, eqs. 19–21). The splitting
+//! scheme's adjoint is in [`crate::splitting`]; this module holds RK4's and the dispatch.
 //!
 //! With ⟨X, Y⟩ = tr(XᵀY), the RK4 stage map k = F(X, G), G = B R⁻¹ Bᵀ, has the adjoints
 //!
 //! ```text
 //! F_X*(K̄) = A K̄ + K̄ A − K̄ X G − G X K̄           (for symmetric K̄)
-//! F_G*(K̄) = −X K̄ X   ⇒   ∂/∂ξ_i = −(2/R_i) (X B'_i)ᵀ K̄ (X B_i) = −(2/R_i) (X B'_i)·(K̄ Y_i)
+//! F_G*(K̄) = −X K̄ X   ⇒   ∂/∂ξ_i = −(2/R_i) (X B'_i)ᵀ K̄ (X B_i) = −(2/R_i) Z_i·(K̄ Y_i)
 //! ```
 //!
-//! and one step is reversed as: k̄4 = k̄1 = h/6 L, k̄2 = k̄3 = h/3 L, X̄1 = L, then stage 4,
-//! 3, 2, 1 in turn, each adding F_X*(k̄) to X̄1 and to the k̄ of the stage it was built from.
+//! (Z = X B', Y = X B, both on the tape), and one step is reversed as, with L = ∂φ/∂S_j:
+//!
+//! ```text
+//! k̄4 = h/6 L               X̄4 = F_X4*(k̄4)
+//! k̄3 = h/3 L + h X̄4        X̄3 = F_X3*(k̄3)
+//! k̄2 = h/3 L + h/2 X̄3      X̄2 = F_X2*(k̄2)
+//! k̄1 = h/6 L + h/2 X̄2      X̄1 = F_X1*(k̄1)
+//! ∂φ/∂S_{j+1} = L + X̄4 + X̄3 + X̄2 + X̄1
+//! ```
+//!
+//! Each stage is one pass over the upper triangle (all of these are symmetric): it forms X̄,
+//! adds it to ∂φ/∂S_{j+1}, forms the next k̄ and accumulates the next W = k̄ Y.
 
-use crate::riccati::{dot, Tape};
+use crate::packed;
+use crate::riccati::{dot, Scheme, Tape};
 
 /// Scratch buffers for the reverse sweep (allocated once, reused across evaluations).
 #[derive(Debug, Clone)]
 pub struct AdjointWork {
     l: Vec<f64>,
-    kb: [Vec<f64>; 4],
-    xb: Vec<f64>,
+    l_next: Vec<f64>,
+    kb: Vec<f64>,
+    kb_next: Vec<f64>,
     w: Vec<f64>,
-    xdb: Vec<f64>,
+    w_next: Vec<f64>,
+    row: Vec<f64>,
 }
 
 impl AdjointWork {
     /// Buffers for N modes and m actuators.
     pub fn new(n: usize, m: usize) -> Self {
-        let n2 = n * n;
+        let np = packed::len(n);
         AdjointWork {
-            l: vec![0.0; n2],
-            kb: [vec![0.0; n2], vec![0.0; n2], vec![0.0; n2], vec![0.0; n2]],
-            xb: vec![0.0; n2],
+            l: vec![0.0; np],
+            l_next: vec![0.0; np],
+            kb: vec![0.0; np],
+            kb_next: vec![0.0; np],
             w: vec![0.0; n * m],
-            xdb: vec![0.0; n],
+            w_next: vec![0.0; n * m],
+            row: vec![0.0; n],
         }
     }
+}
+
+/// How a stage pass forms the next k̄ from L (the step's ∂φ/∂S_j), X̄ and the running
+/// ∂φ/∂S_{j+1}: k̄' = α L + β X̄ + γ L'.
+struct NextBar {
+    alpha: f64,
+    beta: f64,
+    gamma: f64,
 }
 
 impl Tape {
     /// Reverse sweep: from `l0` = ∂φ/∂S_0 (symmetric, row-major), writes ∂φ/∂ξ at node j,
     /// actuator i into `g_nodes[j·m + i]` (overwriting it). The tape must have been swept
     /// after [`Tape::set_positions`] with `derivative = true`.
-    pub fn reverse(&self, l0: &[f64], work: &mut AdjointWork, g_nodes: &mut [f64]) {
-        let (n, m, h) = (self.n, self.m, self.h);
-        let (n2, nm) = (n * n, n * m);
+    pub fn reverse(&mut self, l0: &[f64], work: &mut AdjointWork, g_nodes: &mut [f64]) {
         g_nodes.fill(0.0);
-        work.l.copy_from_slice(l0);
-        let AdjointWork { l, kb, xb, w, xdb } = work;
-        for j in 0..self.steps {
-            let x1 = &self.s[(j + 1) * n2..(j + 2) * n2];
-            let xs = &self.x[3 * j * n2..3 * (j + 1) * n2];
-            let (x2, x3, x4) = (&xs[..n2], &xs[n2..2 * n2], &xs[2 * n2..]);
-            let ys = &self.y[4 * j * nm..4 * (j + 1) * nm];
-            let [kb1, kb2, kb3, kb4] = kb;
-            for idx in 0..n2 {
-                let v = l[idx];
-                kb1[idx] = v * h / 6.0;
-                kb2[idx] = v * h / 3.0;
-                kb3[idx] = v * h / 3.0;
-                kb4[idx] = v * h / 6.0;
+        packed::pack(self.n, l0, &mut work.l);
+        match self.scheme() {
+            Scheme::Rk4 => self.reverse_rk4(work, g_nodes),
+            Scheme::Splitting => {
+                let n = self.n;
+                let (b, db) = (&self.b[..], &self.db[..]);
+                // S_0 = (4 S_h − S_2h)/3
+                for (weight, sweep) in [(4.0 / 3.0, 0), (-1.0 / 3.0, 1)] {
+                    for (o, &v) in work.kb.iter_mut().zip(&work.l) {
+                        *o = weight * v;
+                    }
+                    self.strang[sweep].reverse(n, b, db, &work.kb, g_nodes);
+                }
             }
-            // l now accumulates X̄1 (it starts as L_j, the direct term S_j = X1 + ...).
-            self.stage_adjoint(x4, 2 * j, &ys[3 * nm..], kb4, w, xdb, xb, g_nodes);
-            add_scaled(l, 1.0, xb);
-            add_scaled(kb3, h, xb);
-            self.stage_adjoint(x3, 2 * j + 1, &ys[2 * nm..3 * nm], kb3, w, xdb, xb, g_nodes);
-            add_scaled(l, 1.0, xb);
-            add_scaled(kb2, 0.5 * h, xb);
-            self.stage_adjoint(x2, 2 * j + 1, &ys[nm..2 * nm], kb2, w, xdb, xb, g_nodes);
-            add_scaled(l, 1.0, xb);
-            add_scaled(kb1, 0.5 * h, xb);
-            self.stage_adjoint(x1, 2 * j + 2, &ys[..nm], kb1, w, xdb, xb, g_nodes);
-            add_scaled(l, 1.0, xb);
         }
     }
 
-    /// One stage: writes F_X*(k̄) into `out` and adds ∂/∂ξ at `node` into `g_nodes`.
+    fn reverse_rk4(&self, work: &mut AdjointWork, g_nodes: &mut [f64]) {
+        let (n, m, h) = (self.n, self.m, self.h);
+        let nm = n * m;
+        let AdjointWork {
+            l,
+            l_next,
+            kb,
+            kb_next,
+            w,
+            w_next,
+            row,
+        } = work;
+        let steps = self.steps;
+        // k̄4 and W4 of step 0.
+        for (k, &v) in kb.iter_mut().zip(l.iter()) {
+            *k = h / 6.0 * v;
+        }
+        for i in 0..m {
+            packed::sym_times(
+                n,
+                kb,
+                &self.y[3 * nm + i * n..3 * nm + (i + 1) * n],
+                &mut w[i * n..(i + 1) * n],
+            );
+        }
+        for j in 0..steps {
+            let ys = &self.y[4 * j * nm..4 * (j + 1) * nm];
+            let zs = &self.z[4 * j * nm..4 * (j + 1) * nm];
+            let stage = |st: usize| (&ys[st * nm..(st + 1) * nm], &zs[st * nm..(st + 1) * nm]);
+            // (stage, node, next stage's Y, how k̄' is formed)
+            let y_after = if j + 1 < steps {
+                Some(&self.y[(4 * (j + 1) + 3) * nm..(4 * (j + 1) + 4) * nm])
+            } else {
+                None
+            };
+            let plan: [(usize, usize, Option<&[f64]>, NextBar); 4] = [
+                (
+                    3,
+                    2 * j,
+                    Some(stage(2).0),
+                    NextBar {
+                        alpha: h / 3.0,
+                        beta: h,
+                        gamma: 0.0,
+                    },
+                ),
+                (
+                    2,
+                    2 * j + 1,
+                    Some(stage(1).0),
+                    NextBar {
+                        alpha: h / 3.0,
+                        beta: 0.5 * h,
+                        gamma: 0.0,
+                    },
+                ),
+                (
+                    1,
+                    2 * j + 1,
+                    Some(stage(0).0),
+                    NextBar {
+                        alpha: h / 6.0,
+                        beta: 0.5 * h,
+                        gamma: 0.0,
+                    },
+                ),
+                (
+                    0,
+                    2 * j + 2,
+                    y_after,
+                    NextBar {
+                        alpha: 0.0,
+                        beta: 0.0,
+                        gamma: h / 6.0,
+                    },
+                ),
+            ];
+            for (idx, (st, node, y_next, next)) in plan.into_iter().enumerate() {
+                let (_, z) = stage(st);
+                self.stage_adjoint(
+                    node,
+                    z,
+                    kb,
+                    w,
+                    l,
+                    l_next,
+                    idx == 0,
+                    &next,
+                    y_next,
+                    kb_next,
+                    w_next,
+                    row,
+                    g_nodes,
+                );
+                std::mem::swap(kb, kb_next);
+                std::mem::swap(w, w_next);
+            }
+            std::mem::swap(l, l_next);
+        }
+    }
+
+    /// One stage in one pass: with W = k̄ Y (given),
+    ///
+    /// ```text
+    /// X̄_ac = (λ_a + λ_c) k̄_ac − Σ_i (W_ai B_ci + B_ai W_ci)/R_i
+    /// L'   = L + X̄ (first stage of the step) or L' += X̄
+    /// k̄'   = α L + β X̄ + γ L',   W' = k̄' Y'   (W' skipped without Y')
+    /// ∂φ/∂ξ_i at the node −= (2/R_i) Z_i·W_i
+    /// ```
     #[allow(clippy::too_many_arguments)]
     fn stage_adjoint(
         &self,
-        x: &[f64],
         node: usize,
-        y: &[f64],
-        kbar: &[f64],
-        w: &mut [f64],
-        xdb: &mut [f64],
-        out: &mut [f64],
+        z: &[f64],
+        kb: &[f64],
+        w: &[f64],
+        l: &[f64],
+        l_next: &mut [f64],
+        first: bool,
+        next: &NextBar,
+        y_next: Option<&[f64]>,
+        kb_next: &mut [f64],
+        w_next: &mut [f64],
+        row: &mut [f64],
         g_nodes: &mut [f64],
     ) {
         let (n, m) = (self.n, self.m);
         let nm = n * m;
         let b = &self.b[node * nm..(node + 1) * nm];
-        let db = &self.db[node * nm..(node + 1) * nm];
-        // W = K̄ Y  (N×m)
         for i in 0..m {
-            let yi = &y[i * n..(i + 1) * n];
-            for a in 0..n {
-                w[i * n + a] = dot(&kbar[a * n..(a + 1) * n], yi);
-            }
+            let zi = &z[i * n..(i + 1) * n];
+            g_nodes[node * m + i] -= 2.0 * self.rinv[i] * dot(zi, &w[i * n..(i + 1) * n]);
         }
-        // out = (λ_a + λ_b) K̄_ab − Σ_i (W_ai B_bi + B_ai W_bi)/R_i
+        if y_next.is_some() {
+            w_next.fill(0.0);
+        }
+        let mut o = 0;
         for a in 0..n {
-            let ka = &kbar[a * n..(a + 1) * n];
-            let oa = &mut out[a * n..(a + 1) * n];
+            let len = n - a;
+            let xb = &mut row[..len];
             let la = self.lam[a];
-            for ((o, &k), &lc) in oa.iter_mut().zip(ka).zip(&self.lam) {
-                *o = (la + lc) * k;
+            for ((x, &k), &lc) in xb.iter_mut().zip(&kb[o..o + len]).zip(&self.lam[a..]) {
+                *x = (la + lc) * k;
             }
             for i in 0..m {
-                let (wa, ba) = (w[i * n + a] * self.rinv[i], b[i * n + a] * self.rinv[i]);
-                let (bi, wi) = (&b[i * n..(i + 1) * n], &w[i * n..(i + 1) * n]);
-                for ((o, &bc), &wc) in oa.iter_mut().zip(bi).zip(wi) {
-                    *o -= wa * bc + ba * wc;
+                let r = self.rinv[i];
+                let (wa, ba) = (w[i * n + a] * r, b[i * n + a] * r);
+                let (bi, wi) = (&b[i * n + a..(i + 1) * n], &w[i * n + a..(i + 1) * n]);
+                for ((x, &bc), &wc) in xb.iter_mut().zip(bi).zip(wi) {
+                    *x -= wa * bc + ba * wc;
                 }
             }
-        }
-        // ∂/∂ξ_i = −(2/R_i) (X B'_i)·W_i
-        for i in 0..m {
-            let dbi = &db[i * n..(i + 1) * n];
-            if dbi.iter().all(|&v| v == 0.0) {
-                continue;
+            let lr = &l[o..o + len];
+            let lnr = &mut l_next[o..o + len];
+            if first {
+                for ((ln, &lv), &x) in lnr.iter_mut().zip(lr).zip(xb.iter()) {
+                    *ln = lv + x;
+                }
+            } else {
+                for (ln, &x) in lnr.iter_mut().zip(xb.iter()) {
+                    *ln += x;
+                }
             }
-            for a in 0..n {
-                xdb[a] = dot(&x[a * n..(a + 1) * n], dbi);
+            let kr = &mut kb_next[o..o + len];
+            if next.gamma != 0.0 {
+                for (k, &ln) in kr.iter_mut().zip(lnr.iter()) {
+                    *k = next.gamma * ln;
+                }
+            } else {
+                for ((k, &lv), &x) in kr.iter_mut().zip(lr).zip(xb.iter()) {
+                    *k = next.alpha * lv + next.beta * x;
+                }
             }
-            g_nodes[node * m + i] -= 2.0 * self.rinv[i] * dot(xdb, &w[i * n..(i + 1) * n]);
+            if let Some(yn) = y_next {
+                for i in 0..m {
+                    packed::add_row_times(
+                        a,
+                        kr,
+                        &yn[i * n..(i + 1) * n],
+                        &mut w_next[i * n..(i + 1) * n],
+                    );
+                }
+            }
+            o += len;
         }
-    }
-}
-
-fn add_scaled(target: &mut [f64], c: f64, x: &[f64]) {
-    for (t, &v) in target.iter_mut().zip(x) {
-        *t += c * v;
     }
 }

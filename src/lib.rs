@@ -6,8 +6,8 @@
 //!
 //! The modules follow the mathematics:
 //! [`scenario`] (the input format, its fields in [`schema`]; the sweep's grids in [`grid`]), [`galerkin`] (sine-mode model), [`motion`] (actuator
-//! motion and mobility cost), [`riccati`] (the backward sweep), [`adjoint`] (its reverse
-//! sweep), [`spectrum`] (λ_max and its smoothing), [`objective`] (AP and P1 costs and
+//! motion and mobility cost), [`riccati`] (the backward sweep; [`splitting`] its stiff-case
+//! scheme, [`packed`] the symmetric storage), [`adjoint`] (its reverse sweep), [`spectrum`] (λ_max and its smoothing), [`objective`] (AP and P1 costs and
 //! gradients), [`optimize`] (L-BFGS runs and the multistart), [`stationary`] (parked
 //! actuators), [`simulate`] (the closed loop), [`wasm`] (the browser binding).
 
@@ -18,12 +18,14 @@ pub mod grid;
 pub mod motion;
 pub mod objective;
 pub mod optimize;
+pub mod packed;
 pub mod paper_method;
 pub mod riccati;
 pub mod scenario;
 pub mod schema;
 pub mod simulate;
 pub mod spectrum;
+pub mod splitting;
 pub mod stationary;
 pub mod wasm;
 

@@ -12,7 +12,7 @@
 use crate::adjoint::AdjointWork;
 use crate::error::{Error, Result};
 use crate::motion::Motion;
-use crate::riccati::Tape;
+use crate::riccati::{self, Scheme, Tape};
 use crate::scenario::Scenario;
 use crate::spectrum::Spectrum;
 
@@ -64,8 +64,11 @@ pub struct Objective {
 
 impl Objective {
     /// Builds the evaluator for a validated scenario.
+    /// The time scheme is [`Scheme::for_scenario`], its step [`riccati::steps_per_interval`].
     pub fn new(s: &Scenario, criterion: Criterion) -> Result<Objective> {
-        Objective::with_steps_per_interval(s, criterion, s.steps_per_interval())
+        s.validate()?;
+        let scheme = Scheme::for_scenario(s);
+        Objective::with_scheme(s, criterion, scheme, riccati::steps_per_interval(s, scheme))
     }
 
     /// The objective with `n_sub` RK4 steps per guidance interval instead of the automatic
@@ -73,6 +76,17 @@ impl Objective {
     pub fn with_steps_per_interval(
         s: &Scenario,
         criterion: Criterion,
+        n_sub: usize,
+    ) -> Result<Objective> {
+        Objective::with_scheme(s, criterion, Scheme::Rk4, n_sub)
+    }
+
+    /// The objective with a given time scheme and `n_sub` steps per guidance interval (the
+    /// splitting rounds an odd count up; [`riccati::steps_per_interval`] gives the default).
+    pub fn with_scheme(
+        s: &Scenario,
+        criterion: Criterion,
+        scheme: Scheme,
         n_sub: usize,
     ) -> Result<Objective> {
         s.validate()?;
@@ -85,8 +99,8 @@ impl Objective {
                 ));
             }
         }
-        let motion = Motion::with_steps_per_interval(s, n_sub);
-        let tape = Tape::with_steps_per_interval(s, n_sub);
+        let tape = Tape::with_scheme(s, scheme, n_sub);
+        let motion = Motion::with_steps_per_interval(s, tape.steps_per_interval());
         let m = s.m();
         Ok(Objective {
             criterion,

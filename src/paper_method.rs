@@ -27,7 +27,7 @@
 
 use crate::error::Result;
 use crate::objective::{Criterion, Objective};
-use crate::riccati::{dot, Tape};
+use crate::riccati::{dot, Scheme, Tape};
 use crate::scenario::Scenario;
 
 /// Iterations a candidate step size must decrease f monotonically to be accepted.
@@ -61,34 +61,27 @@ impl Tape {
         let (n2, nm) = (n * n, n * m);
         let [ds, dx, dk1, dk2, dk3, dk4] = buf;
         ds.fill(0.0);
+        assert_eq!(self.scheme(), Scheme::Rk4, "the tangent sweep is RK4's");
         for j in (0..self.steps).rev() {
-            let x1 = &self.s[(j + 1) * n2..(j + 2) * n2];
-            let xs = &self.x[3 * j * n2..3 * (j + 1) * n2];
             let ys = &self.y[4 * j * nm..4 * (j + 1) * nm];
-            self.tangent_stage(x1, ds, &ys[..nm], 2 * j + 2, dxi, dy, dk1);
+            let zs = &self.z[4 * j * nm..4 * (j + 1) * nm];
+            let st = |k: usize| (&ys[k * nm..(k + 1) * nm], &zs[k * nm..(k + 1) * nm]);
+            self.tangent_stage(st(0), ds, 2 * j + 2, dxi, dy, dk1);
             dx.iter_mut()
                 .zip(ds.iter())
                 .zip(dk1.iter())
                 .for_each(|((o, a), k)| *o = a + 0.5 * h * k);
-            self.tangent_stage(&xs[..n2], dx, &ys[nm..2 * nm], 2 * j + 1, dxi, dy, dk2);
+            self.tangent_stage(st(1), dx, 2 * j + 1, dxi, dy, dk2);
             dx.iter_mut()
                 .zip(ds.iter())
                 .zip(dk2.iter())
                 .for_each(|((o, a), k)| *o = a + 0.5 * h * k);
-            self.tangent_stage(
-                &xs[n2..2 * n2],
-                dx,
-                &ys[2 * nm..3 * nm],
-                2 * j + 1,
-                dxi,
-                dy,
-                dk3,
-            );
+            self.tangent_stage(st(2), dx, 2 * j + 1, dxi, dy, dk3);
             dx.iter_mut()
                 .zip(ds.iter())
                 .zip(dk3.iter())
                 .for_each(|((o, a), k)| *o = a + h * k);
-            self.tangent_stage(&xs[2 * n2..], dx, &ys[3 * nm..], 2 * j, dxi, dy, dk4);
+            self.tangent_stage(st(3), dx, 2 * j, dxi, dy, dk4);
             for idx in 0..n2 {
                 ds[idx] += h / 6.0 * (dk1[idx] + 2.0 * (dk2[idx] + dk3[idx]) + dk4[idx]);
             }
@@ -96,30 +89,25 @@ impl Tape {
         ds0.copy_from_slice(ds);
     }
 
-    #[allow(clippy::too_many_arguments)]
+    /// dk = F_X(dX) + F_G(dG) for one stage, from the stage's Y = X B and Z = X B' (`yz`).
     fn tangent_stage(
         &self,
-        x: &[f64],
+        yz: (&[f64], &[f64]),
         dx: &[f64],
-        y: &[f64],
         node: usize,
         dxi: &[f64],
         dy: &mut [f64],
         out: &mut [f64],
     ) {
+        let (y, z) = yz;
         let (n, m) = (self.n, self.m);
         let nm = n * m;
         let b = &self.b[node * nm..(node + 1) * nm];
-        let db = &self.db[node * nm..(node + 1) * nm];
         for i in 0..m {
             let d = dxi[node * m + i];
             for a in 0..n {
-                let row = &x[a * n..(a + 1) * n];
-                let mut v = dot(&dx[a * n..(a + 1) * n], &b[i * n..(i + 1) * n]);
-                if d != 0.0 {
-                    v += d * dot(row, &db[i * n..(i + 1) * n]);
-                }
-                dy[i * n + a] = v;
+                dy[i * n + a] =
+                    dot(&dx[a * n..(a + 1) * n], &b[i * n..(i + 1) * n]) + d * z[i * n + a];
             }
         }
         for a in 0..n {
@@ -181,7 +169,9 @@ pub fn paper_gradient(
 
 /// Fixed-step gradient descent with the paper's gradient and stopping rule, from `start`.
 pub fn paper_descent(s: &Scenario, start: &[f64], max_iterations: usize) -> Result<PaperRun> {
-    let mut obj = Objective::new(s, Criterion::WorstCase)?;
+    // RK4 (the tangent sweep above is RK4's), with today's stability-bound step.
+    let mut obj =
+        Objective::with_steps_per_interval(s, Criterion::WorstCase, s.steps_per_interval())?;
     let dim = obj.dim();
     let mut g0 = vec![0.0; dim];
     let f0 = paper_gradient(s, &mut obj, start, &mut g0)?;
@@ -283,7 +273,9 @@ mod tests {
             ],
             ..Scenario::default()
         };
-        let mut obj = Objective::new(&s, Criterion::WorstCase).unwrap();
+        let mut obj =
+            Objective::with_steps_per_interval(&s, Criterion::WorstCase, s.steps_per_interval())
+                .unwrap();
         let p: Vec<f64> = (0..obj.dim()).map(|i| 0.3 * (i as f64).sin()).collect();
         let mut ga = vec![0.0; p.len()];
         obj.evaluate_with_gradient(&p, &mut ga).unwrap();

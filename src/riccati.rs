@@ -4,10 +4,18 @@
 //! −dS/dt = AᵀS + SA + Q − S B R⁻¹ Bᵀ S,   S(t_f) = Q_f
 //! ```
 //!
-//! Discretisation: classical RK4 in reversed time τ = t_f − t with M = K·n_sub equal steps
-//! h = t_f/M, B(ξ(t)) evaluated at the exact actuator positions at the step ends and midpoint.
-//! With F(X, t) = AX + XA + Q − Y R⁻¹ Yᵀ, Y = X B(t) (A diagonal, so AX + XA is (λ_a+λ_b)X_ab,
-//! and the quadratic term is a rank-m product), step j goes from S_{j+1} at t_{j+1} to S_j:
+//! Two discretisations ([`Scheme`]), both in reversed time τ = t_f − t with M = K·n_sub equal
+//! steps h = t_f/M and B(ξ(t)) evaluated at the exact actuator positions at the nodes
+//! t = j·h/2:
+//!
+//! - [`Scheme::Rk4`], classical RK4 (below), whose step is bound by stability once the
+//!   scenario is stiff;
+//! - [`Scheme::Splitting`], Strang splitting with Richardson extrapolation
+//!   ([`crate::splitting`]), which integrates the stiff diffusion exactly and has no step bound.
+//!
+//! RK4: with F(X, t) = AX + XA + Q − Y R⁻¹ Yᵀ, Y = X B(t) (A diagonal, so AX + XA is
+//! (λ_a+λ_b)X_ab, and the quadratic term is a rank-m product), step j goes from S_{j+1} at
+//! t_{j+1} to S_j:
 //!
 //! ```text
 //! X1 = S_{j+1}          k1 = F(X1, t_{j+1})
@@ -17,19 +25,122 @@
 //! S_j = X1 + h/6 (k1 + 2k2 + 2k3 + k4)
 //! ```
 //!
-//! Every stage input X and product Y is stored, so the reverse sweep in [`crate::adjoint`]
-//! needs no recomputation. All buffers are allocated once per tape; the time loop allocates
-//! nothing.
+//! Every matrix is symmetric and kept as its upper triangle ([`crate::packed`]); each stage is
+//! one pass over that triangle which forms k, adds it to S_j, forms the next stage input and
+//! accumulates its product Y = X B. The tape keeps what the reverse sweep in
+//! [`crate::adjoint`] needs and nothing else: Y and Z = X ∂B/∂ξ (N×m each) for every stage,
+//! and S_j. All buffers are allocated once per tape; the time loop allocates nothing.
+
+use std::sync::OnceLock;
 
 use crate::error::{Error, Result};
 use crate::galerkin;
+use crate::packed;
 use crate::scenario::Scenario;
+use crate::splitting::Strang;
 
 /// Fewest RK4 steps per guidance interval (the accuracy floor; see the convergence study).
 pub const MIN_STEPS_PER_INTERVAL: usize = 5;
 /// Largest h·ρ allowed for the stiffness bound ρ of [`Scenario::stiffness`] (classical RK4 is
 /// stable up to about 2.78 on the negative real axis).
 pub const MAX_STIFF_STEP: f64 = 2.4;
+/// Relative error of S_N(0)'s largest eigenvalue that [`steps_per_interval`] aims at for
+/// [`Scheme::Splitting`] (half the 1e-8 that the high-N benchmark is held to).
+pub const SPLITTING_TOLERANCE: f64 = 5e-9;
+/// Fewest modes for which [`Scheme::for_scenario`] picks the splitting.
+pub const SPLITTING_MIN_MODES: usize = 32;
+/// Most splitting steps per interval that [`steps_per_interval`] tries.
+const MAX_SPLITTING_STEPS: usize = 256;
+
+/// How the Riccati equation is integrated in time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scheme {
+    /// Classical RK4; the step is bound by h·ρ ≤ [`MAX_STIFF_STEP`] (stability).
+    Rk4,
+    /// Strang splitting (exact diagonal exponential, exact rank-m quadratic flow), Richardson
+    /// extrapolated to fourth order; the step is set by accuracy alone.
+    Splitting,
+}
+
+impl Scheme {
+    /// RK4 below [`SPLITTING_MIN_MODES`] modes or while its stability bound leaves the step at
+    /// the accuracy floor (so the paper example and every small scenario keep RK4's digits),
+    /// the splitting from there on, where RK4's step is set by the stiffness a(Nπ)².
+    pub fn for_scenario(s: &Scenario) -> Scheme {
+        if s.modes < SPLITTING_MIN_MODES || s.steps_per_interval() <= MIN_STEPS_PER_INTERVAL {
+            Scheme::Rk4
+        } else {
+            Scheme::Splitting
+        }
+    }
+}
+
+/// Steps per guidance interval for `scheme` on scenario `s`.
+///
+/// RK4: [`Scenario::steps_per_interval`] (the stability bound). Splitting: set by accuracy, a
+/// step-halving estimate made once per scenario, so the objective stays one smooth function
+/// of the guidance. The estimate sweeps the scenario under two reference guidances (none, and
+/// a sine that moves each actuator by ±0.25) at n = 2, 4, 8, … steps per interval and takes
+/// the first n whose λ_max(S_N(0)) differs from the one at 2n by at most
+/// [`SPLITTING_TOLERANCE`] relative, for both (the extrapolated scheme is fourth order, so that
+/// difference is 15/16 of the error at n).
+pub fn steps_per_interval(s: &Scenario, scheme: Scheme) -> usize {
+    match scheme {
+        Scheme::Rk4 => s.steps_per_interval(),
+        Scheme::Splitting => {
+            // λ_max(S_N(0)) under two reference guidances: none (drift only), and one that
+            // moves every actuator by ±0.25 and back twice over the horizon.
+            let top = |n_sub: usize| -> Option<[f64; 2]> {
+                let mut tape = Tape::with_scheme(s, Scheme::Splitting, n_sub);
+                let motion = crate::motion::Motion::with_steps_per_interval(s, n_sub);
+                let (k, m) = (s.intervals, s.m());
+                let w = 4.0 * std::f64::consts::PI / s.horizon;
+                let mut bounds = vec![0.0; (k + 1) * m];
+                let mut nodes = vec![0.0; motion.node_count() * m];
+                let mut out = [0.0; 2];
+                for (r, amplitude) in [0.0, 0.25].into_iter().enumerate() {
+                    let mut p = vec![0.0; k * m];
+                    for row in 0..k {
+                        let t = (row as f64 + 0.5) * s.horizon / k as f64;
+                        for (i, a) in s.actuators.iter().enumerate() {
+                            if a.steering.abs() > 1e-12 {
+                                p[row * m + i] = amplitude * w * (w * t).cos() / a.steering;
+                            }
+                        }
+                    }
+                    motion.boundaries(&p, &mut bounds);
+                    motion.nodes(&p, &bounds, &mut nodes);
+                    tape.set_positions(&nodes, false);
+                    tape.sweep().ok()?;
+                    out[r] = crate::spectrum::Spectrum::new(tape.s0(), s.modes)
+                        .ok()?
+                        .max();
+                }
+                Some(out)
+            };
+            let differ = |a: [f64; 2], b: [f64; 2]| {
+                a.iter()
+                    .zip(&b)
+                    .fold(0.0f64, |d, (x, y)| d.max((x - y).abs() / y.abs()))
+            };
+            let mut n_sub = 2;
+            let Some(mut coarse) = top(n_sub) else {
+                return n_sub;
+            };
+            while n_sub < MAX_SPLITTING_STEPS {
+                let Some(fine) = top(2 * n_sub) else {
+                    return n_sub;
+                };
+                if differ(coarse, fine) <= SPLITTING_TOLERANCE {
+                    return n_sub;
+                }
+                n_sub *= 2;
+                coarse = fine;
+            }
+            n_sub
+        }
+    }
+}
 
 /// Recorded Riccati sweep: the model, the input matrices at every node, and every stage.
 #[derive(Debug, Clone)]
@@ -37,7 +148,9 @@ pub struct Tape {
     pub(crate) n: usize,
     pub(crate) m: usize,
     pub(crate) steps: usize,
+    n_sub: usize,
     pub(crate) h: f64,
+    scheme: Scheme,
     pub(crate) lam: Vec<f64>,
     pub(crate) q: f64,
     pub(crate) qf: f64,
@@ -48,52 +161,102 @@ pub struct Tape {
     pub(crate) b: Vec<f64>,
     /// dB/dξ_i at node j, same layout (filled only when derivatives are requested).
     pub(crate) db: Vec<f64>,
-    /// S_j at t_j = j·h, j = 0..=M.
-    pub(crate) s: Vec<f64>,
-    /// Stage inputs X2, X3, X4 of step j: `x[(3j + st)·n²]`.
-    pub(crate) x: Vec<f64>,
-    /// Products Y = X B for the four stages of step j: `y[(4j + st)·nm]`.
+    /// Whether the last [`Tape::set_positions`] filled `db` (and so the sweep records Z).
+    pub(crate) derivative: bool,
+    /// S_j at t_j = j·h, j = 0..=M, packed.
+    pub(crate) sp: Vec<f64>,
+    /// S_N(0), row-major (for the splitting, the extrapolated value).
+    s0: Vec<f64>,
+    /// The S_j of `sp` unpacked, made on the first [`Tape::s_at`] after a sweep.
+    full: OnceLock<Vec<f64>>,
+    /// RK4: Y = X B of the four stages of step j, `y[(4j + st)·nm]`.
     pub(crate) y: Vec<f64>,
-    k: [Vec<f64>; 4],
+    /// RK4: Z = X ∂B/∂ξ, same layout (with derivatives only).
+    pub(crate) z: Vec<f64>,
+    /// RK4 scratch: two stage inputs and one k row.
+    xs: [Vec<f64>; 2],
+    krow: Vec<f64>,
+    /// Splitting: the sweep at h and the one at 2h, combined as (4 S_h − S_2h)/3.
+    pub(crate) strang: Vec<Strang>,
 }
 
 impl Tape {
-    /// Allocates a tape for the scenario.
+    /// Allocates a tape for the scenario, with [`Scheme::for_scenario`] and its
+    /// [`steps_per_interval`].
     pub fn new(s: &Scenario) -> Tape {
-        Tape::with_steps_per_interval(s, s.steps_per_interval())
+        let scheme = Scheme::for_scenario(s);
+        Tape::with_scheme(s, scheme, steps_per_interval(s, scheme))
     }
 
-    /// Allocates a tape with a given number of RK4 steps per guidance interval (for
-    /// convergence studies; [`Tape::new`] uses [`Scenario::steps_per_interval`]).
+    /// Allocates an RK4 tape with a given number of steps per guidance interval (for
+    /// convergence studies; [`Tape::new`] chooses the scheme and the step).
     pub fn with_steps_per_interval(s: &Scenario, n_sub: usize) -> Tape {
+        Tape::with_scheme(s, Scheme::Rk4, n_sub)
+    }
+
+    /// Allocates a tape for `scheme` with `n_sub` steps per guidance interval (the splitting
+    /// needs an even count, for its half-resolution sweep; an odd one is raised by one).
+    pub fn with_scheme(s: &Scenario, scheme: Scheme, n_sub: usize) -> Tape {
         let n = s.modes;
         let m = s.m();
-        let steps = n_sub.max(1) * s.intervals;
+        let n_sub = match scheme {
+            Scheme::Rk4 => n_sub.max(1),
+            Scheme::Splitting => n_sub.max(2).next_multiple_of(2),
+        };
+        let steps = n_sub * s.intervals;
         let nodes = 2 * steps + 1;
-        let n2 = n * n;
+        let np = packed::len(n);
+        let h = s.horizon / steps as f64;
+        let lam = galerkin::eigenvalues(n, s.diffusivity);
+        let rinv: Vec<f64> = s.actuators.iter().map(|a| 1.0 / a.control_weight).collect();
+        let rk4_stages = if scheme == Scheme::Rk4 { 4 * steps } else { 0 };
+        let strang = match scheme {
+            Scheme::Rk4 => Vec::new(),
+            Scheme::Splitting => vec![
+                Strang::new(&lam, s.state_weight, steps, h, 2, m),
+                Strang::new(&lam, s.state_weight, steps / 2, 2.0 * h, 4, m),
+            ],
+        };
         Tape {
             n,
             m,
             steps,
-            h: s.horizon / steps as f64,
-            lam: galerkin::eigenvalues(n, s.diffusivity),
+            n_sub,
+            h,
+            scheme,
+            lam,
             q: s.state_weight,
             qf: s.terminal_weight,
-            rinv: s.actuators.iter().map(|a| 1.0 / a.control_weight).collect(),
+            rinv,
             gains: s.actuators.iter().map(|a| a.gain).collect(),
             widths: s.actuators.iter().map(|a| a.half_width).collect(),
             b: vec![0.0; nodes * n * m],
             db: vec![0.0; nodes * n * m],
-            s: vec![0.0; (steps + 1) * n2],
-            x: vec![0.0; 3 * steps * n2],
-            y: vec![0.0; 4 * steps * n * m],
-            k: [vec![0.0; n2], vec![0.0; n2], vec![0.0; n2], vec![0.0; n2]],
+            derivative: false,
+            sp: vec![0.0; (steps + 1) * np],
+            s0: vec![0.0; n * n],
+            full: OnceLock::new(),
+            y: vec![0.0; rk4_stages * n * m],
+            z: vec![0.0; rk4_stages * n * m],
+            xs: [vec![0.0; np], vec![0.0; np]],
+            krow: vec![0.0; n],
+            strang,
         }
     }
 
-    /// Number of RK4 steps M.
+    /// The time discretisation.
+    pub fn scheme(&self) -> Scheme {
+        self.scheme
+    }
+
+    /// Number of steps M.
     pub fn steps(&self) -> usize {
         self.steps
+    }
+
+    /// Steps per guidance interval (the motion must be sampled at the same nodes).
+    pub fn steps_per_interval(&self) -> usize {
+        self.n_sub
     }
 
     /// Step size h.
@@ -101,15 +264,24 @@ impl Tape {
         self.h
     }
 
-    /// S at t_j = j·h (row-major N×N).
+    /// S at t_j = j·h (row-major N×N). For the splitting, the sweep at step h (S_N(0) itself
+    /// is [`Tape::s0`], the extrapolated value).
     pub fn s_at(&self, j: usize) -> &[f64] {
-        let n2 = self.n * self.n;
-        &self.s[j * n2..(j + 1) * n2]
+        let n = self.n;
+        let (n2, np) = (n * n, packed::len(n));
+        let full = self.full.get_or_init(|| {
+            let mut f = vec![0.0; (self.steps + 1) * n2];
+            for (dst, src) in f.chunks_exact_mut(n2).zip(self.sp.chunks_exact(np)) {
+                packed::unpack(n, src, dst);
+            }
+            f
+        });
+        &full[j * n2..(j + 1) * n2]
     }
 
-    /// S_N(0).
+    /// S_N(0), row-major.
     pub fn s0(&self) -> &[f64] {
-        self.s_at(0)
+        &self.s0
     }
 
     /// B at node j (t = j·h/2), the m columns one after the other.
@@ -121,27 +293,23 @@ impl Tape {
     /// Fills B (and dB/dξ if `derivative`) at every node from the positions `xi_nodes[j·m + i]`.
     pub fn set_positions(&mut self, xi_nodes: &[f64], derivative: bool) {
         let (n, m) = (self.n, self.m);
+        self.derivative = derivative;
         for j in 0..2 * self.steps + 1 {
             for i in 0..m {
                 let o = (j * m + i) * n;
                 let col = &mut self.b[o..o + n];
-                if derivative {
-                    galerkin::input_column(
-                        self.gains[i],
-                        self.widths[i],
-                        xi_nodes[j * m + i],
-                        col,
-                        Some(&mut self.db[o..o + n]),
-                    );
+                let dcol = if derivative {
+                    Some(&mut self.db[o..o + n])
                 } else {
-                    galerkin::input_column(
-                        self.gains[i],
-                        self.widths[i],
-                        xi_nodes[j * m + i],
-                        col,
-                        None,
-                    );
-                }
+                    None
+                };
+                galerkin::input_column(
+                    self.gains[i],
+                    self.widths[i],
+                    xi_nodes[j * m + i],
+                    col,
+                    dcol,
+                );
             }
         }
     }
@@ -149,61 +317,30 @@ impl Tape {
     /// Runs the backward sweep from S(t_f) = Q_f, using the input matrices set by
     /// [`Tape::set_positions`]. Fails with [`Error::NonFinite`] if S stops being finite.
     pub fn sweep(&mut self) -> Result<()> {
-        let (n, m, h) = (self.n, self.m, self.h);
-        let (n2, nm) = (n * n, n * m);
-        let steps = self.steps;
-        {
-            let last = &mut self.s[steps * n2..];
-            last.fill(0.0);
-            for a in 0..n {
-                last[a * n + a] = self.qf;
+        self.full = OnceLock::new();
+        match self.scheme {
+            Scheme::Rk4 => {
+                self.sweep_rk4()?;
+                let np = packed::len(self.n);
+                packed::unpack(self.n, &self.sp[..np], &mut self.s0);
+            }
+            Scheme::Splitting => {
+                let [fine, coarse] = &mut self.strang[..] else {
+                    unreachable!("two splitting sweeps")
+                };
+                let (b, db) = (&self.b[..], &self.db[..]);
+                let d = self.derivative;
+                fine.sweep(self.n, self.qf, &self.rinv, b, db, d, Some(&mut self.sp))?;
+                coarse.sweep(self.n, self.qf, &self.rinv, b, db, d, None)?;
+                let (f, c) = (fine.s_end(), coarse.s_end());
+                let ex = &mut self.xs[0];
+                for ((e, &f), &c) in ex.iter_mut().zip(f).zip(c) {
+                    *e = (4.0 * f - c) / 3.0;
+                }
+                packed::unpack(self.n, ex, &mut self.s0);
             }
         }
-        let [k1, k2, k3, k4] = &mut self.k;
-        for j in (0..steps).rev() {
-            let (s_lo, s_hi) = self.s.split_at_mut((j + 1) * n2);
-            let x1 = &s_hi[..n2];
-            let s_out = &mut s_lo[j * n2..];
-            let xs = &mut self.x[3 * j * n2..3 * (j + 1) * n2];
-            let ys = &mut self.y[4 * j * nm..4 * (j + 1) * nm];
-            let (x2, rest) = xs.split_at_mut(n2);
-            let (x3, x4) = rest.split_at_mut(n2);
-            let (y1, rest) = ys.split_at_mut(nm);
-            let (y2, rest) = rest.split_at_mut(nm);
-            let (y3, y4) = rest.split_at_mut(nm);
-            let b_end = &self.b[(2 * j + 2) * nm..(2 * j + 3) * nm];
-            let b_mid = &self.b[(2 * j + 1) * nm..(2 * j + 2) * nm];
-            let b_start = &self.b[2 * j * nm..(2 * j + 1) * nm];
-            let model = Model {
-                n,
-                m,
-                lam: &self.lam,
-                q: self.q,
-                rinv: &self.rinv,
-            };
-            model.rhs(x1, b_end, y1, k1);
-            axpy_into(x2, x1, 0.5 * h, k1);
-            model.rhs(x2, b_mid, y2, k2);
-            axpy_into(x3, x1, 0.5 * h, k2);
-            model.rhs(x3, b_mid, y3, k3);
-            axpy_into(x4, x1, h, k3);
-            model.rhs(x4, b_start, y4, k4);
-            let c = h / 6.0;
-            let mut trace = 0.0;
-            for idx in 0..n2 {
-                s_out[idx] = x1[idx] + c * (k1[idx] + 2.0 * (k2[idx] + k3[idx]) + k4[idx]);
-            }
-            for a in 0..n {
-                trace += s_out[a * n + a];
-            }
-            if !trace.is_finite() {
-                return Err(Error::NonFinite {
-                    stage: "Riccati sweep",
-                    time: j as f64 * h,
-                });
-            }
-        }
-        if self.s0().iter().any(|v| !v.is_finite()) {
+        if self.s0.iter().any(|v| !v.is_finite()) {
             return Err(Error::NonFinite {
                 stage: "Riccati sweep",
                 time: 0.0,
@@ -211,16 +348,241 @@ impl Tape {
         }
         Ok(())
     }
-}
 
-/// out = x + c·k
-fn axpy_into(out: &mut [f64], x: &[f64], c: f64, k: &[f64]) {
-    for ((o, &a), &b) in out.iter_mut().zip(x).zip(k) {
-        *o = a + c * b;
+    fn sweep_rk4(&mut self) -> Result<()> {
+        let (n, m, h) = (self.n, self.m, self.h);
+        let (nm, np) = (n * m, packed::len(n));
+        let steps = self.steps;
+        let derivative = self.derivative;
+        {
+            let last = &mut self.sp[steps * np..];
+            last.fill(0.0);
+            for a in 0..n {
+                last[packed::row_start(n, a)] = self.qf;
+            }
+            // Y, Z of the first stage of the last step: S_M = q_f I.
+            let node = 2 * steps;
+            let o = 4 * (steps - 1) * nm;
+            for idx in 0..nm {
+                self.y[o + idx] = self.qf * self.b[node * nm + idx];
+                self.z[o + idx] = if derivative {
+                    self.qf * self.db[node * nm + idx]
+                } else {
+                    0.0
+                };
+            }
+        }
+        let [xa, xb] = &mut self.xs;
+        let krow = &mut self.krow;
+        let model = PackedModel {
+            n,
+            m,
+            lam: &self.lam,
+            q: self.q,
+            rinv: &self.rinv,
+        };
+        for j in (0..steps).rev() {
+            let (s_lo, s_hi) = self.sp.split_at_mut((j + 1) * np);
+            let x1 = &s_hi[..np];
+            let acc = &mut s_lo[j * np..];
+            let (y_lo, y_hi) = self.y.split_at_mut(4 * j * nm);
+            let (z_lo, z_hi) = self.z.split_at_mut(4 * j * nm);
+            let (y1, rest) = y_hi.split_at_mut(nm);
+            let (y2, rest) = rest.split_at_mut(nm);
+            let (y3, rest) = rest.split_at_mut(nm);
+            let y4 = &mut rest[..nm];
+            let (_, rest) = z_hi.split_at_mut(nm);
+            let (z2, rest) = rest.split_at_mut(nm);
+            let (z3, rest) = rest.split_at_mut(nm);
+            let z4 = &mut rest[..nm];
+            let node_b = |node: usize| &self.b[node * nm..(node + 1) * nm];
+            let node_db = |node: usize| {
+                if derivative {
+                    Some(&self.db[node * nm..(node + 1) * nm])
+                } else {
+                    None
+                }
+            };
+            let (b_mid, b_start) = (node_b(2 * j + 1), node_b(2 * j));
+            let (db_mid, db_start) = (node_db(2 * j + 1), node_db(2 * j));
+            // Stage 1: S_j = X1 + h/6 k1, X2 = X1 + h/2 k1.
+            model.stage(
+                x1,
+                y1,
+                x1,
+                acc,
+                true,
+                h / 6.0,
+                Next::Stage(xa, 0.5 * h),
+                b_mid,
+                db_mid,
+                y2,
+                z2,
+                krow,
+            );
+            model.stage(
+                xa,
+                y2,
+                x1,
+                acc,
+                false,
+                h / 3.0,
+                Next::Stage(xb, 0.5 * h),
+                b_mid,
+                db_mid,
+                y3,
+                z3,
+                krow,
+            );
+            model.stage(
+                xb,
+                y3,
+                x1,
+                acc,
+                false,
+                h / 3.0,
+                Next::Stage(xa, h),
+                b_start,
+                db_start,
+                y4,
+                z4,
+                krow,
+            );
+            // Stage 4 completes S_j and starts the next step's first stage (node 2j).
+            let (y_next, z_next) = if j > 0 {
+                let o = 4 * (j - 1) * nm;
+                (&mut y_lo[o..o + nm], &mut z_lo[o..o + nm])
+            } else {
+                (&mut [][..], &mut [][..])
+            };
+            model.stage(
+                xa,
+                y4,
+                x1,
+                acc,
+                false,
+                h / 6.0,
+                Next::Final,
+                b_start,
+                db_start,
+                y_next,
+                z_next,
+                krow,
+            );
+            let trace: f64 = (0..n).map(|a| acc[packed::row_start(n, a)]).sum();
+            if !trace.is_finite() {
+                return Err(Error::NonFinite {
+                    stage: "Riccati sweep",
+                    time: j as f64 * h,
+                });
+            }
+        }
+        Ok(())
     }
 }
 
-/// The pieces of the Riccati right-hand side that do not change along the sweep.
+/// What an RK4 stage pass writes besides its share of S_j.
+enum Next<'a> {
+    /// The next stage input X' = X1 + c·k.
+    Stage(&'a mut [f64], f64),
+    /// Nothing: this is stage 4, and S_j itself is the next step's first stage input.
+    Final,
+}
+
+/// The RK4 right-hand side on packed matrices.
+struct PackedModel<'a> {
+    n: usize,
+    m: usize,
+    lam: &'a [f64],
+    q: f64,
+    rinv: &'a [f64],
+}
+
+impl PackedModel<'_> {
+    /// One stage in one pass over the upper triangle, for stage input X with Y = X B:
+    ///
+    /// ```text
+    /// k_ac = (λ_a + λ_c) X_ac + q δ_ac − Σ_i Y_ai Y_ci / R_i
+    /// acc  = X1 + w k   (first stage)   or   acc += w k
+    /// X'   = X1 + c k   (Next::Stage)   or   X' = acc (Next::Final)
+    /// Y'   = X' B',  Z' = X' ∂B'/∂ξ     (accumulated row by row; skipped if y_next is empty)
+    /// ```
+    #[allow(clippy::too_many_arguments)]
+    fn stage(
+        &self,
+        x: &[f64],
+        y: &[f64],
+        x1: &[f64],
+        acc: &mut [f64],
+        first: bool,
+        w: f64,
+        mut next: Next,
+        b_next: &[f64],
+        db_next: Option<&[f64]>,
+        y_next: &mut [f64],
+        z_next: &mut [f64],
+        krow: &mut [f64],
+    ) {
+        let (n, m) = (self.n, self.m);
+        let accumulate = !y_next.is_empty();
+        if accumulate {
+            y_next.fill(0.0);
+            z_next.fill(0.0);
+        }
+        let mut o = 0;
+        for a in 0..n {
+            let len = n - a;
+            let k = &mut krow[..len];
+            let la = self.lam[a];
+            for ((kc, &xc), &lc) in k.iter_mut().zip(&x[o..o + len]).zip(&self.lam[a..]) {
+                *kc = (la + lc) * xc;
+            }
+            for i in 0..m {
+                let yi = &y[i * n..(i + 1) * n];
+                let wa = yi[a] * self.rinv[i];
+                for (kc, &yc) in k.iter_mut().zip(&yi[a..]) {
+                    *kc -= wa * yc;
+                }
+            }
+            k[0] += self.q;
+            let x1r = &x1[o..o + len];
+            let accr = &mut acc[o..o + len];
+            if first {
+                for ((s, &x1c), &kc) in accr.iter_mut().zip(x1r).zip(k.iter()) {
+                    *s = x1c + w * kc;
+                }
+            } else {
+                for (s, &kc) in accr.iter_mut().zip(k.iter()) {
+                    *s += w * kc;
+                }
+            }
+            let row: &[f64] = match &mut next {
+                Next::Stage(xn, c) => {
+                    let xr = &mut xn[o..o + len];
+                    for ((xo, &x1c), &kc) in xr.iter_mut().zip(x1r).zip(k.iter()) {
+                        *xo = x1c + *c * kc;
+                    }
+                    xr
+                }
+                Next::Final => accr,
+            };
+            if accumulate {
+                for i in 0..m {
+                    let bi = &b_next[i * n..(i + 1) * n];
+                    packed::add_row_times(a, row, bi, &mut y_next[i * n..(i + 1) * n]);
+                    if let Some(db) = db_next {
+                        let dbi = &db[i * n..(i + 1) * n];
+                        packed::add_row_times(a, row, dbi, &mut z_next[i * n..(i + 1) * n]);
+                    }
+                }
+            }
+            o += len;
+        }
+    }
+}
+
+/// The pieces of the Riccati right-hand side that do not change along the sweep (full
+/// row-major matrices; the closed-loop simulation uses it on the recorded S_j).
 pub(crate) struct Model<'a> {
     pub n: usize,
     pub m: usize,
@@ -349,5 +711,47 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Where the stiffness of the N = 64, K = 200 benchmark comes from (docs in
+    /// [`crate::splitting`]): the diffusion's 2a(Nπ)² against the quadratic term's bound
+    /// 2‖S‖‖G‖ of [`Scenario::stiffness`] and its actual largest value along an RK4 sweep with
+    /// the actuator moved by zero guidance (‖·‖ spectral norms, S and G both ⪰ 0).
+    #[test]
+    #[cfg(not(target_arch = "wasm32"))]
+    fn stiffness_comes_from_the_quadratic_term_at_64_modes() {
+        use crate::spectrum::Spectrum;
+        let s = Scenario {
+            modes: 64,
+            intervals: 200,
+            ..Scenario::default()
+        };
+        let (diffusion, bound) = s.stiffness();
+        let mut tape = Tape::with_scheme(&s, Scheme::Rk4, s.steps_per_interval());
+        let motion = crate::motion::Motion::with_steps_per_interval(&s, tape.steps_per_interval());
+        let p = vec![0.0; s.intervals];
+        let mut bounds = vec![0.0; s.intervals + 1];
+        let mut nodes = vec![0.0; motion.node_count()];
+        motion.boundaries(&p, &mut bounds);
+        motion.nodes(&p, &bounds, &mut nodes);
+        tape.set_positions(&nodes, false);
+        tape.sweep().unwrap();
+        let n = s.modes;
+        let (mut s_max, mut g_max, mut sg_max) = (0.0f64, 0.0f64, 0.0f64);
+        for j in 0..=tape.steps() {
+            let sn = Spectrum::new(tape.s_at(j), n).unwrap().max();
+            let b = tape.b_at(2 * j);
+            let gn = dot(b, b) * tape.rinv[0];
+            s_max = s_max.max(sn);
+            g_max = g_max.max(gn);
+            sg_max = sg_max.max(2.0 * sn * gn);
+        }
+        println!(
+            "N = {n}: diffusion 2a(Nπ)² = {diffusion:.3e}; quadratic bound 2‖S‖‖G‖ = {bound:.3e}; \
+             actual max ‖S‖ = {s_max:.4}, max ‖G‖ = {g_max:.3e}, max 2‖S(t)‖‖G(t)‖ = {sg_max:.3e}; \
+             RK4 steps per interval {}",
+            s.steps_per_interval()
+        );
+        assert!(sg_max <= bound && sg_max > diffusion);
     }
 }

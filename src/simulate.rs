@@ -69,7 +69,12 @@ pub fn simulate(
             format!("a whole number in [2, {MAX_GRID_POINTS}]"),
         ));
     }
-    let mut objective = Objective::new(s, Criterion::Known(z0.to_vec()))?;
+    // RK4's tape: the closed loop below is RK4 on the same steps, and needs its stable step.
+    let mut objective = Objective::with_steps_per_interval(
+        s,
+        Criterion::Known(z0.to_vec()),
+        s.steps_per_interval(),
+    )?;
     let predicted_cost = objective.evaluate(guidance)?.pde;
     let tape = objective.tape();
     let (steps, h) = (tape.steps(), tape.step_size());

@@ -1,0 +1,435 @@
+//! Strang splitting of the Riccati equation and its discrete adjoint (Stillfjord, "Low-rank
+//! second-order splitting of large-scale differential Riccati equations", IEEE TAC 2015; and
+//! "Adaptive high-order splitting schemes for large-scale differential Riccati equations",
+//! Numer. Algorithms 2018).
+//!
+//! In reversed time τ = t_f − t the equation dS/dτ = AS + SA + Q − S G S, G = B R⁻¹ Bᵀ, is
+//! split into two flows that are both solved exactly:
+//!
+//! ```text
+//! linear     dS/dτ = AS + SA + Q:   L_h(S)_ac = e^{(λ_a+λ_c)h} S_ac + δ_ac q (e^{2λ_a h} − 1)/(2λ_a)
+//! quadratic  dS/dτ = −S G S, G frozen at the step midpoint:
+//!            Q_h(S) = (S⁻¹ + hG)⁻¹ = S − Y M⁻¹ Yᵀ,   Y = S B,  M = R/h + Bᵀ S B  (m×m)
+//! ```
+//!
+//! One step is S_j = L_{h/2}(Q_h(L_{h/2}(S_{j+1}))): symmetric, second order, and stable for
+//! any h (L contracts since λ < 0, Q maps S ⪰ 0 to 0 ⪯ Q_h(S) ⪯ S). Its error expands in even
+//! powers of h, so the tape combines a sweep at h with one at 2h as (4 S_h − S_2h)/3 (fourth
+//! order; [`crate::riccati::Tape`]). A step costs one pass over the upper triangle plus the
+//! rank-m product: O(N²m), against four such passes for an RK4 step.
+//!
+//! Why: A_N's eigenvalues −a(nπ)² make the diffusion the stiff part. Measured on the
+//! N = 64, K = 200 benchmark scenario (defaults otherwise, `cargo test --release --lib
+//! stiffness_is_diffusion -- --nocapture`): the diffusion's 2a(Nπ)² is 4.04e3, the
+//! quadratic term's bound 2‖S‖‖G‖ of [`crate::scenario::Scenario::stiffness`] is 2.68e3, but
+//! its actual largest value along the sweep, 2 max_t ‖S(t)‖‖G(t)‖ (spectral norms), is only
+//! about 1/10 of that bound (see that test): RK4 at h·ρ ≤ 2.4 needs ≈ 2800 steps, most of
+//! them for modes whose dynamics the diagonal exponential gets exactly.
+//!
+//! The adjoint of one step, for S̄ = ∂φ/∂S_j (symmetric): Ū = e^{Λh/2}∘S̄, then with
+//! T = U P⁻¹ = I − Y M⁻¹ Bᵀ (P the input of Q, U its output), dU = T dP Tᵀ − h U dG U, so
+//!
+//! ```text
+//! P̄ = Tᵀ Ū T = Ū − C Wᵀ − W Cᵀ + C (Yᵀ W) Cᵀ,   W = Ū Y,  C = B M⁻¹
+//! ∂φ/∂ξ_i = −2h/R_i (U B'_i)·(Ū U B_i) = −2 (U B'_i)·(W M⁻¹)_i,   U B' = Z − Y M⁻¹ (Yᵀ B')
+//! ```
+//!
+//! (U B = Y M⁻¹ R/h), and S̄_{j+1} = e^{Λh/2}∘P̄. The tape keeps Y, Z = P B' and M⁻¹ for each
+//! step: O(N m) a step, no N×N matrix.
+
+use crate::error::{Error, Result};
+use crate::packed;
+
+/// One Strang sweep with its record.
+#[derive(Debug, Clone)]
+pub struct Strang {
+    steps: usize,
+    h: f64,
+    /// Node of step j's midpoint is `stride·j + stride/2` (nodes are at half the finest step).
+    stride: usize,
+    m: usize,
+    /// e^{(λ_a+λ_c)h/2} and e^{(λ_a+λ_c)h}, packed.
+    e: Vec<f64>,
+    e2: Vec<f64>,
+    /// q (e^{λ_a h} − 1)/(2λ_a): the source term of L_{h/2}.
+    d: Vec<f64>,
+    /// Y = P B and Z = P B' of step j, `y[j·nm]`; M⁻¹ of step j, `minv[j·m²]`.
+    y: Vec<f64>,
+    z: Vec<f64>,
+    minv: Vec<f64>,
+    p: Vec<f64>,
+    s_end: Vec<f64>,
+    row: Vec<f64>,
+    ym: Vec<f64>,
+    c: Vec<f64>,
+    f: Vec<f64>,
+    w: Vec<f64>,
+    w_next: Vec<f64>,
+    mm: Vec<f64>,
+    mm2: Vec<f64>,
+}
+
+/// (eˣ − 1)/x, accurate near 0.
+fn phi1(x: f64) -> f64 {
+    if x.abs() < 1e-8 {
+        1.0 + 0.5 * x
+    } else {
+        x.exp_m1() / x
+    }
+}
+
+impl Strang {
+    /// A sweep of `steps` steps of size h, for eigenvalues `lam` and state weight q.
+    pub fn new(lam: &[f64], q: f64, steps: usize, h: f64, stride: usize, m: usize) -> Strang {
+        let n = lam.len();
+        let np = packed::len(n);
+        let (mut e, mut e2) = (Vec::with_capacity(np), Vec::with_capacity(np));
+        for a in 0..n {
+            for c in a..n {
+                let l = lam[a] + lam[c];
+                e.push((0.5 * h * l).exp());
+                e2.push((h * l).exp());
+            }
+        }
+        // ∫_0^{h/2} q e^{2λ s} ds
+        let d = lam.iter().map(|&l| q * 0.5 * h * phi1(l * h)).collect();
+        let nm = n * m;
+        Strang {
+            steps,
+            h,
+            stride,
+            m,
+            e,
+            e2,
+            d,
+            y: vec![0.0; steps * nm],
+            z: vec![0.0; steps * nm],
+            minv: vec![0.0; steps * m * m],
+            p: vec![0.0; np],
+            s_end: vec![0.0; np],
+            row: vec![0.0; n],
+            ym: vec![0.0; nm],
+            c: vec![0.0; nm],
+            f: vec![0.0; nm],
+            w: vec![0.0; nm],
+            w_next: vec![0.0; nm],
+            mm: vec![0.0; m * m],
+            mm2: vec![0.0; m * m],
+        }
+    }
+
+    /// S at the end of the sweep (t = 0), packed.
+    pub fn s_end(&self) -> &[f64] {
+        &self.s_end
+    }
+
+    /// The sweep from S(t_f) = q_f I, with B (and B' if `derivative`) at the nodes;
+    /// `trajectory`, if given, receives S_j packed for j = 0..=steps.
+    #[allow(clippy::too_many_arguments)]
+    pub fn sweep(
+        &mut self,
+        n: usize,
+        qf: f64,
+        rinv: &[f64],
+        b: &[f64],
+        db: &[f64],
+        derivative: bool,
+        mut trajectory: Option<&mut [f64]>,
+    ) -> Result<()> {
+        let (m, h, steps) = (self.m, self.h, self.steps);
+        let (nm, np) = (n * m, packed::len(n));
+        let Strang {
+            e,
+            d,
+            y,
+            z,
+            minv,
+            p,
+            s_end,
+            row,
+            ym,
+            mm,
+            mm2,
+            ..
+        } = self;
+        // P = L_{h/2}(q_f I) for the last step, and its products.
+        p.fill(0.0);
+        for a in 0..n {
+            let o = packed::row_start(n, a);
+            p[o] = e[o] * qf + d[a];
+        }
+        if let Some(tr) = trajectory.as_deref_mut() {
+            let last = &mut tr[steps * np..];
+            last.fill(0.0);
+            for a in 0..n {
+                last[packed::row_start(n, a)] = qf;
+            }
+        }
+        let node_last = self.stride * (steps - 1) + self.stride / 2;
+        {
+            let bn = &b[node_last * nm..(node_last + 1) * nm];
+            let yl = &mut y[(steps - 1) * nm..steps * nm];
+            for i in 0..m {
+                packed::sym_times(n, p, &bn[i * n..(i + 1) * n], &mut yl[i * n..(i + 1) * n]);
+            }
+            let zl = &mut z[(steps - 1) * nm..steps * nm];
+            if derivative {
+                let dbn = &db[node_last * nm..(node_last + 1) * nm];
+                for i in 0..m {
+                    packed::sym_times(n, p, &dbn[i * n..(i + 1) * n], &mut zl[i * n..(i + 1) * n]);
+                }
+            } else {
+                zl.fill(0.0);
+            }
+        }
+        for j in (0..steps).rev() {
+            let node = self.stride * j + self.stride / 2;
+            let bj = &b[node * nm..(node + 1) * nm];
+            let (y_lo, y_hi) = y.split_at_mut(j * nm);
+            let (z_lo, _) = z.split_at_mut(j * nm);
+            let yj = &y_hi[..nm];
+            // M = R/h + Bᵀ Y, then M⁻¹.
+            for i in 0..m {
+                for k in 0..m {
+                    mm[i * m + k] =
+                        crate::riccati::dot(&bj[i * n..(i + 1) * n], &yj[k * n..(k + 1) * n])
+                            + if i == k { 1.0 / (h * rinv[i]) } else { 0.0 };
+                }
+            }
+            let mi = &mut minv[j * m * m..(j + 1) * m * m];
+            invert_spd(m, mm, mm2, mi);
+            // Y M⁻¹ (N×m), column k = Σ_i Y_i (M⁻¹)_ik.
+            ym.fill(0.0);
+            for k in 0..m {
+                for i in 0..m {
+                    let c = mi[i * m + k];
+                    for (o, &v) in ym[k * n..(k + 1) * n]
+                        .iter_mut()
+                        .zip(&yj[i * n..(i + 1) * n])
+                    {
+                        *o += c * v;
+                    }
+                }
+            }
+            let (y_next, z_next) = if j > 0 {
+                let yn = &mut y_lo[(j - 1) * nm..];
+                let zn = &mut z_lo[(j - 1) * nm..];
+                yn.fill(0.0);
+                zn.fill(0.0);
+                (yn, zn)
+            } else {
+                (&mut [][..], &mut [][..])
+            };
+            let node_next = if j > 0 {
+                self.stride * (j - 1) + self.stride / 2
+            } else {
+                0
+            };
+            let b_next = &b[node_next * nm..(node_next + 1) * nm];
+            let db_next = if derivative {
+                Some(&db[node_next * nm..(node_next + 1) * nm])
+            } else {
+                None
+            };
+            let mut trace = 0.0;
+            let mut o = 0;
+            for a in 0..n {
+                let len = n - a;
+                let pr = &mut p[o..o + len];
+                let er = &e[o..o + len];
+                let sr = &mut row[..len];
+                // U = P − (Y M⁻¹) Yᵀ, S_j = E∘U + D.
+                sr.copy_from_slice(pr);
+                for k in 0..m {
+                    let t = ym[k * n + a];
+                    for (s, &yc) in sr.iter_mut().zip(&yj[k * n + a..(k + 1) * n]) {
+                        *s -= t * yc;
+                    }
+                }
+                for (s, &ec) in sr.iter_mut().zip(er) {
+                    *s *= ec;
+                }
+                sr[0] += d[a];
+                trace += sr[0];
+                if let Some(tr) = trajectory.as_deref_mut() {
+                    tr[j * np + o..j * np + o + len].copy_from_slice(sr);
+                }
+                if j == 0 {
+                    s_end[o..o + len].copy_from_slice(sr);
+                } else {
+                    // The next step's P = E∘S_j + D, and its products.
+                    for ((pc, &s), &ec) in pr.iter_mut().zip(sr.iter()).zip(er) {
+                        *pc = ec * s;
+                    }
+                    pr[0] += d[a];
+                    for i in 0..m {
+                        let bi = &b_next[i * n..(i + 1) * n];
+                        packed::add_row_times(a, pr, bi, &mut y_next[i * n..(i + 1) * n]);
+                        if let Some(dbn) = db_next {
+                            let dbi = &dbn[i * n..(i + 1) * n];
+                            packed::add_row_times(a, pr, dbi, &mut z_next[i * n..(i + 1) * n]);
+                        }
+                    }
+                }
+                o += len;
+            }
+            if !trace.is_finite() {
+                return Err(Error::NonFinite {
+                    stage: "Riccati sweep",
+                    time: j as f64 * h,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Reverse sweep: from `sbar` = ∂φ/∂S_0 (packed, symmetric), adds ∂φ/∂ξ at the midpoint
+    /// nodes into `g_nodes[node·m + i]`. The sweep must have been run with derivatives.
+    pub fn reverse(&mut self, n: usize, b: &[f64], db: &[f64], sbar: &[f64], g_nodes: &mut [f64]) {
+        let (m, steps) = (self.m, self.steps);
+        let nm = n * m;
+        let stride = self.stride;
+        let Strang {
+            e,
+            e2,
+            y,
+            z,
+            minv,
+            p: ub,
+            ym,
+            c,
+            f,
+            w,
+            w_next,
+            mm,
+            mm2,
+            ..
+        } = self;
+        // Ū = E∘S̄ and W = Ū Y for step 0.
+        for ((u, &s), &ec) in ub.iter_mut().zip(sbar).zip(e.iter()) {
+            *u = ec * s;
+        }
+        for i in 0..m {
+            packed::sym_times(n, ub, &y[i * n..(i + 1) * n], &mut w[i * n..(i + 1) * n]);
+        }
+        for j in 0..steps {
+            let node = stride * j + stride / 2;
+            let bj = &b[node * nm..(node + 1) * nm];
+            let dbj = &db[node * nm..(node + 1) * nm];
+            let yj = &y[j * nm..(j + 1) * nm];
+            let zj = &z[j * nm..(j + 1) * nm];
+            let mi = &minv[j * m * m..(j + 1) * m * m];
+            // C = B M⁻¹, W M⁻¹ (into ym), Y M⁻¹ (into f, for now).
+            c.fill(0.0);
+            ym.fill(0.0);
+            f.fill(0.0);
+            for k in 0..m {
+                for i in 0..m {
+                    let v = mi[i * m + k];
+                    let ck = k * n..(k + 1) * n;
+                    for a in 0..n {
+                        c[ck.start + a] += v * bj[i * n + a];
+                        ym[ck.start + a] += v * w[i * n + a];
+                        f[ck.start + a] += v * yj[i * n + a];
+                    }
+                }
+            }
+            // ∂φ/∂ξ_i = −2 (Z_i − (Y M⁻¹)(Yᵀ B'_i))·(W M⁻¹)_i
+            for i in 0..m {
+                let dbi = &dbj[i * n..(i + 1) * n];
+                if dbi.iter().all(|&v| v == 0.0) {
+                    continue;
+                }
+                let mut g = crate::riccati::dot(&zj[i * n..(i + 1) * n], &ym[i * n..(i + 1) * n]);
+                for k in 0..m {
+                    let ytb = crate::riccati::dot(&yj[k * n..(k + 1) * n], dbi);
+                    g -= ytb * crate::riccati::dot(&f[k * n..(k + 1) * n], &ym[i * n..(i + 1) * n]);
+                }
+                g_nodes[node * m + i] -= 2.0 * g;
+            }
+            // Ω = Yᵀ W (m×m), F = W − C Ω.
+            for i in 0..m {
+                for k in 0..m {
+                    mm[i * m + k] =
+                        crate::riccati::dot(&yj[i * n..(i + 1) * n], &w[k * n..(k + 1) * n]);
+                }
+            }
+            f.copy_from_slice(w);
+            for k in 0..m {
+                for i in 0..m {
+                    let v = mm[i * m + k];
+                    for a in 0..n {
+                        f[k * n + a] -= c[i * n + a] * v;
+                    }
+                }
+            }
+            let _ = &mm2;
+            let y_next = if j + 1 < steps {
+                w_next.fill(0.0);
+                Some(&y[(j + 1) * nm..(j + 2) * nm])
+            } else {
+                None
+            };
+            // P̄_ac = Ū_ac − Σ_i (C_ai W_ci + F_ai C_ci), then the next Ū = E²∘P̄ and its W.
+            let mut o = 0;
+            for a in 0..n {
+                let len = n - a;
+                let ur = &mut ub[o..o + len];
+                for i in 0..m {
+                    let (ca, fa) = (c[i * n + a], f[i * n + a]);
+                    let (wi, ci) = (&w[i * n + a..(i + 1) * n], &c[i * n + a..(i + 1) * n]);
+                    for ((u, &wc), &cc) in ur.iter_mut().zip(wi).zip(ci) {
+                        *u -= ca * wc + fa * cc;
+                    }
+                }
+                for (u, &ec) in ur.iter_mut().zip(&e2[o..o + len]) {
+                    *u *= ec;
+                }
+                if let Some(yn) = y_next {
+                    for i in 0..m {
+                        packed::add_row_times(
+                            a,
+                            ur,
+                            &yn[i * n..(i + 1) * n],
+                            &mut w_next[i * n..(i + 1) * n],
+                        );
+                    }
+                }
+                o += len;
+            }
+            std::mem::swap(w, w_next);
+        }
+    }
+}
+
+/// inv = A⁻¹ for a symmetric positive definite m×m A (Gauss–Jordan, no pivoting needed);
+/// `a` and `work` are overwritten.
+fn invert_spd(m: usize, a: &mut [f64], work: &mut [f64], inv: &mut [f64]) {
+    if m == 1 {
+        inv[0] = 1.0 / a[0];
+        return;
+    }
+    let _ = work;
+    inv.fill(0.0);
+    for i in 0..m {
+        inv[i * m + i] = 1.0;
+    }
+    for col in 0..m {
+        let piv = 1.0 / a[col * m + col];
+        for k in 0..m {
+            a[col * m + k] *= piv;
+            inv[col * m + k] *= piv;
+        }
+        for r in 0..m {
+            if r != col {
+                let f = a[r * m + col];
+                if f != 0.0 {
+                    for k in 0..m {
+                        a[r * m + k] -= f * a[col * m + k];
+                        inv[r * m + k] -= f * inv[col * m + k];
+                    }
+                }
+            }
+        }
+    }
+}
