@@ -22,8 +22,8 @@
 //! ∂φ/∂S_{j+1} = L + X̄4 + X̄3 + X̄2 + X̄1
 //! ```
 //!
-//! Each stage is one pass over the upper triangle (all of these are symmetric): it forms X̄,
-//! adds it to ∂φ/∂S_{j+1}, forms the next k̄ and accumulates the next W = k̄ Y.
+//! Each stage is one pass over the rows: it forms X̄, adds it to ∂φ/∂S_{j+1}, forms the next
+//! k̄ and, once its row is done, that row of the next W = k̄ Y.
 
 use crate::packed;
 use crate::riccati::{dot, Scheme, Tape};
@@ -43,7 +43,8 @@ pub struct AdjointWork {
 impl AdjointWork {
     /// Buffers for N modes and m actuators.
     pub fn new(n: usize, m: usize) -> Self {
-        let np = packed::len(n);
+        // RK4 uses whole rows (N²), the splitting the first N(N+1)/2 entries.
+        let np = n * n;
         AdjointWork {
             l: vec![0.0; np],
             l_next: vec![0.0; np],
@@ -70,18 +71,22 @@ impl Tape {
     /// after [`Tape::set_positions`] with `derivative = true`.
     pub fn reverse(&mut self, l0: &[f64], work: &mut AdjointWork, g_nodes: &mut [f64]) {
         g_nodes.fill(0.0);
-        packed::pack(self.n, l0, &mut work.l);
         match self.scheme() {
-            Scheme::Rk4 => self.reverse_rk4(work, g_nodes),
+            Scheme::Rk4 => {
+                work.l.copy_from_slice(l0);
+                self.reverse_rk4(work, g_nodes)
+            }
             Scheme::Splitting => {
                 let n = self.n;
+                let np = packed::len(n);
+                packed::pack(n, l0, &mut work.l);
                 let (b, db) = (&self.b[..], &self.db[..]);
                 // S_0 = (4 S_h − S_2h)/3
                 for (weight, sweep) in [(4.0 / 3.0, 0), (-1.0 / 3.0, 1)] {
-                    for (o, &v) in work.kb.iter_mut().zip(&work.l) {
+                    for (o, &v) in work.kb[..np].iter_mut().zip(&work.l[..np]) {
                         *o = weight * v;
                     }
-                    self.strang[sweep].reverse(n, b, db, &work.kb, g_nodes);
+                    self.strang[sweep].reverse(n, b, db, &work.kb[..np], g_nodes);
                 }
             }
         }
@@ -105,12 +110,10 @@ impl Tape {
             *k = h / 6.0 * v;
         }
         for i in 0..m {
-            packed::sym_times(
-                n,
-                kb,
-                &self.y[3 * nm + i * n..3 * nm + (i + 1) * n],
-                &mut w[i * n..(i + 1) * n],
-            );
+            let y4 = &self.y[3 * nm + i * n..3 * nm + (i + 1) * n];
+            for a in 0..n {
+                w[i * n + a] = dot(&kb[a * n..(a + 1) * n], y4);
+            }
         }
         for j in 0..steps {
             let ys = &self.y[4 * j * nm..4 * (j + 1) * nm];
@@ -220,27 +223,23 @@ impl Tape {
             let zi = &z[i * n..(i + 1) * n];
             g_nodes[node * m + i] -= 2.0 * self.rinv[i] * dot(zi, &w[i * n..(i + 1) * n]);
         }
-        if y_next.is_some() {
-            w_next.fill(0.0);
-        }
-        let mut o = 0;
         for a in 0..n {
-            let len = n - a;
-            let xb = &mut row[..len];
+            let o = a * n;
+            let xb = &mut row[..n];
             let la = self.lam[a];
-            for ((x, &k), &lc) in xb.iter_mut().zip(&kb[o..o + len]).zip(&self.lam[a..]) {
+            for ((x, &k), &lc) in xb.iter_mut().zip(&kb[o..o + n]).zip(&self.lam) {
                 *x = (la + lc) * k;
             }
             for i in 0..m {
                 let r = self.rinv[i];
                 let (wa, ba) = (w[i * n + a] * r, b[i * n + a] * r);
-                let (bi, wi) = (&b[i * n + a..(i + 1) * n], &w[i * n + a..(i + 1) * n]);
+                let (bi, wi) = (&b[i * n..(i + 1) * n], &w[i * n..(i + 1) * n]);
                 for ((x, &bc), &wc) in xb.iter_mut().zip(bi).zip(wi) {
                     *x -= wa * bc + ba * wc;
                 }
             }
-            let lr = &l[o..o + len];
-            let lnr = &mut l_next[o..o + len];
+            let lr = &l[o..o + n];
+            let lnr = &mut l_next[o..o + n];
             if first {
                 for ((ln, &lv), &x) in lnr.iter_mut().zip(lr).zip(xb.iter()) {
                     *ln = lv + x;
@@ -250,7 +249,7 @@ impl Tape {
                     *ln += x;
                 }
             }
-            let kr = &mut kb_next[o..o + len];
+            let kr = &mut kb_next[o..o + n];
             if next.gamma != 0.0 {
                 for (k, &ln) in kr.iter_mut().zip(lnr.iter()) {
                     *k = next.gamma * ln;
@@ -262,15 +261,9 @@ impl Tape {
             }
             if let Some(yn) = y_next {
                 for i in 0..m {
-                    packed::add_row_times(
-                        a,
-                        kr,
-                        &yn[i * n..(i + 1) * n],
-                        &mut w_next[i * n..(i + 1) * n],
-                    );
+                    w_next[i * n + a] = dot(kr, &yn[i * n..(i + 1) * n]);
                 }
             }
-            o += len;
         }
     }
 }

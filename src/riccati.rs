@@ -206,6 +206,9 @@ impl Tape {
         let steps = n_sub * s.intervals;
         let nodes = 2 * steps + 1;
         let np = packed::len(n);
+        // RK4 keeps full rows (N = 14 rows are short: whole rows vectorise better than
+        // triangle rows), the splitting packed triangles.
+        let per_step = if scheme == Scheme::Rk4 { n * n } else { np };
         let h = s.horizon / steps as f64;
         let lam = galerkin::eigenvalues(n, s.diffusivity);
         let rinv: Vec<f64> = s.actuators.iter().map(|a| 1.0 / a.control_weight).collect();
@@ -233,12 +236,12 @@ impl Tape {
             b: vec![0.0; nodes * n * m],
             db: vec![0.0; nodes * n * m],
             derivative: false,
-            sp: vec![0.0; (steps + 1) * np],
+            sp: vec![0.0; (steps + 1) * per_step],
             s0: vec![0.0; n * n],
             full: OnceLock::new(),
             y: vec![0.0; rk4_stages * n * m],
             z: vec![0.0; rk4_stages * n * m],
-            xs: [vec![0.0; np], vec![0.0; np]],
+            xs: [vec![0.0; n * n], vec![0.0; n * n]],
             krow: vec![0.0; n],
             strang,
         }
@@ -269,6 +272,9 @@ impl Tape {
     pub fn s_at(&self, j: usize) -> &[f64] {
         let n = self.n;
         let (n2, np) = (n * n, packed::len(n));
+        if self.scheme == Scheme::Rk4 {
+            return &self.sp[j * n2..(j + 1) * n2];
+        }
         let full = self.full.get_or_init(|| {
             let mut f = vec![0.0; (self.steps + 1) * n2];
             for (dst, src) in f.chunks_exact_mut(n2).zip(self.sp.chunks_exact(np)) {
@@ -321,8 +327,8 @@ impl Tape {
         match self.scheme {
             Scheme::Rk4 => {
                 self.sweep_rk4()?;
-                let np = packed::len(self.n);
-                packed::unpack(self.n, &self.sp[..np], &mut self.s0);
+                let n2 = self.n * self.n;
+                self.s0.copy_from_slice(&self.sp[..n2]);
             }
             Scheme::Splitting => {
                 let [fine, coarse] = &mut self.strang[..] else {
@@ -351,14 +357,14 @@ impl Tape {
 
     fn sweep_rk4(&mut self) -> Result<()> {
         let (n, m, h) = (self.n, self.m, self.h);
-        let (nm, np) = (n * m, packed::len(n));
+        let (nm, np) = (n * m, n * n);
         let steps = self.steps;
         let derivative = self.derivative;
         {
             let last = &mut self.sp[steps * np..];
             last.fill(0.0);
             for a in 0..n {
-                last[packed::row_start(n, a)] = self.qf;
+                last[a * n + a] = self.qf;
             }
             // Y, Z of the first stage of the last step: S_M = q_f I.
             let node = 2 * steps;
@@ -469,7 +475,7 @@ impl Tape {
                 z_next,
                 krow,
             );
-            let trace: f64 = (0..n).map(|a| acc[packed::row_start(n, a)]).sum();
+            let trace: f64 = (0..n).map(|a| acc[a * n + a]).sum();
             if !trace.is_finite() {
                 return Err(Error::NonFinite {
                     stage: "Riccati sweep",
@@ -499,13 +505,14 @@ struct PackedModel<'a> {
 }
 
 impl PackedModel<'_> {
-    /// One stage in one pass over the upper triangle, for stage input X with Y = X B:
+    /// One stage in one pass over the rows (whole rows: the X' row is done when its Y' entry
+    /// is taken), for stage input X with Y = X B:
     ///
     /// ```text
     /// k_ac = (λ_a + λ_c) X_ac + q δ_ac − Σ_i Y_ai Y_ci / R_i
     /// acc  = X1 + w k   (first stage)   or   acc += w k
     /// X'   = X1 + c k   (Next::Stage)   or   X' = acc (Next::Final)
-    /// Y'   = X' B',  Z' = X' ∂B'/∂ξ     (accumulated row by row; skipped if y_next is empty)
+    /// Y'   = X' B',  Z' = X' ∂B'/∂ξ     (row by row; skipped if y_next is empty)
     /// ```
     #[allow(clippy::too_many_arguments)]
     fn stage(
@@ -525,28 +532,23 @@ impl PackedModel<'_> {
     ) {
         let (n, m) = (self.n, self.m);
         let accumulate = !y_next.is_empty();
-        if accumulate {
-            y_next.fill(0.0);
-            z_next.fill(0.0);
-        }
-        let mut o = 0;
         for a in 0..n {
-            let len = n - a;
-            let k = &mut krow[..len];
+            let o = a * n;
+            let k = &mut krow[..n];
             let la = self.lam[a];
-            for ((kc, &xc), &lc) in k.iter_mut().zip(&x[o..o + len]).zip(&self.lam[a..]) {
+            for ((kc, &xc), &lc) in k.iter_mut().zip(&x[o..o + n]).zip(self.lam) {
                 *kc = (la + lc) * xc;
             }
             for i in 0..m {
                 let yi = &y[i * n..(i + 1) * n];
                 let wa = yi[a] * self.rinv[i];
-                for (kc, &yc) in k.iter_mut().zip(&yi[a..]) {
+                for (kc, &yc) in k.iter_mut().zip(yi) {
                     *kc -= wa * yc;
                 }
             }
-            k[0] += self.q;
-            let x1r = &x1[o..o + len];
-            let accr = &mut acc[o..o + len];
+            k[a] += self.q;
+            let x1r = &x1[o..o + n];
+            let accr = &mut acc[o..o + n];
             if first {
                 for ((s, &x1c), &kc) in accr.iter_mut().zip(x1r).zip(k.iter()) {
                     *s = x1c + w * kc;
@@ -558,7 +560,7 @@ impl PackedModel<'_> {
             }
             let row: &[f64] = match &mut next {
                 Next::Stage(xn, c) => {
-                    let xr = &mut xn[o..o + len];
+                    let xr = &mut xn[o..o + n];
                     for ((xo, &x1c), &kc) in xr.iter_mut().zip(x1r).zip(k.iter()) {
                         *xo = x1c + *c * kc;
                     }
@@ -568,15 +570,12 @@ impl PackedModel<'_> {
             };
             if accumulate {
                 for i in 0..m {
-                    let bi = &b_next[i * n..(i + 1) * n];
-                    packed::add_row_times(a, row, bi, &mut y_next[i * n..(i + 1) * n]);
+                    y_next[i * n + a] = dot(row, &b_next[i * n..(i + 1) * n]);
                     if let Some(db) = db_next {
-                        let dbi = &db[i * n..(i + 1) * n];
-                        packed::add_row_times(a, row, dbi, &mut z_next[i * n..(i + 1) * n]);
+                        z_next[i * n + a] = dot(row, &db[i * n..(i + 1) * n]);
                     }
                 }
             }
-            o += len;
         }
     }
 }

@@ -154,9 +154,9 @@ impl Strang {
         } = self;
         // P = L_{h/2}(q_f I) for the last step, and its products.
         p.fill(0.0);
-        for a in 0..n {
+        for (a, &da) in d.iter().enumerate() {
             let o = packed::row_start(n, a);
-            p[o] = e[o] * qf + d[a];
+            p[o] = e[o] * qf + da;
         }
         if let Some(tr) = trajectory.as_deref_mut() {
             let last = &mut tr[steps * np..];
@@ -302,7 +302,6 @@ impl Strang {
             w,
             w_next,
             mm,
-            mm2,
             ..
         } = self;
         // Ū = E∘S̄ and W = Ū Y for step 0.
@@ -363,7 +362,6 @@ impl Strang {
                     }
                 }
             }
-            let _ = &mm2;
             let y_next = if j + 1 < steps {
                 w_next.fill(0.0);
                 Some(&y[(j + 1) * nm..(j + 2) * nm])
