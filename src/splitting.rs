@@ -18,13 +18,14 @@
 //! order; [`crate::riccati::Tape`]). A step costs one pass over the upper triangle plus the
 //! rank-m product: O(N²m), against four such passes for an RK4 step.
 //!
-//! Why: A_N's eigenvalues −a(nπ)² make the diffusion the stiff part. Measured on the
-//! N = 64, K = 200 benchmark scenario (defaults otherwise, `cargo test --release --lib
-//! stiffness_is_diffusion -- --nocapture`): the diffusion's 2a(Nπ)² is 4.04e3, the
-//! quadratic term's bound 2‖S‖‖G‖ of [`crate::scenario::Scenario::stiffness`] is 2.68e3, but
-//! its actual largest value along the sweep, 2 max_t ‖S(t)‖‖G(t)‖ (spectral norms), is only
-//! about 1/10 of that bound (see that test): RK4 at h·ρ ≤ 2.4 needs ≈ 2800 steps, most of
-//! them for modes whose dynamics the diagonal exponential gets exactly.
+//! Where the stiffness comes from, measured on the N = 64, K = 200 benchmark scenario
+//! (defaults otherwise, zero guidance; `cargo test --release --lib stiffness_comes_from --
+//! --nocapture`): the diffusion's 2a(Nπ)² is 8.09e2; the quadratic term's bound 2‖S‖‖G‖ of
+//! [`crate::scenario::Scenario::stiffness`] is 2.96e3, and its actual largest value along the
+//! sweep, max_t 2‖S(t)‖‖G(t)‖ (spectral norms; ‖S‖ ≤ 1.15, ‖G‖ = ‖B‖²/R ≤ 5.74e2), is 1.31e3:
+//! the narrow footprint makes the quadratic term the stiffer part (1.6× the diffusion), and
+//! the bound overstates it 2.3×. RK4 at h·ρ ≤ 2.4 takes 8 steps per interval there; both
+//! parts are exact flows here, so the step is left to accuracy.
 //!
 //! The adjoint of one step, for S̄ = ∂φ/∂S_j (symmetric): Ū = e^{Λh/2}∘S̄, then with
 //! T = U P⁻¹ = I − Y M⁻¹ Bᵀ (P the input of Q, U its output), dU = T dP Tᵀ − h U dG U, so
