@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use crate::schema::Range;
+use crate::field::Range;
 
 /// Largest number of values a grid may expand to (the CLI's bound).
 pub const MAX_GRID_VALUES: usize = 10_000;
@@ -81,7 +81,7 @@ impl Grid {
 
 /// The range of a_IC²: the scenario field `ic_norm_squared`'s.
 fn aic2_range() -> Range {
-    crate::schema::top_fields()
+    crate::scenario::top_fields()
         .iter()
         .find(|f| f.key == "ic_norm_squared")
         .expect("the table has ic_norm_squared")

@@ -5,29 +5,51 @@
 //! initial condition is unknown except for its norm (problem AP) or known (problem P1).
 //!
 //! The modules follow the mathematics:
-//! [`scenario`] (the input format, its fields in [`schema`]; the sweep's grids in [`grid`]), [`galerkin`] (sine-mode model), [`motion`] (actuator
-//! motion and mobility cost), [`riccati`] (the backward sweep), [`adjoint`] (its reverse
-//! sweep), [`spectrum`] (λ_max and its smoothing), [`objective`] (AP and P1 costs and
+//! [`scenario`] (the input format and its field tables, read by [`parse`], described for the
+//! page by [`schema`]; a field is a [`field::Field`]; the sweep's grids in [`grid`]), [`galerkin`] (sine-mode model), [`motion`] (actuator
+//! motion and mobility cost), [`riccati`] (the backward sweep; [`splitting`] its stiff-case
+//! scheme, [`packed`] the symmetric storage), [`adjoint`] (its reverse sweep), [`spectrum`] (λ_max and its smoothing), [`objective`] (AP and P1 costs and
 //! gradients), [`optimize`] (L-BFGS runs and the multistart), [`stationary`] (parked
 //! actuators), [`simulate`] (the closed loop), [`wasm`] (the browser binding).
 
 pub mod adjoint;
 pub mod error;
+pub mod field;
 pub mod galerkin;
 pub mod grid;
 pub mod motion;
 pub mod objective;
 pub mod optimize;
+pub mod packed;
 pub mod paper_method;
+pub mod parse;
 pub mod riccati;
 pub mod scenario;
 pub mod schema;
 pub mod simulate;
 pub mod spectrum;
+pub mod splitting;
 pub mod stationary;
 pub mod wasm;
 
 pub use error::{Error, Result};
+
+/// Parses and validates scenario text for solving: the format ([`Scenario::from_json`]) and
+/// the bound on the Riccati sweep's size ([`riccati::check_size`]). Every front end reads
+/// scenarios through this (or [`validate_value`]), so a scenario it accepts is never refused
+/// later for its size.
+pub fn validate(text: &str) -> Result<Scenario> {
+    let s = Scenario::from_json(text)?;
+    riccati::check_size(&s)?;
+    Ok(s)
+}
+
+/// [`validate`] for a parsed JSON value.
+pub fn validate_value(value: &serde_json::Value) -> Result<Scenario> {
+    let s = Scenario::from_value(value)?;
+    riccati::check_size(&s)?;
+    Ok(s)
+}
 
 // The unit tests run natively and, compiled for wasm32, in headless Chromium
 // (`wasm-pack test --headless --chrome -- --lib`): each test module imports

@@ -77,9 +77,11 @@ pub struct Motion {
 }
 
 impl Motion {
-    /// Precomputes the interval constants.
+    /// Precomputes the interval constants, for the boundaries and the mobility cost (sampled
+    /// at one time step per interval; a sweep's tape uses [`Motion::with_steps_per_interval`]
+    /// with its own step count).
     pub fn new(s: &Scenario) -> Motion {
-        Motion::with_steps_per_interval(s, crate::riccati::steps_per_interval(s))
+        Motion::with_steps_per_interval(s, 1)
     }
 
     /// The motion sampled for `n_sub` RK4 steps per interval (see [`crate::riccati::Tape`]).

@@ -14,7 +14,8 @@ use serde::Serialize;
 use crate::error::{Error, Result};
 use crate::galerkin;
 use crate::objective::{Criterion, Objective};
-use crate::riccati::{dot, Model};
+use crate::packed::dot;
+use crate::riccati::Model;
 use crate::scenario::Scenario;
 
 /// The closed-loop time series.
@@ -69,7 +70,12 @@ pub fn simulate(
             format!("a whole number in [2, {MAX_GRID_POINTS}]"),
         ));
     }
-    let mut objective = Objective::new(s, Criterion::Known(z0.to_vec()))?;
+    // RK4's tape: the closed loop below is RK4 on the same steps, and needs its stable step.
+    let mut objective = Objective::with_steps_per_interval(
+        s,
+        Criterion::Known(z0.to_vec()),
+        crate::riccati::rk4_steps_per_interval(s),
+    )?;
     let predicted_cost = objective.evaluate(guidance)?.pde;
     let tape = objective.tape();
     let (steps, h) = (tape.steps(), tape.step_size());

@@ -39,7 +39,7 @@ enum Validation {
 /// message}}` naming the field to blame. Never throws for a bad scenario.
 #[wasm_bindgen(js_name = validateScenario)]
 pub fn validate_scenario(json: &str, known_ic: bool) -> Result<JsValue, JsError> {
-    let checked = Scenario::from_json(json)
+    let checked = crate::validate(json)
         .and_then(|s| criterion_for(&s, known_ic).map(|_| s))
         .map_or_else(|e| Validation::Error(e.report()), Validation::Scenario);
     to_js(&checked)
@@ -88,7 +88,7 @@ impl Solver {
         first: usize,
         stride: usize,
     ) -> Result<Solver, Error> {
-        let scenario = Scenario::from_json(json)?;
+        let scenario = crate::validate(json)?;
         let criterion = criterion_for(&scenario, known_ic)?;
         let starts = optimize::starts_with_warm(&scenario, warm, multistart);
         let run = MultistartRun::new(
@@ -254,7 +254,7 @@ impl SweepPointStepper {
     /// Prepares the point for a scenario (JSON text).
     #[wasm_bindgen(constructor)]
     pub fn new(json: &str) -> Result<SweepPointStepper, JsError> {
-        let s = Scenario::from_json(json).map_err(js)?;
+        let s = crate::validate(json).map_err(js)?;
         let point = optimize::SweepPoint::new(&s, Options::default()).map_err(js)?;
         Ok(SweepPointStepper { point })
     }
@@ -291,7 +291,7 @@ pub fn simulate(
     z0: Vec<f64>,
     grid_points: usize,
 ) -> Result<JsValue, JsError> {
-    let s = Scenario::from_json(json).map_err(js)?;
+    let s = crate::validate(json).map_err(js)?;
     to_js(&crate::simulate::simulate(&s, &guidance, &z0, grid_points).map_err(js)?)
 }
 
@@ -299,7 +299,7 @@ pub fn simulate(
 /// lambda_max}`; `known_ic` uses the scenario's initial condition (P1).
 #[wasm_bindgen(js_name = parkedCost)]
 pub fn parked_cost(json: &str, known_ic: bool) -> Result<JsValue, JsError> {
-    let s = Scenario::from_json(json).map_err(js)?;
+    let s = crate::validate(json).map_err(js)?;
     let c = criterion_for(&s, known_ic).map_err(js)?;
     to_js(&crate::stationary::parked_at_start(&s, c).map_err(js)?)
 }
@@ -325,7 +325,7 @@ impl Placement {
     /// Starts the search for a scenario (JSON text); `known_ic` uses its initial condition.
     #[wasm_bindgen(constructor)]
     pub fn new(json: &str, known_ic: bool) -> Result<Placement, JsError> {
-        let s = Scenario::from_json(json).map_err(js)?;
+        let s = crate::validate(json).map_err(js)?;
         let c = criterion_for(&s, known_ic).map_err(js)?;
         let search = crate::stationary::PlacementSearch::new(&s, c).map_err(js)?;
         Ok(Placement { search })

@@ -165,7 +165,7 @@ fn every_entry_point_is_finite_or_an_error_that_fits() {
     let mut runner = TestRunner::new(config);
     let outcome = runner.run(&(scenario(), 0u64..1000), |(s, seed)| {
         // The scenario as a file would carry it.
-        let s = match Scenario::from_json(&s.to_json()) {
+        let s = match diffusion_guidance::validate(&s.to_json()) {
             Ok(s) => s,
             Err(e) => {
                 refused.set(refused.get() + 1);
@@ -174,7 +174,7 @@ fn every_entry_point_is_finite_or_an_error_that_fits() {
         };
         // Keep each case to a fraction of a second: the largest valid sweeps are measured in
         // the docs, not here.
-        if s.modes * s.modes * diffusion_guidance::riccati::time_steps(&s) * s.m() > 3_000_000 {
+        if s.modes * s.modes * diffusion_guidance::riccati::rk4_time_steps(&s) * s.m() > 3_000_000 {
             too_big.set(too_big.get() + 1);
             return Ok(());
         }

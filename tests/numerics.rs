@@ -387,10 +387,12 @@ fn p1_gradient_at_the_worst_case_initial_condition_is_the_ap_gradient() {
 const V_AP_1: f64 = 0.5871611267;
 const V_AP_10: f64 = 3.6410863175;
 /// P1 at AP's worst-case initial condition a_IC·v, a_IC² = 1 (README, `dg compare`).
-/// Tolerance 1e-5 relative: V(P1) depends to first order on AP's end point through v
-/// (README, the sweep), and AP's minimum is flat — two of its starts end 1e-3 apart in ξ(t)
-/// at costs 5e-10 apart, and which one ranks first differs between the native and the wasm
-/// build (V(P1) = 0.4536922483 and 0.4536931430, 2e-6 apart).
+/// Tolerance 5e-5 relative: V(P1) depends to first order on AP's end point through v
+/// (README, the sweep), and AP's minimum is flat — its starts end 1e-3 apart in ξ(t) at costs
+/// 1e-10 apart, and which one ranks first depends on the last bits of the sweep's arithmetic:
+/// the wasm build picks "constant −" (V(P1) = 0.4536931430), the native build "sine 2 −"
+/// (0.4536922483) or, since the RK4 stage pass sums in another order, "sine 3 +"
+/// (0.4536843941, 1.7e-5 below).
 const V_P1_1: f64 = 0.4536922483;
 
 #[test]
@@ -436,7 +438,7 @@ fn p1_at_the_worst_case_is_pinned_first_order_optimal_and_below_ap() {
     let (ap, p1) = compare(&s, Options::default()).unwrap();
     let v_p1 = p1.best.cost.total;
     assert!(
-        rel(v_p1, V_P1_1) < 1e-5,
+        rel(v_p1, V_P1_1) < 5e-5,
         "V(P1) = {v_p1:.12} vs pinned {V_P1_1} (AP from {} at {:.13})",
         ap.best.start,
         ap.best.cost.total

@@ -19,8 +19,7 @@ fn wasm_results_agree_with_native_to_1e_12() {
 
 #[wasm_bindgen_test]
 fn validation_errors_keep_their_message_in_the_browser() {
-    let err = diffusion_guidance::Scenario::from_json(r#"{"actuators": [{"half_width": 0}]}"#)
-        .unwrap_err();
+    let err = diffusion_guidance::validate(r#"{"actuators": [{"half_width": 0}]}"#).unwrap_err();
     assert!(
         err.to_string()
             .starts_with("actuators[0].half_width: got 0; allowed: a number in [0.0001, 0.5]"),
@@ -81,7 +80,7 @@ fn placement_stepped_in_the_browser_beats_every_point_of_a_grid() {
         .collect();
     assert_eq!(positions.len(), 2);
     // The search never visits this grid: its result must be at least as good as all of it.
-    let s = Scenario::from_json(json).unwrap();
+    let s = diffusion_guidance::validate(json).unwrap();
     let mut parking = Parking::new(&s, Criterion::WorstCase).unwrap();
     let mut grid_best = f64::INFINITY;
     for i in 0..=10 {

@@ -3,7 +3,7 @@
 //! Every outcome must be a value or a typed error: a panic, a hang or a NaN in a result fails.
 
 use diffusion_guidance::optimize::{default_starts, Options, Run};
-use diffusion_guidance::{Criterion, Objective, Scenario};
+use diffusion_guidance::{Criterion, Objective};
 
 /// Largest N² × steps × m solved (bigger valid scenarios are only parsed and validated).
 pub const SOLVE_BUDGET: usize = 200_000;
@@ -12,12 +12,12 @@ pub fn check(data: &[u8]) {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
-    let Ok(s) = Scenario::from_json(text) else {
+    let Ok(s) = diffusion_guidance::validate(text) else {
         return;
     };
     // A valid scenario writes and reads back unchanged.
-    assert_eq!(Scenario::from_json(&s.to_json()).as_ref(), Ok(&s));
-    if s.modes * s.modes * diffusion_guidance::riccati::time_steps(&s) * s.m() > SOLVE_BUDGET {
+    assert_eq!(diffusion_guidance::validate(&s.to_json()).as_ref(), Ok(&s));
+    if s.modes * s.modes * diffusion_guidance::riccati::rk4_time_steps(&s) * s.m() > SOLVE_BUDGET {
         return;
     }
     let criterion = match s.initial_coefficients() {

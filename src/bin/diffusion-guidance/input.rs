@@ -68,9 +68,10 @@ impl Input {
     /// one (a result written by `solve`, `compare` or `simulate`).
     pub fn scenario(&self) -> CliResult<Scenario> {
         match self.value.get("scenario") {
-            Some(inner) => Scenario::from_value(inner)
+            Some(inner) => diffusion_guidance::validate_value(inner)
                 .map_err(|e| CliError::library(&self.name, prefix_field(e, "scenario."))),
-            None => Scenario::from_value(&self.value).map_err(|e| CliError::library(&self.name, e)),
+            None => diffusion_guidance::validate_value(&self.value)
+                .map_err(|e| CliError::library(&self.name, e)),
         }
     }
 }

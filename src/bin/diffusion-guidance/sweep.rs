@@ -97,7 +97,7 @@ pub fn point_scenario(base: &Scenario, xi0: f64, aic2: f64) -> CliResult<Scenari
     let mut v = scenario_value(base);
     v["actuators"][0]["start"] = serde_json::json!(xi0);
     v["ic_norm_squared"] = serde_json::json!(aic2);
-    Scenario::from_value(&v)
+    diffusion_guidance::validate_value(&v)
         .map_err(|e| CliError::library(&format!("sweep point ξ0 = {xi0}, a_IC² = {aic2}"), e))
 }
 

@@ -1,0 +1,421 @@
+//! Reading the scenario format: every field through the tables of [`crate::scenario`], so
+//! that every error names the offending field with its full path (`actuators[1].half_width`)
+//! and the allowed range. Parsing is done by hand from a [`serde_json::Value`] for that reason.
+
+use serde_json::{Map, Value};
+
+use crate::error::{Error, Result};
+use crate::field::{fmt_num, Field};
+use crate::scenario::{
+    actuator_fields, actuator_keys, top_fields, top_keys, Actuator, InitialCondition, Scenario,
+    FORMAT_VERSION, IC_KINDS, MAX_ACTUATORS, MAX_SAMPLES, MAX_SCENARIO_BYTES,
+};
+
+fn describe_value(v: &Value) -> String {
+    let s = match v {
+        Value::String(s) => {
+            let short: String = s.chars().take(40).collect();
+            format!("the string {short:?}")
+        }
+        Value::Array(a) => format!("a list of {} values", a.len()),
+        Value::Object(_) => "an object".to_string(),
+        Value::Bool(b) => format!("{b}"),
+        Value::Null => "null".to_string(),
+        Value::Number(n) => n.as_f64().map(fmt_num).unwrap_or_else(|| n.to_string()),
+    };
+    format!("got {s}")
+}
+
+fn check_keys(obj: &Map<String, Value>, allowed: &[&'static str], prefix: &str) -> Result<()> {
+    for key in obj.keys() {
+        if !allowed.contains(&key.as_str()) {
+            let short: String = key.chars().take(40).collect();
+            return Err(Error::UnknownField {
+                field: format!("{prefix}{short}"),
+                allowed: allowed.join(", "),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Reads the numeric field `f` of `obj` (its default when absent); `prefix` is the object's
+/// path (`actuators[1].`).
+fn read_field<T>(obj: &Map<String, Value>, f: &Field<T>, prefix: &str) -> Result<f64> {
+    let Some(v) = obj.get(f.key) else {
+        return Ok(f.default);
+    };
+    let path = || format!("{prefix}{}", f.key);
+    let x = v
+        .as_f64()
+        .ok_or_else(|| Error::invalid(path(), describe_value(v), f.allowed.clone()))?;
+    if !f.range.contains(x) {
+        return Err(Error::invalid(
+            path(),
+            format!("got {}", fmt_num(x)),
+            f.allowed.clone(),
+        ));
+    }
+    Ok(x)
+}
+
+/// Reads every field of `table` from `obj` into `target`.
+fn read_fields<T>(
+    obj: &Map<String, Value>,
+    table: &[Field<T>],
+    prefix: &str,
+    target: &mut T,
+) -> Result<()> {
+    for f in table {
+        let x = read_field(obj, f, prefix)?;
+        f.set(target, x);
+    }
+    Ok(())
+}
+
+fn read_numbers(v: &Value, path: &str, min_len: usize, max_len: usize) -> Result<Vec<f64>> {
+    let allowed = format!("a list of {min_len} to {max_len} finite numbers");
+    let arr = v
+        .as_array()
+        .ok_or_else(|| Error::invalid(path, describe_value(v), allowed.clone()))?;
+    if arr.len() < min_len || arr.len() > max_len {
+        return Err(Error::invalid(
+            path,
+            format!("got {} values", arr.len()),
+            allowed,
+        ));
+    }
+    arr.iter()
+        .enumerate()
+        .map(|(i, x)| match x.as_f64() {
+            Some(f) if f.is_finite() && f.abs() <= 1e12 => Ok(f),
+            _ => Err(Error::invalid(
+                format!("{path}[{i}]"),
+                describe_value(x),
+                "a finite number of magnitude at most 1e12",
+            )),
+        })
+        .collect()
+}
+
+fn parse_actuator(v: &Value, i: usize) -> Result<Actuator> {
+    let prefix = format!("actuators[{i}].");
+    let obj = v.as_object().ok_or_else(|| {
+        Error::invalid(
+            format!("actuators[{i}]"),
+            describe_value(v),
+            "an object with the actuator's fields",
+        )
+    })?;
+    check_keys(obj, &actuator_keys(), &prefix)?;
+    let mut a = Actuator::default();
+    read_fields(obj, actuator_fields(), &prefix, &mut a)?;
+    Ok(a)
+}
+
+impl Scenario {
+    /// Parses and validates a scenario from JSON text.
+    ///
+    /// A JSON object with a `scenario` field (a result file written by the CLI) is read
+    /// through that field, so a result is also a valid scenario input.
+    pub fn from_json(text: &str) -> Result<Scenario> {
+        if text.len() > MAX_SCENARIO_BYTES {
+            return Err(Error::Json {
+                message: format!(
+                    "the text is {} bytes; at most {MAX_SCENARIO_BYTES} bytes are accepted",
+                    text.len()
+                ),
+            });
+        }
+        let value: Value = serde_json::from_str(text).map_err(|e| Error::Json {
+            message: e.to_string(),
+        })?;
+        Scenario::from_value(&value)
+    }
+
+    /// Validates a scenario given as a JSON value (see [`Scenario::from_json`]).
+    pub fn from_value(value: &Value) -> Result<Scenario> {
+        let obj = value
+            .as_object()
+            .ok_or_else(|| Error::invalid("scenario", describe_value(value), "a JSON object"))?;
+        if let (Some(inner), Some(_)) = (obj.get("scenario"), obj.get("cost")) {
+            return Scenario::from_value(inner);
+        }
+        check_keys(obj, &top_keys(), "")?;
+        let version = match obj.get("version") {
+            None => FORMAT_VERSION,
+            // 1.0 is 1, as for every whole-number field (a JavaScript writer may not tell them apart).
+            Some(v) if v.as_f64() == Some(f64::from(FORMAT_VERSION)) => FORMAT_VERSION,
+            Some(v) => {
+                return Err(Error::invalid(
+                    "version",
+                    format!(
+                        "{} (this is format version {FORMAT_VERSION}; the scenario may come from a newer release)",
+                        describe_value(v)
+                    ),
+                    format!("{FORMAT_VERSION}"),
+                ))
+            }
+        };
+        let mut scenario = Scenario {
+            version,
+            ..Scenario::default()
+        };
+        read_fields(obj, top_fields(), "", &mut scenario)?;
+        let modes = scenario.modes;
+        let actuators = match obj.get("actuators") {
+            None => scenario.actuators.clone(),
+            Some(v) => {
+                let allowed = format!("a list of 1 to {MAX_ACTUATORS} actuator objects");
+                let arr = v.as_array().ok_or_else(|| {
+                    Error::invalid("actuators", describe_value(v), allowed.clone())
+                })?;
+                if arr.is_empty() || arr.len() > MAX_ACTUATORS {
+                    return Err(Error::invalid(
+                        "actuators",
+                        format!("got {} actuators", arr.len()),
+                        allowed,
+                    ));
+                }
+                arr.iter()
+                    .enumerate()
+                    .map(|(i, a)| parse_actuator(a, i))
+                    .collect::<Result<Vec<_>>>()?
+            }
+        };
+        let initial_condition = match obj.get("initial_condition") {
+            None | Some(Value::Null) => None,
+            Some(v) => {
+                let allowed = "an object with exactly one of `coefficients` or `samples`";
+                let ic = v.as_object().ok_or_else(|| {
+                    Error::invalid("initial_condition", describe_value(v), allowed)
+                })?;
+                check_keys(
+                    ic,
+                    &IC_KINDS.iter().map(|k| k.key).collect::<Vec<_>>(),
+                    "initial_condition.",
+                )?;
+                match (ic.get("coefficients"), ic.get("samples")) {
+                    (Some(c), None) => Some(InitialCondition::Coefficients(read_numbers(
+                        c,
+                        "initial_condition.coefficients",
+                        modes,
+                        modes,
+                    )?)),
+                    (None, Some(s)) => Some(InitialCondition::Samples(read_numbers(
+                        s,
+                        "initial_condition.samples",
+                        2,
+                        MAX_SAMPLES,
+                    )?)),
+                    _ => {
+                        return Err(Error::invalid(
+                            "initial_condition",
+                            "got neither or both",
+                            allowed,
+                        ))
+                    }
+                }
+            }
+        };
+        scenario.actuators = actuators;
+        scenario.initial_condition = initial_condition;
+        scenario.validate()?;
+        Ok(scenario)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    // In the browser build the same tests run under wasm-bindgen-test (see lib.rs).
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    fn err(text: &str) -> String {
+        Scenario::from_json(text).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn empty_object_is_the_papers_example() {
+        let s = Scenario::from_json("{}").unwrap();
+        assert_eq!(s, Scenario::default());
+        assert_eq!(s.modes, 14);
+        assert_eq!(s.actuators[0].half_width, 0.005);
+    }
+
+    #[test]
+    fn version_one_may_be_written_as_a_float() {
+        assert_eq!(
+            Scenario::from_json(r#"{"version": 1.0}"#).unwrap(),
+            Scenario::default()
+        );
+    }
+
+    #[test]
+    fn written_scenario_reads_back_identically() {
+        let mut s = Scenario::default();
+        s.actuators.push(Actuator {
+            start: 0.2,
+            drift: -0.3,
+            ..Actuator::default()
+        });
+        s.initial_condition = Some(InitialCondition::Samples(vec![0.0, 1.0, 0.0]));
+        assert_eq!(Scenario::from_json(&s.to_json()).unwrap(), s);
+    }
+
+    #[test]
+    fn every_field_error_names_the_field_and_range() {
+        let cases: &[(&str, &str)] = &[
+            (
+                "[]",
+                "scenario: got a list of 0 values; allowed: a JSON object",
+            ),
+            (
+                r#"{"modes": 0}"#,
+                "modes: got 0; allowed: a whole number in [1, 64]",
+            ),
+            (
+                r#"{"modes": 65}"#,
+                "modes: got 65; allowed: a whole number in [1, 64]",
+            ),
+            (
+                r#"{"modes": 2.5}"#,
+                "modes: got 2.5; allowed: a whole number in [1, 64]",
+            ),
+            (
+                r#"{"intervals": "ten"}"#,
+                "intervals: got the string \"ten\"",
+            ),
+            (
+                r#"{"intervals": 1001}"#,
+                "allowed: a whole number in [1, 1000]",
+            ),
+            (
+                r#"{"diffusivity": 0}"#,
+                "diffusivity: got 0; allowed: a number in (0, 1]",
+            ),
+            (r#"{"diffusivity": -1}"#, "diffusivity: got -1"),
+            (
+                r#"{"horizon": 1e300}"#,
+                "horizon: got 1e300; allowed: a number in (0, 100]",
+            ),
+            (
+                r#"{"state_weight": -1}"#,
+                "state_weight: got -1; allowed: a number in [0, 1e6]",
+            ),
+            (r#"{"terminal_weight": null}"#, "terminal_weight: got null"),
+            (
+                r#"{"ic_norm_squared": 0}"#,
+                "ic_norm_squared: got 0; allowed: a number in (0, 1e6]",
+            ),
+            (
+                r#"{"version": 2}"#,
+                "version: got 2 (this is format version 1",
+            ),
+            (
+                r#"{"version": 1.5}"#,
+                "version: got 1.5 (this is format version 1",
+            ),
+            (
+                r#"{"colour": 1}"#,
+                "colour: unknown field; allowed fields here: version, modes",
+            ),
+            (
+                r#"{"actuators": []}"#,
+                "actuators: got 0 actuators; allowed: a list of 1 to 8",
+            ),
+            (r#"{"actuators": {}}"#, "actuators: got an object"),
+            (
+                r#"{"actuators": [1]}"#,
+                "actuators[0]: got 1; allowed: an object",
+            ),
+            (
+                r#"{"actuators": [{}, {"half_width": 0}]}"#,
+                "actuators[1].half_width: got 0; allowed: a number in [0.0001, 0.5]",
+            ),
+            (
+                r#"{"actuators": [{"start": 3}]}"#,
+                "actuators[0].start: got 3; allowed: a number in [-1, 2]",
+            ),
+            (r#"{"actuators": [{"gain": 1e4}]}"#, "actuators[0].gain"),
+            (
+                r#"{"actuators": [{"control_weight": 0}]}"#,
+                "actuators[0].control_weight: got 0",
+            ),
+            (
+                r#"{"actuators": [{"drift": 60}]}"#,
+                "actuators[0].drift: got 60",
+            ),
+            (
+                r#"{"horizon": 10, "actuators": [{"drift": 6}]}"#,
+                "actuators[0].drift: |drift| × horizon = 60",
+            ),
+            (
+                r#"{"actuators": [{"steering": true}]}"#,
+                "actuators[0].steering: got true",
+            ),
+            (
+                r#"{"actuators": [{"guidance_weight": 0}]}"#,
+                "actuators[0].guidance_weight",
+            ),
+            (
+                r#"{"actuators": [{"position_weight": -1}]}"#,
+                "actuators[0].position_weight",
+            ),
+            (
+                r#"{"actuators": [{"terminal_position_weight": -1}]}"#,
+                "actuators[0].terminal_position_weight",
+            ),
+            (
+                r#"{"actuators": [{"target": 1.5}]}"#,
+                "actuators[0].target: got 1.5; allowed: a number in [0, 1]",
+            ),
+            (
+                r#"{"actuators": [{"speed": 1}]}"#,
+                "actuators[0].speed: unknown field",
+            ),
+            (
+                r#"{"initial_condition": {"coefficients": [1]}}"#,
+                "initial_condition.coefficients: got 1 values; allowed: a list of 14 to 14",
+            ),
+            (
+                r#"{"initial_condition": {"samples": [1]}}"#,
+                "initial_condition.samples: got 1 values",
+            ),
+            (
+                r#"{"initial_condition": {"samples": [1, "x"]}}"#,
+                "initial_condition.samples[1]: got the string",
+            ),
+            (
+                r#"{"initial_condition": {}}"#,
+                "initial_condition: got neither or both",
+            ),
+            (
+                r#"{"initial_condition": {"formula": "x"}}"#,
+                "initial_condition.formula: unknown field",
+            ),
+            (r#"{"initial_condition": 3}"#, "initial_condition: got 3"),
+            ("{", "scenario is not valid JSON"),
+        ];
+        for (text, want) in cases {
+            let got = err(text);
+            assert!(
+                got.contains(want),
+                "{text}: {got:?} does not contain {want:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn oversized_text_is_rejected_before_parsing() {
+        let text = format!("{{\"modes\": 14{}}}", " ".repeat(MAX_SCENARIO_BYTES));
+        assert!(err(&text).contains("bytes are accepted"));
+    }
+
+    #[test]
+    fn a_result_file_is_read_through_its_scenario_field() {
+        let text = r#"{"scenario": {"modes": 6}, "cost": {"total": 1}}"#;
+        assert_eq!(Scenario::from_json(text).unwrap().modes, 6);
+    }
+}
