@@ -1,8 +1,7 @@
-//! Argument parsing (clap), dispatch and the error convention.
+//! Argument parsing (clap) and the error convention; `main.rs` dispatches.
 
 use std::fmt;
 use std::path::PathBuf;
-use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 
@@ -61,12 +60,14 @@ pub type CliResult<T> = std::result::Result<T, CliError>;
 #[derive(Debug, Parser)]
 #[command(name = "diffusion-guidance", version, about, long_about = None)]
 pub struct Cli {
+    /// The subcommand.
     #[command(subcommand)]
-    command: Command,
+    pub command: Command,
 }
 
+/// The subcommands.
 #[derive(Debug, Subcommand)]
-enum Command {
+pub enum Command {
     /// Solve AP (unknown initial condition), or P1 with the scenario's initial condition.
     Solve(SolveArgs),
     /// The paper's experiment: AP, then P1 at AP's worst-case initial condition.
@@ -132,7 +133,7 @@ pub struct SimulateArgs {
     pub result: String,
     /// For a `compare` result: which solution to simulate.
     #[arg(long, value_enum, default_value = "ap")]
-    pub which: crate::simulate::Which,
+    pub which: Which,
     /// Number of x points of the field z(x, t).
     #[arg(long, default_value_t = 51, value_name = "POINTS")]
     pub grid: usize,
@@ -178,54 +179,11 @@ pub struct BenchArgs {
     pub out: Option<std::path::PathBuf>,
 }
 
-/// Parses the command line, runs it and turns the outcome into an exit status.
-pub fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
-        Ok(cli) => cli,
-        Err(e) => {
-            use clap::error::ErrorKind;
-            if matches!(
-                e.kind(),
-                ErrorKind::DisplayHelp
-                    | ErrorKind::DisplayVersion
-                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
-            ) {
-                // Help and version go to stdout with status 0 (or 2 for a bare invocation).
-                let _ = e.print();
-                return ExitCode::from(e.exit_code() as u8);
-            }
-            // One line: clap's first line, without its "error: " prefix.
-            let text = e.to_string();
-            let first = text.lines().next().unwrap_or("invalid arguments");
-            let first = first.strip_prefix("error: ").unwrap_or(first);
-            eprintln!("diffusion-guidance: {first} (see --help)");
-            return ExitCode::from(2);
-        }
-    };
-    let outcome = match cli.command {
-        Command::Solve(a) => crate::report::solve(&a),
-        Command::Compare(a) => crate::report::compare(&a),
-        Command::Sweep(a) => crate::sweep::run(&a),
-        Command::Simulate(a) => crate::simulate::run(&a),
-        Command::Figures(a) => crate::figures::run(&a),
-        Command::Bench(a) => crate::bench::run(&a),
-        Command::Schema => {
-            let schema = diffusion_guidance::schema::schema();
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&schema).expect("the schema serialises")
-            );
-            Ok(())
-        }
-    };
-    match outcome {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("diffusion-guidance: {e}");
-            ExitCode::from(match e {
-                CliError::Input(_) => 2,
-                CliError::Failed(_) => 1,
-            })
-        }
-    }
+/// Which solution of a `compare` result to simulate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Which {
+    /// AP's optimum.
+    Ap,
+    /// P1's optimum.
+    P1,
 }

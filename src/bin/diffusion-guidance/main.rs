@@ -29,8 +29,68 @@ mod svg;
 mod sweep;
 
 #[cfg(not(target_arch = "wasm32"))]
-fn main() -> std::process::ExitCode {
-    cli::main()
+use {
+    clap::Parser,
+    cli::{Cli, CliError, Command},
+    std::process::ExitCode,
+};
+
+#[cfg(not(target_arch = "wasm32"))]
+fn main() -> ExitCode {
+    run()
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+/// Parses the command line, runs it and turns the outcome into an exit status.
+fn run() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
+                // Help and version go to stdout with status 0 (or 2 for a bare invocation).
+                let _ = e.print();
+                return ExitCode::from(e.exit_code() as u8);
+            }
+            // One line: clap's first line, without its "error: " prefix.
+            let text = e.to_string();
+            let first = text.lines().next().unwrap_or("invalid arguments");
+            let first = first.strip_prefix("error: ").unwrap_or(first);
+            eprintln!("diffusion-guidance: {first} (see --help)");
+            return ExitCode::from(2);
+        }
+    };
+    let outcome = match cli.command {
+        Command::Solve(a) => crate::report::solve(&a),
+        Command::Compare(a) => crate::report::compare(&a),
+        Command::Sweep(a) => crate::sweep::run(&a),
+        Command::Simulate(a) => crate::simulate::run(&a),
+        Command::Figures(a) => crate::figures::run(&a),
+        Command::Bench(a) => crate::bench::run(&a),
+        Command::Schema => {
+            let schema = diffusion_guidance::schema::schema();
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&schema).expect("the schema serialises")
+            );
+            Ok(())
+        }
+    };
+    match outcome {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("diffusion-guidance: {e}");
+            ExitCode::from(match e {
+                CliError::Input(_) => 2,
+                CliError::Failed(_) => 1,
+            })
+        }
+    }
 }
 
 #[cfg(target_arch = "wasm32")]

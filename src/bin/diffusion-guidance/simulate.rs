@@ -10,18 +10,9 @@ use diffusion_guidance::simulate::{self as closed_loop, Simulation, MAX_GRID_POI
 use diffusion_guidance::Scenario;
 use serde_json::{json, Value};
 
-use crate::cli::{CliError, CliResult, SimulateArgs};
+use crate::cli::{CliError, CliResult, SimulateArgs, Which};
 use crate::input::{self, Input};
 use crate::report::scenario_value;
-
-/// Which solution of a `compare` result to simulate.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Which {
-    /// AP's optimum.
-    Ap,
-    /// P1's optimum.
-    P1,
-}
 
 /// What a result file holds for a simulation.
 pub struct Loaded {
