@@ -23,6 +23,7 @@ pub mod optimize;
 pub mod packed;
 pub mod paper_method;
 pub mod parse;
+pub mod result;
 pub mod riccati;
 pub mod scenario;
 pub mod schema;

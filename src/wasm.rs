@@ -208,6 +208,28 @@ impl Solver {
     }
 }
 
+/// The result file of a multistart (`{best, minima, runs}`, as `result()` or
+/// `mergeResults` give it) for a scenario (JSON text), as `diffusion-guidance solve --out`
+/// writes it ([`crate::result::result_json`]), with `extra` fields (an object, or
+/// `undefined`) added at top level.
+#[wasm_bindgen(js_name = resultJson)]
+pub fn result_json(
+    scenario: &str,
+    result: JsValue,
+    seconds: f64,
+    extra: JsValue,
+) -> Result<String, JsError> {
+    let s = crate::validate(scenario).map_err(js)?;
+    let ms: Multistart =
+        serde_wasm_bindgen::from_value(result).map_err(|e| JsError::new(&e.to_string()))?;
+    let extra: Option<serde_json::Value> = if extra.is_undefined() || extra.is_null() {
+        None
+    } else {
+        Some(serde_wasm_bindgen::from_value(extra).map_err(|e| JsError::new(&e.to_string()))?)
+    };
+    Ok(crate::result::result_json(&s, &ms, seconds, extra))
+}
+
 /// Merges the results of the workers that shared one multistart (worker w of W ran starts
 /// w, w + W, …; [`optimize::merge_shares`]): `{best, minima, runs, part, gap_small}`, `part`
 /// being the index of the worker whose result holds the best, `gap_small` whether the best's

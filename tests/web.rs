@@ -97,3 +97,26 @@ fn placement_stepped_in_the_browser_beats_every_point_of_a_grid() {
     let again = parking.cost(&positions).unwrap().total;
     assert!((again - total).abs() <= 1e-12 * total, "{again} vs {total}");
 }
+
+/// The page's result file is the CLI's: the multistart crosses to JS (`Solver::result`) and
+/// back (`resultJson`), and the text equals the library's `result_json` of the same solve, to
+/// the byte (so no digit is lost on the way and the page has no serialiser of its own).
+#[wasm_bindgen_test]
+fn the_page_writes_the_cli_result_file_to_the_byte() {
+    use diffusion_guidance::optimize::{self, Options};
+    use diffusion_guidance::wasm::{result_json, Solver};
+    use diffusion_guidance::{Criterion, Scenario};
+    let json = r#"{"intervals": 10, "modes": 6}"#;
+    let mut solver = Solver::new(json, false, true, None, None, None).unwrap();
+    let through_js = result_json(
+        json,
+        solver.solve().unwrap(),
+        2.5,
+        wasm_bindgen::JsValue::UNDEFINED,
+    )
+    .unwrap();
+    let s = Scenario::from_json(json).unwrap();
+    let ms = optimize::solve(&s, Criterion::WorstCase, &[], Options::default()).unwrap();
+    let direct = diffusion_guidance::result::result_json(&s, &ms, 2.5, None);
+    assert_eq!(through_js, direct);
+}

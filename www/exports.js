@@ -2,6 +2,7 @@
 // JSON in the shape of the CLI's `solve --out` (so `diffusion-guidance simulate` and `solve`
 // read it back), and importing such a file, or a plain scenario, by a file picker or a drop.
 
+import { resultJson } from './pkg/diffusion_guidance.js'; // initialised by pool.js before any result exists
 import { sig } from './format.js';
 import { oversize, sizeMessage } from './scenario.js';
 
@@ -58,31 +59,15 @@ function closedLoopCsv(sim) {
 }
 
 /**
- * The shown result as the CLI's `solve --out` writes it (report.rs `result_value`): the best
- * solution's fields, `scenario` (complete), `minima` (briefly), `runs` and `seconds`; then
- * `explorer`, which the CLI ignores: the page's version and how it solved.
+ * The shown result as the CLI's `solve --out` writes it, by the same library function
+ * (`resultJson`, src/result.rs): the best solution's fields, `scenario` (complete), `minima`
+ * (briefly), `runs` and `seconds`; then `explorer`, which the CLI ignores: the page's version
+ * and how it solved.
  */
-function resultValue(r, version) {
-  // As report.rs `reaching`: the starts that ended at this minimum's cost.
-  const reaching = (cost) => r.runs.filter((run) => Math.abs(run.cost - cost) <= 1e-6 * (1 + Math.abs(cost))).map((run) => run.start);
-  return {
-    ...r.best,
-    scenario: r.scenario,
-    minima: r.minima.map((m) => ({
-      start: m.start,
-      cost: m.cost.total,
-      lambda_max: m.lambda_max,
-      eigen_gap: m.eigen_gap,
-      iterations: m.iterations,
-      termination: m.termination,
-      final_position: m.trajectory.at(-1) ?? [],
-      starts_with_equal_cost: reaching(m.cost.total),
-    })),
-    runs: r.runs,
-    seconds: r.seconds,
+const resultText = (r, version) =>
+  resultJson(JSON.stringify(r.scenario), { best: r.best, minima: r.minima, runs: r.runs }, r.seconds, {
     explorer: { version, workers: r.workers, warm_start: r.warm },
-  };
-}
+  });
 
 // ---------------------------------------------------------------- files in
 
@@ -189,7 +174,7 @@ export function setupExports(app) {
   jsonButton.addEventListener('click', () => {
     const r = app.model.result;
     if (!r) return;
-    const text = `${JSON.stringify(resultValue(r, app.pool.version), null, 2)}\n`;
+    const text = resultText(r, app.pool.version);
     download(new Blob([text], { type: 'application/json' }), 'diffusion-guidance-result.json');
   });
 

@@ -81,13 +81,13 @@ test('known versus unknown: P1 at the worst case gives the native compare\'s and
     assert.ok(Math.abs((await value(page, 'known-gap')) - (vAp - vP1) / vAp) <= 1e-12, 'the relative gap');
     assert.equal(await page.locator('#known-parts tbody tr').count(), 2);
 
-    // The CLI's compare solves AP itself, and may land in the mirror image of the page's AP
-    // minimum (their costs differ by ~1e-10); with an eigen-gap of 3e-3 λmax the worst-case z₀
-    // then moves by ~1e-6, and V(P1) with it.
+    // The CLI's compare solves AP itself, and may rank another of AP's near-tied minima first
+    // (their costs differ by ~1e-10); with an eigen-gap of 3e-3 λmax the worst-case z₀ then
+    // moves by ~1e-5, and V(P1) with it (5e-5, as tests/numerics.rs explains).
     const cli = await compare;
     const relCompare = Math.abs(vP1 - cli.v_p1) / cli.v_p1;
     t.diagnostic(`page V(AP) ${vAp}, V(P1) ${vP1}; CLI compare V(AP) ${cli.v_ap}, V(P1) ${cli.v_p1}: ${relCompare.toExponential(2)} relative`);
-    assert.ok(relCompare <= 1e-5, `V(P1) ${vP1} vs the CLI's compare ${cli.v_p1}`);
+    assert.ok(relCompare <= 5e-5, `V(P1) ${vP1} vs the CLI's compare ${cli.v_p1}`);
 
     // From the page's own worst-case z₀ (copied into the editor, which solves P1 for it), the
     // native P1 multistart gives the panel's V(P1) to solver precision.

@@ -3,7 +3,8 @@
 use std::fmt::Write as _;
 use std::time::Instant;
 
-use diffusion_guidance::optimize::{self, Multistart, Options, Solution};
+use diffusion_guidance::optimize::{self, Multistart, Options};
+use diffusion_guidance::result::result_value;
 use diffusion_guidance::Scenario;
 use serde_json::{json, Value};
 
@@ -13,54 +14,6 @@ use crate::input;
 /// The scenario as a JSON object, every field written out.
 pub fn scenario_value(s: &Scenario) -> Value {
     serde_json::from_str(&s.to_json()).expect("a scenario serialises to a JSON object")
-}
-
-/// One solution as JSON (its `worst_case_profile` is on 101 equally spaced x in [0, 1]).
-pub fn solution_value(sol: &Solution) -> Value {
-    serde_json::to_value(sol).expect("a solution serialises")
-}
-
-/// The distinct minima, briefly (the best first), and how many starts reached each.
-fn minima_value(ms: &Multistart) -> Value {
-    Value::Array(
-        ms.minima
-            .iter()
-            .map(|m| {
-                let last = m.trajectory.last().cloned().unwrap_or_default();
-                json!({
-                    "start": m.start,
-                    "cost": m.cost,
-                    "lambda_max": m.lambda_max,
-                    "eigen_gap": m.eigen_gap,
-                    "iterations": m.iterations,
-                    "termination": m.termination,
-                    "final_position": last,
-                    "starts_with_equal_cost": reaching(ms, m),
-                })
-            })
-            .collect(),
-    )
-}
-
-/// Starts whose final cost equals this minimum's (to 10⁻⁶ relative), by label (mirror-image
-/// minima have equal costs, so both list the starts of either).
-fn reaching(ms: &Multistart, m: &Solution) -> Vec<String> {
-    ms.runs
-        .iter()
-        .filter(|r| (r.cost - m.cost.total).abs() <= 1e-6 * (1.0 + m.cost.total.abs()))
-        .map(|r| r.start.clone())
-        .collect()
-}
-
-/// A multistart as a result object: the best solution's fields at top level, then the
-/// minima and the per-start runs.
-pub fn result_value(s: &Scenario, ms: &Multistart, seconds: f64) -> Value {
-    let mut v = solution_value(&ms.best);
-    v["scenario"] = scenario_value(s);
-    v["minima"] = minima_value(ms);
-    v["runs"] = serde_json::to_value(&ms.runs).expect("runs serialise");
-    v["seconds"] = json!(seconds);
-    v
 }
 
 /// A short description of the scenario.
@@ -173,9 +126,8 @@ pub fn solve(a: &SolveArgs) -> CliResult<()> {
     text += &summary(&format!("problem {problem}"), &ms, Some(seconds));
     let to_stdout = a.out.as_deref().is_some_and(|p| p.as_os_str() == "-");
     if let Some(out) = &a.out {
-        let json = serde_json::to_string_pretty(&result_value(&s, &ms, seconds))
-            .expect("a result serialises");
-        input::write_output(out, &(json + "\n"))?;
+        let json = diffusion_guidance::result::result_json(&s, &ms, seconds, None);
+        input::write_output(out, &json)?;
         if !to_stdout {
             text += &format!("  wrote       {}\n", out.display());
         }
@@ -217,8 +169,8 @@ pub fn compare(a: &CompareArgs) -> CliResult<()> {
         p1_scenario.initial_condition = Some(diffusion_guidance::InitialCondition::Coefficients(
             ap.best.worst_case_ic.clone(),
         ));
-        let mut apv = result_value(&s, &ap, f64::NAN);
-        let mut p1v = result_value(&p1_scenario, &p1, f64::NAN);
+        let mut apv = result_value(&s, &ap, f64::NAN, None);
+        let mut p1v = result_value(&p1_scenario, &p1, f64::NAN, None);
         for v in [&mut apv, &mut p1v] {
             if let Some(o) = v.as_object_mut() {
                 o.remove("seconds");
