@@ -91,6 +91,27 @@ pub struct ErrorReport {
 }
 
 impl Error {
+    /// The same error with `prefix` before its field path (a scenario read from inside a
+    /// file: `scenario.` + `modes`).
+    pub fn under(self, prefix: &str) -> Error {
+        match self {
+            Error::InvalidField {
+                field,
+                problem,
+                allowed,
+            } => Error::InvalidField {
+                field: format!("{prefix}{field}"),
+                problem,
+                allowed,
+            },
+            Error::UnknownField { field, allowed } => Error::UnknownField {
+                field: format!("{prefix}{field}"),
+                allowed,
+            },
+            other => other,
+        }
+    }
+
     /// The error's parts (see [`ErrorReport`]).
     pub fn report(&self) -> ErrorReport {
         let (path, got, allowed) = match self {

@@ -35,21 +35,19 @@ pub mod wasm;
 
 pub use error::{Error, Result};
 
-/// Parses and validates scenario text for solving: the format ([`Scenario::from_json`]) and
-/// the bound on the Riccati sweep's size ([`riccati::check_size`]). Every front end reads
-/// scenarios through this (or [`validate_value`]), so a scenario it accepts is never refused
-/// later for its size.
+/// Parses and validates scenario text for solving: a scenario or a result file
+/// ([`result::read_input`]) and the bound on the Riccati sweep's size
+/// ([`riccati::check_size`]). Every front end reads scenarios through this (or
+/// [`validate_value`]), so a scenario it accepts is never refused later for its size.
 pub fn validate(text: &str) -> Result<Scenario> {
-    let s = Scenario::from_json(text)?;
-    riccati::check_size(&s)?;
-    Ok(s)
+    validate_value(&parse::json_value(text)?)
 }
 
 /// [`validate`] for a parsed JSON value.
 pub fn validate_value(value: &serde_json::Value) -> Result<Scenario> {
-    let s = Scenario::from_value(value)?;
-    riccati::check_size(&s)?;
-    Ok(s)
+    let input = result::read_input(value)?;
+    riccati::check_size(&input.scenario).map_err(|e| e.under(input.path))?;
+    Ok(input.scenario)
 }
 
 // The unit tests run natively and, compiled for wasm32, in headless Chromium

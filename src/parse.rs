@@ -113,24 +113,28 @@ fn parse_actuator(v: &Value, i: usize) -> Result<Actuator> {
     Ok(a)
 }
 
+/// Reads JSON text of at most [`MAX_SCENARIO_BYTES`] bytes (the size is checked first).
+pub fn json_value(text: &str) -> Result<Value> {
+    if text.len() > MAX_SCENARIO_BYTES {
+        return Err(Error::Json {
+            message: format!(
+                "the text is {} bytes; at most {MAX_SCENARIO_BYTES} bytes are accepted",
+                text.len()
+            ),
+        });
+    }
+    serde_json::from_str(text).map_err(|e| Error::Json {
+        message: e.to_string(),
+    })
+}
+
 impl Scenario {
     /// Parses and validates a scenario from JSON text.
     ///
-    /// A JSON object with a `scenario` field (a result file written by the CLI) is read
-    /// through that field, so a result is also a valid scenario input.
+    /// A scenario only; a result file (whose `scenario` field holds one) is read by
+    /// [`crate::result::read_input`], which [`crate::validate`] uses.
     pub fn from_json(text: &str) -> Result<Scenario> {
-        if text.len() > MAX_SCENARIO_BYTES {
-            return Err(Error::Json {
-                message: format!(
-                    "the text is {} bytes; at most {MAX_SCENARIO_BYTES} bytes are accepted",
-                    text.len()
-                ),
-            });
-        }
-        let value: Value = serde_json::from_str(text).map_err(|e| Error::Json {
-            message: e.to_string(),
-        })?;
-        Scenario::from_value(&value)
+        Scenario::from_value(&json_value(text)?)
     }
 
     /// Validates a scenario given as a JSON value (see [`Scenario::from_json`]).
@@ -138,9 +142,6 @@ impl Scenario {
         let obj = value
             .as_object()
             .ok_or_else(|| Error::invalid("scenario", describe_value(value), "a JSON object"))?;
-        if let (Some(inner), Some(_)) = (obj.get("scenario"), obj.get("cost")) {
-            return Scenario::from_value(inner);
-        }
         check_keys(obj, &top_keys(), "")?;
         let version = match obj.get("version") {
             None => FORMAT_VERSION,
@@ -411,11 +412,5 @@ mod tests {
     fn oversized_text_is_rejected_before_parsing() {
         let text = format!("{{\"modes\": 14{}}}", " ".repeat(MAX_SCENARIO_BYTES));
         assert!(err(&text).contains("bytes are accepted"));
-    }
-
-    #[test]
-    fn a_result_file_is_read_through_its_scenario_field() {
-        let text = r#"{"scenario": {"modes": 6}, "cost": {"total": 1}}"#;
-        assert_eq!(Scenario::from_json(text).unwrap().modes, 6);
     }
 }

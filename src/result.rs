@@ -2,12 +2,86 @@
 //! one function, so the two are the same bytes for the same result. The best solution's
 //! fields at top level, then `scenario` (complete), `minima` (briefly), `runs` and `seconds`,
 //! and whatever the writer adds about itself (the page: `explorer`). A result file is also a
-//! scenario input ([`crate::Scenario::from_json`] reads it through its `scenario` field).
+//! scenario input: [`read_input`] is the one rule, for the CLI, the page's import and
+//! [`crate::validate`].
 
+use serde::Serialize;
 use serde_json::{json, Value};
 
-use crate::optimize::{Multistart, Solution};
+use crate::error::{Error, Result};
+use crate::optimize::{Multistart, Problem, Solution};
 use crate::scenario::Scenario;
+
+/// What an input file holds: its scenario, and when it is a result, the problem and cost.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Input {
+    /// The scenario (complete).
+    pub scenario: Scenario,
+    /// The result's problem, when the input is a result.
+    pub problem: Option<Problem>,
+    /// The result's total cost, when it has one.
+    pub cost: Option<f64>,
+    /// The field path of the scenario in the file (`""`, `"scenario."` or `"ap.scenario."`).
+    pub path: &'static str,
+    /// What it is, in words: "a scenario", "an AP result", "a P1 result" or "the AP half of
+    /// a compare result".
+    pub what: &'static str,
+}
+
+/// Reads a scenario input: a scenario; a result (`solve`'s, `simulate`'s or the page's: an
+/// object with a `scenario` field), whose `problem` (AP when absent) and `cost.total` are
+/// kept; or a `compare` result `{ap, p1, …}`, of which the AP half is taken. Errors name the
+/// field by its path in the file (`scenario.modes`, `ap.scenario.modes`); a P1 result must
+/// carry its initial condition.
+pub fn read_input(value: &Value) -> Result<Input> {
+    let (result, at, compare) = match (value.get("ap"), value.get("p1")) {
+        (Some(ap), Some(p1)) if ap.is_object() && p1.is_object() => (ap, "ap.", true),
+        _ => (value, "", false),
+    };
+    let Some(inner) = result.get("scenario").filter(|_| result.is_object()) else {
+        return Ok(Input {
+            scenario: Scenario::from_value(value)?,
+            problem: None,
+            cost: None,
+            path: "",
+            what: "a scenario",
+        });
+    };
+    let path = if compare { "ap.scenario." } else { "scenario." };
+    let scenario = Scenario::from_value(inner).map_err(|e| e.under(path))?;
+    let problem = match result.get("problem") {
+        None => Problem::AP,
+        Some(p) if p == "AP" => Problem::AP,
+        Some(p) if p == "P1" => Problem::P1,
+        Some(_) => {
+            return Err(Error::invalid(
+                format!("{at}problem"),
+                "is neither",
+                "\"AP\" or \"P1\"",
+            ))
+        }
+    };
+    if problem == Problem::P1 {
+        crate::optimize::criterion_for(&scenario, true).map_err(|e| e.under(path))?;
+    }
+    let cost = result
+        .get("cost")
+        .and_then(|c| c.get("total"))
+        .and_then(Value::as_f64)
+        .filter(|c| c.is_finite());
+    let what = match (compare, problem) {
+        (true, _) => "the AP half of a compare result",
+        (false, Problem::AP) => "an AP result",
+        (false, Problem::P1) => "a P1 result",
+    };
+    Ok(Input {
+        scenario,
+        problem: Some(problem),
+        cost,
+        path,
+        what,
+    })
+}
 
 /// Starts whose final cost equals this minimum's (to 10⁻⁶ relative), by label (mirror-image
 /// minima have equal costs, so both list the starts of either).
@@ -79,7 +153,21 @@ mod tests {
         )
         .unwrap();
         let text = result_json(&s, &ms, 1.5, Some(json!({"explorer": {"workers": 2}})));
-        assert_eq!(Scenario::from_json(&text).unwrap(), s);
+        let input = read_input(&serde_json::from_str(&text).unwrap()).unwrap();
+        assert_eq!(
+            (
+                input.scenario.clone(),
+                input.problem,
+                input.cost,
+                input.what
+            ),
+            (
+                s.clone(),
+                Some(Problem::AP),
+                Some(ms.best.cost.total),
+                "an AP result"
+            )
+        );
         let v: Value = serde_json::from_str(&text).unwrap();
         assert_eq!(v["cost"]["total"], json!(ms.best.cost.total));
         assert_eq!(v["explorer"]["workers"], 2);
@@ -94,5 +182,35 @@ mod tests {
             "every start reached a listed minimum"
         );
         assert!(text.ends_with("}\n"));
+    }
+
+    #[test]
+    fn inputs_are_read_by_one_rule_and_errors_name_the_path_in_the_file() {
+        let read = |t: &str| read_input(&serde_json::from_str(t).unwrap());
+        assert_eq!(read(r#"{"modes": 6}"#).unwrap().what, "a scenario");
+        let compare =
+            read(r#"{"ap": {"scenario": {"modes": 5}, "cost": {"total": 2}}, "p1": {}}"#).unwrap();
+        assert_eq!(
+            (compare.scenario.modes, compare.cost, compare.path),
+            (5, Some(2.0), "ap.scenario.")
+        );
+        for (text, want) in [
+            (r#"{"scenario": {"modes": 0}}"#, "scenario.modes: got 0"),
+            (
+                r#"{"ap": {"scenario": {"modes": 99}}, "p1": {}}"#,
+                "ap.scenario.modes: got 99",
+            ),
+            (
+                r#"{"scenario": {}, "problem": "P2"}"#,
+                "problem: is neither; allowed: \"AP\" or \"P1\"",
+            ),
+            (
+                r#"{"scenario": {}, "problem": "P1"}"#,
+                "scenario.initial_condition: is missing",
+            ),
+        ] {
+            let e = read(text).unwrap_err().to_string();
+            assert!(e.starts_with(want), "{text}: {e}");
+        }
     }
 }

@@ -45,6 +45,29 @@ pub fn validate_scenario(json: &str, known_ic: bool) -> Result<JsValue, JsError>
     to_js(&checked)
 }
 
+#[derive(Serialize)]
+#[serde(rename_all = "snake_case")]
+enum Read {
+    Input(crate::result::Input),
+    Error(crate::error::ErrorReport),
+}
+
+/// Reads a file the page imports by the library's one rule ([`crate::result::read_input`]):
+/// `{"input": {scenario, problem, cost, path, what}}` (the scenario complete; `problem` and
+/// `cost` null for a bare scenario), or `{"error": {path, got, allowed, message}}` with the
+/// field's path in the file. Never throws for a bad file.
+#[wasm_bindgen(js_name = readInput)]
+pub fn read_input(text: &str) -> Result<JsValue, JsError> {
+    let read = crate::parse::json_value(text)
+        .and_then(|v| crate::result::read_input(&v))
+        .and_then(|i| {
+            crate::riccati::check_size(&i.scenario).map_err(|e| e.under(i.path))?;
+            Ok(i)
+        })
+        .map_or_else(|e| Read::Error(e.report()), Read::Input);
+    to_js(&read)
+}
+
 /// The scenario format: every numeric field's key, symbol, meaning, unit, default and allowed
 /// range, the ways of giving z₀, the size limits and the sweep's grid
 /// ([`crate::schema::schema`]).

@@ -64,36 +64,12 @@ fn io_reason(e: &std::io::Error) -> String {
 }
 
 impl Input {
-    /// The scenario in this input: the object itself, or its `scenario` field when it has
-    /// one (a result written by `solve`, `compare` or `simulate`).
+    /// The scenario in this input: the object itself, or the scenario of a result (written
+    /// by `solve`, `compare`, `simulate` or the page), by the library's one rule
+    /// ([`diffusion_guidance::result::read_input`]).
     pub fn scenario(&self) -> CliResult<Scenario> {
-        match self.value.get("scenario") {
-            Some(inner) => diffusion_guidance::validate_value(inner)
-                .map_err(|e| CliError::library(&self.name, prefix_field(e, "scenario."))),
-            None => diffusion_guidance::validate_value(&self.value)
-                .map_err(|e| CliError::library(&self.name, e)),
-        }
-    }
-}
-
-/// Puts `prefix` before the field path of a field error.
-fn prefix_field(e: diffusion_guidance::Error, prefix: &str) -> diffusion_guidance::Error {
-    use diffusion_guidance::Error as E;
-    match e {
-        E::InvalidField {
-            field,
-            problem,
-            allowed,
-        } => E::InvalidField {
-            field: format!("{prefix}{field}"),
-            problem,
-            allowed,
-        },
-        E::UnknownField { field, allowed } => E::UnknownField {
-            field: format!("{prefix}{field}"),
-            allowed,
-        },
-        other => other,
+        diffusion_guidance::validate_value(&self.value)
+            .map_err(|e| CliError::library(&self.name, e))
     }
 }
 
