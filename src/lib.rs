@@ -12,6 +12,7 @@
 //! gradients), [`optimize`] (L-BFGS runs and the multistart), [`stationary`] (parked
 //! actuators), [`simulate`] (the closed loop), [`wasm`] (the browser binding).
 
+pub mod accuracy;
 pub mod adjoint;
 pub mod error;
 pub mod field;

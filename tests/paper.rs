@@ -188,6 +188,7 @@ fn cost_converges_in_time_step_and_modes() {
     }
     println!("mode study (guidance fixed, each N re-solved from the N = 14 optimum):");
     let mut costs = Vec::new();
+    let mut fixed_costs = Vec::new();
     for modes in [14, 20, 28] {
         let sn = Scenario { modes, ..s.clone() };
         let sol = solve_from(&sn, Criterion::WorstCase, &p, Options::default()).unwrap();
@@ -198,9 +199,33 @@ fn cost_converges_in_time_step_and_modes() {
             sol.cost.total
         );
         costs.push(sol.cost.total);
+        fixed_costs.push(fixed);
     }
     let d1 = (costs[1] - costs[0]).abs();
     let d2 = (costs[2] - costs[1]).abs();
     println!("  differences 14→20 {d1:.3e}, 20→28 {d2:.3e}");
     assert!(d2 < d1, "mode refinement should converge: {costs:?}");
+
+    // The error bars every result carries (src/accuracy.rs) are this study's refinements:
+    // the time error 16/15 of the change at twice the steps, the mode error the change at
+    // 2N = 28 modes of the N = 14 guidance, within 10 % of the re-optimised change.
+    let e = diffusion_guidance::accuracy::error_estimate(&s, &Criterion::WorstCase, &p).unwrap();
+    let mut o =
+        Objective::with_steps_per_interval(&s, Criterion::WorstCase, 2 * default_sub).unwrap();
+    let halved = (o.evaluate(&p).unwrap().total - e.cost).abs();
+    println!(
+        "error estimate: cost {:.10}, time ±{:.2e}, modes ±{:.2e} (N → {})",
+        e.cost,
+        e.time,
+        e.modes.unwrap(),
+        e.refined_modes
+    );
+    assert!((e.time - halved * 16.0 / 15.0).abs() <= 1e-12 * e.cost);
+    assert!((e.modes.unwrap() - (fixed_costs[2] - fixed_costs[0]).abs()).abs() <= 1e-12 * e.cost);
+    let reoptimised = (costs[2] - costs[0]).abs();
+    assert!(
+        (e.modes.unwrap() / reoptimised - 1.0).abs() < 0.1,
+        "mode error {:e} vs re-optimised change {reoptimised:e}",
+        e.modes.unwrap()
+    );
 }

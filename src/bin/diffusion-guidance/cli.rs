@@ -92,10 +92,25 @@ pub struct SolveArgs {
     /// Solve P1 with the scenario's `initial_condition` instead of AP.
     #[arg(long)]
     pub known_ic: bool,
+    /// Double the modes N (up to 64) and solve again until the mode error of the cost is at
+    /// most --mode-tolerance relative.
+    #[arg(long)]
+    pub converged: bool,
+    /// The relative mode error --converged asks for.
+    #[arg(long, value_name = "REL", default_value_t = diffusion_guidance::accuracy::MODE_TOLERANCE, value_parser = positive)]
+    pub mode_tolerance: f64,
     /// Write the result as JSON to this file (`-`: standard output, the summary then goes to
     /// standard error).
     #[arg(long, value_name = "RESULT.json")]
     pub out: Option<PathBuf>,
+}
+
+/// A positive finite number.
+fn positive(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
+        _ => Err(format!("got {text:?}; allowed: a positive number")),
+    }
 }
 
 #[derive(Debug, Args)]

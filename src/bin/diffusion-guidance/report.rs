@@ -3,6 +3,7 @@
 use std::fmt::Write as _;
 use std::time::Instant;
 
+use diffusion_guidance::accuracy::{self, ErrorEstimate};
 use diffusion_guidance::optimize::{self, Multistart, Options};
 use diffusion_guidance::result::result_value;
 use diffusion_guidance::Scenario;
@@ -105,6 +106,30 @@ pub fn summary(title: &str, ms: &Multistart, seconds: Option<f64>) -> String {
     t
 }
 
+/// The summary's line on the cost's discretisation errors (and, with `--converged`, the mode
+/// counts solved).
+fn accuracy_line(e: &ErrorEstimate, tried: &[usize]) -> String {
+    let rel = |x: f64| x / e.cost.abs();
+    let modes = match e.modes {
+        Some(m) => format!(
+            "modes ±{m:.1e} ({:.1e} relative, N → {})",
+            rel(m),
+            e.refined_modes
+        ),
+        None => format!("modes not estimated (N = {} is the most)", e.refined_modes),
+    };
+    let mut t = format!(
+        "  accuracy    {modes}, time ±{:.1e} ({:.1e} relative)\n",
+        e.time,
+        rel(e.time)
+    );
+    if tried.len() > 1 {
+        let list: Vec<String> = tried.iter().map(|n| n.to_string()).collect();
+        let _ = writeln!(t, "  converged   modes {}", list.join(" → "));
+    }
+    t
+}
+
 /// `solve`.
 pub fn solve(a: &SolveArgs) -> CliResult<()> {
     let (name, s) = input::scenario(a.scenario.as_deref())?;
@@ -119,14 +144,25 @@ pub fn solve(a: &SolveArgs) -> CliResult<()> {
         "AP (unknown initial condition, worst case)"
     };
     let t0 = Instant::now();
-    let ms = optimize::solve(&s, criterion, &[], Options::default())
-        .map_err(|e| CliError::library(&name, e))?;
+    let lib = |e| CliError::library(&name, e);
+    let (s, ms, estimate, tried) = if a.converged {
+        let c = accuracy::solve_converged(&s, a.known_ic, a.mode_tolerance, Options::default())
+            .map_err(lib)?;
+        (c.scenario, c.result, c.estimate, c.modes_tried)
+    } else {
+        let ms = optimize::solve(&s, criterion.clone(), &[], Options::default()).map_err(lib)?;
+        let e = accuracy::error_estimate(&s, &criterion, &ms.best.flat_guidance()).map_err(lib)?;
+        let modes = s.modes;
+        (s, ms, e, vec![modes])
+    };
     let seconds = t0.elapsed().as_secs_f64();
     let mut text = format!("{}\n", describe_scenario(&name, &s));
     text += &summary(&format!("problem {problem}"), &ms, Some(seconds));
+    text += &accuracy_line(&estimate, &tried);
     let to_stdout = a.out.as_deref().is_some_and(|p| p.as_os_str() == "-");
     if let Some(out) = &a.out {
-        let json = diffusion_guidance::result::result_json(&s, &ms, seconds, None);
+        let extra = json!({ "error_estimate": estimate });
+        let json = diffusion_guidance::result::result_json(&s, &ms, seconds, Some(extra));
         input::write_output(out, &json)?;
         if !to_stdout {
             text += &format!("  wrote       {}\n", out.display());
