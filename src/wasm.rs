@@ -100,6 +100,8 @@ struct Chained {
     #[serde(rename = "givenProfile")]
     given_profile: Option<Vec<f64>>,
     parked: crate::stationary::Parked,
+    /// The best cost's discretisation errors ([`crate::accuracy::error_estimate`]).
+    estimate: crate::accuracy::ErrorEstimate,
 }
 
 impl Solver {
@@ -152,6 +154,7 @@ impl Solver {
                 .initial_coefficients()
                 .map(|c| crate::galerkin::field(&c, &xs)),
             parked: crate::stationary::parked_at_start(s, self.criterion.clone())?,
+            estimate: crate::accuracy::error_estimate(s, &self.criterion, &best.flat_guidance())?,
         })
     }
 }
@@ -212,8 +215,9 @@ impl Solver {
     }
 
     /// The closed loop of the result's best guidance, from the scenario's z0 for P1 and from
-    /// the worst case for AP, the two z0 profiles on `profile_points` x, and the parked cost:
-    /// `{simulation, worstProfile, givenProfile, parked}`.
+    /// the worst case for AP, the two z0 profiles on `profile_points` x, the parked cost and
+    /// the best cost's error bars: `{simulation, worstProfile, givenProfile, parked,
+    /// estimate: {cost, time, modes, refined_modes}}`.
     #[wasm_bindgen(js_name = closedLoop)]
     pub fn closed_loop(
         &self,
