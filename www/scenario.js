@@ -275,19 +275,23 @@ export async function encodeLink(diff, knownIc) {
   return parts.join('&');
 }
 
+/** A hash from `encodeLink` with flags added (`embed`, `present`, `lesson=3`). */
+export const withFlags = (hash, flags) => [hash, ...flags].filter(Boolean).join('&');
 /** The embed view's hash for a hash from `encodeLink`. */
-export const withEmbed = (hash) => (hash ? `${hash}&embed` : 'embed');
+export const withEmbed = (hash) => withFlags(hash, ['embed']);
 
 // The parts of a hash: the scenario parts (z= or j=), the flags, and the names of the parts
 // this page does not know (decoded for display where they are percent-encoded).
 function parseHash(raw) {
-  const out = { payloads: [], knownIc: false, embed: false, unknown: [] };
+  const out = { payloads: [], knownIc: false, embed: false, present: false, lesson: null, unknown: [] };
   for (const part of raw.split('&')) {
     const eq = part.indexOf('=');
     const name = eq < 0 ? part : part.slice(0, eq);
     if (name === 'z' || name === 'j') out.payloads.push({ name, data: eq < 0 ? '' : part.slice(eq + 1) });
     else if (part === 'p1') out.knownIc = true;
     else if (part === 'embed') out.embed = true;
+    else if (part === 'present') out.present = true;
+    else if (/^lesson=[1-9]\d{0,2}$/.test(part)) out.lesson = Number(part.slice(7));
     else if (part !== '') out.unknown.push(readable(part));
   }
   return out;
@@ -308,6 +312,8 @@ function readable(part) {
  * needs no schema, so the page can hide the editor before the solver is ready.
  */
 export const hasEmbedFlag = (hash) => hash.replace(/^#/, '').split('&').includes('embed');
+/** Whether a hash asks for the projector mode (as hasEmbedFlag). */
+export const hasPresentFlag = (hash) => hash.replace(/^#/, '').split('&').includes('present');
 
 // A link made by a newer release would be read with this release's meaning of its fields, so
 // it is refused by its version before any field is read. A text that is not JSON is left to
@@ -332,9 +338,10 @@ function checkVersion(text) {
 }
 
 /**
- * What a URL hash holds: `{text, knownIc, embed, unknown}`, `text` the scenario JSON (null
- * when the hash has no scenario part; '{}' for P1 on the defaults), `unknown` the names of the
- * parts the page ignores; null for an empty hash. Throws a LinkError, before any decoding
+ * What a URL hash holds: `{text, knownIc, embed, present, lesson, unknown}`, `text` the
+ * scenario JSON (null when the hash has no scenario part; '{}' for P1 on the defaults),
+ * `lesson` the lesson step (1-based) or null, `unknown` the names of the parts the page
+ * ignores; null for an empty hash. Throws a LinkError, before any decoding
  * work, for a hash over limits().link_chars, while inflating as soon as the scenario passes
  * limits().scenario_bytes, and for a version other than the format's.
  */
@@ -345,7 +352,7 @@ export async function decodeLink(hash) {
     throw new LinkError(`it is too long (${KiB(raw.length)} of link data; the limit is ${KiB(MAX_LINK_CHARS)})`);
   }
   if (raw === '') return null;
-  const { payloads, knownIc, embed, unknown } = parseHash(raw);
+  const { payloads, knownIc, embed, present, lesson, unknown } = parseHash(raw);
   if (payloads.length > 1) {
     throw new LinkError(`it has ${payloads.length} scenario parts (${payloads.map((p) => `${p.name}=`).join(', ')}); a link holds one`);
   }
@@ -360,5 +367,5 @@ export async function decodeLink(hash) {
     text = utf8(bytes);
   }
   if (text !== null) checkVersion(text);
-  return { text, knownIc, embed, unknown };
+  return { text, knownIc, embed, present, lesson, unknown };
 }

@@ -42,7 +42,7 @@ test('a link holds the format version and what differs; the paper example is the
   assert.deepEqual([link.knownIc, link.embed, link.unknown], [true, true, []]);
   assert.equal(withEmbed(''), 'embed');
   assert.equal(await decodeLink(''), null);
-  assert.deepEqual(await decodeLink('#embed'), { text: null, knownIc: false, embed: true, unknown: [] });
+  assert.deepEqual(await decodeLink('#embed'), { text: null, knownIc: false, embed: true, present: false, lesson: null, unknown: [] });
 });
 
 test('a link refuses other format versions by name, and reports parts it does not know', async () => {
