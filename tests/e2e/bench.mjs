@@ -2,6 +2,8 @@
 //   (a) a cold multistart on one worker,
 //   (b) the same multistart shared over the pool (navigator.hardwareConcurrency workers, at most 4),
 //   (c) a warm re-solve after moving actuators[0].start by 0.01 (Enter, so no debounce),
+//   (d) opening the page: from the navigation's start to the first result on screen (a fresh
+//       page each time, the pool of navigator.hardwareConcurrency workers),
 // and the same scenario solved by the native CLI when target/release/diffusion-guidance exists.
 //
 //   node tests/e2e/bench.mjs [SCENARIO_JSON] [--repeat N]     (default '{}', 5 repeats)
@@ -89,6 +91,16 @@ const pool = await open(Math.min(4, cores));
 const poolSize = await pool.evaluate(() => Number(/(\d+) workers?/.exec(document.getElementById('status').textContent)[1]));
 const b = await cold(pool);
 
+// (d) A fresh page each time (the browser's HTTP cache may hold the files, as on a second visit).
+const first = [];
+for (let k = 0; k < REPEAT; k++) {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  await page.goto(`${url}${hash}`);
+  await waitForResult(page, 0);
+  first.push((await page.evaluate(() => performance.now())) / 1000);
+  await page.close();
+}
+
 const warm = { solve: [], shown: [] };
 const start = Number(await pool.inputValue('#f-actuators-0-start'));
 for (let k = 0; k < REPEAT; k++) {
@@ -110,6 +122,7 @@ line('(a) cold multistart, 1 worker: solve', a.times);
 line(`(b) cold multistart, ${poolSize} workers: solve`, b.times);
 line('(c) warm re-solve after Δξ0 = 0.01: solve', warm.solve);
 line('    warm re-solve: edit → shown', warm.shown);
+line('(d) opening the page: first result on screen', first);
 console.log(`cost (a) ${a.cost}, (b) ${b.cost}`);
 
 const cli = `${ROOT}target/release/diffusion-guidance`;

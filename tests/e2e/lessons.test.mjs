@@ -1,0 +1,127 @@
+// The lesson (www/lessons.js) in headless Chromium: every step loads its scenario, points at its
+// view and asks its question; the answer, revealed on request, says what the page then shows
+// (each claimed value is checked against the page to 4 significant digits); a link opens a
+// given step; the lesson works from the keyboard alone; the projector mode makes type readable
+// from the back of a room and steps through the lesson with the arrow keys.
+//
+//   node --test tests/e2e/lessons.test.mjs     (needs www/pkg)
+
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { LESSON } from '../../www/lessons.js';
+import { ARTIFACTS, SOLVE_TIMEOUT, openPage, shownSeq, solved, useBrowser, waitForResult } from './harness.mjs';
+
+useBrowser();
+
+// The compare panels redo their work for each shown result: wait until the one a claim reads
+// has done it for the result shown.
+const PANEL_OF = { 'known-v-p1': 'compare-known', 'known-v-ap': 'compare-known', 'stationary-mobile': 'compare-stationary', 'stationary-best': 'compare-stationary' };
+
+async function claimsHold(page, step) {
+  const seq = await page.getAttribute('#cost-total', 'data-seq');
+  for (const [id, want] of Object.entries(step.shows)) {
+    const panel = PANEL_OF[id];
+    if (panel) {
+      await page.waitForFunction(([p, s]) => document.getElementById(p).dataset.state === 'done' && document.getElementById(p).dataset.seq === s, [panel, seq], { timeout: SOLVE_TIMEOUT });
+    }
+    const got = Number(await page.getAttribute(`#${id}`, 'data-value'));
+    assert.ok(Math.abs(got - want) <= 5e-4 * Math.abs(want), `step "${step.title}": #${id} shows ${got}, the answer says ${want}`);
+  }
+}
+
+test('every lesson step sets its scenario, points at its view, and its answer is what the page shows', async () => {
+  const { page, context, problems } = await openPage();
+  try {
+    await solved(page);
+    await page.click('#lesson-open');
+    for (const [i, step] of LESSON.entries()) {
+      await page.waitForFunction((n) => document.getElementById('lesson').dataset.step === String(n), i + 1);
+      await page.waitForFunction(() => !document.body.hasAttribute('data-pending') && document.body.dataset.state === 'done');
+      assert.match(await page.textContent('#lesson-heading'), new RegExp(`step ${i + 1} of ${LESSON.length}: ${step.title.replace(/[()]/g, '\\$&')}`));
+      assert.equal(await page.locator('[data-lesson-target]').count(), 1, 'one view is pointed at');
+      assert.ok(await page.locator('[data-lesson-target]').evaluate((box, id) => box.contains(document.getElementById(id)), step.look));
+      assert.equal(await page.isVisible('.lesson-answer p'), false, 'the answer waits to be asked for');
+      await page.click('.lesson-answer summary');
+      assert.equal(await page.textContent('.lesson-answer p'), step.answer);
+      await claimsHold(page, step);
+      if (i + 1 < LESSON.length) {
+        const before = await shownSeq(page);
+        await page.click('text=Next step');
+        if (JSON.stringify(LESSON[i + 1].scenario) !== JSON.stringify(step.scenario)) await waitForResult(page, before);
+      }
+    }
+    assert.match(page.url(), new RegExp(`lesson=${LESSON.length}`));
+    assert.deepEqual(problems, []);
+  } finally {
+    await context.close();
+  }
+});
+
+test('a link opens a lesson step, and the lesson can be followed from the keyboard alone', async () => {
+  const { page, context, problems } = await openPage({ path: '#lesson=3' });
+  try {
+    await solved(page);
+    await page.waitForFunction(() => document.getElementById('lesson').dataset.step === '3');
+    assert.equal(await page.inputValue('#f-ic_norm_squared'), '10');
+    // Tab to the lesson's buttons and use them with Enter and Space only.
+    await page.focus('#lesson-heading ~ .actions button:first-child');
+    const before = await shownSeq(page);
+    await page.keyboard.press('Tab'); // Next step
+    await page.keyboard.press('Enter');
+    await page.waitForFunction(() => document.getElementById('lesson').dataset.step === '4');
+    await waitForResult(page, before);
+    await page.focus('.lesson-answer summary');
+    await page.keyboard.press('Space');
+    assert.equal(await page.isVisible('.lesson-answer p'), true);
+    assert.deepEqual(problems, []);
+  } finally {
+    await context.close();
+  }
+});
+
+test('the projector mode: views fill the screen, type is at least 18 px at 1920×1080, the editor is hidden, the arrows step the lesson', async () => {
+  const { page, context, problems } = await openPage({ path: '#lesson=1&present', viewport: { width: 1920, height: 1080 } });
+  try {
+    await solved(page);
+    assert.equal(await page.evaluate(() => document.body.hasAttribute('data-present')), true);
+    assert.equal(await page.isVisible('#editor'), false);
+    const sizes = await page.evaluate(() =>
+      ['#cost-total', '#cost-pde', '.result dt', '.caption', '#lesson-heading', '.lesson-text'].map((s) => [s, parseFloat(getComputedStyle(document.querySelector(s)).fontSize)]),
+    );
+    for (const [s, px] of sizes) assert.ok(px >= 18, `${s} is ${px} px`);
+    // The canvases say the smallest type they drew (axis labels and tick numbers).
+    for (const id of ['map', 'cost-plot', 'norms', 'initial', 'profile']) {
+      const least = Number(await page.getAttribute(`#${id}`, 'data-font-min'));
+      assert.ok(least >= 18, `#${id} draws ${least} px type`);
+    }
+    const map = await page.locator('#map').boundingBox();
+    assert.ok(map.width >= 1200, `the map is ${map.width} px wide`);
+    await page.screenshot({ path: `${ARTIFACTS}/present-1920x1080.png` });
+    const before = await shownSeq(page);
+    await page.keyboard.press('ArrowRight');
+    await page.waitForFunction(() => document.getElementById('lesson').dataset.step === '2');
+    await page.keyboard.press('ArrowLeft');
+    await page.waitForFunction(() => document.getElementById('lesson').dataset.step === '1');
+    assert.equal(await shownSeq(page) >= before, true);
+    assert.deepEqual(problems, []);
+  } finally {
+    await context.close();
+  }
+});
+
+test('with prefers-reduced-motion the player moves in ten steps instead of animating, and scrolling jumps', async () => {
+  const { page, context, problems } = await openPage();
+  try {
+    await page.emulateMedia({ reducedMotion: 'reduce' });
+    await solved(page);
+    const K = Number(await page.getAttribute('#time', 'max'));
+    await page.click('#play');
+    await page.waitForFunction((k) => document.getElementById('time').value === String(k) && document.getElementById('play').getAttribute('aria-pressed') === 'false', K, { timeout: 60_000 });
+    const frames = Number(await page.getAttribute('#play', 'data-frames'));
+    assert.ok(frames >= 1 && frames <= 11, `${frames} player frames (at most 10 steps and the start)`);
+    assert.equal(await page.evaluate(() => getComputedStyle(document.documentElement).scrollBehavior), 'auto');
+    assert.deepEqual(problems, []);
+  } finally {
+    await context.close();
+  }
+});
