@@ -3,7 +3,7 @@
 // read it back), and importing such a file, or a plain scenario, by a file picker or a drop.
 
 import { resultJson } from './pkg/diffusion_guidance.js'; // initialised by pool.js before any result exists
-import { sig } from './format.js';
+import { $, sig } from './format.js';
 import { oversize, sizeMessage } from './scenario.js';
 
 /** Largest file read for an import (an exported result at K = 1000, m = 8 is under 1 MiB). */
@@ -106,13 +106,10 @@ function readValue(value) {
  * and dropping a file anywhere on the page.
  */
 export function setupExports(app) {
-  const $ = (id) => document.getElementById(id);
   const csvButton = $('export-csv');
   const jsonButton = $('export-json');
   const picker = $('import-file');
   const status = $('export-status');
-  const banner = $('banner');
-  let refusal = null; // the banner text of the last refused import
   let pending = null; // the last import: {key, name, what, cost}, until its solve is shown
   let importSeq = 0;
   let settled = 0;
@@ -178,7 +175,7 @@ export function setupExports(app) {
     download(new Blob([text], { type: 'application/json' }), 'diffusion-guidance-result.json');
   });
 
-  app.onResult((r) => {
+  app.on('result', (r) => {
     csvButton.disabled = false;
     jsonButton.disabled = false;
     if (!pending) return;
@@ -203,10 +200,8 @@ export function setupExports(app) {
 
   // ---- import
   function refuse(name, why) {
-    refusal = `Not imported: ${name}: ${why}. The scenario and result shown are kept.`;
-    app.showBanner(refusal);
+    app.banner.show(`Not imported: ${name}: ${why}. The scenario and result shown are kept.`, 'import', { reveal: true });
     say('');
-    banner.scrollIntoView({ block: 'nearest' });
     settle('refused');
   }
 
@@ -248,8 +243,7 @@ export function setupExports(app) {
     if (seq !== importSeq) return; // a newer import replaced this one
     // A bare scenario keeps the page's problem when it can (P1 needs an initial condition).
     const knownIc = found.problem ? found.problem === 'P1' : app.editor.knownIc && Boolean(v.scenario.initial_condition);
-    if (refusal !== null && !banner.hidden && document.getElementById('banner-text').textContent === refusal) banner.hidden = true;
-    refusal = null;
+    app.banner.hide('import'); // this import's predecessor's refusal, if it is still shown
     pending = { key: JSON.stringify([v.scenario, knownIc]), name, what: found.what, cost: found.cost };
     say(`Imported ${name} (${found.what}${found.cost === null ? '' : `, J = ${sig(found.cost, 10)}`}); solving it…`);
     settle('accepted');

@@ -1,4 +1,6 @@
-// Number formatting for the result panel.
+// What the page writes: numbers as text, and text into its elements (textContent only).
+
+export const $ = (id) => document.getElementById(id);
 
 /** `x` with `digits` significant digits, or an em dash when it is missing or not finite. */
 export function sig(x, digits) {
@@ -10,4 +12,29 @@ export function sig(x, digits) {
 export function duration(seconds) {
   if (typeof seconds !== 'number' || !Number.isFinite(seconds)) return '—';
   return seconds < 1 ? `${Math.round(seconds * 1000)} ms` : `${seconds.toFixed(2)} s`;
+}
+
+/** Shows `text` in `el` and keeps `value` (a number) in its data-value, for tests and tools. */
+export function put(el, text, value) {
+  el.textContent = text;
+  if (value === undefined) delete el.dataset.value;
+  else el.dataset.value = String(value);
+}
+
+/** A table row: each cell text, or [text, value] (put); `head`: the first cell heads the row. */
+export function row(cells, head = false) {
+  const tr = document.createElement('tr');
+  cells.forEach((cell, i) => {
+    const td = document.createElement(head && i === 0 ? 'th' : 'td');
+    if (head && i === 0) td.scope = 'row';
+    put(td, ...(Array.isArray(cell) ? cell : [cell]));
+    tr.append(td);
+  });
+  return tr;
+}
+
+/** A status line: its text, and its `kind` (done, error, …) as a class beside `progress`. */
+export function status(el, text, kind = '') {
+  el.textContent = text;
+  el.className = `progress ${kind}`.trim();
 }

@@ -2,20 +2,18 @@
 // per a_IC², and the gap V(AP) − V(P1) on its own, magnified axis (as docs/figures/fig1.svg).
 // A point is the CLI's `sweep` point, worker.js's 'compare' task: the editor's scenario with
 // actuators[0].start = ξ0 and ic_norm_squared = a_IC², AP from the nine starts, then P1 at
-// AP's worst-case z₀. The points are queued a_IC² outer and ξ0 inner (the CLI's order) with
-// app.workers of them in flight, so each worker solves its own point, as the CLI gives each
-// core its own.
+// AP's worst-case z₀. The points are queued a_IC² outer and ξ0 inner (the CLI's order) in the
+// app's job queue, which keeps app.workers tasks in flight, so each worker solves its own
+// point, as the CLI gives each core its own.
 
 import { download } from './exports.js';
 import { SERIES_COLOURS, axes, createCanvasView, extent, legend, message, polyline, scale, ticks, zeroLine } from './chart.js';
-import { sig } from './format.js';
+import { $, row, sig, status } from './format.js';
 import { sweepSpec } from './scenario.js';
 
 // The grid's defaults and bounds are the library's (scenario.js sweepSpec: the most points,
 // ξ0 in the domain, a_IC² as the field ic_norm_squared).
 const CSV_HEADER = 'xi0,aic2,v_ap,v_p1,v_stationary,iterations,seconds';
-
-const $ = (id) => document.getElementById(id);
 
 class InputError extends Error {
   constructor(input, message) {
@@ -104,7 +102,6 @@ const colourOf = (run, aic2) => SERIES_COLOURS[run.aic2.indexOf(aic2) % SERIES_C
 function groups(run) {
   return run.aic2.map((aic2) => ({ aic2, colour: colourOf(run, aic2), rows: run.rows.filter((r) => r?.aic2 === aic2) }));
 }
-
 
 // What both charts share: the legend on top, ξ0 across over the run's grid, `values` up from
 // 0, then `paint({rect, x, y})` clipped to the plot. Returns the plot rectangle, or null
@@ -199,7 +196,7 @@ function createGapView(canvas, shown) {
 
 // ---------------------------------------------------------------- the panel
 
-/** Wires the Figure 1 panel of index.html to the page (see main.js's `app`). */
+/** Wires the Figure 1 panel of index.html to the page (see app.js). */
 export function setupSweep(app) {
   const ui = {
     grid: $('sweep-grid'),
@@ -215,7 +212,7 @@ export function setupSweep(app) {
     rows: document.querySelector('#sweep-table tbody'),
   };
   // The run in progress or the last one, whose points the charts and the table show:
-  // {xi0, aic2, points, rows (by point, null until done), base, next, inFlight, done, t0,
+  // {xi0, aic2, points, rows (by point, null until done), base, inFlight, done, t0,
   //  stopping, cancelled, failure}
   let run = null;
   const views = [createCostsView($('sweep-costs'), () => run), createGapView($('sweep-gap'), () => run)];
@@ -233,8 +230,7 @@ export function setupSweep(app) {
 
   function setState(state, text) {
     ui.progress.dataset.state = state;
-    ui.progress.className = `progress ${{ done: 'done', cancelled: 'cancelled', error: 'error', invalid: 'error' }[state] ?? ''}`.trim();
-    ui.progress.textContent = text;
+    status(ui.progress, text, { done: 'done', cancelled: 'cancelled', error: 'error', invalid: 'error' }[state]);
     const busy = state === 'running' || state === 'cancelling' || state === 'checking';
     ui.run.disabled = busy;
     ui.grid.disabled = busy;
@@ -294,7 +290,6 @@ export function setupSweep(app) {
       ...grid,
       rows: grid.points.map(() => null),
       base: v.scenario,
-      next: 0,
       inFlight: new Map(),
       done: 0,
       t0: performance.now(),
@@ -311,13 +306,11 @@ export function setupSweep(app) {
     showRunning(run);
   }
 
-  // Keeps app.workers points in flight until the queue is empty or the run stops.
+  // Queues every point; the job queue runs app.workers of them (tasks) at a time.
   function launch(r) {
-    while (!r.stopping && r.inFlight.size < app.workers && r.next < r.points.length) {
-      const index = r.next++;
-      const point = r.points[index];
+    r.points.forEach((point, index) => {
       const live = { point, phase: 'AP', finished: 0, starts: null, task: null };
-      live.task = app.pool.task({ type: 'compare', scenario: pointScenario(r.base, point) }, (message) => {
+      live.task = app.jobs.submit('sweep', { type: 'compare', scenario: pointScenario(r.base, point) }, (message) => {
         Object.assign(live, { phase: message.phase, finished: message.finished, starts: message.starts });
         if (!r.stopping) showRunning(r);
       });
@@ -334,11 +327,10 @@ export function setupSweep(app) {
         )
         .finally(() => {
           r.inFlight.delete(index);
-          launch(r);
           if (r.inFlight.size === 0) finished(r);
           else if (!r.stopping) showRunning(r);
         });
-    }
+    });
   }
 
   function arrived(r, index, { ap, p1, parked, seconds }) {
@@ -382,36 +374,29 @@ export function setupSweep(app) {
     const elapsed = (performance.now() - r.t0) / 1000;
     let share = r.done;
     const running = [];
-    for (const { point, phase, finished, starts } of r.inFlight.values()) {
+    for (const { point, phase, finished, starts, task } of r.inFlight.values()) {
+      if (!task.started) continue; // still queued
       if (starts) share += ((phase === 'P1' ? 1 : 0) + finished / starts) / 2;
       running.push(`ξ0 = ${point.xi0}, a_IC² = ${point.aic2}: ${phase} ${finished}/${starts ?? '…'} starts`);
     }
     const left = share > 0 ? ` · about ${clock((elapsed * (r.points.length - share)) / share)} left` : '';
-    setState('running', `Sweep · ${r.done}/${r.points.length} points done · ${clock(elapsed)} elapsed${left} · running ${running.join('; ')}`);
+    setState('running', `Sweep · ${r.done}/${r.points.length} points done · ${clock(elapsed)} elapsed${left} · ${running.length ? `running ${running.join('; ')}` : 'waiting for a worker'}`);
   }
 
   function showRows(r) {
     ui.rows.replaceChildren(
-      ...r.rows.filter(Boolean).map((row) => {
-        const tr = document.createElement('tr');
-        const cells = [
-          [row.xi0, String(row.xi0)],
-          [row.aic2, String(row.aic2)],
-          [row.v_ap, sig(row.v_ap, 10)],
-          [row.v_p1, sig(row.v_p1, 10)],
-          [gapOf(row), sig(gapOf(row), 4)],
-          [row.v_stationary, sig(row.v_stationary, 10)],
-          [row.iterations, String(row.iterations)],
-          [row.seconds, row.seconds.toFixed(2)],
-        ];
-        for (const [value, text] of cells) {
-          const td = document.createElement('td');
-          td.textContent = text;
-          td.dataset.value = String(value);
-          tr.append(td);
-        }
-        return tr;
-      }),
+      ...r.rows.filter(Boolean).map((p) =>
+        row([
+          [String(p.xi0), p.xi0],
+          [String(p.aic2), p.aic2],
+          [sig(p.v_ap, 10), p.v_ap],
+          [sig(p.v_p1, 10), p.v_p1],
+          [sig(gapOf(p), 4), gapOf(p)],
+          [sig(p.v_stationary, 10), p.v_stationary],
+          [String(p.iterations), p.iterations],
+          [p.seconds.toFixed(2), p.seconds],
+        ]),
+      ),
     );
   }
 

@@ -1,0 +1,56 @@
+// The one object the page's modules talk through; a new module plugs in here and nowhere else
+// (it reads no other module's DOM). main.js builds it and hands it to every setup(app).
+//
+//   app.on(type, fn) → off()   listen; app.emit(type, ...args) tells every listener, in order:
+//     'state'   (state)              body[data-state] changed (solve.js): loading, ready, solving,
+//                                    done, cancelled, invalid, error, failed
+//     'pending' (on)                 an edit's solve is due or being validated (body[data-pending])
+//     'scenario' (complete, knownIc) a valid edit: its complete scenario (links.js follows it)
+//     'result'  (result)             a result is shown (model.result, with its closed loop)
+//   app.pool, app.workers           the worker pool (pool.js) and how many workers it has
+//   app.jobs                        the one queue of worker tasks (jobs.js): panels, sweep
+//   app.model, app.redraw(...names) what the views draw (views.js) and redrawing them
+//   app.editor                      the form (editor.js)
+//   app.formatKnown                 resolves once the library's scenario format is known
+//   app.scenarioText()              the editor's scenario JSON as it is (may be invalid)
+//   app.loadScenario(text, knownIc, {cold, errorAt}), app.requestSolve({cold}),
+//   app.cancelSolve(), app.setProgress(text, kind)          (solve.js)
+//   app.player: {toggle(), step(dk), scrub(t)}              (player.js)
+//   app.banner: show(text, owner, {reveal}), hide(owner)    the page's one banner; hide(owner)
+//                                    hides it only while it shows that owner's text
+
+import { $ } from './format.js';
+
+export function createApp({ workers }) {
+  const listeners = new Map();
+  let resolveFormat;
+  const banner = { el: $('banner'), text: $('banner-text'), owner: null };
+  $('banner-close').addEventListener('click', () => app.banner.hide());
+  const app = {
+    workers,
+    formatKnown: new Promise((resolve) => {
+      resolveFormat = resolve;
+    }),
+    knowFormat: () => resolveFormat(),
+    on(type, fn) {
+      if (!listeners.has(type)) listeners.set(type, new Set());
+      listeners.get(type).add(fn);
+      return () => listeners.get(type).delete(fn);
+    },
+    emit(type, ...args) {
+      for (const fn of listeners.get(type) ?? []) fn(...args);
+    },
+    banner: {
+      show(text, owner = null, { reveal = false } = {}) {
+        banner.text.textContent = text;
+        banner.owner = owner;
+        banner.el.hidden = false;
+        if (reveal) banner.el.scrollIntoView({ block: 'nearest' });
+      },
+      hide(owner) {
+        if (owner === undefined || banner.owner === owner) banner.el.hidden = true;
+      },
+    },
+  };
+  return app;
+}

@@ -1,0 +1,99 @@
+// The comparison panels' two chart types: a pair of closed loops (‖Z(t)‖ above ξ(t), one
+// solid and one dashed, the paper's Fig. 2) and bars of costs.
+
+import { ACTUATOR_COLOURS, axes, createCanvasView, extent, legend, message, polyline, scale, ticks } from './chart.js';
+import { sig } from './format.js';
+
+const actuatorColour = (i) => ACTUATOR_COLOURS[i % ACTUATOR_COLOURS.length];
+
+// A series is told apart by its dash, so that the colours can stay the actuators'.
+function strokeSeries(ctx, dashed, colour, xs, ys, x, y) {
+  ctx.strokeStyle = colour;
+  ctx.lineWidth = dashed ? 1.75 : 2.25;
+  ctx.setLineDash(dashed ? [6, 4] : []);
+  polyline(ctx, xs, ys, x, y);
+}
+
+/**
+ * ‖Z(t)‖ above ξ(t) for closed loops drawn one solid and one dashed (the paper's Fig. 2).
+ * `get()` returns {horizon, m, series: [{label, dashed, sim, trajectory}]} or null.
+ */
+export function createPairView(canvas, get, empty) {
+  return createCanvasView(canvas, (ctx, w, h, theme) => {
+    const data = get();
+    const series = data?.series ?? [];
+    const m = data?.m ?? 1;
+    const items = series.map((s) => ({ label: s.label, colour: theme.ink, kind: s.dashed ? 'dash' : 'line' }));
+    for (let i = 0; m > 1 && i < m; i++) items.push({ label: `actuator ${i + 1}`, colour: actuatorColour(i), kind: 'dot' });
+    const key = legend(ctx, theme, items, w - 60);
+    const left = 56;
+    const width = Math.max(10, w - left - 14);
+    const top = 16 + key.height;
+    const room = Math.max(60, h - top - 54);
+    const upper = { x: left, y: top, w: width, h: Math.round(room * 0.45) };
+    const lower = { x: left, y: top + upper.h + 14, w: width, h: room - upper.h };
+    const horizon = data?.horizon ?? 1;
+    const x = scale(0, horizon, left, left + width);
+    const [, nMax] = extent(series.flatMap((s) => s.sim.norms), { zero: true });
+    const yn = scale(0, nMax, upper.y + upper.h, upper.y);
+    const y = scale(0, 1, lower.y + lower.h, lower.y);
+    const tTicks = ticks(0, horizon, 5);
+    axes(ctx, upper, theme, { x, y: yn, xTicks: tTicks, yTicks: ticks(0, nMax, 3), yLabel: '‖Z(t)‖', xTickLabels: false });
+    axes(ctx, lower, theme, { x, y, xTicks: tTicks, yTicks: ticks(0, 1, 4), xLabel: 'time t', yLabel: 'position ξ' });
+    key.draw(left, 8);
+    if (!series.length) {
+      message(ctx, upper, theme, empty);
+      return null;
+    }
+    ctx.save();
+    ctx.lineJoin = 'round';
+    for (const s of series) strokeSeries(ctx, s.dashed, theme.ink, s.sim.times, s.sim.norms, x, yn);
+    ctx.beginPath();
+    ctx.rect(lower.x, lower.y, lower.w, lower.h);
+    ctx.clip();
+    for (const s of series) {
+      const times = s.trajectory.map((_, k) => (horizon * k) / (s.trajectory.length - 1));
+      for (let i = 0; i < m; i++) {
+        strokeSeries(ctx, s.dashed, actuatorColour(i), times, s.trajectory.map((row) => row[i]), x, y);
+      }
+    }
+    ctx.restore();
+    return { x: left, y: upper.y, w: width, h: lower.y + lower.h - upper.y };
+  });
+}
+
+/** Bars of `get()` = [{label, value, colour}] from zero, each with its value on top. */
+export function createBarView(canvas, get) {
+  return createCanvasView(canvas, (ctx, w, h, theme) => {
+    const bars = get() ?? [];
+    const rect = { x: 56, y: 14, w: Math.max(10, w - 56 - 14), h: Math.max(10, h - 14 - 40) };
+    const [, top] = extent(bars.map((b) => b.value), { zero: true, pad: 0.15 });
+    const x = scale(0, Math.max(1, bars.length), rect.x, rect.x + rect.w);
+    const y = scale(0, top, rect.y + rect.h, rect.y);
+    const centres = bars.map((_, i) => i + 0.5);
+    axes(ctx, rect, theme, {
+      x,
+      y,
+      xTicks: centres,
+      yTicks: ticks(0, top, 4),
+      xFormat: (c) => bars[Math.floor(c)].label,
+      yLabel: 'cost J',
+      grid: false,
+    });
+    if (!bars.length) return null;
+    const half = Math.min(36, (x(1) - x(0)) * 0.3);
+    ctx.save();
+    ctx.font = `11px ${theme.font}`;
+    ctx.textAlign = 'center';
+    ctx.textBaseline = 'bottom';
+    bars.forEach((b, i) => {
+      const px = x(centres[i]);
+      ctx.fillStyle = b.colour;
+      ctx.fillRect(px - half, y(b.value), 2 * half, y(0) - y(b.value));
+      ctx.fillStyle = theme.ink;
+      ctx.fillText(sig(b.value, 4), px, y(b.value) - 3);
+    });
+    ctx.restore();
+    return rect;
+  });
+}

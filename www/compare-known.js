@@ -1,0 +1,99 @@
+// Known versus unknown z₀: P1 solved at the AP result's worst-case z₀ (as the CLI's `compare`),
+// both closed loops (the paper's Fig. 2) and V(P1) ≤ V(AP) (Proposition 1).
+
+import { createPairView } from './compare-charts.js';
+import { GRID_POINTS, createPanel, percent, withIc } from './compare-panel.js';
+import { $, duration, put, row, sig } from './format.js';
+
+export function knownVersusUnknown(app) {
+  const panel = createPanel(app, 'known', 'P1 at the worst case failed');
+  const { section, say, jobs } = panel;
+  const ui = {
+    note: $('known-note'),
+    body: $('known-body'),
+    vAp: $('known-v-ap'),
+    vP1: $('known-v-p1'),
+    gap: $('known-gap'),
+    parts: $('known-parts').tBodies[0],
+    solve: $('known-solve'),
+    verdict: $('known-verdict'),
+  };
+  let shown = null; // {ap, p1, sim, seconds}
+  const plot = createPairView($('known-plot'), () =>
+    shown && {
+      horizon: shown.ap.scenario.horizon,
+      m: shown.ap.scenario.actuators.length,
+      series: [
+        { label: 'AP: z₀ unknown (its worst case)', dashed: false, sim: shown.ap.sim, trajectory: shown.ap.best.trajectory },
+        { label: 'P1: z₀ known', dashed: true, sim: shown.sim, trajectory: shown.p1.best.trajectory },
+      ],
+    },
+    'Both closed loops appear after the first AP solve.',
+  );
+
+  function render() {
+    const { ap, p1, sim, seconds } = shown;
+    const vAp = ap.best.cost.total;
+    const vP1 = p1.best.cost.total;
+    section.dataset.seq = String(ap.seq);
+    put(ui.vAp, sig(vAp, 10), vAp);
+    put(ui.vP1, sig(vP1, 10), vP1);
+    put(ui.gap, `${sig(vAp - vP1, 4)} (${percent((vAp - vP1) / vAp)} of V(AP))`, (vAp - vP1) / vAp);
+    ui.parts.replaceChildren(
+      ...[
+        ['AP', ap.best.cost, ap.sim],
+        ['P1', p1.best.cost, sim],
+      ].map(([name, cost, s]) => row([name, sig(cost.pde, 6), sig(cost.mobility, 6), sig(s.norms.at(-1), 4)], true)),
+    );
+    put(ui.solve, `${p1.runs.length} starts, ${duration(seconds)}`, seconds);
+    const holds = vP1 <= vAp * (1 + 1e-12);
+    ui.verdict.className = holds ? 'verdict' : 'verdict warning';
+    ui.verdict.textContent = holds
+      ? `V(P1) ≤ V(AP), as Proposition 1 says: knowing z₀ lowers the optimal cost by ${percent((vAp - vP1) / vAp)}. ` +
+        "AP's guidance has to serve every z₀ of norm a_IC; P1's serves this one."
+      : "V(P1) > V(AP), against Proposition 1: the P1 solve, started among others from AP's guidance, stopped early.";
+    plot.invalidate();
+  }
+
+  async function compare(job, ap) {
+    say("Solving P1 at this result's worst-case z₀ (the nine starts and AP's optimum)…", 'solving');
+    const scenario = withIc(ap.scenario, { coefficients: ap.best.worst_case_ic });
+    const progress = (p) => {
+      if (job.live()) panel.line.textContent = `Solving P1 at this result's worst-case z₀: ${p.finished}/${p.starts} starts done, best ${sig(p.cost, 6)}…`;
+    };
+    const { result: p1, seconds } = await job.task({ type: 'optimize', scenario, knownIc: true, multistart: true, warmStart: ap.best.guidance.flat() }, progress);
+    if (!job.live()) return;
+    const { simulation } = await app.pool.simulate({
+      scenario,
+      knownIc: true,
+      guidance: p1.best.guidance.flat(),
+      worstCaseIc: ap.best.worst_case_ic,
+      gridPoints: GRID_POINTS,
+      profilePoints: 2,
+    });
+    if (!job.live()) return;
+    shown = { ap, p1, sim: simulation, seconds };
+    render();
+    say(`Done: P1 solved at AP's worst-case z₀ in ${duration(seconds)}.`, 'done');
+  }
+
+  return {
+    update(r, ap) {
+      const p1Shown = r.best.problem !== 'AP';
+      ui.body.hidden = !ap;
+      ui.note.hidden = !p1Shown;
+      if (p1Shown) {
+        ui.note.textContent = ap
+          ? `The shown result is P1 for its given z₀ (V = ${sig(r.best.cost.total, 8)}). Here: the AP solution of the same scenario, against P1 at AP's worst-case z₀.`
+          : 'The shown result is P1 for a given z₀, and there is no AP solution of this scenario to compare it with. Untick “Known initial condition” to solve AP; this panel then solves P1 at its worst-case z₀.';
+      }
+      if (!ap) {
+        jobs.stop();
+        say('', 'unavailable');
+        return;
+      }
+      jobs.run(ap.seq, (job) => compare(job, ap));
+    },
+    stop: panel.stop,
+  };
+}

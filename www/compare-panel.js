@@ -1,0 +1,36 @@
+// What the three comparison panels share: a status line and a one-at-a-time job each (in the
+// app's job queue), and the scenario with another initial condition.
+
+import { $, sig, status } from './format.js';
+
+export const GRID_POINTS = 2; // the panels draw no field, only ‖Z(t)‖ and ξ(t)
+const PAUSED = 'Paused while the solver runs; redone when it has finished.';
+
+export const percent = (x) => `${sig(100 * x, 3)} %`;
+
+function withoutIc(scenario) {
+  const copy = { ...scenario };
+  delete copy.initial_condition;
+  return copy;
+}
+export const sameProblemData = (a, b) => JSON.stringify(withoutIc(a)) === JSON.stringify(withoutIc(b));
+export const withIc = (scenario, ic) => JSON.stringify({ ...withoutIc(scenario), initial_condition: ic });
+
+/**
+ * The panel #compare-NAME with its status line #NAME-status: `say(text, state)` (its
+ * data-state: waiting, solving, done, error, unavailable), `jobs` (jobs.js `single`, whose
+ * failure is said as `failure: message`), and `stop()`, which pauses unfinished work.
+ */
+export function createPanel(app, name, failure) {
+  const section = $(`compare-${name}`);
+  const line = $(`${name}-status`);
+  const say = (text, state) => {
+    status(line, text, { done: 'done', error: 'error' }[state]);
+    section.dataset.state = state;
+  };
+  const jobs = app.jobs.single(name, (e) => say(`${failure}: ${e.message}`, 'error'));
+  const stop = () => {
+    if (jobs.stop()) say(PAUSED, 'waiting');
+  };
+  return { section, line, say, jobs, stop, PAUSED };
+}

@@ -1,0 +1,51 @@
+// The Result panel: the shown result's costs, λmax and eigen-gap, how it was solved, the
+// closed-loop check and every start's cost; and the editor's "Use the worst-case z₀" button.
+
+import { $, duration, put, row, sig } from './format.js';
+
+export function setupResult(app) {
+  const useWorst = $('use-worst');
+  const gapWarning = $('gap-warning');
+  useWorst.addEventListener('click', () => {
+    if (!app.model.result) return;
+    app.editor.setInitialCondition('coefficients', app.model.result.best.worst_case_ic);
+    app.editor.knownIc = true;
+    app.requestSolve();
+  });
+
+  app.on('result', (r) => {
+    const { best } = r;
+    useWorst.disabled = false;
+    put($('cost-total'), sig(best.cost.total, 10), best.cost.total);
+    $('cost-total').dataset.seq = String(r.seq);
+    put($('cost-pde'), sig(best.cost.pde, 10), best.cost.pde);
+    put($('cost-mobility'), sig(best.cost.mobility, 10), best.cost.mobility);
+    put($('lambda-max'), sig(best.lambda_max, 10), best.lambda_max);
+    const rel = best.eigen_gap / Math.abs(best.lambda_max);
+    put($('eigen-gap'), `${sig(best.eigen_gap, 4)} (${sig(rel, 3)} of λmax)`, best.eigen_gap);
+    put($('problem'), best.problem === 'AP' ? 'AP (worst-case z₀)' : 'P1 (given z₀)');
+    put($('best-start'), best.smoothed ? `${best.start} (smoothed λmax)` : best.start);
+    const all = r.runs.reduce((n, run) => n + run.iterations, 0);
+    put($('iterations'), `${best.iterations} / ${all}`);
+    put($('termination'), best.termination.replaceAll('_', ' '));
+    const solveTime = $('solve-time');
+    put(solveTime, `${duration(r.seconds)} (${r.warm ? 'warm start' : `multistart, ${r.workers} worker${r.workers === 1 ? '' : 's'}`})`, r.seconds);
+    solveTime.dataset.mode = r.warm ? 'warm' : `cold-${r.workers}`;
+    solveTime.dataset.latency = String(r.latency);
+    put($('parked'), `J = ${sig(r.parked.total, 6)}`, r.parked.total);
+    const { sim } = r;
+    const err = Math.abs(sim.cost - sim.predicted_cost) / Math.max(1e-300, Math.abs(sim.predicted_cost));
+    put($('closed-loop'), `${sig(sim.cost, 8)} (${sig(err, 2)} relative)`, err);
+    gapWarning.hidden = !r.gapSmall; // the library's optimize::GAP_TOLERANCE, as its smoothing
+    gapWarning.textContent = r.gapSmall
+      ? `The eigen-gap is small (${sig(rel, 2)} of λmax): the two largest eigenvalues of S_N(0) nearly cross, so λmax is barely differentiable here and the worst-case z₀ may switch between two shapes under a small edit.`
+      : '';
+    $('runs').tBodies[0].replaceChildren(
+      ...r.runs.map(({ start, cost, iterations }) => {
+        const tr = row([start, sig(cost, 10), String(iterations)]);
+        if (start === best.start) tr.className = 'best';
+        return tr;
+      }),
+    );
+  });
+}

@@ -1,0 +1,245 @@
+// The solve state machine: the editor's edits go to the worker pool (validate, then a warm or
+// cold solve whose result carries its closed loop); what comes back is put in the model and
+// told to the page ('result'). <body data-state> is one of loading, ready (before the first
+// solve), solving, done, cancelled, invalid, error, failed ('state'). <body data-pending> marks
+// an edit whose solve has not started yet (debounced, or being validated; 'pending'):
+// data-state is still the previous solve's until then.
+
+import { $, duration, sig, status } from './format.js';
+import { draftFromScenario, scenarioFromDraft } from './scenario.js';
+
+const DEBOUNCE_MS = 150;
+
+/** Adds to `app` loadScenario, requestSolve, debounce, throttle, cancelSolve, setState, setProgress. */
+export function setupSolve(app) {
+  const { model, editor } = app;
+  const ui = { solve: $('solve'), cancel: $('cancel'), progress: $('progress') };
+  const setProgress = (text, kind) => status(ui.progress, text, kind);
+
+  function setState(state) {
+    document.body.dataset.state = state;
+    ui.solve.disabled = state === 'loading' || state === 'failed';
+    ui.cancel.disabled = state !== 'solving';
+    app.emit('state', state);
+  }
+
+  // An edit is pending while its debounce timer runs, while a loaded scenario (preset, link,
+  // JSON box, file) is validated, or while an edit is validated; recomputed from those three.
+  let validatingLoads = 0;
+  let validatingEdit = false;
+  let timer = 0;
+  function setPending() {
+    const on = Boolean(timer) || validatingLoads > 0 || validatingEdit;
+    document.body.toggleAttribute('data-pending', on);
+    app.emit('pending', on);
+  }
+
+  function debounce() {
+    clearTimeout(timer);
+    timer = setTimeout(() => requestSolve(), DEBOUNCE_MS);
+    setPending();
+  }
+  // While dragging: at most one re-solve per DEBOUNCE_MS, and one when the drag ends.
+  function throttle() {
+    if (!timer) {
+      timer = setTimeout(() => {
+        timer = 0;
+        requestSolve();
+      }, DEBOUNCE_MS);
+    }
+    setPending();
+  }
+
+  // Loads scenario text into the editor (after validating it) and solves it.
+  async function loadScenario(text, knownIc, { cold = false, errorAt = null } = {}) {
+    validatingLoads += 1;
+    setPending();
+    const v = await app.pool.validate(text, knownIc).catch(() => null);
+    validatingLoads -= 1;
+    setPending(); // requestSolve below marks its own validation
+    if (!v) return false;
+    if (!v.ok) {
+      if (errorAt) {
+        errorAt.textContent = v.message;
+        errorAt.hidden = false;
+      } else {
+        editor.showError(v.error);
+      }
+      return false;
+    }
+    editor.setDraft(draftFromScenario(v.scenario));
+    editor.knownIc = knownIc;
+    model.starts = editor.starts();
+    model.selected = 0;
+    app.redraw('map', 'norms');
+    requestSolve({ cold });
+    return true;
+  }
+
+  let editSeq = 0; // the newest edit; older validations are dropped
+  let solveSeq = 0;
+  let current = null; // the solve in flight: {seq, key, scenario, text, knownIc, warm, t0}
+
+  /**
+   * Validates the draft and solves it: warm-started from the shown optimum when K, m and the
+   * problem (AP or P1) are unchanged (and `cold` is not asked for), else a multistart over the
+   * workers. A switch between AP and P1 is cold: AP's optimum is a stationary point of P1 at
+   * AP's worst-case z₀ (the two gradients coincide there), so a warm P1 would not move from it.
+   */
+  async function requestSolve({ cold = false } = {}) {
+    clearTimeout(timer);
+    timer = 0;
+    const seq = ++editSeq;
+    validatingEdit = true; // until this edit has a state of its own (below, or a newer edit's)
+    setPending();
+    const text = app.scenarioText();
+    const knownIc = editor.knownIc;
+    const t0 = performance.now();
+    let v;
+    try {
+      v = await app.pool.validate(text, knownIc);
+    } catch {
+      if (seq === editSeq) {
+        validatingEdit = false;
+        setPending();
+      }
+      return; // the worker died; the pool has said so
+    }
+    if (seq !== editSeq) return;
+    // Each branch below sets the state or keeps the one that holds; an edit typed meanwhile
+    // is still pending (its debounce timer is running).
+    validatingEdit = false;
+    setPending();
+    if (!v.ok) {
+      editor.showError(v.error);
+      if (current) {
+        app.pool.cancel();
+        current = null;
+      }
+      model.live = null;
+      setState('invalid');
+      setProgress(`Not solved: ${v.message}. The result shown is for the last valid scenario.`, 'error');
+      app.redraw('norms');
+      return;
+    }
+    editor.clearErrors();
+    const complete = v.scenario;
+    const key = JSON.stringify([complete, knownIc]);
+    app.emit('scenario', complete, knownIc);
+    if (!cold && current?.key === key) return; // already being solved
+    const shown = model.result;
+    if (!cold && !current && shown?.key === key) {
+      setState('done');
+      return;
+    }
+    const warm =
+      !cold &&
+      shown != null &&
+      shown.knownIc === knownIc &&
+      shown.scenario.intervals === complete.intervals &&
+      shown.scenario.actuators.length === complete.actuators.length;
+    startSolve({ key, scenario: complete, text, knownIc, warmStart: warm ? shown.best.guidance.flat() : null, t0 });
+  }
+
+  function startSolve({ key, scenario, text, knownIc, warmStart, t0 }) {
+    const rec = { seq: ++solveSeq, key, scenario, text, knownIc, warm: Boolean(warmStart), t0, count: 0 };
+    const W = app.workers;
+    current = rec;
+    model.history = new Map();
+    model.bestCost = null;
+    model.live = null;
+    ui.progress.dataset.count = '0';
+    delete ui.progress.dataset.starts;
+    setState('solving');
+    setProgress(rec.warm ? 'Re-solving from the previous optimum…' : `Multistart on ${W} worker${W === 1 ? '' : 's'}…`);
+    app.redraw('cost');
+    // A solve that ended without a result: the previous result stays.
+    const ended = (state, text, kind) => {
+      current = null;
+      model.live = null;
+      setState(state);
+      setProgress(text, kind);
+      app.redraw('norms');
+    };
+    app.pool.solve(
+      { scenario: text, knownIc, multistart: !rec.warm, warmStart: warmStart ?? undefined, workers: W },
+      {
+        progress: (summary, worker, report) => current === rec && onProgress(rec, summary, report),
+        result: (merged, seconds) => onResult(rec, merged, seconds),
+        cancelled: () => {
+          if (current !== rec) return;
+          const s = rec.summary;
+          ended('cancelled', s ? `Cancelled after ${s.finished} of ${s.starts ?? '?'} starts; the result shown is the previous one.` : 'Cancelled.', 'cancelled');
+        },
+        error: ({ message, crashed }) => {
+          if (current !== rec) return;
+          if (crashed) {
+            ended('error', 'The solver stopped unexpectedly; the result shown is the previous one.', 'error');
+            app.banner.show(`The solver worker stopped (${message}). It has been restarted; your scenario and the last result are kept. Press Solve to try again.`);
+          } else {
+            // The scenario was validated for its problem first, so no field is to blame here.
+            ended('error', `Error: ${message}`, 'error');
+            app.banner.show(`The solver failed: ${message}`);
+          }
+        },
+      },
+    );
+  }
+
+  function onProgress(rec, summary, report) {
+    rec.count += 1;
+    rec.summary = summary;
+    ui.progress.dataset.count = String(rec.count);
+    if (summary.starts != null) ui.progress.dataset.starts = String(summary.starts);
+    let added = false;
+    for (const [start, label, iteration, cost] of report.history) {
+      let series = model.history.get(label);
+      if (!series) {
+        series = { start, points: [] };
+        model.history.set(label, series);
+        added = true;
+      }
+      series.points.push([iteration, cost]);
+    }
+    // Legend and colours in start order, whichever worker reported first.
+    if (added) model.history = new Map([...model.history].sort((a, b) => a[1].start - b[1].start));
+    model.bestCost = summary.bestCost;
+    if (summary.leader) model.live = { trajectory: summary.leader.trajectory, horizon: rec.scenario.horizon };
+    const lead = summary.leader;
+    if (rec.warm) {
+      setProgress(`Re-solving from the previous optimum · iteration ${lead.iteration} · cost ${sig(lead.cost, 8)}`);
+    } else {
+      const best = summary.bestCost == null ? '' : ` · best so far ${sig(summary.bestCost, 8)}`;
+      const running = summary.running.map((r) => `${r.label}: iteration ${r.iteration}, cost ${sig(r.cost, 6)}`).join('; ');
+      setProgress(`Multistart · ${summary.finished}/${summary.starts ?? '…'} starts done${best}${running ? ` · running ${running}` : ''}`);
+    }
+    app.redraw('cost', 'norms');
+  }
+
+  function onResult(rec, merged, seconds) {
+    const latency = (performance.now() - rec.t0) / 1000;
+    const { seq, key, scenario, knownIc, warm } = rec;
+    model.result = { seq, key, scenario, knownIc, warm, seconds, latency, ...merged };
+    app.emit('result', model.result);
+    app.redraw('map', 'profile', 'norms', 'initial', 'cost');
+    if (current === rec) {
+      current = null;
+      model.live = null;
+      setState('done');
+      const all = merged.runs.reduce((n, run) => n + run.iterations, 0);
+      const how = rec.warm ? 'warm start from the previous optimum' : `${merged.runs.length} starts on ${merged.workers} worker${merged.workers === 1 ? '' : 's'}`;
+      setProgress(`Done in ${duration(seconds)} (${how}, ${all} iterations).`, 'done');
+    }
+  }
+
+  function cancelSolve() {
+    if (!current) return;
+    app.pool.cancel();
+    setProgress('Cancelling…');
+  }
+  ui.solve.addEventListener('click', () => requestSolve({ cold: true }));
+  ui.cancel.addEventListener('click', cancelSolve);
+
+  Object.assign(app, { loadScenario, requestSolve, debounce, throttle, cancelSolve, setState, setProgress });
+  app.scenarioText = () => JSON.stringify(scenarioFromDraft(editor.draft));
+}
