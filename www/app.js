@@ -11,10 +11,10 @@
 //   app.jobs                        the one queue of worker tasks (jobs.js): panels, sweep
 //   app.model, app.redraw(...names) what the views draw (views.js) and redrawing them
 //   app.editor                      the form (editor.js)
-//   app.formatKnown                 resolves once the library's scenario format is known
+//   app.formatKnown                 resolves once the library's format is known (knowFormat())
 //   app.scenarioText()              the editor's scenario JSON as it is (may be invalid)
 //   app.loadScenario(text, knownIc, {cold, errorAt}), app.requestSolve({cold}),
-//   app.cancelSolve(), app.setProgress(text, kind)          (solve.js)
+//   app.cancelSolve(), app.setState(s), app.setProgress(text, kind)   (solve.js)
 //   app.player: {toggle(), step(dk), scrub(t)}              (player.js)
 //   app.banner: show(text, owner, {reveal}), hide(owner)    the page's one banner; hide(owner)
 //                                    hides it only while it shows that owner's text
@@ -23,15 +23,13 @@ import { $ } from './format.js';
 
 export function createApp({ workers }) {
   const listeners = new Map();
-  let resolveFormat;
+  let knowFormat;
   const banner = { el: $('banner'), text: $('banner-text'), owner: null };
   $('banner-close').addEventListener('click', () => app.banner.hide());
   const app = {
     workers,
-    formatKnown: new Promise((resolve) => {
-      resolveFormat = resolve;
-    }),
-    knowFormat: () => resolveFormat(),
+    formatKnown: new Promise((resolve) => (knowFormat = resolve)),
+    knowFormat: () => knowFormat(),
     on(type, fn) {
       if (!listeners.has(type)) listeners.set(type, new Set());
       listeners.get(type).add(fn);

@@ -368,6 +368,14 @@ export function zeroLine(ctx, rect, y, theme) {
 }
 
 /** Strokes a polyline through (xs[i], ys[i]) mapped by the scales. */
+/** Saves the context and clips it to `rect`, widened by `margin` on each side (restore after). */
+export function clipTo(ctx, rect, margin = 0) {
+  ctx.save();
+  ctx.beginPath();
+  ctx.rect(rect.x - margin, rect.y - margin, rect.w + 2 * margin, rect.h + 2 * margin);
+  ctx.clip();
+}
+
 export function polyline(ctx, xs, ys, x, y) {
   ctx.beginPath();
   for (let i = 0; i < xs.length; i++) {

@@ -16,13 +16,13 @@ function strokeSeries(ctx, dashed, colour, xs, ys, x, y) {
 
 /**
  * ‖Z(t)‖ above ξ(t) for closed loops drawn one solid and one dashed (the paper's Fig. 2).
- * `get()` returns {horizon, m, series: [{label, dashed, sim, trajectory}]} or null.
+ * `get()` returns {scenario, series: [{sim, trajectory}, …]} or null; `labels` name the series.
  */
-export function createPairView(canvas, get, empty) {
+export function createPairView(canvas, labels, empty, get) {
   return createCanvasView(canvas, (ctx, w, h, theme) => {
     const data = get();
-    const series = data?.series ?? [];
-    const m = data?.m ?? 1;
+    const series = (data?.series ?? []).map((s, i) => ({ ...s, label: labels[i], dashed: i > 0 }));
+    const m = data?.scenario.actuators.length ?? 1;
     const items = series.map((s) => ({ label: s.label, colour: theme.ink, kind: s.dashed ? 'dash' : 'line' }));
     for (let i = 0; m > 1 && i < m; i++) items.push({ label: `actuator ${i + 1}`, colour: actuatorColour(i), kind: 'dot' });
     const key = legend(ctx, theme, items, w - 60);
@@ -32,7 +32,7 @@ export function createPairView(canvas, get, empty) {
     const room = Math.max(60, h - top - 54);
     const upper = { x: left, y: top, w: width, h: Math.round(room * 0.45) };
     const lower = { x: left, y: top + upper.h + 14, w: width, h: room - upper.h };
-    const horizon = data?.horizon ?? 1;
+    const horizon = data?.scenario.horizon ?? 1;
     const x = scale(0, horizon, left, left + width);
     const [, nMax] = extent(series.flatMap((s) => s.sim.norms), { zero: true });
     const yn = scale(0, nMax, upper.y + upper.h, upper.y);

@@ -3,32 +3,17 @@
 
 import { createPairView } from './compare-charts.js';
 import { GRID_POINTS, createPanel, percent, withIc } from './compare-panel.js';
-import { $, duration, put, row, sig } from './format.js';
+import { $, byIds, duration, put, row, sig } from './format.js';
 
 export function knownVersusUnknown(app) {
   const panel = createPanel(app, 'known', 'P1 at the worst case failed');
   const { section, say, jobs } = panel;
-  const ui = {
-    note: $('known-note'),
-    body: $('known-body'),
-    vAp: $('known-v-ap'),
-    vP1: $('known-v-p1'),
-    gap: $('known-gap'),
-    parts: $('known-parts').tBodies[0],
-    solve: $('known-solve'),
-    verdict: $('known-verdict'),
-  };
+  const ui = byIds('known', 'note body v-ap v-p1 gap solve verdict');
+  const parts = $('known-parts').tBodies[0];
   let shown = null; // {ap, p1, sim, seconds}
-  const plot = createPairView($('known-plot'), () =>
-    shown && {
-      horizon: shown.ap.scenario.horizon,
-      m: shown.ap.scenario.actuators.length,
-      series: [
-        { label: 'AP: z₀ unknown (its worst case)', dashed: false, sim: shown.ap.sim, trajectory: shown.ap.best.trajectory },
-        { label: 'P1: z₀ known', dashed: true, sim: shown.sim, trajectory: shown.p1.best.trajectory },
-      ],
-    },
-    'Both closed loops appear after the first AP solve.',
+  const labels = ['AP: z₀ unknown (its worst case)', 'P1: z₀ known'];
+  const plot = createPairView($('known-plot'), labels, 'Both closed loops appear after the first AP solve.', () =>
+    shown && { scenario: shown.ap.scenario, series: [{ sim: shown.ap.sim, trajectory: shown.ap.best.trajectory }, { sim: shown.sim, trajectory: shown.p1.best.trajectory }] },
   );
 
   function render() {
@@ -39,7 +24,7 @@ export function knownVersusUnknown(app) {
     put(ui.vAp, sig(vAp, 10), vAp);
     put(ui.vP1, sig(vP1, 10), vP1);
     put(ui.gap, `${sig(vAp - vP1, 4)} (${percent((vAp - vP1) / vAp)} of V(AP))`, (vAp - vP1) / vAp);
-    ui.parts.replaceChildren(
+    parts.replaceChildren(
       ...[
         ['AP', ap.best.cost, ap.sim],
         ['P1', p1.best.cost, sim],
@@ -58,10 +43,7 @@ export function knownVersusUnknown(app) {
   async function compare(job, ap) {
     say("Solving P1 at this result's worst-case z₀ (the nine starts and AP's optimum)…", 'solving');
     const scenario = withIc(ap.scenario, { coefficients: ap.best.worst_case_ic });
-    const progress = (p) => {
-      if (job.live()) panel.line.textContent = `Solving P1 at this result's worst-case z₀: ${p.finished}/${p.starts} starts done, best ${sig(p.cost, 6)}…`;
-    };
-    const { result: p1, seconds } = await job.task({ type: 'optimize', scenario, knownIc: true, multistart: true, warmStart: ap.best.guidance.flat() }, progress);
+    const { result: p1, seconds } = await panel.solveP1(job, scenario, ap.best.guidance.flat(), "Solving P1 at this result's worst-case z₀");
     if (!job.live()) return;
     const { simulation } = await app.pool.simulate({
       scenario,

@@ -1,10 +1,10 @@
 // A z₀ painted by the user: P1 for it, against what AP's precomputed guidance costs on it
 // (Remark 1: the AP guidance is an initial attempt, suboptimal for P1).
 
-import { SERIES_COLOURS, axes, createCanvasView, legend, polyline, scale, ticks, zeroLine } from './chart.js';
+import { SERIES_COLOURS, axes, clipTo, createCanvasView, legend, polyline, scale, ticks, zeroLine } from './chart.js';
 import { createPairView } from './compare-charts.js';
 import { GRID_POINTS, createPanel, percent, withIc } from './compare-panel.js';
-import { $, duration, put, sig } from './format.js';
+import { $, byIds, duration, put, sig } from './format.js';
 
 const SAMPLES = 101; // the painted z₀ on a uniform grid of [0, 1], ends included
 const PROFILE_POINTS = 201;
@@ -29,19 +29,7 @@ export function paintedInitialCondition(app) {
   const panel = createPanel(app, 'paint', 'The painted z₀ could not be solved');
   const { section, say, jobs } = panel;
   const canvas = $('paint');
-  const ui = {
-    results: $('paint-results'),
-    norm: $('paint-norm'),
-    vP1: $('paint-v-p1'),
-    apCost: $('paint-ap-cost'),
-    apParts: $('paint-ap-parts'),
-    gap: $('paint-gap'),
-    bound: $('paint-bound'),
-    verdict: $('paint-verdict'),
-    clear: $('paint-clear'),
-    scale: $('paint-scale'),
-    toEditor: $('paint-to-editor'),
-  };
+  const ui = byIds('paint', 'results norm v-p1 ap-cost ap-parts gap bound verdict clear scale to-editor');
   const samples = new Float64Array(SAMPLES);
   let version = 0; // of the samples; bumped by each stroke, shape or scaling
   let ap = null; // the AP result whose guidance is evaluated
@@ -64,10 +52,7 @@ export function paintedInitialCondition(app) {
     canvas.dataset.yRange = `${-yMax},${yMax}`;
     axes(ctx, rect, theme, { x, y, xTicks: ticks(0, 1, 5), yTicks: ticks(-yMax, yMax, 4), xLabel: 'position x', yLabel: 'z₀(x)' });
     key.draw(rect.x, 8);
-    ctx.save();
-    ctx.beginPath();
-    ctx.rect(rect.x, rect.y, rect.w, rect.h);
-    ctx.clip();
+    clipTo(ctx, rect);
     zeroLine(ctx, rect, y, theme);
     ctx.lineJoin = 'round';
     if (ap) {
@@ -91,16 +76,9 @@ export function paintedInitialCondition(app) {
     return rect;
   });
 
-  const paths = createPairView($('paint-plot'), () =>
-    shown && {
-      horizon: shown.ap.scenario.horizon,
-      m: shown.ap.scenario.actuators.length,
-      series: [
-        { label: "AP's guidance on this z₀", dashed: false, sim: shown.apSim, trajectory: shown.ap.best.trajectory },
-        { label: 'P1 for this z₀', dashed: true, sim: shown.p1Sim, trajectory: shown.p1.best.trajectory },
-      ],
-    },
-    'Paint z₀ above, or pick a shape.',
+  const labels = ["AP's guidance on this z₀", 'P1 for this z₀'];
+  const paths = createPairView($('paint-plot'), labels, 'Paint z₀ above, or pick a shape.', () =>
+    shown && { scenario: shown.ap.scenario, series: [{ sim: shown.apSim, trajectory: shown.ap.best.trajectory }, { sim: shown.p1Sim, trajectory: shown.p1.best.trajectory }] },
   );
 
   // Sets the samples under the segment a → b (data coordinates) by linear interpolation, so a
@@ -214,10 +192,7 @@ export function paintedInitialCondition(app) {
     say('Projecting z₀ on the modes and solving P1 for it…', 'solving');
     const scenario = withIc(a.scenario, { samples: Array.from(samples) });
     const guidance = a.best.guidance.flat();
-    const progress = (p) => {
-      if (job.live()) panel.line.textContent = `Solving P1 for the painted z₀: ${p.finished}/${p.starts} starts done, best ${sig(p.cost, 6)}…`;
-    };
-    const optimized = job.task({ type: 'optimize', scenario, knownIc: true, multistart: true, warmStart: guidance }, progress);
+    const optimized = panel.solveP1(job, scenario, guidance, 'Solving P1 for the painted z₀');
     const simulate = (g) =>
       app.pool.simulate({ scenario, knownIc: true, guidance: g, worstCaseIc: a.best.worst_case_ic, gridPoints: GRID_POINTS, profilePoints: PROFILE_POINTS });
     // Z(0) of a simulation is the projection; the AP guidance's cost on it is its Z₀ᵀS_N(0)Z₀.

@@ -19,7 +19,9 @@ export const withIc = (scenario, ic) => JSON.stringify({ ...withoutIc(scenario),
 /**
  * The panel #compare-NAME with its status line #NAME-status: `say(text, state)` (its
  * data-state: waiting, solving, done, error, unavailable), `jobs` (jobs.js `single`, whose
- * failure is said as `failure: message`), and `stop()`, which pauses unfinished work.
+ * failure is said as `failure: message`), `stop()`, which pauses unfinished work, and
+ * `solveP1(job, scenario, warmStart, what)`: P1 from the nine starts and `warmStart`, its
+ * progress on the status line as `what: …`.
  */
 export function createPanel(app, name, failure) {
   const section = $(`compare-${name}`);
@@ -32,5 +34,9 @@ export function createPanel(app, name, failure) {
   const stop = () => {
     if (jobs.stop()) say(PAUSED, 'waiting');
   };
-  return { section, line, say, jobs, stop, PAUSED };
+  const solveP1 = (job, scenario, warmStart, what) =>
+    job.task({ type: 'optimize', scenario, knownIc: true, multistart: true, warmStart }, (p) => {
+      if (job.live()) line.textContent = `${what}: ${p.finished}/${p.starts} starts done, best ${sig(p.cost, 6)}…`;
+    });
+  return { section, say, jobs, stop, solveP1, PAUSED };
 }

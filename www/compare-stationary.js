@@ -4,17 +4,12 @@
 import { SERIES_COLOURS } from './chart.js';
 import { createBarView } from './compare-charts.js';
 import { createPanel, percent } from './compare-panel.js';
-import { $, duration, put, sig } from './format.js';
+import { $, byIds, duration, put, sig } from './format.js';
 
 export function mobileVersusStationary(app) {
   const panel = createPanel(app, 'stationary', 'The stationary placement failed');
   const { section, say, jobs } = panel;
-  const ui = {
-    mobile: $('stationary-mobile'),
-    best: $('stationary-best'),
-    parked: $('stationary-parked'),
-    verdict: $('stationary-verdict'),
-  };
+  const ui = byIds('stationary', 'mobile best parked verdict');
   let shown = null; // {r, placement}
   const bars = createBarView($('stationary-plot'), () =>
     shown && [

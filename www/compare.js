@@ -1,10 +1,7 @@
-// The paper's comparisons, interactive: three panels under the result, each in its module:
-// known versus unknown z₀ (compare-known.js), a painted z₀ (compare-paint.js), and mobile
-// versus stationary (compare-stationary.js).
-//
-// All numbers come from worker tasks (in the app's job queue) and simulations. The panels'
-// work yields to the main solve: a solve starting cancels it, and it is redone for the result
-// shown once the solve has ended, so a newer result always replaces a stale comparison.
+// The paper's comparisons under the result: known versus unknown z₀ (compare-known.js), a
+// painted z₀ (compare-paint.js), mobile versus stationary (compare-stationary.js). Their work
+// (worker tasks in app.jobs, and simulations) yields to the main solve: a solve starting
+// cancels it, and it is redone for the result shown once the solve has ended.
 
 import { knownVersusUnknown } from './compare-known.js';
 import { paintedInitialCondition } from './compare-paint.js';

@@ -3,7 +3,7 @@
 // read it back), and importing such a file, or a plain scenario, by a file picker or a drop.
 
 import { resultJson } from './pkg/diffusion_guidance.js'; // initialised by pool.js before any result exists
-import { $, sig } from './format.js';
+import { $, sig, status } from './format.js';
 import { oversize, sizeMessage } from './scenario.js';
 
 /** Largest file read for an import (an exported result at K = 1000, m = 8 is under 1 MiB). */
@@ -109,7 +109,7 @@ export function setupExports(app) {
   const csvButton = $('export-csv');
   const jsonButton = $('export-json');
   const picker = $('import-file');
-  const status = $('export-status');
+  const statusLine = $('export-status');
   let pending = null; // the last import: {key, name, what, cost}, until its solve is shown
   let importSeq = 0;
   let settled = 0;
@@ -117,14 +117,11 @@ export function setupExports(app) {
   // How the last import ended ('refused', or 'accepted': its scenario is loaded and solved) and
   // how many have ended, on the status line: after a refusal nothing is loaded or solved.
   const settle = (outcome) => {
-    status.dataset.import = outcome;
-    status.dataset.imports = String(++settled);
+    statusLine.dataset.import = outcome;
+    statusLine.dataset.imports = String(++settled);
   };
 
-  const say = (text, kind = '') => {
-    status.textContent = text;
-    status.className = `export-status ${kind}`.trim();
-  };
+  const say = (text, kind) => status(statusLine, text, kind, 'export-status');
 
   // ---- PNG of every chart, including charts other panels add later
   const withButton = new WeakSet();

@@ -1,6 +1,8 @@
 // What the page writes: numbers as text, and text into its elements (textContent only).
 
 export const $ = (id) => document.getElementById(id);
+/** {vAp: #PREFIX-v-ap, …}: the elements #PREFIX-NAME for the names listed, camelCased. */
+export const byIds = (prefix, names) => Object.fromEntries(names.split(' ').map((n) => [n.replace(/-(\w)/g, (_, c) => c.toUpperCase()), $(`${prefix}-${n}`)]));
 
 /** `x` with `digits` significant digits, or an em dash when it is missing or not finite. */
 export function sig(x, digits) {
@@ -33,8 +35,8 @@ export function row(cells, head = false) {
   return tr;
 }
 
-/** A status line: its text, and its `kind` (done, error, …) as a class beside `progress`. */
-export function status(el, text, kind = '') {
+/** A status line: its text, and its `kind` (done, error, …) as a class beside `base`. */
+export function status(el, text, kind = '', base = 'progress') {
   el.textContent = text;
-  el.className = `progress ${kind}`.trim();
+  el.className = `${base} ${kind ?? ''}`.trim();
 }

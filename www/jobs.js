@@ -4,14 +4,13 @@
 // oldest of the lane (a panel, the sweep) that runs the fewest, so a panel's task does not
 // wait for a whole sweep. Waiting tasks count in #status's data-tasks (onCount).
 
-/** A cancelled task's error (as pool.js rejects with). */
-const cancelled = () => Object.assign(new Error('cancelled'), { cancelled: true });
+import { cancelledError } from './pool.js';
 
 export function createJobs(app, onCount = () => {}) {
   const waiting = [];
   const running = new Map(); // lane -> tasks running
   const load = (lane) => running.get(lane) ?? 0;
-  let total = 0;
+  let total = 0; // tasks running
 
   function pump() {
     while (total < app.workers && waiting.length) {
@@ -19,10 +18,9 @@ export function createJobs(app, onCount = () => {}) {
       waiting.splice(waiting.indexOf(t), 1);
       total += 1;
       running.set(t.lane, load(t.lane) + 1);
-      const task = app.pool.task(t.request, t.progress);
-      t.cancel = task.cancel;
-      t.handle.started = true;
-      task.promise.then(t.resolve, t.reject).finally(() => {
+      t.task = app.pool.task(t.request, t.progress);
+      t.started = true;
+      t.task.promise.then(t.resolve, t.reject).finally(() => {
         total -= 1;
         running.set(t.lane, load(t.lane) - 1);
         pump();
@@ -32,27 +30,23 @@ export function createJobs(app, onCount = () => {}) {
   }
 
   /**
-   * Queues a task; returns {promise, cancel, started}, as pool.task's (a waiting task's cancel
-   * rejects it at once, with `cancelled` set), `started` once it runs on a worker.
+   * Queues a task; returns {promise, cancel, started} as pool.task does (a waiting task's
+   * cancel rejects it at once, `cancelled` set), `started` once it runs on a worker.
    */
   function submit(lane, request, progress) {
-    const t = { lane, request, progress, cancel: null };
-    const promise = new Promise((resolve, reject) => Object.assign(t, { resolve, reject }));
-    t.handle = {
-      promise,
-      started: false,
-      cancel() {
-        if (t.cancel) t.cancel();
-        else if (waiting.includes(t)) {
-          waiting.splice(waiting.indexOf(t), 1);
-          onCount(waiting.length);
-          t.reject(cancelled());
-        }
-      },
+    const t = { lane, request, progress, started: false, task: null };
+    t.promise = new Promise((resolve, reject) => Object.assign(t, { resolve, reject }));
+    t.cancel = () => {
+      if (t.task) t.task.cancel();
+      else if (waiting.includes(t)) {
+        waiting.splice(waiting.indexOf(t), 1);
+        pump();
+        t.reject(cancelledError());
+      }
     };
     waiting.push(t);
     pump();
-    return t.handle;
+    return t;
   }
 
   /**
@@ -81,16 +75,12 @@ export function createJobs(app, onCount = () => {}) {
         return t.promise.finally(() => j.tasks.delete(t));
       };
       job = j;
-      work(j).then(
-        () => {
-          if (j.live()) j.finished = true;
-        },
-        (e) => {
-          if (!j.live() || e.cancelled) return;
-          j.finished = true;
-          onError(e);
-        },
-      );
+      const ended = (e) => {
+        if (!j.live() || e?.cancelled) return;
+        j.finished = true;
+        if (e) onError(e);
+      };
+      work(j).then(() => ended(), ended);
     };
     return { run, stop };
   }

@@ -54,10 +54,9 @@ app.editor = createEditor($('editor'), {
 
 // The pool's state on its status line, for tools and tests: a replacement worker ready, the
 // panels' tasks all answered (those waiting in the job queue count too).
-let poolStatus = { workers: W, ready: 0, tasks: 0 };
 const showStatus = () => {
-  const { workers, ready, tasks } = poolStatus;
-  Object.assign(status.dataset, { workers: String(workers), ready: String(ready), tasks: String(tasks + (app.jobs?.waiting() ?? 0)) });
+  const { workers, ready, tasks } = app.pool.status();
+  Object.assign(status.dataset, { workers: String(workers), ready: String(ready), tasks: String(tasks + app.jobs.waiting()) });
 };
 app.pool = createPool(
   W,
@@ -70,10 +69,7 @@ app.pool = createPool(
       app.banner.show(`A solver worker stopped (${event.message}) and has been restarted; your scenario and the last result are kept.`);
     }
   },
-  (s) => {
-    poolStatus = s;
-    showStatus();
-  },
+  () => app.jobs && showStatus(),
 );
 app.jobs = createJobs(app, showStatus);
 
@@ -122,9 +118,7 @@ attachShortcuts(document, {
   togglePlay: app.player.toggle,
   back: () => app.player.step(-1),
   forward: () => app.player.step(1),
-  solve: () => {
-    if (!$('solve').disabled) app.requestSolve({ cold: true });
-  },
+  solve: () => $('solve').disabled || app.requestSolve({ cold: true }),
   cancel: app.cancelSolve,
   help: () => openAbout(about, 'about-shortcuts-heading'),
 });

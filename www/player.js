@@ -78,7 +78,6 @@ export function setupPlayer(app) {
   app.player = {
     toggle,
     step,
-    /** Stops and shows the time `t` of the horizon. */
     scrub(t) {
       const r = model.result;
       if (!r) return;

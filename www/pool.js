@@ -18,7 +18,7 @@ const WORKER_URL = './worker.js';
  *        workers are ready, and how many tasks they are running (a cancelled task counts
  *        until its worker has acknowledged the cancel)
  * @returns the pool: {ready, version, schema (the library's scenarioSchema(), once ready), size,
- *          validate, solve, cancel, simulate, task, busy}
+ *          validate, solve, cancel, simulate, task, busy, status (what onStatus is told)}
  */
 export function createPool(size, onRestart, onStatus = () => {}) {
   let nextId = 1;
@@ -35,11 +35,12 @@ export function createPool(size, onRestart, onStatus = () => {}) {
   // The module here only merges the workers' shares (mergeResults).
   const ready = Promise.all([workersReady, init()]).then(([version]) => version);
   const pool = { ready, version: null, schema: null, size };
-  const report = () => {
+  pool.status = () => {
     let tasks = 0;
     for (const w of waiting.values()) if (w.task) tasks += 1;
-    onStatus({ workers: size, ready: slots.filter((s) => s.ready).length, tasks });
+    return { workers: size, ready: slots.filter((s) => s.ready).length, tasks };
   };
+  const report = () => onStatus(pool.status());
 
   function spawn(index, failures = 0) {
     const worker = new Worker(WORKER_URL, { type: 'module' });
@@ -216,10 +217,9 @@ export function createPool(size, onRestart, onStatus = () => {}) {
     }
   }
 
-  function request(slot, message) {
-    const id = nextId++;
+  function request(slot, message, extra = {}, id = nextId++) {
     return new Promise((resolve, reject) => {
-      waiting.set(id, { slot, resolve, reject });
+      waiting.set(id, { slot, resolve, reject, ...extra });
       slot.worker.postMessage({ ...message, id });
     });
   }
@@ -297,10 +297,7 @@ export function createPool(size, onRestart, onStatus = () => {}) {
   pool.task = (message, progress) => {
     const slot = quietSlot();
     const id = nextId++;
-    const promise = new Promise((resolve, reject) => {
-      waiting.set(id, { slot, resolve, reject, progress, task: true });
-      slot.worker.postMessage({ ...message, id });
-    });
+    const promise = request(slot, message, { progress, task: true }, id);
     report();
     const cancel = () => {
       if (waiting.has(id)) slot.worker.postMessage({ type: 'cancel', id });
@@ -317,7 +314,8 @@ export function createPool(size, onRestart, onStatus = () => {}) {
   return pool;
 }
 
-function cancelledError() {
+/** The error a cancelled task rejects with. */
+export function cancelledError() {
   const e = new Error('cancelled');
   e.cancelled = true;
   return e;

@@ -7,8 +7,8 @@
 // point, as the CLI gives each core its own.
 
 import { download } from './exports.js';
-import { SERIES_COLOURS, axes, createCanvasView, extent, legend, message, polyline, scale, ticks, zeroLine } from './chart.js';
-import { $, row, sig, status } from './format.js';
+import { SERIES_COLOURS, axes, clipTo, createCanvasView, extent, legend, message, polyline, scale, ticks, zeroLine } from './chart.js';
+import { $, byIds, row, sig, status } from './format.js';
 import { sweepSpec } from './scenario.js';
 
 // The grid's defaults and bounds are the library's (scenario.js sweepSpec: the most points,
@@ -122,11 +122,7 @@ function chart(ctx, w, h, theme, run, { items, values, yLabel }, paint) {
     message(ctx, rect, theme, run ? 'The first point is on its way.' : 'Press Run sweep to compute it.');
     return null;
   }
-  ctx.save();
-  ctx.beginPath();
-  // A little beyond the frame, so the marks on it are whole.
-  ctx.rect(rect.x - 5, rect.y - 5, rect.w + 10, rect.h + 10);
-  ctx.clip();
+  clipTo(ctx, rect, 5); // a little beyond the frame, so the marks on it are whole
   paint({ rect, x, y });
   ctx.restore();
   return rect;
@@ -198,19 +194,8 @@ function createGapView(canvas, shown) {
 
 /** Wires the Figure 1 panel of index.html to the page (see app.js). */
 export function setupSweep(app) {
-  const ui = {
-    grid: $('sweep-grid'),
-    from: $('sweep-from'),
-    to: $('sweep-to'),
-    step: $('sweep-step'),
-    aic2: $('sweep-aic2'),
-    error: $('sweep-error'),
-    run: $('sweep-run'),
-    cancel: $('sweep-cancel'),
-    csv: $('sweep-csv'),
-    progress: $('sweep-progress'),
-    rows: document.querySelector('#sweep-table tbody'),
-  };
+  const ui = byIds('sweep', 'grid from to step aic2 error run cancel csv progress');
+  ui.rows = document.querySelector('#sweep-table tbody');
   // The run in progress or the last one, whose points the charts and the table show:
   // {xi0, aic2, points, rows (by point, null until done), base, inFlight, done, t0,
   //  stopping, cancelled, failure}
@@ -237,20 +222,13 @@ export function setupSweep(app) {
     ui.cancel.disabled = state !== 'running';
   }
 
-  function showInputError(e) {
-    ui.error.textContent = e.message;
-    ui.error.hidden = false;
-    e.input.setAttribute('aria-invalid', 'true');
-    setState('invalid', 'Not run.');
-  }
-
   function clearInputError() {
     ui.error.hidden = true;
     ui.error.textContent = '';
     for (const input of ui.grid.querySelectorAll('[aria-invalid]')) input.removeAttribute('aria-invalid');
   }
 
-  // A refusal that is not about the grid (the editor's scenario, the solver).
+  // A refusal: of the grid (with its input marked), the editor's scenario, the solver.
   function refuse(message) {
     ui.error.textContent = message;
     ui.error.hidden = false;
@@ -264,7 +242,8 @@ export function setupSweep(app) {
       grid = readGrid(ui);
     } catch (e) {
       if (!(e instanceof InputError)) throw e;
-      showInputError(e);
+      refuse(e.message);
+      e.input.setAttribute('aria-invalid', 'true');
       return;
     }
     setState('checking', 'Checking the editor’s scenario…');

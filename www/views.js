@@ -13,6 +13,7 @@ import {
   ACTUATOR_COLOURS,
   SERIES_COLOURS,
   axes,
+  clipTo,
   colourBar,
   createCanvasView,
   diverging,
@@ -248,10 +249,7 @@ export function createProfileView(canvas, model) {
       yLabel: 'z(x, t)',
     });
     rightAxis(ctx, rect, theme, yu, ticks(-uMax, uMax, 4), 'control u');
-    ctx.save();
-    ctx.beginPath();
-    ctx.rect(rect.x, rect.y, rect.w, rect.h);
-    ctx.clip();
+    clipTo(ctx, rect);
     zeroLine(ctx, rect, y, theme);
     ctx.strokeStyle = theme.ink;
     ctx.lineWidth = 2;
@@ -347,10 +345,7 @@ export function createInitialView(canvas, model) {
       return null;
     }
     const xs = r.worstProfile.map((_, j) => j / (r.worstProfile.length - 1));
-    ctx.save();
-    ctx.beginPath();
-    ctx.rect(rect.x, rect.y, rect.w, rect.h);
-    ctx.clip();
+    clipTo(ctx, rect);
     r.scenario.actuators.forEach((a, i) => {
       ctx.strokeStyle = colour(i);
       ctx.lineWidth = 1.5;
@@ -412,10 +407,7 @@ export function createCostView(canvas, model) {
       message(ctx, rect, theme, 'The cost of each iteration appears here while solving.');
       return null;
     }
-    ctx.save();
-    ctx.beginPath();
-    ctx.rect(rect.x - 5, rect.y - 5, rect.w + 10, rect.h + 10);
-    ctx.clip();
+    clipTo(ctx, rect, 5);
     for (const [, s] of series) {
       ctx.strokeStyle = tint(s.start);
       ctx.fillStyle = tint(s.start);
