@@ -39,8 +39,8 @@ export function createJobs(app, onCount = () => {}) {
     t.cancel = () => {
       if (t.task) t.task.cancel();
       else if (waiting.includes(t)) {
-        waiting.splice(waiting.indexOf(t), 1);
-        pump();
+        waiting.splice(waiting.indexOf(t), 1); // frees no worker: nothing else starts
+        onCount(waiting.length);
         t.reject(cancelledError());
       }
     };
