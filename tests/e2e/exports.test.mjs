@@ -112,7 +112,7 @@ test('the CSV is the shown closed loop row for row (t, norm, u, xi) and the JSON
     rows.map(([start, , iterations]) => [start, iterations]),
     'runs are the shown "Every start" table',
   );
-  assert.equal(r.minima[0].cost, r.cost.total, 'the best minimum comes first');
+  assert.equal(r.minima[0].cost.total, r.cost.total, 'the best minimum comes first (its cost split, as the CLI writes it)');
   assert.ok(r.minima[0].starts_with_equal_cost.includes(r.start));
 
   // The page's closed loop again, from the JSON's guidance, in the page's own wasm: the shown

@@ -143,7 +143,7 @@ test('the embed view hides the editor, keeps the views and its flag, and links t
     for (const shown of ['#map', '#profile', '#norms', '#play', '#cost-total', '#open-full']) assert.equal(await page.locator(shown).isVisible(), true, `${shown} is hidden`);
     // The field comes first in a small frame.
     const top = (sel) => page.locator(sel).evaluate((el) => el.getBoundingClientRect().top);
-    assert.ok((await top('#map')) < (await top('#cost-total')), 'the map is below the result');
+    assert.ok((await top('#map')) < (await top('#cost-pde')), 'the map is below the Result panel');
     assert.ok((await page.evaluate(() => document.documentElement.scrollWidth)) <= 600, 'the page is wider than the frame');
     assert.ok(page.url().endsWith('&embed'), page.url());
     full = await page.getAttribute('#open-full', 'href');
