@@ -11,7 +11,8 @@ use crate::scenario::{
     FORMAT_VERSION, IC_KINDS, MAX_ACTUATORS, MAX_SAMPLES, MAX_SCENARIO_BYTES,
 };
 
-fn describe_value(v: &Value) -> String {
+/// A JSON value in words, for an error: `got 3`, `got a list of 2 values`.
+pub(crate) fn describe_value(v: &Value) -> String {
     let s = match v {
         Value::String(s) => {
             let short: String = s.chars().take(40).collect();

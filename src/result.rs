@@ -12,6 +12,26 @@ use crate::error::{Error, Result};
 use crate::optimize::{Multistart, Problem, Solution};
 use crate::scenario::Scenario;
 
+/// Largest result file read, in bytes (a result holds its scenario, guidance, trajectory and
+/// minima, so it may be larger than [`crate::scenario::MAX_SCENARIO_BYTES`]).
+pub const MAX_RESULT_BYTES: usize = 8 << 20;
+
+/// Reads an input file's text (at most [`MAX_RESULT_BYTES`]) by [`read_input`].
+pub fn read_input_text(text: &str) -> Result<Input> {
+    if text.len() > MAX_RESULT_BYTES {
+        return Err(Error::Json {
+            message: format!(
+                "the file is {} bytes; at most {MAX_RESULT_BYTES} bytes are accepted",
+                text.len()
+            ),
+        });
+    }
+    let value: Value = serde_json::from_str(text).map_err(|e| Error::Json {
+        message: e.to_string(),
+    })?;
+    read_input(&value)
+}
+
 /// What an input file holds: its scenario, and when it is a result, the problem and cost.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Input {
@@ -48,6 +68,13 @@ pub fn read_input(value: &Value) -> Result<Input> {
         });
     };
     let path = if compare { "ap.scenario." } else { "scenario." };
+    if !inner.is_object() {
+        return Err(Error::invalid(
+            path.trim_end_matches('.'),
+            crate::parse::describe_value(inner),
+            "a JSON object",
+        ));
+    }
     let scenario = Scenario::from_value(inner).map_err(|e| e.under(path))?;
     let problem = match result.get("problem") {
         None => Problem::AP,

@@ -26,6 +26,8 @@ pub const MAX_LINK_CHARS: usize = 64 * 1024;
 pub struct Limits {
     /// Largest scenario text, in UTF-8 bytes.
     pub scenario_bytes: usize,
+    /// Largest result file the page imports, in bytes ([`crate::result::MAX_RESULT_BYTES`]).
+    pub result_bytes: usize,
     /// Largest share-link text, in characters ([`MAX_LINK_CHARS`]).
     pub link_chars: usize,
     /// Most actuators.
@@ -61,6 +63,7 @@ pub fn schema() -> Schema {
         limits: Limits {
             scenario_bytes: MAX_SCENARIO_BYTES,
             link_chars: MAX_LINK_CHARS,
+            result_bytes: crate::result::MAX_RESULT_BYTES,
             actuators: MAX_ACTUATORS,
             samples: MAX_SAMPLES,
         },

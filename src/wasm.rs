@@ -58,8 +58,7 @@ enum Read {
 /// field's path in the file. Never throws for a bad file.
 #[wasm_bindgen(js_name = readInput)]
 pub fn read_input(text: &str) -> Result<JsValue, JsError> {
-    let read = crate::parse::json_value(text)
-        .and_then(|v| crate::result::read_input(&v))
+    let read = crate::result::read_input_text(text)
         .and_then(|i| {
             crate::riccati::check_size(&i.scenario).map_err(|e| e.under(i.path))?;
             Ok(i)

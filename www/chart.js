@@ -32,8 +32,10 @@ export function createCanvasView(canvas, draw) {
     const ctx = canvas.getContext('2d');
     ctx.setTransform(bw / w, 0, 0, bh / h, 0, 0);
     ctx.clearRect(0, 0, w, h);
-    const plot = draw(ctx, w, h, themeOf(canvas));
+    const theme = themeOf(canvas);
+    const plot = draw(ctx, w, h, theme);
     view.plot = plot ?? null;
+    if (Number.isFinite(theme.smallest)) canvas.dataset.fontMin = String(theme.smallest);
     // For the page tests: where the data is drawn, and how often it was.
     if (plot) {
       canvas.dataset.plot = [plot.x, plot.y, plot.w, plot.h].map((v) => v.toFixed(1)).join(',');
@@ -61,16 +63,27 @@ function watchPixelRatio(callback) {
   );
 }
 
+// The canvas's colours and type. `type(px)` is the font for a size given at the normal scale,
+// times --chart-text (larger in the projector mode); the smallest size drawn is kept in
+// `smallest`, for the canvas's data-font-min.
 function themeOf(canvas) {
   const style = getComputedStyle(canvas);
   const v = (name, fallback) => style.getPropertyValue(name).trim() || fallback;
-  return {
+  const scale = Number(v('--chart-text', '1')) || 1;
+  const theme = {
     ink: style.color,
     muted: v('--muted', '#5b6576'),
     grid: v('--line', '#d9dee6'),
     panel: v('--panel', '#ffffff'),
     font: style.fontFamily,
+    smallest: Infinity,
+    type(px) {
+      const size = Math.round(px * scale);
+      theme.smallest = Math.min(theme.smallest, size);
+      return `${size}px ${style.fontFamily}`;
+    },
   };
+  return theme;
 }
 
 /** A linear map from [d0, d1] to [r0, r1], with `invert`. */
@@ -120,7 +133,7 @@ export function tickLabel(v) {
 export function message(ctx, rect, theme, text) {
   ctx.save();
   ctx.fillStyle = theme.muted;
-  ctx.font = `13px ${theme.font}`;
+  ctx.font = theme.type(13);
   ctx.textAlign = 'center';
   ctx.textBaseline = 'middle';
   ctx.fillText(text, rect.x + rect.w / 2, rect.y + rect.h / 2);
@@ -196,7 +209,7 @@ export function axes(
   ctx.strokeStyle = theme.muted;
   ctx.strokeRect(Math.round(rect.x) + 0.5, Math.round(rect.y) + 0.5, Math.round(rect.w), Math.round(rect.h));
   ctx.fillStyle = theme.ink;
-  ctx.font = `11px ${theme.font}`;
+  ctx.font = theme.type(11);
   if (xTickLabels) {
     ctx.textAlign = 'center';
     ctx.textBaseline = 'top';
@@ -205,7 +218,7 @@ export function axes(
   ctx.textAlign = 'right';
   ctx.textBaseline = 'middle';
   for (const t of yTicks) ctx.fillText(yFormat(t), rect.x - yTickPad, y(t));
-  ctx.font = `12px ${theme.font}`;
+  ctx.font = theme.type(12);
   if (xLabel) {
     ctx.textAlign = 'center';
     ctx.textBaseline = 'bottom';
@@ -225,11 +238,11 @@ export function axes(
 export function rightAxis(ctx, rect, theme, y, values, label, colour = theme.ink) {
   ctx.save();
   ctx.fillStyle = colour;
-  ctx.font = `11px ${theme.font}`;
+  ctx.font = theme.type(11);
   ctx.textAlign = 'left';
   ctx.textBaseline = 'middle';
   for (const t of values) ctx.fillText(tickLabel(t), rect.x + rect.w + 5, y(t));
-  ctx.font = `12px ${theme.font}`;
+  ctx.font = theme.type(12);
   ctx.translate(rect.x + rect.w + 44, rect.y + rect.h / 2);
   ctx.rotate(Math.PI / 2);
   ctx.textAlign = 'center';
@@ -244,7 +257,7 @@ export function rightAxis(ctx, rect, theme, y, values, label, colour = theme.ink
  */
 export function legend(ctx, theme, items, width) {
   ctx.save();
-  ctx.font = `11px ${theme.font}`;
+  ctx.font = theme.type(11);
   const rowH = 16;
   const rows = [[]];
   let used = 0;
@@ -262,7 +275,7 @@ export function legend(ctx, theme, items, width) {
     height: items.length ? rows.length * rowH : 0,
     draw(x0, y0) {
       ctx.save();
-      ctx.font = `11px ${theme.font}`;
+      ctx.font = theme.type(11);
       ctx.textBaseline = 'middle';
       ctx.textAlign = 'left';
       rows.forEach((row, r) => {
@@ -347,13 +360,13 @@ export function colourBar(ctx, rect, theme, lo, hi, label) {
   ctx.strokeRect(Math.round(rect.x) + 0.5, Math.round(rect.y) + 0.5, Math.round(rect.w), Math.round(rect.h));
   const y = scale(lo, hi, rect.y + rect.h, rect.y);
   ctx.fillStyle = theme.ink;
-  ctx.font = `11px ${theme.font}`;
+  ctx.font = theme.type(11);
   ctx.textAlign = 'left';
   ctx.textBaseline = 'middle';
   for (const t of ticks(lo, hi, 4)) ctx.fillText(tickLabel(t), rect.x + rect.w + 4, y(t));
   ctx.textAlign = 'center';
   ctx.textBaseline = 'bottom';
-  ctx.font = `12px ${theme.font}`;
+  ctx.font = theme.type(12);
   ctx.fillText(label, rect.x + rect.w / 2, rect.y - 4);
 }
 

@@ -83,7 +83,7 @@ export function createBarView(canvas, get) {
     if (!bars.length) return null;
     const half = Math.min(36, (x(1) - x(0)) * 0.3);
     ctx.save();
-    ctx.font = `11px ${theme.font}`;
+    ctx.font = theme.type(11);
     ctx.textAlign = 'center';
     ctx.textBaseline = 'bottom';
     bars.forEach((b, i) => {

@@ -2,12 +2,9 @@
 // JSON in the shape of the CLI's `solve --out` (so `diffusion-guidance simulate` and `solve`
 // read it back), and importing such a file, or a plain scenario, by a file picker or a drop.
 
-import { resultJson } from './pkg/diffusion_guidance.js'; // initialised by pool.js before any result exists
+import { readInput, resultJson } from './pkg/diffusion_guidance.js'; // initialised by pool.js before any import or result
 import { $, sig, status } from './format.js';
-import { oversize, sizeMessage } from './scenario.js';
-
-/** Largest file read for an import (an exported result at K = 1000, m = 8 is under 1 MiB). */
-const MAX_IMPORT_BYTES = 8 << 20;
+import { limits } from './scenario.js';
 
 const MiB = (n) => `${(n / (1 << 20)).toFixed(1)} MiB`;
 
@@ -74,32 +71,7 @@ const resultText = (r, version) =>
 /** A file the page does not import; the message says why, without quoting the file. */
 class Refused extends Error {}
 
-const isObject = (v) => typeof v === 'object' && v !== null && !Array.isArray(v);
-const kindOf = (v) => (Array.isArray(v) ? 'a list' : v === null ? 'null' : `a ${typeof v}`);
 
-/**
- * What to load from a parsed file: a scenario, a result with its `scenario` (of `solve`, or
- * exported here), or a `compare` result {ap, p1}, of which the AP half is taken (as the CLI's
- * `simulate` does by default). Returns {scenario, problem ('AP' | 'P1' | null for a bare
- * scenario), cost (the file's J or null), prefix (the field path of the scenario), what}.
- */
-function readValue(value) {
-  if (!isObject(value)) throw new Refused(`a JSON object (a scenario or a result) is expected, not ${kindOf(value)}`);
-  let result = value;
-  let at = '';
-  let what = null;
-  if (isObject(value.ap) && isObject(value.p1)) {
-    result = value.ap;
-    at = 'ap.';
-    what = 'the AP half of a compare result';
-  }
-  if (!('scenario' in result)) return { scenario: value, problem: null, cost: null, prefix: '', what: 'a scenario' };
-  if (!isObject(result.scenario)) throw new Refused(`${at}scenario: got ${kindOf(result.scenario)}; allowed: a JSON object`);
-  const problem = result.problem ?? 'AP';
-  if (problem !== 'AP' && problem !== 'P1') throw new Refused(`${at}problem: not "AP" or "P1"`);
-  const cost = Number.isFinite(result.cost?.total) ? result.cost.total : null;
-  return { scenario: result.scenario, problem, cost, prefix: `${at}scenario.`, what: what ?? `${problem === 'AP' ? 'an' : 'a'} ${problem} result` };
-}
 
 /**
  * Wires the Export group of the Result panel, a PNG button on every chart, the Import button
@@ -205,8 +177,8 @@ export function setupExports(app) {
   async function importFile(file) {
     const seq = ++importSeq;
     const name = file.name || 'the file';
-    if (file.size > MAX_IMPORT_BYTES) {
-      refuse(name, `it is ${MiB(file.size)}; the limit is ${MiB(MAX_IMPORT_BYTES)}`);
+    if (file.size > limits().result_bytes) {
+      refuse(name, `it is ${MiB(file.size)}; the limit is ${MiB(limits().result_bytes)}`);
       return;
     }
     say(`Reading ${name}…`);
@@ -219,19 +191,13 @@ export function setupExports(app) {
       } catch {
         throw new Refused('it could not be read');
       }
-      let value;
-      try {
-        value = JSON.parse(text);
-      } catch {
-        throw new Refused('it is not valid JSON');
-      }
-      found = readValue(value);
-      const scenarioText = JSON.stringify(found.scenario);
-      const size = oversize(scenarioText);
-      if (size !== null) throw new Refused(`${found.prefix.replace(/\.$/, '') || 'the scenario'} is ${sizeMessage(size)}`);
-      // A P1 result is checked as P1: the library then requires its initial condition.
-      v = await app.pool.validate(scenarioText, found.problem === 'P1').catch(() => ({ ok: false, message: 'the solver stopped before it could check the scenario' }));
-      if (!v.ok) throw new Refused(`${found.prefix}${v.message}`);
+      // The library's one rule for what a file holds (src/result.rs read_input): a scenario,
+      // a result (a P1 result with its z₀) or a compare result's AP half; errors name the
+      // field by its path in the file.
+      const read = readInput(text);
+      if (read.error) throw new Refused(read.error.message);
+      found = read.input;
+      v = { scenario: found.scenario };
     } catch (e) {
       if (!(e instanceof Refused)) throw e;
       if (seq === importSeq) refuse(name, e.message);
@@ -241,7 +207,7 @@ export function setupExports(app) {
     // A bare scenario keeps the page's problem when it can (P1 needs an initial condition).
     const knownIc = found.problem ? found.problem === 'P1' : app.editor.knownIc && Boolean(v.scenario.initial_condition);
     app.banner.hide('import'); // this import's predecessor's refusal, if it is still shown
-    pending = { key: JSON.stringify([v.scenario, knownIc]), name, what: found.what, cost: found.cost };
+    pending = { key: JSON.stringify([v.scenario, knownIc]), name, what: found.what, cost: found.cost ?? null };
     say(`Imported ${name} (${found.what}${found.cost === null ? '' : `, J = ${sig(found.cost, 10)}`}); solving it…`);
     settle('accepted');
     // A cold multistart, as the CLI's `solve` runs: it reproduces a multistart result's optimum

@@ -85,7 +85,7 @@ const el = (tag, props = {}, ...children) => {
 
 /**
  * Wires the lesson panel: `open(i)` shows step i (0-based), loads its scenario and points at
- * its view; `step(±1)` moves on; `close()`. `onStep(i | null)` is told the open step (for
+ * its view; `step(±1)` moves on; `close()`; `step0(i)` is step i's data (or null). `onStep(i | null)` is told the open step (for
  * the link). The panel is keyboard-usable: its buttons, and the answer as a <details>.
  */
 export function createLessons(panel, { load, onStep = () => {} }) {
@@ -123,12 +123,13 @@ export function createLessons(panel, { load, onStep = () => {} }) {
     panel.dataset.step = String(index + 1);
   }
 
-  function open(i) {
+  // Opens step i; `load: false` keeps the scenario shown (a link that carries its own).
+  function open(i, { load: loading = true } = {}) {
     if (!LESSON[i]) return false;
     index = i;
     panel.hidden = false;
     render();
-    load(JSON.stringify(LESSON[i].scenario), LESSON[i].knownIc);
+    if (loading) load(JSON.stringify(LESSON[i].scenario), LESSON[i].knownIc);
     mark(LESSON[i].look);
     onStep(i);
     return true;
@@ -146,5 +147,5 @@ export function createLessons(panel, { load, onStep = () => {} }) {
     onStep(null);
   }
 
-  return { open, step, close, active: () => index };
+  return { open, step, close, active: () => index, step0: (i) => LESSON[i] ?? null };
 }

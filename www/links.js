@@ -3,13 +3,16 @@
 // scenario, its flags) and refusing one the page cannot use, with the banner saying why.
 
 import { $ } from './format.js';
-import { LinkError, PRESETS, decodeLink, diffFromDefaults, encodeLink, hasEmbedFlag, oversize, presetIndex, sizeMessage, withEmbed } from './scenario.js';
+import { LinkError, PRESETS, decodeLink, diffFromDefaults, encodeLink, hasEmbedFlag, hasPresentFlag, oversize, presetIndex, sizeMessage, withFlags } from './scenario.js';
 
-/** Returns {openLink(fallback)}: see below. */
+/** Returns {openLink(fallback), setPresent(on)}: see below. */
 export function setupLinks(app) {
   const ui = { preset: $('preset'), caption: $('preset-caption'), openFull: $('open-full'), json: $('scenario-json'), jsonError: $('json-error') };
   let linkSeq = 0;
   let embed = false;
+  let present = false;
+  let lesson = null; // the open lesson step (0-based), which the link names
+  let shown = null; // the last valid scenario and problem, for a link rewritten by a flag
 
   // The select names the preset the shown scenario is (after any edit or link), or none.
   function showPreset(index) {
@@ -44,19 +47,44 @@ export function setupLinks(app) {
     }
   });
 
-  app.on('scenario', async (complete, knownIc) => {
+  // The link: the scenario (what differs from the defaults), then the flags. A lesson step
+  // whose scenario is shown unchanged is named by the step alone (#lesson=3).
+  async function writeLink() {
+    if (!shown) return;
     const seq = ++linkSeq;
+    const { diff, knownIc } = shown;
+    const step = lesson === null ? null : app.lessons.step0(lesson);
+    const asStep = step && JSON.stringify(step.scenario) === JSON.stringify(diff) && step.knownIc === knownIc;
+    const hash = asStep ? '' : await encodeLink(diff, knownIc);
+    if (seq !== linkSeq) return;
+    const base = `${location.pathname}${location.search}`;
+    const flags = [lesson === null ? '' : `lesson=${lesson + 1}`, present ? 'present' : ''];
+    const full = withFlags(hash, flags);
+    ui.openFull.href = `${base}${full ? `#${full}` : ''}`;
+    const hashShown = withFlags(hash, [...flags, embed ? 'embed' : '']);
+    const url = `${base}${hashShown ? `#${hashShown}` : ''}`;
+    if (url !== `${base}${location.hash}`) history.replaceState(null, '', url);
+  }
+  app.on('scenario', (complete, knownIc) => {
     const diff = diffFromDefaults(complete);
     if (document.activeElement !== ui.json) ui.json.value = JSON.stringify(diff, null, 1);
     showPreset(presetIndex(diff, knownIc));
-    const hash = await encodeLink(diff, knownIc);
-    if (seq !== linkSeq) return;
-    const base = `${location.pathname}${location.search}`;
-    ui.openFull.href = `${base}${hash ? `#${hash}` : ''}`;
-    const shown = embed ? withEmbed(hash) : hash;
-    const url = `${base}${shown ? `#${shown}` : ''}`;
-    if (url !== `${base}${location.hash}`) history.replaceState(null, '', url);
+    shown = { diff, knownIc };
+    writeLink();
   });
+  app.on('lesson', (i) => {
+    lesson = i;
+    writeLink();
+  });
+
+  // The projector mode (a link's &present flag, or the Present button).
+  function setPresent(on) {
+    present = on;
+    document.body.toggleAttribute('data-present', on);
+    app.emit('present', on);
+    writeLink();
+  }
+  setPresent(hasPresentFlag(location.hash));
 
   // The embed view (a link's &embed flag): the views without the editor, for an iframe.
   function setEmbed(on) {
@@ -83,6 +111,12 @@ export function setupLinks(app) {
       return false;
     }
     if (!link) return false;
+    if (link.present !== present) setPresent(link.present);
+    // A lesson step: its own scenario, unless the link carries an edit of it.
+    if (link.lesson !== null && app.lessons.step0(link.lesson - 1)) {
+      if (link.text === null) return app.lessons.open(link.lesson - 1);
+      app.lessons.open(link.lesson - 1, { load: false });
+    }
     const unknown = link.unknown.length ? `this page does not know ${link.unknown.length === 1 ? 'this part' : 'these parts'} of it: ${quoted(link.unknown)}` : '';
     if (link.text === null) {
       if (unknown) app.banner.show(`The link holds no scenario (it has no z= or j= part; ${unknown}). Showing ${fallback}.`);
@@ -97,7 +131,7 @@ export function setupLinks(app) {
     else app.banner.hide();
     return app.loadScenario(link.text, link.knownIc, { cold: true });
   }
-  return { openLink };
+  return { openLink, setPresent };
 }
 
 // '"a"', '"a", "b"', '"a", "b" and 3 more': names from a link, for a message (shown as text).

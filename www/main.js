@@ -11,11 +11,12 @@ import { setupExports } from './exports.js';
 import { $ } from './format.js';
 import { attachStartDragging } from './interact.js';
 import { createJobs } from './jobs.js';
+import { createLessons } from './lessons.js';
 import { setupLinks } from './links.js';
 import { setupPlayer } from './player.js';
 import { createPool } from './pool.js';
 import { setupResult } from './result.js';
-import { draftFromScenario, useSchema } from './scenario.js';
+import { PRESETS, draftFromScenario, presetIndex, useSchema } from './scenario.js';
 import { attachShortcuts } from './shortcuts.js';
 import { setupSolve } from './solve.js';
 import { setupSweep } from './sweep.js';
@@ -76,6 +77,12 @@ app.jobs = createJobs(app, showStatus);
 setupSolve(app);
 setupResult(app);
 setupPlayer(app);
+// The lesson (lessons.js): a step loads its scenario; the link follows the open step.
+app.lessons = createLessons($('lesson'), {
+  load: (text, knownIc) => app.loadScenario(text, knownIc, { cold: true }),
+  onStep: (i) => app.emit('lesson', i),
+});
+$('lesson-open').addEventListener('click', () => app.lessons.open(app.lessons.active() ?? 0));
 const links = setupLinks(app);
 setupCompare(app);
 setupExports(app);
@@ -112,12 +119,25 @@ editorToggle.addEventListener('click', () => {
   if (open) $('editor').scrollIntoView({ block: 'start' });
 });
 
+// The projector mode (&present, the Present button): the views for a room; the arrow keys step
+// through the lesson's steps when one is open, else through the presets.
+const presentToggle = $('present-toggle');
+presentToggle.addEventListener('click', () => links.setPresent(!document.body.hasAttribute('data-present')));
+app.on('present', (on) => presentToggle.setAttribute('aria-pressed', String(on)));
+function stepShow(d) {
+  if (app.lessons.active() !== null) return app.lessons.step(d);
+  const at = presetIndex(JSON.parse(app.scenarioText()), app.editor.knownIc);
+  const next = PRESETS[(Math.max(0, at) + d + PRESETS.length) % PRESETS.length];
+  return app.loadScenario(JSON.stringify(next.scenario), next.knownIc, { cold: true });
+}
+const presenting = () => document.body.hasAttribute('data-present');
+
 $('about-open').addEventListener('click', () => openAbout(about));
 $('about-close').addEventListener('click', () => about.close());
 attachShortcuts(document, {
   togglePlay: app.player.toggle,
-  back: () => app.player.step(-1),
-  forward: () => app.player.step(1),
+  back: () => (presenting() ? stepShow(-1) : app.player.step(-1)),
+  forward: () => (presenting() ? stepShow(1) : app.player.step(1)),
   solve: () => $('solve').disabled || app.requestSolve({ cold: true }),
   cancel: app.cancelSolve,
   help: () => openAbout(about, 'about-shortcuts-heading'),

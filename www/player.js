@@ -4,6 +4,9 @@
 import { $, sig } from './format.js';
 
 const PLAY_SECONDS = 6; // the whole horizon plays in this long
+// With prefers-reduced-motion the horizon plays in this many jumps instead of an animation.
+const REDUCED_STEPS = 10;
+const reducedMotion = window.matchMedia('(prefers-reduced-motion: reduce)');
 
 export function setupPlayer(app) {
   const { model } = app;
@@ -14,6 +17,7 @@ export function setupPlayer(app) {
   let lastFrame = 0;
   let position = 0; // fractional index while playing
   let frames = 0;
+  let timer = 0; // the next jump, under reduced motion
 
   function showTime() {
     const t = model.result?.sim.field_times[model.time] ?? 0;
@@ -32,6 +36,7 @@ export function setupPlayer(app) {
   }
 
   function setPlaying(on) {
+    clearTimeout(timer);
     playing = on && Boolean(model.result);
     play.textContent = playing ? 'Pause' : 'Play';
     play.setAttribute('aria-pressed', String(playing));
@@ -39,8 +44,20 @@ export function setupPlayer(app) {
       if (model.time >= model.result.scenario.intervals) setTime(0);
       position = model.time;
       lastFrame = performance.now();
-      requestAnimationFrame(tick);
+      if (reducedMotion.matches) timer = setTimeout(jump, (PLAY_SECONDS * 1000) / REDUCED_STEPS);
+      else requestAnimationFrame(tick);
     }
+  }
+
+  // Reduced motion: a tenth of the horizon at a time, a still picture in between.
+  function jump() {
+    if (!playing || !model.result) return;
+    play.dataset.frames = String(++frames);
+    const K = model.result.scenario.intervals;
+    position = Math.min(K, position + K / REDUCED_STEPS);
+    setTime(position);
+    if (position >= K) setPlaying(false);
+    else timer = setTimeout(jump, (PLAY_SECONDS * 1000) / REDUCED_STEPS);
   }
 
   function tick(now) {

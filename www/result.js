@@ -17,6 +17,17 @@ export function setupResult(app) {
     const { best } = r;
     useWorst.disabled = false;
     put($('cost-total'), sig(best.cost.total, 10), best.cost.total);
+    // The cost's error bars (src/accuracy.rs): the change at 2N modes and at half the step.
+    const e = r.estimate;
+    put(
+      $('cost-error'),
+      `modes ±${e.modes === null ? '?' : sig(e.modes, 2)}, time ±${sig(e.time, 2)}`,
+      e.modes ?? e.time,
+    );
+    $('cost-error').title =
+      e.modes === null
+        ? `N = ${e.refined_modes} is the most modes: the mode error is not estimated. Time: the change when the step is halved.`
+        : `Modes: the change of this guidance's cost at ${e.refined_modes} modes (a lower bound on the error against the PDE). Time: the change when the step is halved.`;
     $('cost-total').dataset.seq = String(r.seq);
     put($('cost-pde'), sig(best.cost.pde, 10), best.cost.pde);
     put($('cost-mobility'), sig(best.cost.mobility, 10), best.cost.mobility);

@@ -225,12 +225,12 @@ test('a bad file (not JSON, too large, wrong shape, invalid field, P1 without zâ
   invalidField.scenario.actuators[1].half_width = 0;
   const { initial_condition: _, ...noZ0 } = exported.scenario;
   const cases = [
-    { name: 'notes.json', text: 'modes = 14', says: 'notes.json: it is not valid JSON' },
-    { name: 'list.json', text: '[1, 2]', says: 'list.json: a JSON object (a scenario or a result) is expected, not a list' },
+    { name: 'notes.json', text: 'modes = 14', says: 'notes.json: scenario is not valid JSON' },
+    { name: 'list.json', text: '[1, 2]', says: 'list.json: scenario: got a list of 2 values; allowed: a JSON object' },
     { name: 'modes.json', text: '{"modes": 0}', says: 'modes.json: modes: got 0; allowed: a whole number in [1, 64]' },
     { name: 'result.json', text: JSON.stringify(invalidField), says: 'result.json: scenario.actuators[1].half_width: got 0; allowed:' },
     { name: 'p1.json', text: JSON.stringify({ ...exported, problem: 'P1', scenario: noZ0 }), says: 'p1.json: scenario.initial_condition: is missing; allowed: coefficients or samples, required for P1' },
-    { name: 'shape.json', text: JSON.stringify({ ...exported, scenario: [] }), says: 'shape.json: scenario: got a list; allowed: a JSON object' },
+    { name: 'shape.json', text: JSON.stringify({ ...exported, scenario: [] }), says: 'shape.json: scenario: got a list of 0 values; allowed: a JSON object' },
     { name: 'huge.json', size: (8 << 20) + 1, says: 'huge.json: it is 8.0 MiB; the limit is 8.0 MiB', drop: true },
     { name: 'two', files: [{ name: 'a.json', text: '{}' }, { name: 'b.json', text: '{}' }], says: '2 files: drop one scenario or result JSON at a time' },
   ];

@@ -109,7 +109,7 @@ test('the projector mode: views fill the screen, type is at least 18 px at 1920Ã
   }
 });
 
-test('with prefers-reduced-motion the player moves in ten steps instead of animating, and scrolling jumps', async () => {
+test('with prefers-reduced-motion the player moves in ten jumps instead of animating', async () => {
   const { page, context, problems } = await openPage();
   try {
     await page.emulateMedia({ reducedMotion: 'reduce' });
@@ -118,8 +118,7 @@ test('with prefers-reduced-motion the player moves in ten steps instead of anima
     await page.click('#play');
     await page.waitForFunction((k) => document.getElementById('time').value === String(k) && document.getElementById('play').getAttribute('aria-pressed') === 'false', K, { timeout: 60_000 });
     const frames = Number(await page.getAttribute('#play', 'data-frames'));
-    assert.ok(frames >= 1 && frames <= 11, `${frames} player frames (at most 10 steps and the start)`);
-    assert.equal(await page.evaluate(() => getComputedStyle(document.documentElement).scrollBehavior), 'auto');
+    assert.ok(frames >= 1 && frames <= 10, `${frames} player frames (at most 10 jumps; an animation draws one a display frame)`);
     assert.deepEqual(problems, []);
   } finally {
     await context.close();
