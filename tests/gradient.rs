@@ -11,7 +11,7 @@ use proptest::test_runner::RngSeed;
 
 #[path = "common/fd.rs"]
 mod fd;
-use fd::fd_mismatch;
+use fd::{fd_mismatch, test_guidance};
 
 fn actuator() -> impl Strategy<Value = Actuator> {
     (
@@ -77,7 +77,7 @@ proptest! {
     #[test]
     fn adjoint_gradient_matches_central_differences(s in scenario(), seed in 0u64..1000) {
         let dim = s.intervals * s.m();
-        let p: Vec<f64> = (0..dim).map(|i| 0.4 * ((i as f64 + 1.0) * (seed as f64 * 0.37 + 1.3)).sin()).collect();
+        let p = test_guidance(dim, seed);
         let z0: Vec<f64> = (0..s.modes).map(|i| ((i + seed as usize) as f64).cos()).collect();
 
         let mut p1 = Objective::new(&s, Criterion::Known(z0)).unwrap();

@@ -12,7 +12,7 @@ use proptest::test_runner::RngSeed;
 
 #[path = "common/fd.rs"]
 mod fd;
-use fd::fd_mismatch;
+use fd::{fd_mismatch, test_guidance as guidance};
 
 fn splitting(s: &Scenario, c: Criterion) -> Objective {
     let n_sub = riccati::steps_per_interval(s, Scheme::Splitting);
@@ -59,12 +59,6 @@ fn scenario() -> impl Strategy<Value = Scenario> {
                 .collect(),
             ..Scenario::default()
         })
-}
-
-fn guidance(dim: usize, seed: u64) -> Vec<f64> {
-    (0..dim)
-        .map(|i| 0.4 * ((i as f64 + 1.0) * (seed as f64 * 0.37 + 1.3)).sin())
-        .collect()
 }
 
 proptest! {

@@ -58,11 +58,12 @@ function closedLoopCsv(sim) {
 /**
  * The shown result as the CLI's `solve --out` writes it, by the same library function
  * (`resultJson`, src/result.rs): the best solution's fields, `scenario` (complete), `minima`
- * (briefly), `runs` and `seconds`; then `explorer`, which the CLI ignores: the page's version
- * and how it solved.
+ * (briefly), `runs`, `seconds` and `error_estimate`; then `explorer`, which the CLI ignores:
+ * the page's version and how it solved.
  */
 const resultText = (r, version) =>
   resultJson(JSON.stringify(r.scenario), { best: r.best, minima: r.minima, runs: r.runs }, r.seconds, {
+    error_estimate: r.estimate,
     explorer: { version, workers: r.workers, warm_start: r.warm },
   });
 

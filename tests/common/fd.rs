@@ -20,3 +20,11 @@ pub fn fd_mismatch(obj: &mut Objective, p: &[f64]) -> (f64, f64) {
     }
     (worst, g.iter().fold(0.0f64, |m, x| m.max(x.abs())))
 }
+
+/// A smooth, seed-dependent test guidance of `dim` values in [−0.4, 0.4].
+#[allow(dead_code)] // not every test file that includes this module draws guidances
+pub fn test_guidance(dim: usize, seed: u64) -> Vec<f64> {
+    (0..dim)
+        .map(|i| 0.4 * ((i as f64 + 1.0) * (seed as f64 * 0.37 + 1.3)).sin())
+        .collect()
+}
