@@ -147,7 +147,8 @@ test('the embed view hides the editor, keeps the views and its flag, and links t
     assert.ok((await page.evaluate(() => document.documentElement.scrollWidth)) <= 600, 'the page is wider than the frame');
     assert.ok(page.url().endsWith('&embed'), page.url());
     full = await page.getAttribute('#open-full', 'href');
-    assert.equal(full, `/${hash.replace('&embed', '')}`);
+    // The page's own address (the site's sub-path on a static host), without the flag.
+    assert.equal(full, `${new URL(url()).pathname}${hash.replace('&embed', '')}`);
     await nextFrames(page);
     await page.screenshot({ path: `${ARTIFACTS}/embed-600x400.png` });
 
@@ -158,13 +159,13 @@ test('the embed view hides the editor, keeps the views and its flag, and links t
     await nextResult(page, before);
     assert.match(page.url(), /#z=[\w-]+&embed$/);
     full = await page.getAttribute('#open-full', 'href');
-    assert.equal(`#${page.url().split('#')[1]}`, `${full.slice(1)}&embed`);
+    assert.equal(`#${page.url().split('#')[1]}`, `${full.slice(new URL(url()).pathname.length)}&embed`);
     assert.deepEqual(problems, []);
   } finally {
     await context.close();
   }
 
-  const second = await openPage({ path: full.slice(1) });
+  const second = await openPage({ path: full.slice(new URL(url()).pathname.length) });
   try {
     await solved(second.page);
     assert.equal(await second.page.locator('#editor').isVisible(), true);
