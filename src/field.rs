@@ -118,9 +118,15 @@ impl<T> Field<T> {
     }
 }
 
-/// A field table entry; `$t` the struct, `$f` its member, `$ty` the member's type (f64 or usize).
+/// A field table entry: `$t` the struct, `$f` its member (`$f as usize` for a count).
 macro_rules! field {
-    ($t:ty, $f:ident as usize, $sym:expr, $meaning:expr, $unit:expr, $default:expr, $range:expr, $step:expr, $detail:expr) => {
+    ($t:ty, $f:ident as usize, $($rest:expr),+) => {
+        $crate::field::field!(@entry $t, $f, |s| s.$f as f64, |s, x| s.$f = x as usize, $($rest),+)
+    };
+    ($t:ty, $f:ident, $($rest:expr),+) => {
+        $crate::field::field!(@entry $t, $f, |s| s.$f, |s, x| s.$f = x, $($rest),+)
+    };
+    (@entry $t:ty, $f:ident, $get:expr, $set:expr, $sym:expr, $meaning:expr, $unit:expr, $default:expr, $range:expr, $step:expr, $detail:expr) => {
         Field::<$t> {
             key: stringify!($f),
             symbol: $sym,
@@ -128,36 +134,13 @@ macro_rules! field {
             detail: $detail,
             unit: $unit,
             default: $default as f64,
+            allowed: $range.describe(),
             range: $range,
-            allowed: String::new(),
             step: $step,
-            get: |s| s.$f as f64,
-            set: |s, x| s.$f = x as usize,
-        }
-    };
-    ($t:ty, $f:ident, $sym:expr, $meaning:expr, $unit:expr, $default:expr, $range:expr, $step:expr, $detail:expr) => {
-        Field::<$t> {
-            key: stringify!($f),
-            symbol: $sym,
-            meaning: $meaning,
-            detail: $detail,
-            unit: $unit,
-            default: $default,
-            range: $range,
-            allowed: String::new(),
-            step: $step,
-            get: |s| s.$f,
-            set: |s, x| s.$f = x,
+            get: $get,
+            set: $set,
         }
     };
 }
 
 pub(crate) use field;
-
-/// Fills in each field's `allowed` from its range.
-pub(crate) fn with_allowed<T>(mut table: Vec<Field<T>>) -> Vec<Field<T>> {
-    for f in &mut table {
-        f.allowed = f.range.describe();
-    }
-    table
-}

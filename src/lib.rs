@@ -46,9 +46,7 @@ pub fn validate(text: &str) -> Result<Scenario> {
 
 /// [`validate`] for a parsed JSON value.
 pub fn validate_value(value: &serde_json::Value) -> Result<Scenario> {
-    let input = result::read_input(value)?;
-    riccati::check_size(&input.scenario).map_err(|e| e.under(input.path))?;
-    Ok(input.scenario)
+    Ok(result::read_for_solving(value)?.scenario)
 }
 
 // The unit tests run natively and, compiled for wasm32, in headless Chromium

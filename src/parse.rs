@@ -116,10 +116,15 @@ fn parse_actuator(v: &Value, i: usize) -> Result<Actuator> {
 
 /// Reads JSON text of at most [`MAX_SCENARIO_BYTES`] bytes (the size is checked first).
 pub fn json_value(text: &str) -> Result<Value> {
-    if text.len() > MAX_SCENARIO_BYTES {
+    json_within(text, MAX_SCENARIO_BYTES)
+}
+
+/// Reads JSON text of at most `limit` bytes (the size is checked first).
+pub fn json_within(text: &str, limit: usize) -> Result<Value> {
+    if text.len() > limit {
         return Err(Error::Json {
             message: format!(
-                "the text is {} bytes; at most {MAX_SCENARIO_BYTES} bytes are accepted",
+                "the text is {} bytes; at most {limit} bytes are accepted",
                 text.len()
             ),
         });

@@ -16,20 +16,18 @@ use crate::scenario::Scenario;
 /// minima, so it may be larger than [`crate::scenario::MAX_SCENARIO_BYTES`]).
 pub const MAX_RESULT_BYTES: usize = 8 << 20;
 
-/// Reads an input file's text (at most [`MAX_RESULT_BYTES`]) by [`read_input`].
+/// [`read_input`], then the bound on the Riccati sweep's size ([`crate::riccati::check_size`],
+/// its error at the scenario's path in the file): what [`crate::validate`] and the page's
+/// import accept is never refused later.
+pub fn read_for_solving(value: &Value) -> Result<Input> {
+    let input = read_input(value)?;
+    crate::riccati::check_size(&input.scenario).map_err(|e| e.under(input.path))?;
+    Ok(input)
+}
+
+/// Reads an input file's text (at most [`MAX_RESULT_BYTES`]) by [`read_for_solving`].
 pub fn read_input_text(text: &str) -> Result<Input> {
-    if text.len() > MAX_RESULT_BYTES {
-        return Err(Error::Json {
-            message: format!(
-                "the file is {} bytes; at most {MAX_RESULT_BYTES} bytes are accepted",
-                text.len()
-            ),
-        });
-    }
-    let value: Value = serde_json::from_str(text).map_err(|e| Error::Json {
-        message: e.to_string(),
-    })?;
-    read_input(&value)
+    read_for_solving(&crate::parse::json_within(text, MAX_RESULT_BYTES)?)
 }
 
 /// What an input file holds: its scenario, and when it is a result, the problem and cost.

@@ -151,7 +151,7 @@ impl Default for Scenario {
 pub fn top_fields() -> &'static [Field<Scenario>] {
     static TABLE: std::sync::OnceLock<Vec<Field<Scenario>>> = std::sync::OnceLock::new();
     TABLE.get_or_init(|| {
-        crate::field::with_allowed(vec![
+        vec![
             field!(Scenario, modes as usize, "N", "sine modes (Galerkin)", "", 14,
                 Range::count(1, crate::scenario::MAX_MODES), 1.0,
                 "Number of sine modes φₙ(x) = √2 sin(nπx) in the Galerkin model: Z(t) holds their N coefficients, and the Riccati matrix is N × N."),
@@ -173,7 +173,7 @@ pub fn top_fields() -> &'static [Field<Scenario>] {
             field!(Scenario, ic_norm_squared, "a_IC^2", "squared norm of the unknown z₀", "", 1.0,
                 Range::left_open(0.0, 1e6), 1.0,
                 "Squared norm ‖z₀‖² of the unknown initial condition: AP’s PDE cost is this times the largest eigenvalue of the Riccati matrix at t = 0."),
-        ])
+        ]
     })
 }
 
@@ -218,7 +218,7 @@ pub fn actuator_fields() -> &'static [Field<Actuator>] {
         table.push(field!(Actuator, probe, "π_p", "probe (test field)", "", 0.25,
             Range::closed(0.0, 1.0), 0.05,
             "A field that only the table and the struct define, to show that the page needs no change for a new field."));
-        crate::field::with_allowed(table)
+        table
     })
 }
 

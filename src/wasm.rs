@@ -58,12 +58,8 @@ enum Read {
 /// field's path in the file. Never throws for a bad file.
 #[wasm_bindgen(js_name = readInput)]
 pub fn read_input(text: &str) -> Result<JsValue, JsError> {
-    let read = crate::result::read_input_text(text)
-        .and_then(|i| {
-            crate::riccati::check_size(&i.scenario).map_err(|e| e.under(i.path))?;
-            Ok(i)
-        })
-        .map_or_else(|e| Read::Error(e.report()), Read::Input);
+    let read =
+        crate::result::read_input_text(text).map_or_else(|e| Read::Error(e.report()), Read::Input);
     to_js(&read)
 }
 
@@ -99,8 +95,44 @@ struct Chained {
     #[serde(rename = "givenProfile")]
     given_profile: Option<Vec<f64>>,
     parked: crate::stationary::Parked,
-    /// The best cost's discretisation errors ([`crate::accuracy::error_estimate`]).
-    estimate: crate::accuracy::ErrorEstimate,
+    /// The cost's discretisation errors ([`crate::accuracy::error_estimate`]), for a result.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    estimate: Option<crate::accuracy::ErrorEstimate>,
+}
+
+/// The closed loop under `guidance` from the criterion's z0 (the given one for P1, else
+/// `worst_case_ic`), both z0 profiles on `profile_points` x, the parked cost, and (when
+/// `estimate`) the cost's error bars.
+fn chain(
+    s: &Scenario,
+    criterion: &Criterion,
+    guidance: &[f64],
+    worst_case_ic: &[f64],
+    grid_points: usize,
+    profile_points: usize,
+    estimate: bool,
+) -> Result<Chained, Error> {
+    let z0 = match criterion {
+        Criterion::Known(z0) => z0.as_slice(),
+        Criterion::WorstCase => worst_case_ic,
+    };
+    let points = profile_points.clamp(2, crate::scenario::MAX_SAMPLES);
+    let xs: Vec<f64> = (0..points)
+        .map(|j| j as f64 / (points - 1) as f64)
+        .collect();
+    Ok(Chained {
+        simulation: crate::simulate::simulate(s, guidance, z0, grid_points)?,
+        worst_profile: crate::galerkin::field(worst_case_ic, &xs),
+        given_profile: s
+            .initial_coefficients()
+            .map(|c| crate::galerkin::field(&c, &xs)),
+        parked: crate::stationary::parked_at_start(s, criterion.clone())?,
+        estimate: if estimate {
+            Some(crate::accuracy::error_estimate(s, criterion, guidance)?)
+        } else {
+            None
+        },
+    })
 }
 
 impl Solver {
@@ -138,23 +170,16 @@ impl Solver {
                 message: "the solve has not finished".into(),
             })?
             .best;
-        let z0 = match &self.criterion {
-            Criterion::Known(z0) => z0,
-            Criterion::WorstCase => &best.worst_case_ic,
-        };
-        let s = &self.scenario;
-        let xs: Vec<f64> = (0..profile_points.max(2))
-            .map(|j| j as f64 / (profile_points.max(2) - 1) as f64)
-            .collect();
-        Ok(Chained {
-            simulation: crate::simulate::simulate(s, &best.flat_guidance(), z0, grid_points)?,
-            worst_profile: crate::galerkin::field(&best.worst_case_ic, &xs),
-            given_profile: s
-                .initial_coefficients()
-                .map(|c| crate::galerkin::field(&c, &xs)),
-            parked: crate::stationary::parked_at_start(s, self.criterion.clone())?,
-            estimate: crate::accuracy::error_estimate(s, &self.criterion, &best.flat_guidance())?,
-        })
+        let g = best.flat_guidance();
+        chain(
+            &self.scenario,
+            &self.criterion,
+            &g,
+            &best.worst_case_ic,
+            grid_points,
+            profile_points,
+            true,
+        )
     }
 }
 
@@ -223,14 +248,7 @@ impl Solver {
         grid_points: usize,
         profile_points: usize,
     ) -> Result<JsValue, JsError> {
-        to_js(
-            &self
-                .chained(
-                    grid_points,
-                    profile_points.min(crate::scenario::MAX_SAMPLES),
-                )
-                .map_err(js)?,
-        )
+        to_js(&self.chained(grid_points, profile_points).map_err(js)?)
     }
 }
 
@@ -330,26 +348,32 @@ impl SweepPointStepper {
     }
 }
 
-/// The closed loop under `guidance` (K·m values) from `z0` (N coefficients): `{times, norms,
-/// states, controls, positions, cost, predicted_cost, grid, field_times, field}`.
-#[wasm_bindgen]
-pub fn simulate(
+/// The closed loop of a scenario (JSON text) under `guidance` (K·m values), as a result's
+/// (`Solver.closedLoop`, without the error bars): from the scenario's z0 when `known_ic` and
+/// it has one, else from `worst_case_ic`: `{simulation, worstProfile, givenProfile, parked}`.
+#[wasm_bindgen(js_name = closedLoopOf)]
+pub fn closed_loop_of(
     json: &str,
+    known_ic: bool,
     guidance: Vec<f64>,
-    z0: Vec<f64>,
+    worst_case_ic: Vec<f64>,
     grid_points: usize,
+    profile_points: usize,
 ) -> Result<JsValue, JsError> {
     let s = crate::validate(json).map_err(js)?;
-    to_js(&crate::simulate::simulate(&s, &guidance, &z0, grid_points).map_err(js)?)
-}
-
-/// The cost of parking every actuator at its start (p ≡ 0, α = 0): `{positions, total, pde,
-/// lambda_max}`; `known_ic` uses the scenario's initial condition (P1).
-#[wasm_bindgen(js_name = parkedCost)]
-pub fn parked_cost(json: &str, known_ic: bool) -> Result<JsValue, JsError> {
-    let s = crate::validate(json).map_err(js)?;
-    let c = criterion_for(&s, known_ic).map_err(js)?;
-    to_js(&crate::stationary::parked_at_start(&s, c).map_err(js)?)
+    let criterion = criterion_for(&s, known_ic && s.initial_condition.is_some()).map_err(js)?;
+    to_js(
+        &chain(
+            &s,
+            &criterion,
+            &guidance,
+            &worst_case_ic,
+            grid_points,
+            profile_points,
+            false,
+        )
+        .map_err(js)?,
+    )
 }
 
 #[derive(Serialize)]
@@ -397,38 +421,4 @@ impl Placement {
     pub fn result(&self) -> Result<JsValue, JsError> {
         to_js(self.search.best())
     }
-}
-
-/// z(x) = Σ c_n √2 sin(nπx) at `points` equally spaced x in [0, 1] (at most 10001).
-#[wasm_bindgen(js_name = fieldProfile)]
-pub fn field_profile(coefficients: Vec<f64>, points: usize) -> Result<Vec<f64>, JsError> {
-    if !(2..=crate::scenario::MAX_SAMPLES).contains(&points)
-        || coefficients.len() > crate::scenario::MAX_MODES
-    {
-        return Err(JsError::new(
-            "fieldProfile: points must be in [2, 10001] and at most 64 coefficients",
-        ));
-    }
-    let xs: Vec<f64> = (0..points)
-        .map(|j| j as f64 / (points - 1) as f64)
-        .collect();
-    Ok(crate::galerkin::field(&coefficients, &xs))
-}
-
-/// Projects samples on a uniform grid of [0, 1] (endpoints included) onto `modes` sine modes.
-#[wasm_bindgen(js_name = projectSamples)]
-pub fn project_samples(samples: Vec<f64>, modes: usize) -> Result<Vec<f64>, JsError> {
-    if !(2..=crate::scenario::MAX_SAMPLES).contains(&samples.len())
-        || !(1..=crate::scenario::MAX_MODES).contains(&modes)
-    {
-        return Err(JsError::new(
-            "projectSamples: 2 to 10001 samples and 1 to 64 modes",
-        ));
-    }
-    if samples.iter().any(|v| !v.is_finite()) {
-        return Err(JsError::new(
-            "projectSamples: every sample must be a finite number",
-        ));
-    }
-    Ok(crate::galerkin::project_samples(&samples, modes))
 }

@@ -37,11 +37,8 @@ import init, {
   Placement,
   Solver,
   SweepPoint,
-  fieldProfile,
-  parkedCost,
-  projectSamples,
+  closedLoopOf,
   scenarioSchema,
-  simulate,
   validateScenario,
   version,
 } from './pkg/diffusion_guidance.js';
@@ -90,13 +87,6 @@ function validate({ id, scenario, knownIc = false }) {
   }
 }
 
-// The complete scenario (defaults filled in); throws the library's message for a bad one.
-function complete(text) {
-  const v = validateScenario(text, false);
-  if (v.error) throw new Error(v.error.message);
-  return v.scenario;
-}
-
 async function solve({ id, scenario, knownIc = false, multistart = true, warmStart, first, stride }) {
   const job = { id, cancelled: false };
   if (current) current.cancelled = true; // a new solve replaces the running one
@@ -139,30 +129,12 @@ async function solve({ id, scenario, knownIc = false, multistart = true, warmSta
   }
 }
 
-function initialCoefficients(full) {
-  const ic = full.initial_condition;
-  if (!ic) return null;
-  return ic.coefficients ? Float64Array.from(ic.coefficients) : projectSamples(Float64Array.from(ic.samples), full.modes);
-}
-
+// The library's closed loop of a guidance, as a result's (Solver.closedLoop): one parse.
 function runSimulation({ id, scenario, knownIc, guidance, worstCaseIc, gridPoints = 101, profilePoints = 201 }) {
   const t0 = performance.now();
   try {
-    const full = complete(scenario);
-    const given = initialCoefficients(full);
-    const worst = Float64Array.from(worstCaseIc);
-    const z0 = knownIc && given ? given : worst;
-    const simulation = simulate(scenario, Float64Array.from(guidance), z0, gridPoints);
-    const parked = parkedCost(scenario, Boolean(knownIc && given));
-    postMessage({
-      type: 'simulated',
-      id,
-      simulation,
-      worstProfile: Array.from(fieldProfile(worst, profilePoints)),
-      givenProfile: given ? Array.from(fieldProfile(given, profilePoints)) : null,
-      parked,
-      seconds: (performance.now() - t0) / 1000,
-    });
+    const loop = closedLoopOf(scenario, Boolean(knownIc), Float64Array.from(guidance), Float64Array.from(worstCaseIc), gridPoints, profilePoints);
+    postMessage({ type: 'simulated', id, ...loop, seconds: (performance.now() - t0) / 1000 });
   } catch (e) {
     fail(id, e);
   }

@@ -120,7 +120,7 @@ test('the CSV is the shown closed loop row for row (t, norm, u, xi) and the JSON
   const sim = await page.evaluate(async (result) => {
     const wasm = await import(new URL('pkg/diffusion_guidance.js', location.href));
     await wasm.default();
-    const s = wasm.simulate(JSON.stringify(result.scenario), Float64Array.from(result.guidance.flat()), Float64Array.from(result.worst_case_ic), 101);
+    const { simulation: s } = wasm.closedLoopOf(JSON.stringify(result.scenario), false, Float64Array.from(result.guidance.flat()), Float64Array.from(result.worst_case_ic), 101, 2);
     return { ...s, check: Math.abs(s.cost - s.predicted_cost) / Math.abs(s.predicted_cost) };
   }, r);
   assert.equal(sim.check, await value(page, 'closed-loop'), 'the simulation shown');
