@@ -77,6 +77,11 @@ pub fn version() -> String {
     env!("CARGO_PKG_VERSION").to_string()
 }
 
+/// What a re-solve takes over from the solve before it ([`optimize::Trail`]), held by the
+/// worker between solves.
+#[wasm_bindgen]
+pub struct Trail(optimize::Trail);
+
 /// A multistart solve (one share of it) driven one L-BFGS iteration at a time
 /// ([`optimize::MultistartRun`]); it keeps its scenario, so the closed loop and the parked
 /// cost of its result need no second parse.
@@ -221,6 +226,18 @@ impl Solver {
     /// last report describes.
     pub fn trajectory(&self) -> Result<JsValue, JsError> {
         to_js(&self.run.trajectory())
+    }
+
+    /// Makes this solve's warm start follow `trail` (the [`Solver::trail`] of the solve that
+    /// found it: its curvature and the secant prediction, [`optimize::Trail`]) when the warm
+    /// start is that solve's optimum; call before the first step. Returns whether it is followed.
+    pub fn follow(&mut self, trail: &Trail) -> bool {
+        self.run.follow(trail.0.clone())
+    }
+
+    /// Once done, what the next re-solve can [`follow`](Solver::follow) (else `undefined`).
+    pub fn trail(&self) -> Option<Trail> {
+        self.run.trail().map(Trail)
     }
 
     /// Runs every remaining start to the end and returns the result.

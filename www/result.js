@@ -29,6 +29,7 @@ export function setupResult(app) {
         ? `N = ${e.refined_modes} is the most modes: the mode error is not estimated. Time: the change when the step is halved.`
         : `Modes: the change of this guidance's cost at ${e.refined_modes} modes (a lower bound on the error against the PDE). Time: the change when the step is halved.`;
     $('cost-total').dataset.seq = String(r.seq);
+    $('cost-total').dataset.starts = r.scenario.actuators.map((a) => a.start).join(' ');
     put($('cost-pde'), sig(best.cost.pde, 10), best.cost.pde);
     put($('cost-mobility'), sig(best.cost.mobility, 10), best.cost.mobility);
     put($('lambda-max'), sig(best.lambda_max, 10), best.lambda_max);

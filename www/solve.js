@@ -9,6 +9,7 @@ import { $, duration, sig, status } from './format.js';
 import { draftFromScenario, scenarioFromDraft } from './scenario.js';
 
 const DEBOUNCE_MS = 150;
+const PROGRESS_DRAW_MS = 100;
 
 /** Adds to `app` loadScenario, requestSolve, debounce, throttle, cancelSolve, setState, setProgress. */
 export function setupSolve(app) {
@@ -29,7 +30,7 @@ export function setupSolve(app) {
   let validatingEdit = false;
   let timer = 0;
   function setPending() {
-    const on = Boolean(timer) || validatingLoads > 0 || validatingEdit;
+    const on = Boolean(timer) || followUp || validatingLoads > 0 || validatingEdit;
     document.body.toggleAttribute('data-pending', on);
     app.emit('pending', on);
   }
@@ -39,15 +40,17 @@ export function setupSolve(app) {
     timer = setTimeout(() => requestSolve(), DEBOUNCE_MS);
     setPending();
   }
-  // While dragging: at most one re-solve per DEBOUNCE_MS, and one when the drag ends.
+  // While dragging: a re-solve as soon as the last one has shown its result (so the path
+  // follows the hand as fast as results arrive, and none is replaced half-way), and one when
+  // the drag ends.
+  let followUp = false;
   function throttle() {
-    if (!timer) {
-      timer = setTimeout(() => {
-        timer = 0;
-        requestSolve();
-      }, DEBOUNCE_MS);
+    if (current || validatingEdit) {
+      followUp = true;
+      setPending();
+    } else {
+      requestSolve();
     }
-    setPending();
   }
 
   // Loads scenario text into the editor (after validating it) and solves it.
@@ -89,6 +92,7 @@ export function setupSolve(app) {
   async function requestSolve({ cold = false } = {}) {
     clearTimeout(timer);
     timer = 0;
+    followUp = false;
     const seq = ++editSeq;
     validatingEdit = true; // until this edit has a state of its own (below, or a newer edit's)
     setPending();
@@ -156,6 +160,8 @@ export function setupSolve(app) {
     // A solve that ended without a result: the previous result stays.
     const ended = (state, text, kind) => {
       current = null;
+      followUp = false;
+      setPending();
       model.live = null;
       setState(state);
       setProgress(text, kind);
@@ -205,15 +211,29 @@ export function setupSolve(app) {
     if (added) model.history = new Map([...model.history].sort((a, b) => a[1].start - b[1].start));
     model.bestCost = summary.bestCost;
     if (summary.leader) model.live = { trajectory: summary.leader.trajectory, horizon: rec.scenario.horizon };
-    const lead = summary.leader;
-    if (rec.warm) {
-      setProgress(`Re-solving from the previous optimum · iteration ${lead.iteration} · cost ${sig(lead.cost, 8)}`);
-    } else {
-      const best = summary.bestCost == null ? '' : ` · best so far ${sig(summary.bestCost, 8)}`;
-      const running = summary.running.map((r) => `${r.label}: iteration ${r.iteration}, cost ${sig(r.cost, 6)}`).join('; ');
-      setProgress(`Multistart · ${summary.finished}/${summary.starts ?? '…'} starts done${best}${running ? ` · running ${running}` : ''}`);
-    }
-    app.redraw('cost', 'norms');
+    showProgress(rec);
+  }
+
+  // The progress line and the views it moves are redrawn at most every PROGRESS_DRAW_MS: the
+  // workers post up to 60 reports a second each, and redrawing at that rate kept the main
+  // thread busy for most of a multistart, taking a core from the two workers.
+  let progressTimer = 0;
+  function showProgress(rec) {
+    if (progressTimer) return;
+    progressTimer = setTimeout(() => {
+      progressTimer = 0;
+      if (current !== rec) return;
+      const summary = rec.summary;
+      const lead = summary.leader;
+      if (rec.warm) {
+        setProgress(`Re-solving from the previous optimum · iteration ${lead.iteration} · cost ${sig(lead.cost, 8)}`);
+      } else {
+        const best = summary.bestCost == null ? '' : ` · best so far ${sig(summary.bestCost, 8)}`;
+        const running = summary.running.map((r) => `${r.label}: iteration ${r.iteration}, cost ${sig(r.cost, 6)}`).join('; ');
+        setProgress(`Multistart · ${summary.finished}/${summary.starts ?? '…'} starts done${best}${running ? ` · running ${running}` : ''}`);
+      }
+      app.redraw('cost', 'norms');
+    }, PROGRESS_DRAW_MS);
   }
 
   function onResult(rec, merged, seconds) {
@@ -229,6 +249,7 @@ export function setupSolve(app) {
       const all = merged.runs.reduce((n, run) => n + run.iterations, 0);
       const how = rec.warm ? 'warm start from the previous optimum' : `${merged.runs.length} starts on ${merged.workers} worker${merged.workers === 1 ? '' : 's'}`;
       setProgress(`Done in ${duration(seconds)} (${how}, ${all} iterations).`, 'done');
+      if (followUp) requestSolve(); // the drag has moved on meanwhile
     }
   }
 

@@ -66,6 +66,7 @@ function fail(id, e) {
 }
 
 let current = null; // {id, cancelled}
+let trail = null; // what the last solve's optimum offers a re-solve from it (Solver.trail)
 
 const ready = init().then(
   () => {
@@ -96,6 +97,8 @@ async function solve({ id, scenario, knownIc = false, multistart = true, warmSta
   try {
     const warm = warmStart ? Float64Array.from(warmStart) : undefined;
     solver = new Solver(scenario, Boolean(knownIc), Boolean(multistart), warm, first, stride);
+    // A re-solve from the optimum this worker found last follows it (the library's Trail).
+    if (trail && warm) solver.follow(trail);
     let lastPost = -Infinity;
     let history = [];
     for (;;) {
@@ -119,6 +122,8 @@ async function solve({ id, scenario, knownIc = false, multistart = true, warmSta
       }
     }
     const result = solver.result();
+    trail?.free();
+    trail = solver.trail() ?? null;
     const loop = solver.closedLoop(101, 201);
     postMessage({ type: 'result', id, result, ...loop, seconds: (performance.now() - t0) / 1000 });
   } catch (e) {

@@ -36,9 +36,9 @@ pub mod starts;
 pub use compare::{compare, sweep_point, Comparison, SweepPoint};
 pub use multistart::{
     gather, merge, merge_shares, same_minimum, solve, Multistart, MultistartRun, RunSummary,
-    StepReport,
+    StepReport, Trail,
 };
-pub use run::{finish, solve_from, Run};
+pub use run::{finish, solve_from, Curvature, Run};
 pub use starts::{default_starts, starts_with_warm, Start, START_DISPLACEMENT};
 
 /// Relative eigen-gap (λ₁ − λ₂)/λ₁ below which an AP run is continued with smoothing, and

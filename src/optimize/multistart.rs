@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::run::{finish, Run};
+use super::run::{finish, Curvature, Run};
 use super::{Options, Solution, Start};
 use crate::error::{Error, Result};
 use crate::motion::Motion;
@@ -153,6 +153,31 @@ pub struct StepReport<'a> {
     pub done: bool,
 }
 
+/// What a re-solve takes over from the solve before it, so that a drag or a scrubbed field is
+/// followed in a few iterations ([`MultistartRun::trail`], [`MultistartRun::follow`]): that
+/// solve's best guidance, the guidance that solve itself followed (when it was a re-solve),
+/// and the L-BFGS curvature pairs of the run that found the best.
+///
+/// A re-solve from a trail starts at the lower-cost of two points, the last optimum p_k and
+/// the secant prediction 2p_k − p_{k−1} (one cost evaluation each; successive edits of a drag
+/// move the optimum by similar steps), with the last run's curvature pairs as its initial
+/// Hessian model: its first step is then the quasi-Newton correction −H⁻¹∇J of the optimum
+/// to the edit. On the paper example, ξ0 stepped by 0.01, this takes the warm re-solve from
+/// about 43 to about 26 evaluations (`tests::following_a_drag_takes_fewer_evaluations`).
+#[derive(Clone)]
+pub struct Trail {
+    guidance: Vec<f64>,
+    previous: Option<Vec<f64>>,
+    curvature: Curvature,
+}
+
+impl Trail {
+    /// The best guidance of the solve it was taken from (K·m values).
+    pub fn guidance(&self) -> &[f64] {
+        &self.guidance
+    }
+}
+
 /// A multistart over one share of a start list, advanced one L-BFGS iteration at a time.
 pub struct MultistartRun {
     scenario: Scenario,
@@ -167,6 +192,10 @@ pub struct MultistartRun {
     run: Option<Run>,
     solutions: Vec<Solution>,
     result: Option<Multistart>,
+    /// The trail followed by the first start (set by [`MultistartRun::follow`]).
+    followed: Option<Trail>,
+    /// The curvature pairs of the lowest-cost finished run, and its cost.
+    best_curvature: Option<(f64, Curvature)>,
 }
 
 impl MultistartRun {
@@ -199,7 +228,57 @@ impl MultistartRun {
             run: None,
             solutions: Vec::new(),
             result: None,
+            followed: None,
+            best_curvature: None,
         })
+    }
+
+    /// Makes the first start follow `trail` (see [`Trail`]) when it is the trail's own best
+    /// guidance, bit for bit (the caller's warm start is the shown optimum), and nothing has
+    /// been evaluated yet. Returns whether the trail is followed.
+    pub fn follow(&mut self, trail: Trail) -> bool {
+        let fits = self.first == 0
+            && self.solutions.is_empty()
+            && self.run.is_none()
+            && self.starts[0].guidance == trail.guidance;
+        if fits {
+            self.followed = Some(trail);
+        }
+        fits
+    }
+
+    /// The trail of a finished share (its best, and the curvature that found it), for the
+    /// next re-solve to [`follow`](MultistartRun::follow).
+    pub fn trail(&self) -> Option<Trail> {
+        let best = &self.result.as_ref()?.best;
+        let (_, curvature) = self.best_curvature.as_ref()?;
+        Some(Trail {
+            guidance: best.flat_guidance(),
+            previous: self.followed.as_ref().map(|t| t.guidance.clone()),
+            curvature: curvature.clone(),
+        })
+    }
+
+    /// The first run of a share that follows a trail: from the lower-cost of the last optimum
+    /// and its secant prediction, with the trail's curvature pairs.
+    fn following_run(&self, trail: &Trail) -> Result<Run> {
+        let mut start = trail.guidance.clone();
+        if let Some(before) = trail.previous.as_ref().filter(|b| b.len() == start.len()) {
+            let predicted: Vec<f64> = start.iter().zip(before).map(|(a, b)| 2.0 * a - b).collect();
+            if predicted.iter().all(|v| v.is_finite()) {
+                let mut objective = self.proto.clone();
+                let here = objective.evaluate(&start)?.objective;
+                if objective.evaluate(&predicted)?.objective < here {
+                    start = predicted;
+                }
+            }
+        }
+        Run::with_memory(
+            self.proto.clone(),
+            &start,
+            self.options,
+            Some(trail.curvature.clone()),
+        )
     }
 
     /// One step: starts the next run (one evaluation) or advances the running one by one
@@ -210,8 +289,14 @@ impl MultistartRun {
         }
         match &mut self.run {
             None => {
-                let start = &self.starts[self.current].guidance;
-                self.run = Some(Run::new(self.proto.clone(), start, self.options)?);
+                self.run = Some(match (&self.followed, self.current) {
+                    (Some(trail), 0) => self.following_run(trail)?,
+                    _ => Run::new(
+                        self.proto.clone(),
+                        &self.starts[self.current].guidance,
+                        self.options,
+                    )?,
+                });
             }
             Some(run) => {
                 run.step()?;
@@ -219,7 +304,15 @@ impl MultistartRun {
         }
         if self.run.as_ref().is_some_and(|r| r.is_done()) {
             let run = self.run.take().expect("checked above");
+            let curvature = run.curvature();
             let mut sol = finish(&self.scenario, run, self.options)?;
+            if self
+                .best_curvature
+                .as_ref()
+                .is_none_or(|(c, _)| sol.cost.total < *c)
+            {
+                self.best_curvature = Some((sol.cost.total, curvature));
+            }
             sol.start = self.starts[self.current].label.clone();
             self.solutions.push(sol);
             self.current += 1;
@@ -461,6 +554,72 @@ mod tests {
         )
         .unwrap();
         assert_eq!(run.trajectory(), own.trajectory);
+    }
+
+    /// Steps ξ0 of the paper example by 0.01 five times, re-solving from the previous optimum
+    /// plainly and by following the trail: the same costs, in fewer evaluations.
+    #[test]
+    fn following_a_drag_takes_fewer_evaluations() {
+        let base = Scenario::default();
+        let criterion = crate::optimize::criterion_for(&base, false).unwrap();
+        let mut cold = MultistartRun::new(
+            &base,
+            criterion.clone(),
+            default_starts(&base),
+            0,
+            1,
+            Options::default(),
+        )
+        .unwrap();
+        cold.run_to_end().unwrap();
+        let first = cold.result().unwrap().clone();
+        let warm = |s: &Scenario, g: &[f64]| {
+            MultistartRun::new(
+                s,
+                criterion.clone(),
+                starts_with_warm(s, Some(g.to_vec()), false),
+                0,
+                1,
+                Options::default(),
+            )
+            .unwrap()
+        };
+        let mut plain_guidance = first.best.flat_guidance();
+        let mut trail = cold.trail();
+        let mut followed_guidance = plain_guidance.clone();
+        let (mut plain_evaluations, mut followed_evaluations) = (0, 0);
+        for k in 1..=5 {
+            let mut s = base.clone();
+            s.actuators[0].start = 0.5 + 0.01 * k as f64;
+            let mut plain = warm(&s, &plain_guidance);
+            plain.run_to_end().unwrap();
+            let mut followed = warm(&s, &followed_guidance);
+            assert!(
+                followed.follow(trail.take().unwrap()),
+                "a trail fits its own optimum"
+            );
+            followed.run_to_end().unwrap();
+            let (a, b) = (plain.result().unwrap(), followed.result().unwrap());
+            assert!(
+                (a.best.cost.total - b.best.cost.total).abs() < 1e-8,
+                "ξ0 = {}: {} vs {}",
+                s.actuators[0].start,
+                a.best.cost.total,
+                b.best.cost.total
+            );
+            plain_evaluations += a.best.evaluations;
+            followed_evaluations += b.best.evaluations;
+            plain_guidance = a.best.flat_guidance();
+            trail = followed.trail();
+            followed_guidance = trail.as_ref().unwrap().guidance().to_vec();
+        }
+        assert!(
+            4 * followed_evaluations < 3 * plain_evaluations,
+            "followed {followed_evaluations} vs plain {plain_evaluations} evaluations"
+        );
+        // A trail is not followed from another guidance.
+        let mut other = warm(&base, &vec![0.0; plain_guidance.len()]);
+        assert!(!other.follow(trail.unwrap()));
     }
 
     #[test]

@@ -72,6 +72,10 @@ fn from_argmin(e: argmin::core::Error) -> Error {
     }
 }
 
+/// The L-BFGS curvature pairs of a run, to start another run with ([`Run::with_memory`]).
+#[derive(Clone)]
+pub struct Curvature(Lbfgs);
+
 /// One L-BFGS run from one starting guidance, advanced by [`Run::step`].
 pub struct Run {
     problem: Problem<Wrapped>,
@@ -93,6 +97,18 @@ impl Run {
 
     /// Starts a run at `start` (K·m guidance values); evaluates the objective once.
     pub fn new(objective: Objective, start: &[f64], options: Options) -> Result<Run> {
+        Run::with_memory(objective, start, options, None)
+    }
+
+    /// [`Run::new`] that keeps the L-BFGS curvature pairs of `memory` (a [`Curvature`] taken
+    /// from an earlier run, e.g. on the scenario before a small edit), so a warm re-solve
+    /// starts with the previous optimum's Hessian model instead of the identity.
+    pub fn with_memory(
+        objective: Objective,
+        start: &[f64],
+        options: Options,
+        memory: Option<Curvature>,
+    ) -> Result<Run> {
         if start.len() != objective.dim() {
             return Err(Error::GuidanceLength {
                 got: start.len(),
@@ -107,11 +123,14 @@ impl Run {
         let linesearch = MoreThuenteLineSearch::new()
             .with_c(1e-4, 0.9)
             .map_err(from_argmin)?;
-        let mut solver: Lbfgs = LBFGS::new(linesearch, options.memory.max(1))
-            .with_tolerance_grad(0.0)
-            .map_err(from_argmin)?
-            .with_tolerance_cost(0.0)
-            .map_err(from_argmin)?;
+        let mut solver: Lbfgs = match memory {
+            Some(Curvature(solver)) => solver,
+            None => LBFGS::new(linesearch, options.memory.max(1))
+                .with_tolerance_grad(0.0)
+                .map_err(from_argmin)?
+                .with_tolerance_cost(0.0)
+                .map_err(from_argmin)?,
+        };
         let mut problem = Problem::new(wrapped);
         let state = LState::new().param(DVector::from_column_slice(start));
         let (mut state, _) = solver.init(&mut problem, state).map_err(from_argmin)?;
@@ -223,6 +242,11 @@ impl Run {
             self.step()?;
         }
         Ok(self.progress())
+    }
+
+    /// The run's curvature pairs so far.
+    pub fn curvature(&self) -> Curvature {
+        Curvature(self.solver.clone())
     }
 
     /// Gives back the objective (for re-use) and the final guidance.

@@ -4,6 +4,8 @@
 //   (c) a warm re-solve after moving actuators[0].start by 0.01 (Enter, so no debounce),
 //   (d) opening the page: from the navigation's start to the first result on screen (a fresh
 //       page each time, the pool of navigator.hardwareConcurrency workers),
+//   (e) a scripted drag of actuator 1's start from 0.1 to 0.9 over one second on the map: the
+//       results shown during it, each against a native cold multistart at its ξ0,
 // and the same scenario solved by the native CLI when target/release/diffusion-guidance exists.
 //
 //   node tests/e2e/bench.mjs [SCENARIO_JSON] [--repeat N]     (default '{}', 5 repeats)
@@ -67,17 +69,25 @@ async function waitForResult(page, after) {
   });
 }
 
+// The main thread's busy time (Chromium's TaskDuration metric) over each cold multistart:
+// what the page's own drawing takes from the workers' cores.
 async function cold(page) {
   const times = [];
+  const busy = [];
   let cost;
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send('Performance.enable');
+  const taskSeconds = async () => (await cdp.send('Performance.getMetrics')).metrics.find((m) => m.name === 'TaskDuration').value;
   for (let k = 0; k < REPEAT; k++) {
     const before = await seq(page);
+    const t0 = await taskSeconds();
     await page.click('#solve');
     const r = await waitForResult(page, before);
+    busy.push((await taskSeconds()) - t0);
     times.push(r.solve);
     cost = r.cost;
   }
-  return { times, cost };
+  return { times, busy, cost };
 }
 
 console.log(`scenario ${SCENARIO}; ${cpus().length} cores, load average ${loadavg().map((l) => l.toFixed(2)).join(' ')}`);
@@ -113,6 +123,45 @@ for (let k = 0; k < REPEAT; k++) {
   warm.solve.push(r.solve);
   warm.shown.push(r.shown);
 }
+
+// (e) A scripted drag of actuator 1's start from 0.1 to 0.9 over one second on the map: every
+// result shown meanwhile (the page re-solves as soon as the last result is shown).
+const at = async (xi) => {
+  const box = await pool.locator('#map').boundingBox();
+  const [x, y, h] = (await pool.getAttribute('#map', 'data-handles')).split(',').map(Number);
+  return { x: box.x + x, y: box.y + y + (1 - xi) * h };
+};
+{
+  const before = await seq(pool);
+  await pool.fill('#f-actuators-0-start', '0.1');
+  await pool.press('#f-actuators-0-start', 'Enter');
+  await waitForResult(pool, before);
+}
+await pool.locator('#map').scrollIntoViewIfNeeded();
+await pool.evaluate(() => {
+  const el = document.getElementById('cost-total');
+  window.__shown = [];
+  new MutationObserver(() =>
+    window.__shown.push({ t: performance.now(), seq: Number(el.dataset.seq), starts: el.dataset.starts, cost: Number(el.dataset.value), mode: document.getElementById('solve-time').dataset.mode }),
+  ).observe(el, { attributes: true, attributeFilter: ['data-seq'] });
+});
+const from = await at(0.1);
+const to = await at(0.9);
+await pool.mouse.move(from.x, from.y);
+await pool.mouse.down();
+const dragStart = await pool.evaluate(() => performance.now());
+for (;;) {
+  const now = await pool.evaluate(() => performance.now());
+  const f = Math.min(1, (now - dragStart) / 1000);
+  await pool.mouse.move(from.x, from.y + (to.y - from.y) * f);
+  if (f >= 1) break;
+}
+const dragEnd = await pool.evaluate(() => performance.now());
+await pool.mouse.up();
+await pool.waitForFunction(() => document.body.dataset.state === 'done' && !document.body.hasAttribute('data-pending'), null, { timeout: TIMEOUT });
+const shown = await pool.evaluate(() => window.__shown);
+const during = shown.filter((r) => r.t >= dragStart && r.t <= dragEnd);
+
 await pool.close();
 await browser.close();
 server.close();
@@ -120,9 +169,11 @@ server.close();
 console.log(`browser: Chromium headless, navigator.hardwareConcurrency = ${cores}`);
 line('(a) cold multistart, 1 worker: solve', a.times);
 line(`(b) cold multistart, ${poolSize} workers: solve`, b.times);
+line('    main thread busy meanwhile', b.busy);
 line('(c) warm re-solve after Δξ0 = 0.01: solve', warm.solve);
 line('    warm re-solve: edit → shown', warm.shown);
 line('(d) opening the page: first result on screen', first);
+console.log(`(e) drag of ξ0 from 0.1 to 0.9 over ${ms((dragEnd - dragStart) / 1000)}: ${during.length} results shown during it (${(during.length / ((dragEnd - dragStart) / 1000)).toFixed(1)} per second), ${shown.length} in all`);
 console.log(`cost (a) ${a.cost}, (b) ${b.cost}`);
 
 const cli = `${ROOT}target/release/diffusion-guidance`;
@@ -145,6 +196,20 @@ if (existsSync(cli)) {
   if (pinned) line('native CLI pinned to one core: wall', pinned);
   const ratio = (x, y) => (median(x) / median(y)).toFixed(2);
   console.log(`ratios: (b) / native ${ratio(b.times, native)}${pinned ? `, (a) / native on one core ${ratio(a.times, pinned)}` : ''}`);
+  // Each result of the drag against a native cold multistart at its ξ0.
+  const off = [];
+  for (const r of shown) {
+    const scenario = JSON.parse(SCENARIO);
+    const starts = r.starts.split(' ').map(Number);
+    scenario.actuators = starts.map((start, i) => ({ ...(scenario.actuators?.[i] ?? {}), start }));
+    const run = spawnSync(cli, ['solve', '-', '--out', '-'], { input: JSON.stringify(scenario), encoding: 'utf8' });
+    if (run.status !== 0) throw new Error(`the native CLI failed: ${run.stderr}`);
+    const best = JSON.parse(run.stdout).cost.total;
+    off.push({ xi: starts[0], shown: r.cost, cold: best, rel: (r.cost - best) / best });
+  }
+  const worst = off.reduce((a, b) => (Math.abs(b.rel) > Math.abs(a.rel) ? b : a), off[0]);
+  console.log(`(e) against a native cold multistart at each ξ0: ${off.filter((o) => Math.abs(o.rel) <= 1e-6).length} of ${off.length} within 1e-6 relative; largest difference ${worst ? `${worst.rel.toExponential(2)} at ξ0 = ${worst.xi}` : '—'}`);
+  for (const o of off.filter((x) => Math.abs(x.rel) > 1e-6)) console.log(`    ξ0 = ${o.xi}: shown ${o.shown}, cold multistart ${o.cold} (another local minimum)`);
 } else {
   console.log('native CLI not built (cargo build --release --bin diffusion-guidance) — no native comparison');
 }

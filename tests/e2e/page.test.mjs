@@ -126,18 +126,20 @@ test('a cold solve reports progress, and Cancel stops it keeping the previous re
     const shown = await page.textContent('#cost-total');
     const drawsBefore = (await ink(page, 'cost-plot')).draws;
     await startLongMultistart(page);
-    // Progress from every worker (the number of starts is known once each has reported), or
-    // the end of the solve; read in one go.
+    // Progress from every worker (the number of starts is known once each has reported) shown
+    // on the progress line (redrawn at most every 100 ms), or the end of the solve; read in
+    // one go.
     const running = await (
       await page.waitForFunction(
-        () => {
+        (drawsBefore) => {
           const p = document.getElementById('progress');
           const pending = document.body.hasAttribute('data-pending'); // the JSON being validated
           const solving = document.body.dataset.state === 'solving';
-          const ready = p.dataset.starts !== undefined && Number(p.dataset.count) >= 3;
+          const drawn = Number(document.getElementById('cost-plot').dataset.draws ?? 0) > drawsBefore;
+          const ready = p.dataset.starts !== undefined && Number(p.dataset.count) >= 3 && p.textContent.startsWith('Multistart ·') && drawn;
           return !pending && (!solving || ready) && { state: document.body.dataset.state, text: p.textContent, starts: p.dataset.starts, cancel: !document.getElementById('cancel').disabled };
         },
-        null,
+        drawsBefore,
         { timeout: SOLVE_TIMEOUT },
       )
     ).jsonValue();
