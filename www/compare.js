@@ -8,7 +8,8 @@ import { paintedInitialCondition } from './compare-paint.js';
 import { sameProblemData } from './compare-panel.js';
 import { mobileVersusStationary } from './compare-stationary.js';
 
-// A drag lands a warm result every ~200 ms, and typing re-solves 150 ms after the last key:
+// A drag lands a warm result as soon as the last one is shown (every 100–200 ms on the paper
+// example), and typing re-solves 150 ms after the last key:
 // the panels' tasks start once results and edits have stopped coming for this long.
 const SETTLE_MS = 300;
 
