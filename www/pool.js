@@ -206,8 +206,8 @@ export function createPool(size, onRestart, onStatus = () => {}) {
       j.handlers.error?.({ message: e instanceof Error ? e.message : String(e), crashed: false });
       return;
     }
-    const { simulation, worstProfile, givenProfile, parked, estimate } = j.parts[m.part].result;
-    const result = { best: m.best, minima: m.minima, runs: m.runs, gapSmall: m.gap_small, workers: j.parts.length };
+    const { simulation, worstProfile, givenProfile, parked, estimate, followed } = j.parts[m.part].result;
+    const result = { best: m.best, minima: m.minima, runs: m.runs, gapSmall: m.gap_small, workers: j.parts.length, followed: Boolean(followed) };
     j.handlers.result?.({ ...result, sim: simulation, worstProfile, givenProfile, parked, estimate }, (performance.now() - j.t0) / 1000);
   }
 

@@ -43,6 +43,7 @@ export function setupResult(app) {
     const solveTime = $('solve-time');
     put(solveTime, `${duration(r.seconds)} (${r.warm ? 'warm start' : `multistart, ${r.workers} worker${r.workers === 1 ? '' : 's'}`})`, r.seconds);
     solveTime.dataset.mode = r.warm ? 'warm' : `cold-${r.workers}`;
+    solveTime.dataset.followed = String(r.followed);
     solveTime.dataset.latency = String(r.latency);
     put($('parked'), `J = ${sig(r.parked.total, 6)}`, r.parked.total);
     const { sim } = r;

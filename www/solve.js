@@ -247,7 +247,9 @@ export function setupSolve(app) {
       model.live = null;
       setState('done');
       const all = merged.runs.reduce((n, run) => n + run.iterations, 0);
-      const how = rec.warm ? 'warm start from the previous optimum' : `${merged.runs.length} starts on ${merged.workers} worker${merged.workers === 1 ? '' : 's'}`;
+      const how = rec.warm
+        ? `warm start from the previous optimum${merged.followed ? ', with its curvature' : ''}`
+        : `${merged.runs.length} starts on ${merged.workers} worker${merged.workers === 1 ? '' : 's'}`;
       setProgress(`Done in ${duration(seconds)} (${how}, ${all} iterations).`, 'done');
       if (followUp) requestSolve(); // the drag has moved on meanwhile
     }

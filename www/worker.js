@@ -98,7 +98,7 @@ async function solve({ id, scenario, knownIc = false, multistart = true, warmSta
     const warm = warmStart ? Float64Array.from(warmStart) : undefined;
     solver = new Solver(scenario, Boolean(knownIc), Boolean(multistart), warm, first, stride);
     // A re-solve from the optimum this worker found last follows it (the library's Trail).
-    if (trail && warm) solver.follow(trail);
+    const followed = Boolean(trail && warm && solver.follow(trail));
     let lastPost = -Infinity;
     let history = [];
     for (;;) {
@@ -125,7 +125,7 @@ async function solve({ id, scenario, knownIc = false, multistart = true, warmSta
     trail?.free();
     trail = solver.trail() ?? null;
     const loop = solver.closedLoop(101, 201);
-    postMessage({ type: 'result', id, result, ...loop, seconds: (performance.now() - t0) / 1000 });
+    postMessage({ type: 'result', id, result, ...loop, followed, seconds: (performance.now() - t0) / 1000 });
   } catch (e) {
     fail(id, e);
   } finally {

@@ -372,6 +372,50 @@ test('dragging a start on the map (mouse or touch) and the arrow keys move it an
   }
 });
 
+test('while a start is dragged, each result is shown before the pointer is let go, and the next re-solve starts from it', async () => {
+  const { page, context, problems } = await openPage();
+  try {
+    await solved(page);
+    await page.locator('#map').scrollIntoViewIfNeeded();
+    const at = async (xi) => {
+      const box = await page.locator('#map').boundingBox();
+      const [x, y, h] = (await page.getAttribute('#map', 'data-handles')).split(',').map(Number);
+      return { x: box.x + x, y: box.y + y + (1 - xi) * h };
+    };
+    // The result shown is for the scenario whose starts are `xi` (the field rounds to 3 places).
+    const shownFor = (xi, after) =>
+      page.waitForFunction(
+        ([xi, after]) => {
+          const el = document.getElementById('cost-total');
+          return Number(el.dataset.seq ?? 0) > after && Math.abs(Number(el.dataset.starts) - xi) <= 0.006;
+        },
+        [xi, after],
+        { timeout: SOLVE_TIMEOUT },
+      );
+    const from = await at(0.5);
+    await page.mouse.move(from.x, from.y);
+    await page.mouse.down();
+    let seq = await shownSeq(page);
+    for (const [k, xi] of [0.45, 0.4, 0.35].entries()) {
+      const p = await at(xi);
+      await page.mouse.move(p.x, p.y);
+      // The button is still down: the result for this position arrives during the drag.
+      await shownFor(xi, seq);
+      assert.equal(await page.getAttribute('#solve-time', 'data-mode'), 'warm');
+      // From the second on, the worker re-solves from its own last optimum: it follows it
+      // (the first may follow the cold multistart's other worker, whose curvature it lacks).
+      if (k > 0) assert.equal(await page.getAttribute('#solve-time', 'data-followed'), 'true', `ξ0 = ${xi}`);
+      seq = await shownSeq(page);
+    }
+    await page.mouse.up();
+    await page.waitForFunction(() => document.body.dataset.state === 'done' && !document.body.hasAttribute('data-pending'), null, { timeout: SOLVE_TIMEOUT });
+    assert.ok(Math.abs(Number(await page.inputValue('#f-actuators-0-start')) - 0.35) <= 0.006);
+    assert.deepEqual(problems, []);
+  } finally {
+    await context.close();
+  }
+});
+
 test('a worker that traps or dies is restarted, and the scenario and the last result stay', async () => {
   const { page, context, problems } = await openPage();
   try {
