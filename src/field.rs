@@ -79,6 +79,9 @@ pub fn fmt_num(x: f64) -> String {
     }
 }
 
+/// A getter and a setter of one number of `T`.
+pub(crate) type Accessors<T> = (fn(&T) -> f64, fn(&mut T, f64));
+
 /// One numeric field of an object of type `T` ([`crate::Scenario`] or [`crate::Actuator`]).
 #[derive(Serialize)]
 pub struct Field<T: 'static> {
@@ -101,10 +104,18 @@ pub struct Field<T: 'static> {
     pub allowed: String,
     /// The step of the editor's arrow keys.
     pub step: f64,
+    /// One value per axis: a number in 1D, `[x, y]` in 2D, each component in `range`
+    /// (`advection`, and the actuator's `start` and `target`, whose y components live in
+    /// [`crate::Scenario::actuators_y`]).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub per_axis: bool,
     #[serde(skip)]
     pub(crate) get: fn(&T) -> f64,
     #[serde(skip)]
     pub(crate) set: fn(&mut T, f64),
+    /// The y component of a per-axis field.
+    #[serde(skip)]
+    pub(crate) y: Option<Accessors<T>>,
 }
 
 impl<T> Field<T> {
@@ -116,17 +127,39 @@ impl<T> Field<T> {
     pub fn set(&self, target: &mut T, x: f64) {
         (self.set)(target, x)
     }
+    /// The y component of a per-axis field (`None` for a scalar field).
+    pub fn get_y(&self, target: &T) -> Option<f64> {
+        self.y.map(|(g, _)| g(target))
+    }
+    /// Sets the y component of a per-axis field (nothing for a scalar field).
+    pub fn set_y(&self, target: &mut T, x: f64) {
+        if let Some((_, s)) = self.y {
+            s(target, x)
+        }
+    }
 }
 
-/// A field table entry: `$t` the struct, `$f` its member (`$f as usize` for a count).
+/// A field table entry: `$t` the struct, `$f` its member (`$f as usize` for a count,
+/// `$f / $fy` for a per-axis field whose y component is the member `$fy`, `$f per_axis` for a
+/// per-axis actuator field whose y component is the same member of the actuator's y twin,
+/// [`crate::Scenario::actuators_y`]).
 macro_rules! field {
     ($t:ty, $f:ident as usize, $($rest:expr),+) => {
-        $crate::field::field!(@entry $t, $f, |s| s.$f as f64, |s, x| s.$f = x as usize, $($rest),+)
+        $crate::field::field!(@entry $t, $f, |s| s.$f as f64, |s, x| s.$f = x as usize, None::<(fn(&$t) -> f64, fn(&mut $t, f64))>, $($rest),+)
+    };
+    ($t:ty, $f:ident per_axis, $($rest:expr),+) => {{
+        let mut f = $crate::field::field!(@entry $t, $f, |s| s.$f, |s, x| s.$f = x, None::<(fn(&$t) -> f64, fn(&mut $t, f64))>, $($rest),+);
+        f.per_axis = true;
+        f
+    }};
+    ($t:ty, $f:ident / $fy:ident, $($rest:expr),+) => {
+        $crate::field::field!(@entry $t, $f, |s| s.$f, |s, x| s.$f = x,
+            Some::<(fn(&$t) -> f64, fn(&mut $t, f64))>((|s: &$t| s.$fy, |s: &mut $t, x| s.$fy = x)), $($rest),+)
     };
     ($t:ty, $f:ident, $($rest:expr),+) => {
-        $crate::field::field!(@entry $t, $f, |s| s.$f, |s, x| s.$f = x, $($rest),+)
+        $crate::field::field!(@entry $t, $f, |s| s.$f, |s, x| s.$f = x, None::<(fn(&$t) -> f64, fn(&mut $t, f64))>, $($rest),+)
     };
-    (@entry $t:ty, $f:ident, $get:expr, $set:expr, $sym:expr, $meaning:expr, $unit:expr, $default:expr, $range:expr, $step:expr, $detail:expr) => {
+    (@entry $t:ty, $f:ident, $get:expr, $set:expr, $y:expr, $sym:expr, $meaning:expr, $unit:expr, $default:expr, $range:expr, $step:expr, $detail:expr) => {
         Field::<$t> {
             key: stringify!($f),
             symbol: $sym,
@@ -137,8 +170,10 @@ macro_rules! field {
             allowed: $range.describe(),
             range: $range,
             step: $step,
+            per_axis: $y.is_some(),
             get: $get,
             set: $set,
+            y: $y,
         }
     };
 }

@@ -3,6 +3,12 @@
 //! A_N = diag(−a (nπ)²), Q_N = w·I, Q_fN = w_f·I (the identity kernel projects to the
 //! identity), and the input matrix B_N(ξ) has entries B_{n,i} = b_i ⟨φ_n, K_i(ξ_i)⟩ for the
 //! rectangular footprint K(ξ)(x) = 1/(2w) on [ξ − w, ξ + w] ∩ [0, 1].
+//!
+//! Advection and the square (`../shared/design/advection-2d.md`): the skew-symmetric
+//! [`advection_matrix`] C, the system matrix [`system_matrix`] A_N = D − vC (1D) or
+//! D − v_x (C ⊗ I) − v_y (I ⊗ C) (2D, index (j−1)·n + (k−1), j the x index), the 2D input
+//! column [`input_column_2d`] (the product of two 1D factors), the 2D field [`field_2d`] and the
+//! projection of a 2D sample grid [`project_grid`].
 
 use std::f64::consts::{PI, SQRT_2};
 
@@ -67,6 +73,136 @@ pub fn input_column(
             }
         }
     }
+}
+
+/// The advection matrix C_mj = (φ_m, φ_j') = 2mj(1 − (−1)^(m+j))/(m² − j²) for m ≠ j, 0 on
+/// the diagonal (n×n row-major; skew-symmetric).
+pub fn advection_matrix(n: usize) -> Vec<f64> {
+    let mut c = vec![0.0; n * n];
+    for m in 1..=n {
+        for j in 1..=n {
+            if (m + j) % 2 == 1 {
+                let (mf, jf) = (m as f64, j as f64);
+                c[(m - 1) * n + (j - 1)] = 4.0 * mf * jf / (mf * mf - jf * jf);
+            }
+        }
+    }
+    c
+}
+
+/// The 1D system matrix D − vC on n modes (row-major), D = diag(−a(jπ)²).
+pub fn system_matrix_1d(n: usize, diffusivity: f64, v: f64) -> Vec<f64> {
+    let c = advection_matrix(n);
+    let lam = eigenvalues(n, diffusivity);
+    let mut a: Vec<f64> = c.iter().map(|&x| -v * x).collect();
+    for j in 0..n {
+        a[j * n + j] += lam[j];
+    }
+    a
+}
+
+/// A_N of the scenario (N×N row-major, N = n^d): D − vC in 1D, and in 2D the Kronecker sum
+/// A_x ⊗ I + I ⊗ A_y with A_x = D₁ − v_x C, A_y = D₁ − v_y C (which is
+/// D − v_x (C ⊗ I) − v_y (I ⊗ C), D = −aπ² diag(j² + k²)).
+pub fn system_matrix(s: &crate::Scenario) -> Vec<f64> {
+    let n = s.modes;
+    let ax = system_matrix_1d(n, s.diffusivity, s.advection);
+    if s.dimension == 1 {
+        return ax;
+    }
+    let ay = system_matrix_1d(n, s.diffusivity, s.advection_y);
+    kron_sum(n, &ax, &ay)
+}
+
+/// A ⊗ I + I ⊗ B for n×n A, B (index (j, k) ↦ j·n + k).
+pub fn kron_sum(n: usize, a: &[f64], b: &[f64]) -> Vec<f64> {
+    let nn = n * n;
+    let mut out = vec![0.0; nn * nn];
+    for j in 0..n {
+        for k in 0..n {
+            let r = j * n + k;
+            for l in 0..n {
+                out[r * nn + l * n + k] += a[j * n + l];
+                out[r * nn + j * n + l] += b[k * n + l];
+            }
+        }
+    }
+    out
+}
+
+/// The 2D input column B_jk = b ⟨φ_jk, K(ξ)⟩ = b·f_j(ξ_x)·f_k(ξ_y), with f the unit-gain 1D
+/// column of [`input_column`] (the footprint 1/(4w²) on the square is the product of the two
+/// 1D footprints 1/(2w)), at index j·n + k; and, if given, ∂/∂ξ_x and ∂/∂ξ_y of it. `fx`, `fy`
+/// (and `dfx`, `dfy`) are n-long scratch buffers.
+#[allow(clippy::too_many_arguments)]
+pub fn input_column_2d(
+    gain: f64,
+    half_width: f64,
+    xi: [f64; 2],
+    scratch: &mut [f64],
+    col: &mut [f64],
+    dcol: Option<(&mut [f64], &mut [f64])>,
+) {
+    let n = scratch.len() / 4;
+    let (fx, rest) = scratch.split_at_mut(n);
+    let (fy, rest) = rest.split_at_mut(n);
+    let (dfx, dfy) = rest.split_at_mut(n);
+    let with_d = dcol.is_some();
+    input_column(1.0, half_width, xi[0], fx, with_d.then_some(&mut *dfx));
+    input_column(1.0, half_width, xi[1], fy, with_d.then_some(&mut *dfy));
+    for j in 0..n {
+        for k in 0..n {
+            col[j * n + k] = gain * fx[j] * fy[k];
+        }
+    }
+    if let Some((cx, cy)) = dcol {
+        for j in 0..n {
+            for k in 0..n {
+                cx[j * n + k] = gain * dfx[j] * fy[k];
+                cy[j * n + k] = gain * fx[j] * dfy[k];
+            }
+        }
+    }
+}
+
+/// The 2D field z(x, y) = Σ_jk c_jk 2 sin(jπx) sin(kπy) at the points (x, y) of `xs` × `ys`: one row per y, one column per x.
+pub fn field_2d(coefficients: &[f64], n: usize, xs: &[f64], ys: &[f64]) -> Vec<Vec<f64>> {
+    let basis = |t: f64| -> Vec<f64> {
+        (1..=n)
+            .map(|j| SQRT_2 * (j as f64 * PI * t).sin())
+            .collect()
+    };
+    let bx: Vec<Vec<f64>> = xs.iter().map(|&x| basis(x)).collect();
+    ys.iter()
+        .map(|&y| {
+            let by = basis(y);
+            // g_j = Σ_k c_jk φ_k(y)
+            let g: Vec<f64> = (0..n)
+                .map(|j| (0..n).map(|k| coefficients[j * n + k] * by[k]).sum())
+                .collect();
+            bx.iter()
+                .map(|px| px.iter().zip(&g).map(|(a, b)| a * b).sum())
+                .collect()
+        })
+        .collect()
+}
+
+/// Projects a 2D grid of samples (rows at y = b/(R−1), first row y = 0; columns at
+/// x = a/(C−1)) onto the n² modes: the coefficients of the bilinear interpolant, exactly
+/// (the interpolant is a tensor product of hat functions, so this is [`project_samples`] along
+/// x on every row, then along y on every column of the result).
+pub fn project_grid(rows: &[Vec<f64>], n: usize) -> Vec<f64> {
+    // r[b][j] = ⟨row b, φ_j⟩ in x
+    let r: Vec<Vec<f64>> = rows.iter().map(|row| project_samples(row, n)).collect();
+    let mut c = vec![0.0; n * n];
+    for j in 0..n {
+        let column: Vec<f64> = r.iter().map(|rb| rb[j]).collect();
+        let p = project_samples(&column, n);
+        for k in 0..n {
+            c[j * n + k] = p[k];
+        }
+    }
+    c
 }
 
 /// The field z(x) = Σ_n c_n φ_n(x) at the points `xs`.
@@ -185,6 +321,127 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn advection_matrix_is_the_exact_galerkin_inner_product_and_skew() {
+        let n = 7;
+        let c = advection_matrix(n);
+        for m in 1..=n {
+            for j in 1..=n {
+                // (φ_m, φ_j') by Simpson quadrature
+                let steps = 4000;
+                let h = 1.0 / steps as f64;
+                let f = |x: f64| {
+                    2.0 * (m as f64 * PI * x).sin() * j as f64 * PI * (j as f64 * PI * x).cos()
+                };
+                let mut q = f(0.0) + f(1.0);
+                for r in 1..steps {
+                    q += f(r as f64 * h) * if r % 2 == 1 { 4.0 } else { 2.0 };
+                }
+                q *= h / 3.0;
+                let got = c[(m - 1) * n + (j - 1)];
+                assert!((got - q).abs() < 1e-9, "C[{m}][{j}] = {got} vs {q}");
+                assert_eq!(got, -c[(j - 1) * n + (m - 1)]);
+            }
+        }
+    }
+
+    #[test]
+    fn the_2d_system_matrix_is_d_minus_the_two_kronecker_advections() {
+        let n = 3;
+        let s = crate::Scenario {
+            dimension: 2,
+            modes: n,
+            advection: 0.7,
+            advection_y: -1.3,
+            ..crate::Scenario::default()
+        };
+        let a = system_matrix(&s);
+        let c = advection_matrix(n);
+        let nn = n * n;
+        for j in 0..n {
+            for k in 0..n {
+                for l in 0..n {
+                    for q in 0..n {
+                        let (r, col) = (j * n + k, l * n + q);
+                        let mut want = -0.7 * c[j * n + l] * f64::from(u8::from(k == q))
+                            - (-1.3) * f64::from(u8::from(j == l)) * c[k * n + q];
+                        if r == col {
+                            let (jf, kf) = ((j + 1) as f64, (k + 1) as f64);
+                            want += -s.diffusivity * PI * PI * (jf * jf + kf * kf);
+                        }
+                        assert!((a[r * nn + col] - want).abs() < 1e-13, "({r}, {col})");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_2d_column_matches_quadrature_and_its_derivatives_central_differences() {
+        let n = 5;
+        let (w, xi) = (0.07, [0.31, 0.96]);
+        let mut scratch = vec![0.0; 4 * n];
+        let (mut col, mut cx, mut cy) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]);
+        input_column_2d(1.7, w, xi, &mut scratch, &mut col, Some((&mut cx, &mut cy)));
+        for j in 0..n {
+            for k in 0..n {
+                let want = 1.7 * quadrature(j + 1, w, xi[0]) * quadrature(k + 1, w, xi[1]);
+                assert!((col[j * n + k] - want).abs() < 1e-9);
+            }
+        }
+        let e = 1e-6;
+        for (axis, d) in [(0usize, &cx), (1, &cy)] {
+            let (mut p, mut m) = (xi, xi);
+            p[axis] += e;
+            m[axis] -= e;
+            let (mut cp, mut cm) = (vec![0.0; n * n], vec![0.0; n * n]);
+            input_column_2d(1.7, w, p, &mut scratch, &mut cp, None);
+            input_column_2d(1.7, w, m, &mut scratch, &mut cm, None);
+            for r in 0..n * n {
+                let fd = (cp[r] - cm[r]) / (2.0 * e);
+                assert!(
+                    (d[r] - fd).abs() < 1e-5 * (1.0 + fd.abs()),
+                    "axis {axis} {r}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn projection_of_a_sampled_2d_mode_recovers_it() {
+        let (rows, cols) = (301, 401);
+        let grid: Vec<Vec<f64>> = (0..rows)
+            .map(|b| {
+                let y = b as f64 / (rows - 1) as f64;
+                (0..cols)
+                    .map(|a| {
+                        let x = a as f64 / (cols - 1) as f64;
+                        2.0 * (2.0 * PI * x).sin() * (PI * y).sin()
+                            - 0.5 * 2.0 * (PI * x).sin() * (3.0 * PI * y).sin()
+                    })
+                    .collect()
+            })
+            .collect();
+        let n = 3;
+        let c = project_grid(&grid, n);
+        for j in 0..n {
+            for k in 0..n {
+                let want = match (j, k) {
+                    (1, 0) => 1.0,
+                    (0, 2) => -0.5,
+                    _ => 0.0,
+                };
+                assert!(
+                    (c[j * n + k] - want).abs() < 1e-4,
+                    "{j},{k}: {}",
+                    c[j * n + k]
+                );
+            }
+        }
+        let back = field_2d(&c, n, &[0.25], &[0.5]);
+        assert!((back[0][0] - grid[150][100]).abs() < 1e-3);
     }
 
     #[test]

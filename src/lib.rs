@@ -7,13 +7,15 @@
 //! The modules follow the mathematics:
 //! [`scenario`] (the input format and its field tables, read by [`parse`], described for the
 //! page by [`schema`]; a field is a [`field::Field`]; the sweep's grids in [`grid`]), [`galerkin`] (sine-mode model), [`motion`] (actuator
-//! motion and mobility cost), [`riccati`] (the backward sweep; [`splitting`] its stiff-case
+//! motion and mobility cost), [`riccati`] (the backward sweep; [`dense`] the sweep and its
+//! adjoint for advection and the 2D square; [`splitting`] its stiff-case
 //! scheme, [`packed`] the symmetric storage), [`adjoint`] (its reverse sweep), [`spectrum`] (λ_max and its smoothing), [`objective`] (AP and P1 costs and
 //! gradients), [`optimize`] (L-BFGS runs and the multistart), [`stationary`] (parked
 //! actuators), [`simulate`] (the closed loop), [`wasm`] (the browser binding).
 
 pub mod accuracy;
 pub mod adjoint;
+pub mod dense;
 pub mod error;
 pub mod field;
 pub mod galerkin;

@@ -10,6 +10,7 @@
 //! ([`crate::motion::Motion::reverse`]), so it is the exact gradient of the computed cost.
 
 use crate::adjoint::AdjointWork;
+use crate::dense::{self, DenseTape};
 use crate::error::{Error, Result};
 use crate::motion::Motion;
 use crate::riccati::{self, Scheme, Tape};
@@ -52,7 +53,11 @@ pub struct Objective {
     pub smoothing: f64,
     aic2: f64,
     motion: Motion,
-    tape: Tape,
+    /// The paper's sweep (1D, no advection).
+    tape: Option<Tape>,
+    /// The sweep for advection and 2D ([`crate::dense`]).
+    dense: Option<DenseTape>,
+    n: usize,
     work: AdjointWork,
     bounds: Vec<f64>,
     nodes: Vec<f64>,
@@ -60,14 +65,22 @@ pub struct Objective {
     lbar: Vec<f64>,
     g_xi0: Vec<f64>,
     dim: usize,
+    dimension: usize,
 }
 
 impl Objective {
     /// Builds the evaluator for a validated scenario.
     /// The time scheme is [`Scheme::for_scenario`], its step [`riccati::steps_per_interval`].
+    ///
+    /// A 2D or advection scenario ([`Scenario::is_extended`]) is swept by [`crate::dense`] on
+    /// [`dense::Path::for_scenario`] with [`dense::steps_per_interval`].
     pub fn new(s: &Scenario, criterion: Criterion) -> Result<Objective> {
         s.validate()?;
         crate::riccati::check_size(s)?;
+        if s.is_extended() {
+            let path = dense::Path::for_scenario(s);
+            return Objective::with_path(s, criterion, path, dense::steps_per_interval(s));
+        }
         let scheme = Scheme::for_scenario(s);
         Objective::with_scheme(s, criterion, scheme, riccati::steps_per_interval(s, scheme))
     }
@@ -84,39 +97,87 @@ impl Objective {
 
     /// The objective with a given time scheme and `n_sub` steps per guidance interval (the
     /// splitting rounds an odd count up; [`riccati::steps_per_interval`] gives the default).
+    /// A 2D or advection scenario ignores `scheme` and uses [`dense::Path::for_scenario`].
     pub fn with_scheme(
         s: &Scenario,
         criterion: Criterion,
         scheme: Scheme,
         n_sub: usize,
     ) -> Result<Objective> {
+        if s.is_extended() {
+            return Objective::with_path(s, criterion, dense::Path::for_scenario(s), n_sub);
+        }
+        Objective::build(
+            s,
+            criterion,
+            Some(Tape::with_scheme(s, scheme, n_sub)),
+            None,
+        )
+    }
+
+    /// A 2D or advection objective on a given kernel of [`crate::dense`] (the reference is
+    /// [`dense::Path::Dense`]) with `n_sub` RK4 steps per guidance interval.
+    pub fn with_path(
+        s: &Scenario,
+        criterion: Criterion,
+        path: dense::Path,
+        n_sub: usize,
+    ) -> Result<Objective> {
+        if path == dense::Path::Kronecker && s.dimension != 2 {
+            return Err(Error::invalid(
+                "dimension",
+                "got 1 for the Kronecker path",
+                "2 (the Kronecker path is the square's)",
+            ));
+        }
+        Objective::build(s, criterion, None, Some(DenseTape::new(s, path, n_sub)))
+    }
+
+    fn build(
+        s: &Scenario,
+        criterion: Criterion,
+        tape: Option<Tape>,
+        dense: Option<DenseTape>,
+    ) -> Result<Objective> {
         s.validate()?;
         crate::riccati::check_size(s)?;
+        let n = s.n_modes();
         if let Criterion::Known(z0) = &criterion {
-            if z0.len() != s.modes {
+            if z0.len() != n {
                 return Err(Error::invalid(
                     "initial_condition.coefficients",
                     format!("got {} values", z0.len()),
-                    format!("exactly modes = {} values", s.modes),
+                    if s.dimension == 1 {
+                        format!("exactly modes = {n} values")
+                    } else {
+                        format!("exactly modes² = {n} values")
+                    },
                 ));
             }
         }
-        let tape = Tape::with_scheme(s, scheme, n_sub);
-        let motion = Motion::with_steps_per_interval(s, tape.steps_per_interval());
-        let m = s.m();
+        let n_sub = match (&tape, &dense) {
+            (Some(t), _) => t.steps_per_interval(),
+            (_, Some(d)) => d.steps_per_interval(),
+            _ => unreachable!("one sweep"),
+        };
+        let motion = Motion::with_steps_per_interval(&s.axis_scenario(), n_sub);
+        let w = s.width();
         Ok(Objective {
             criterion,
             smoothing: 0.0,
             aic2: s.ic_norm_squared,
-            bounds: vec![0.0; (s.intervals + 1) * m],
-            nodes: vec![0.0; motion.node_count() * m],
-            g_nodes: vec![0.0; motion.node_count() * m],
-            lbar: vec![0.0; s.modes * s.modes],
-            g_xi0: vec![0.0; m],
-            work: AdjointWork::new(s.modes, m),
+            bounds: vec![0.0; (s.intervals + 1) * w],
+            nodes: vec![0.0; motion.node_count() * w],
+            g_nodes: vec![0.0; motion.node_count() * w],
+            lbar: vec![0.0; n * n],
+            g_xi0: vec![0.0; w],
+            work: AdjointWork::new(if tape.is_some() { n } else { 1 }, s.m()),
             motion,
             tape,
-            dim: s.intervals * m,
+            dense,
+            n,
+            dim: s.intervals * w,
+            dimension: s.dimension,
         })
     }
 
@@ -128,9 +189,30 @@ impl Objective {
     /// Takes the actuators' starts ξ0 from `s` (a scenario that differs from this one's only
     /// in `actuators[i].start`).
     pub fn set_starts(&mut self, s: &Scenario) {
-        for (i, a) in s.actuators.iter().enumerate() {
-            self.motion.set_start(i, a.start);
+        for i in 0..s.m() {
+            for (c, &x) in s.start_of(i).iter().enumerate() {
+                self.motion.set_start(i * self.dimension + c, x);
+            }
         }
+    }
+
+    /// The sweep of a 2D or advection scenario (`None` for the paper's 1D model).
+    pub fn dense_tape(&self) -> Option<&DenseTape> {
+        self.dense.as_ref()
+    }
+
+    /// S_N(0) of the last evaluation (row-major N×N).
+    pub fn s0(&self) -> &[f64] {
+        match (&self.tape, &self.dense) {
+            (Some(t), _) => t.s0(),
+            (_, Some(d)) => d.s0(),
+            _ => unreachable!("one sweep"),
+        }
+    }
+
+    /// N, the number of Galerkin coefficients (n^d).
+    pub fn n_modes(&self) -> usize {
+        self.n
     }
 
     /// The criterion.
@@ -138,9 +220,12 @@ impl Objective {
         &self.criterion
     }
 
-    /// The tape of the last evaluation (S at every step, B at every node).
+    /// The tape of the last evaluation (S at every step, B at every node). Panics for a 2D
+    /// or advection scenario, whose tape is [`Objective::dense_tape`].
     pub fn tape(&self) -> &Tape {
-        &self.tape
+        self.tape
+            .as_ref()
+            .expect("the paper's tape: 1D without advection (see dense_tape)")
     }
 
     /// The motion model.
@@ -153,7 +238,7 @@ impl Objective {
         &self.bounds
     }
 
-    /// ∂f/∂ξ0, one value per actuator, from the last gradient evaluation (checked against
+    /// ∂f/∂ξ0, one value per actuator and axis (actuator-major), from the last gradient evaluation (checked against
     /// central differences in tests/numerics.rs).
     pub fn gradient_start(&self) -> &[f64] {
         &self.g_xi0
@@ -180,10 +265,16 @@ impl Objective {
                 time: 0.0,
             });
         }
-        self.tape.set_positions(&self.nodes, derivative);
-        self.tape.sweep()?;
-        let n = self.tape.n;
-        let spec = Spectrum::new(self.tape.s0(), n)?;
+        if let Some(tape) = &mut self.tape {
+            tape.set_positions(&self.nodes, derivative);
+            tape.sweep()?;
+        }
+        if let Some(d) = &mut self.dense {
+            d.set_positions(&self.nodes, derivative);
+            d.sweep()?;
+        }
+        let n = self.n;
+        let spec = Spectrum::new(self.s0(), n)?;
         let mobility = self.motion.mobility_cost(p, &self.bounds);
         let (objective_pde, pde, weights) = match &self.criterion {
             Criterion::WorstCase => {
@@ -191,7 +282,7 @@ impl Objective {
                 (self.aic2 * f, self.aic2 * spec.max(), w)
             }
             Criterion::Known(z0) => {
-                let s0 = self.tape.s0();
+                let s0 = self.s0();
                 let mut v = 0.0;
                 for a in 0..n {
                     for c in 0..n {
@@ -219,15 +310,37 @@ impl Objective {
         Ok((ev, spec, weights))
     }
 
-    /// The cost at guidance `p` (K rows of m values).
+    /// For each symmetric `l0s[r]` (N×N), the gradient of ⟨l0s[r], S_N(0)⟩ + J_m at `p`: one
+    /// forward sweep and one reverse sweep per matrix (for the optimality measure of
+    /// [`crate::optimize::eigenspace`]).
+    pub fn linear_gradients(&mut self, p: &[f64], l0s: &[Vec<f64>]) -> Result<Vec<Vec<f64>>> {
+        self.forward(p, true)?;
+        let mut out = Vec::with_capacity(l0s.len());
+        for l0 in l0s {
+            self.lbar.copy_from_slice(l0);
+            if let Some(tape) = &mut self.tape {
+                tape.reverse(&self.lbar, &mut self.work, &mut self.g_nodes);
+            }
+            if let Some(d) = &mut self.dense {
+                d.reverse(&self.lbar, &mut self.g_nodes);
+            }
+            let mut g = vec![0.0; self.dim];
+            self.motion
+                .reverse(p, &self.bounds, &self.g_nodes, 1.0, &mut g);
+            out.push(g);
+        }
+        Ok(out)
+    }
+
+    /// The cost at guidance `p` (K rows of m·d values, actuator-major).
     pub fn evaluate(&mut self, p: &[f64]) -> Result<Evaluation> {
         Ok(self.forward(p, false)?.0)
     }
 
-    /// The cost and its exact gradient, written into `grad` (K·m values).
+    /// The cost and its exact gradient, written into `grad` (K·m·d values).
     pub fn evaluate_with_gradient(&mut self, p: &[f64], grad: &mut [f64]) -> Result<Evaluation> {
         let (ev, spec, weights) = self.forward(p, true)?;
-        let n = self.tape.n;
+        let n = self.n;
         match &self.criterion {
             Criterion::WorstCase => spec.gradient(&weights, self.aic2, &mut self.lbar),
             Criterion::Known(z0) => {
@@ -238,8 +351,12 @@ impl Objective {
                 }
             }
         }
-        self.tape
-            .reverse(&self.lbar, &mut self.work, &mut self.g_nodes);
+        if let Some(tape) = &mut self.tape {
+            tape.reverse(&self.lbar, &mut self.work, &mut self.g_nodes);
+        }
+        if let Some(d) = &mut self.dense {
+            d.reverse(&self.lbar, &mut self.g_nodes);
+        }
         self.g_xi0 = self
             .motion
             .reverse(p, &self.bounds, &self.g_nodes, 1.0, grad);

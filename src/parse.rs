@@ -8,7 +8,7 @@ use crate::error::{Error, Result};
 use crate::field::{fmt_num, Field};
 use crate::scenario::{
     actuator_fields, actuator_keys, top_fields, top_keys, Actuator, InitialCondition, Scenario,
-    FORMAT_VERSION, IC_KINDS, MAX_ACTUATORS, MAX_SAMPLES, MAX_SCENARIO_BYTES,
+    FORMAT_VERSION, IC_KINDS, MAX_ACTUATORS, MAX_MODES_2D, MAX_SAMPLES, MAX_SCENARIO_BYTES,
 };
 
 /// A JSON value in words, for an error: `got 3`, `got a list of 2 values`.
@@ -40,36 +40,72 @@ fn check_keys(obj: &Map<String, Value>, allowed: &[&'static str], prefix: &str) 
     Ok(())
 }
 
-/// Reads the numeric field `f` of `obj` (its default when absent); `prefix` is the object's
-/// path (`actuators[1].`).
-fn read_field<T>(obj: &Map<String, Value>, f: &Field<T>, prefix: &str) -> Result<f64> {
-    let Some(v) = obj.get(f.key) else {
-        return Ok(f.default);
-    };
-    let path = || format!("{prefix}{}", f.key);
+/// Reads one number of field `f` at `path` (`what` names the list form in 2D errors).
+fn read_number<T>(v: &Value, f: &Field<T>, path: &str, allowed: &str) -> Result<f64> {
     let x = v
         .as_f64()
-        .ok_or_else(|| Error::invalid(path(), describe_value(v), f.allowed.clone()))?;
+        .ok_or_else(|| Error::invalid(path, describe_value(v), allowed))?;
     if !f.range.contains(x) {
-        return Err(Error::invalid(
-            path(),
-            format!("got {}", fmt_num(x)),
-            f.allowed.clone(),
-        ));
+        return Err(Error::invalid(path, format!("got {}", fmt_num(x)), allowed));
     }
     Ok(x)
 }
 
-/// Reads every field of `table` from `obj` into `target`.
+/// Reads the numeric field `f` of `obj` (its default when absent); `prefix` is the object's
+/// path (`actuators[1].`). A per-axis field is a number in 1D and a list `[x, y]` in 2D
+/// (returned as (x, Some(y))).
+fn read_field<T>(
+    obj: &Map<String, Value>,
+    f: &Field<T>,
+    prefix: &str,
+    dimension: usize,
+) -> Result<(f64, Option<f64>)> {
+    let two = f.per_axis && dimension == 2;
+    let Some(v) = obj.get(f.key) else {
+        return Ok((f.default, two.then_some(f.default)));
+    };
+    let path = format!("{prefix}{}", f.key);
+    if !two {
+        let allowed = if f.per_axis {
+            format!("{} (one number: dimension is 1)", f.allowed)
+        } else {
+            f.allowed.clone()
+        };
+        return Ok((read_number(v, f, &path, &allowed)?, None));
+    }
+    let allowed = format!(
+        "a list [x, y] of two numbers, each {} (dimension is 2)",
+        f.allowed
+    );
+    match v.as_array() {
+        Some(a) if a.len() == 2 => Ok((
+            read_number(&a[0], f, &format!("{path}[0]"), &f.allowed)?,
+            Some(read_number(&a[1], f, &format!("{path}[1]"), &f.allowed)?),
+        )),
+        _ => Err(Error::invalid(path, describe_value(v), allowed)),
+    }
+}
+
+/// Reads every field of `table` from `obj` into `target`; the y component of a per-axis
+/// field goes to its y accessor, or else into `twin` (an actuator's y twin).
 fn read_fields<T>(
     obj: &Map<String, Value>,
     table: &[Field<T>],
     prefix: &str,
+    dimension: usize,
     target: &mut T,
+    mut twin: Option<&mut T>,
 ) -> Result<()> {
     for f in table {
-        let x = read_field(obj, f, prefix)?;
+        let (x, y) = read_field(obj, f, prefix, dimension)?;
         f.set(target, x);
+        if let Some(y) = y {
+            match (&f.y, twin.as_deref_mut()) {
+                (Some(_), _) => f.set_y(target, y),
+                (None, Some(t)) => f.set(t, y),
+                (None, None) => {}
+            }
+        }
     }
     Ok(())
 }
@@ -99,7 +135,48 @@ fn read_numbers(v: &Value, path: &str, min_len: usize, max_len: usize) -> Result
         .collect()
 }
 
-fn parse_actuator(v: &Value, i: usize) -> Result<Actuator> {
+/// A 2D sample grid: 2 or more rows of equal length 2 or more, at most [`MAX_SAMPLES`]
+/// values in all.
+fn read_grid(v: &Value) -> Result<Vec<Vec<f64>>> {
+    let path = "initial_condition.samples";
+    let allowed = format!(
+        "a list of at least 2 rows, each a list of the same number (at least 2) of finite numbers, at most {MAX_SAMPLES} values in all (dimension is 2)"
+    );
+    let rows = v
+        .as_array()
+        .ok_or_else(|| Error::invalid(path, describe_value(v), allowed.clone()))?;
+    if rows.len() < 2 || rows.len() > MAX_SAMPLES / 2 {
+        return Err(Error::invalid(
+            path,
+            format!("got {} rows", rows.len()),
+            allowed,
+        ));
+    }
+    let width = match rows[0].as_array() {
+        Some(r) => r.len(),
+        None => {
+            return Err(Error::invalid(
+                format!("{path}[0]"),
+                format!("{} (a number, as in 1D)", describe_value(&rows[0])),
+                allowed,
+            ))
+        }
+    };
+    if width < 2 || width.saturating_mul(rows.len()) > MAX_SAMPLES {
+        return Err(Error::invalid(
+            path,
+            format!("got {} rows of {width} values", rows.len()),
+            allowed,
+        ));
+    }
+    rows.iter()
+        .enumerate()
+        .map(|(j, r)| read_numbers(r, &format!("{path}[{j}]"), width, width))
+        .collect()
+}
+
+/// Reads actuator i, and in 2D its y twin ([`Scenario::actuators_y`]).
+fn parse_actuator(v: &Value, i: usize, dimension: usize) -> Result<(Actuator, Actuator)> {
     let prefix = format!("actuators[{i}].");
     let obj = v.as_object().ok_or_else(|| {
         Error::invalid(
@@ -110,8 +187,16 @@ fn parse_actuator(v: &Value, i: usize) -> Result<Actuator> {
     })?;
     check_keys(obj, &actuator_keys(), &prefix)?;
     let mut a = Actuator::default();
-    read_fields(obj, actuator_fields(), &prefix, &mut a)?;
-    Ok(a)
+    let mut twin = Actuator::default();
+    read_fields(
+        obj,
+        actuator_fields(),
+        &prefix,
+        dimension,
+        &mut a,
+        Some(&mut twin),
+    )?;
+    Ok((a, twin))
 }
 
 /// Reads JSON text of at most [`MAX_SCENARIO_BYTES`] bytes (the size is checked first).
@@ -168,10 +253,24 @@ impl Scenario {
             version,
             ..Scenario::default()
         };
-        read_fields(obj, top_fields(), "", &mut scenario)?;
+        // The dimension first: it decides how the per-axis fields are written.
+        let dim_field = top_fields()
+            .iter()
+            .find(|f| f.key == "dimension")
+            .expect("the table has a dimension");
+        let dimension = read_field(obj, dim_field, "", 1)?.0 as usize;
+        read_fields(obj, top_fields(), "", dimension, &mut scenario, None)?;
         let modes = scenario.modes;
-        let actuators = match obj.get("actuators") {
-            None => scenario.actuators.clone(),
+        if dimension == 2 && modes > MAX_MODES_2D {
+            return Err(Error::invalid(
+                "modes",
+                format!("got {modes} with dimension 2"),
+                format!("a whole number in [1, {MAX_MODES_2D}] when dimension is 2 (N = modes²)"),
+            ));
+        }
+        let n_total = modes.pow(dimension as u32);
+        let pairs: Vec<(Actuator, Actuator)> = match obj.get("actuators") {
+            None => vec![(Actuator::default(), Actuator::default())],
             Some(v) => {
                 let allowed = format!("a list of 1 to {MAX_ACTUATORS} actuator objects");
                 let arr = v.as_array().ok_or_else(|| {
@@ -186,7 +285,7 @@ impl Scenario {
                 }
                 arr.iter()
                     .enumerate()
-                    .map(|(i, a)| parse_actuator(a, i))
+                    .map(|(i, a)| parse_actuator(a, i, dimension))
                     .collect::<Result<Vec<_>>>()?
             }
         };
@@ -206,15 +305,25 @@ impl Scenario {
                     (Some(c), None) => Some(InitialCondition::Coefficients(read_numbers(
                         c,
                         "initial_condition.coefficients",
-                        modes,
-                        modes,
+                        n_total,
+                        n_total,
                     )?)),
-                    (None, Some(s)) => Some(InitialCondition::Samples(read_numbers(
-                        s,
-                        "initial_condition.samples",
-                        2,
-                        MAX_SAMPLES,
-                    )?)),
+                    (None, Some(s)) if dimension == 1 => {
+                        if s.as_array().is_some_and(|a| a.iter().any(|r| r.is_array())) {
+                            return Err(Error::invalid(
+                                "initial_condition.samples",
+                                "got a list of rows (a 2D grid) with dimension 1",
+                                format!("a list of 2 to {MAX_SAMPLES} finite numbers (dimension is 1; rows need dimension 2)"),
+                            ));
+                        }
+                        Some(InitialCondition::Samples(read_numbers(
+                            s,
+                            "initial_condition.samples",
+                            2,
+                            MAX_SAMPLES,
+                        )?))
+                    }
+                    (None, Some(s)) => Some(InitialCondition::Grid(read_grid(s)?)),
                     _ => {
                         return Err(Error::invalid(
                             "initial_condition",
@@ -225,7 +334,12 @@ impl Scenario {
                 }
             }
         };
-        scenario.actuators = actuators;
+        scenario.actuators = pairs.iter().map(|p| p.0.clone()).collect();
+        scenario.actuators_y = if dimension == 2 {
+            pairs.into_iter().map(|p| p.1).collect()
+        } else {
+            Vec::new()
+        };
         scenario.initial_condition = initial_condition;
         scenario.validate()?;
         Ok(scenario)

@@ -11,11 +11,20 @@
 //! | quantity | bound |
 //! |---|---|
 //! | scenario text | [`MAX_SCENARIO_BYTES`] bytes |
-//! | `modes` N | 1 ..= [`MAX_MODES`] |
+//! | `modes` n (per axis) | 1 ..= [`MAX_MODES`] in 1D, 1 ..= [`MAX_MODES_2D`] in 2D (N = n^d) |
 //! | `intervals` K | 1 ..= [`MAX_INTERVALS`] |
 //! | `actuators` m | 1 ..= [`MAX_ACTUATORS`] |
 //! | `initial_condition.samples` | 2 ..= [`MAX_SAMPLES`] |
 //! | Riccati work N²·(time steps) | ≤ [`crate::riccati::MAX_TAPE_ENTRIES`], checked by [`crate::validate`] |
+//! | 2D / advection: N²·(time steps) and, on the dense path, N³·(time steps) | ≤ [`crate::riccati::MAX_TAPE_ENTRIES`] and ≤ [`crate::dense::MAX_DENSE_WORK`] ([`crate::dense::check_size`]) |
+//! | 2D `initial_condition.samples` | rows and columns 2 ..=, at most [`MAX_SAMPLES`] values in all |
+//!
+//! # Advection and the 2D domain
+//! `dimension` (1 or 2), `advection` (v, or [v_x, v_y] in 2D) and the per-axis actuator fields
+//! `start` and `target` ([x, y] in 2D) follow `../shared/design/advection-2d.md`. A field
+//! written for the other dimension (a list in 1D, a number in 2D, a 2D sample grid in 1D) is
+//! refused naming the field. A 1D scenario with no advection is written exactly as before
+//! (no `dimension`, no `advection` key).
 
 use serde::Serialize;
 
@@ -28,6 +37,10 @@ pub const FORMAT_VERSION: u32 = 1;
 pub const MAX_SCENARIO_BYTES: usize = 1 << 20;
 /// Largest number of sine modes N.
 pub const MAX_MODES: usize = 64;
+/// Largest number of sine modes per axis n in 2D (N = n² ≤ 256).
+pub const MAX_MODES_2D: usize = 16;
+/// Largest |advection velocity| per axis.
+pub const MAX_ADVECTION: f64 = 100.0;
 /// Largest number of guidance intervals K.
 pub const MAX_INTERVALS: usize = 1000;
 /// Largest number of actuators m.
@@ -96,14 +109,24 @@ pub enum InitialCondition {
     Coefficients(Vec<f64>),
     /// Values on a uniform grid of [0, 1], endpoints included; projected onto the modes.
     Samples(Vec<f64>),
+    /// 2D: rows of values on a uniform grid of [0, 1]² (first row y = 0, first column
+    /// x = 0), written as `samples`; projected onto the modes.
+    #[serde(rename = "samples")]
+    Grid(Vec<Vec<f64>>),
 }
 
 /// A complete scenario, defaults filled in.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Scenario {
     /// Format version, [`FORMAT_VERSION`].
     pub version: u32,
-    /// Number of sine modes N.
+    /// Space dimension d, 1 or 2.
+    pub dimension: usize,
+    /// Advection velocity v (1D), v_x (2D).
+    pub advection: f64,
+    /// v_y (2D only).
+    pub advection_y: f64,
+    /// Number of sine modes per axis n (N = n^d in all).
     pub modes: usize,
     /// Diffusivity a.
     pub diffusivity: f64,
@@ -119,8 +142,10 @@ pub struct Scenario {
     pub ic_norm_squared: f64,
     /// The actuators.
     pub actuators: Vec<Actuator>,
+    /// 2D only (empty in 1D): actuator i's y twin, whose per-axis fields (`start`, `target`)
+    /// are the y components of actuator i's (its other fields are not read).
+    pub actuators_y: Vec<Actuator>,
     /// The known initial condition for P1, if any.
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub initial_condition: Option<InitialCondition>,
 }
 
@@ -130,6 +155,9 @@ impl Default for Scenario {
     fn default() -> Self {
         let mut s = Scenario {
             version: FORMAT_VERSION,
+            dimension: 0,
+            advection: 0.0,
+            advection_y: 0.0,
             modes: 0,
             diffusivity: 0.0,
             horizon: 0.0,
@@ -138,12 +166,64 @@ impl Default for Scenario {
             terminal_weight: 0.0,
             ic_norm_squared: 0.0,
             actuators: vec![Actuator::default()],
+            actuators_y: Vec::new(),
             initial_condition: None,
         };
         for f in top_fields() {
             f.set(&mut s, f.default);
+            f.set_y(&mut s, f.default);
         }
         s
+    }
+}
+
+impl Serialize for Scenario {
+    /// Every field, in the struct's order; `dimension` only in 2D and `advection` only when
+    /// in 2D or non-zero, so that a 1D scenario of before is written byte for byte as before.
+    fn serialize<S: serde::Serializer>(&self, ser: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let two = self.dimension == 2;
+        let mut st = ser.serialize_struct("Scenario", 13)?;
+        st.serialize_field("version", &self.version)?;
+        if two {
+            st.serialize_field("dimension", &self.dimension)?;
+        }
+        st.serialize_field("modes", &self.modes)?;
+        st.serialize_field("diffusivity", &self.diffusivity)?;
+        if two {
+            st.serialize_field("advection", &[self.advection, self.advection_y])?;
+        } else if self.advection != 0.0 {
+            st.serialize_field("advection", &self.advection)?;
+        }
+        st.serialize_field("horizon", &self.horizon)?;
+        st.serialize_field("intervals", &self.intervals)?;
+        st.serialize_field("state_weight", &self.state_weight)?;
+        st.serialize_field("terminal_weight", &self.terminal_weight)?;
+        st.serialize_field("ic_norm_squared", &self.ic_norm_squared)?;
+        if two {
+            let acts: Vec<serde_json::Value> = self
+                .actuators
+                .iter()
+                .enumerate()
+                .map(|(i, a)| {
+                    let mut v = serde_json::to_value(a).expect("an actuator serialises");
+                    let y = self.actuators_y.get(i).unwrap_or(a);
+                    for f in actuator_fields().iter().filter(|f| f.per_axis) {
+                        v[f.key] = serde_json::json!([f.get(a), f.get(y)]);
+                    }
+                    v
+                })
+                .collect();
+            st.serialize_field("actuators", &acts)?;
+        } else {
+            st.serialize_field("actuators", &self.actuators)?;
+        }
+        if let Some(ic) = &self.initial_condition {
+            st.serialize_field("initial_condition", ic)?;
+        } else {
+            st.skip_field("initial_condition")?;
+        }
+        st.end()
     }
 }
 
@@ -173,6 +253,12 @@ pub fn top_fields() -> &'static [Field<Scenario>] {
             field!(Scenario, ic_norm_squared, "a_IC^2", "squared norm of the unknown z₀", "", 1.0,
                 Range::left_open(0.0, 1e6), 1.0,
                 "Squared norm ‖z₀‖² of the unknown initial condition: AP’s PDE cost is this times the largest eigenvalue of the Riccati matrix at t = 0."),
+            field!(Scenario, dimension as usize, "d", "space dimension", "", 1,
+                Range::count(1, 2), 1.0,
+                "1: the interval [0, 1]; 2: the square [0, 1]² with the modes φ_jk = 2 sin(jπx) sin(kπy), j, k = 1..n (N = n² coefficients; `modes` is n)."),
+            field!(Scenario, advection / advection_y, "v", "advection velocity", "length/time", 0.0,
+                Range::closed(-MAX_ADVECTION, MAX_ADVECTION), 0.1,
+                "The flow in ∂z/∂t = aΔz − v·∇z + …: a number in 1D, [v_x, v_y] in 2D (0 = pure diffusion, the paper’s case)."),
         ]
     })
 }
@@ -183,7 +269,7 @@ pub fn actuator_fields() -> &'static [Field<Actuator>] {
     TABLE.get_or_init(|| {
         #[allow(unused_mut)]
         let mut table = vec![
-            field!(Actuator, start, "ξ_0", "start position", "length", 0.5,
+            field!(Actuator, start per_axis, "ξ_0", "start position", "length", 0.5,
                 Range::closed(-1.0, 2.0), 0.01,
                 "Where the actuator is at t = 0 (the domain is [0, 1]; outside it the actuator does not act)."),
             field!(Actuator, half_width, "w", "footprint half width (height 1/2w)", "length", 1.0 / 200.0,
@@ -210,7 +296,7 @@ pub fn actuator_fields() -> &'static [Field<Actuator>] {
             field!(Actuator, terminal_position_weight, "q_f", "terminal position weight", "", 0.0,
                 Range::closed(0.0, 1e6), 0.1,
                 "Cost of ending away from the target: the weight of the squared distance between the final position and the target (0 in the paper)."),
-            field!(Actuator, target, "ξ_f", "terminal target", "length", 0.5,
+            field!(Actuator, target per_axis, "ξ_f", "terminal target", "length", 0.5,
                 Range::closed(0.0, 1.0), 0.01,
                 "The position the terminal term of the mobility cost pulls the actuator to."),
         ];
@@ -243,7 +329,7 @@ pub const IC_KINDS: &[IcField] = &[
     IcField {
         key: "samples",
         symbol: "z_0",
-        detail: "A known z₀ as values on a uniform grid of [0, 1], endpoints included (at least 2), projected onto the modes.",
+        detail: "A known z₀ as values on a uniform grid of [0, 1], endpoints included (at least 2), projected onto the modes; in 2D a list of rows [[row y = 0], …] of equal length on a uniform grid of [0, 1]² (first column x = 0).",
     },
 ];
 
@@ -269,6 +355,38 @@ impl Scenario {
     /// sweep's size is the solver's: [`crate::riccati::check_size`], which [`crate::validate`]
     /// adds to parsing.
     pub fn validate(&self) -> Result<()> {
+        if self.dimension == 2 && self.modes > MAX_MODES_2D {
+            return Err(Error::invalid(
+                "modes",
+                format!("got {} with dimension 2", self.modes),
+                format!("a whole number in [1, {MAX_MODES_2D}] when dimension is 2 (N = modes²)"),
+            ));
+        }
+        if !(1..=2).contains(&self.dimension) {
+            return Err(Error::invalid(
+                "dimension",
+                format!("got {}", self.dimension),
+                "1 or 2",
+            ));
+        }
+        if self.dimension == 2 && self.actuators_y.len() != self.m() {
+            return Err(Error::invalid(
+                "actuators",
+                format!(
+                    "got {} actuators and {} y components",
+                    self.m(),
+                    self.actuators_y.len()
+                ),
+                "one [x, y] start and target per actuator in 2D",
+            ));
+        }
+        if !self.advection.is_finite() || !self.advection_y.is_finite() {
+            return Err(Error::invalid(
+                "advection",
+                "got a value that is not finite",
+                format!("finite numbers in [-{MAX_ADVECTION}, {MAX_ADVECTION}]"),
+            ));
+        }
         for (i, a) in self.actuators.iter().enumerate() {
             if a.drift.abs() * self.horizon > MAX_DRIFT_HORIZON {
                 return Err(Error::invalid(
@@ -286,6 +404,71 @@ impl Scenario {
         self.actuators.len()
     }
 
+    /// Number of Galerkin coefficients N = n^d (`modes` is n, the count per axis).
+    pub fn n_modes(&self) -> usize {
+        self.modes.pow(self.dimension as u32)
+    }
+
+    /// Width of a guidance row, m·d (actuator-major: p_1x, p_1y, p_2x, …).
+    pub fn width(&self) -> usize {
+        self.m() * self.dimension
+    }
+
+    /// Whether the scenario leaves the paper's model: 2D or advection. Such a scenario is
+    /// solved by [`crate::dense`]; the paper's (1D, v = 0) by [`crate::riccati`] as before.
+    pub fn is_extended(&self) -> bool {
+        self.dimension != 1 || self.advection != 0.0 || self.advection_y != 0.0
+    }
+
+    /// The actuator motion as m·d independent 1D axes (actuator-major; the same α, β, q, γ,
+    /// q_f on each axis, start and target per axis): the scenario whose actuators are these
+    /// axes, for [`crate::motion::Motion`]. The 1D scenario itself in 1D.
+    pub fn axis_scenario(&self) -> Scenario {
+        if self.dimension == 1 {
+            return self.clone();
+        }
+        let mut s = self.clone();
+        s.dimension = 1;
+        s.actuators_y.clear();
+        s.actuators = (0..self.m())
+            .flat_map(|i| [self.actuators[i].clone(), self.y_axis_of(i)])
+            .collect();
+        s
+    }
+
+    /// Actuator i with the y components in place of its per-axis fields (2D; actuator i
+    /// itself in 1D).
+    pub fn y_axis_of(&self, i: usize) -> Actuator {
+        let mut y = self.actuators[i].clone();
+        if let Some(twin) = self.actuators_y.get(i) {
+            for f in actuator_fields().iter().filter(|f| f.per_axis) {
+                f.set(&mut y, f.get(twin));
+            }
+        }
+        y
+    }
+
+    /// Actuator i's start as d numbers.
+    pub fn start_of(&self, i: usize) -> Vec<f64> {
+        if self.dimension == 2 {
+            vec![self.actuators[i].start, self.y_axis_of(i).start]
+        } else {
+            vec![self.actuators[i].start]
+        }
+    }
+
+    /// Sets actuator i's start from d numbers (creating the y twins of a 2D scenario built
+    /// in code if they are missing).
+    pub fn set_start(&mut self, i: usize, start: &[f64]) {
+        self.actuators[i].start = start[0];
+        if self.dimension == 2 {
+            if self.actuators_y.len() != self.m() {
+                self.actuators_y = self.actuators.clone();
+            }
+            self.actuators_y[i].start = start[1];
+        }
+    }
+
     /// The scenario as JSON, every field written out.
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("a scenario always serialises")
@@ -296,6 +479,7 @@ impl Scenario {
         self.initial_condition.as_ref().map(|ic| match ic {
             InitialCondition::Coefficients(c) => c.clone(),
             InitialCondition::Samples(s) => crate::galerkin::project_samples(s, self.modes),
+            InitialCondition::Grid(rows) => crate::galerkin::project_grid(rows, self.modes),
         })
     }
 }

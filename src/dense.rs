@@ -1,0 +1,611 @@
+//! The Riccati sweep and its discrete adjoint for a general (non-diagonal) A_N: advection,
+//! and the square (`../shared/design/advection-2d.md`).
+//!
+//! ```text
+//! −dS/dt = A_NᵀS + S A_N + Q − S B R⁻¹ Bᵀ S,   S(t_f) = Q_f,
+//! A_N = D − vC (1D),   A_N = A_x ⊗ I + I ⊗ A_y,  A_x = D₁ − v_x C,  A_y = D₁ − v_y C (2D)
+//! ```
+//!
+//! Discretisation: classical RK4 in reversed time, exactly as [`crate::riccati`] (the same
+//! M = K·n_sub steps, B at the nodes t = j·h/2, stage k = F(X) = AᵀX + XA + Q − Y R⁻¹ Yᵀ,
+//! Y = X B), but on full N×N matrices and with the linear part X ↦ XA + (XA)ᵀ applied by one
+//! of three kernels ([`Path`]), which all compute the same matrix:
+//!
+//! - [`Path::Diagonal`]: A_N diagonal (v = 0, so the 2D square without flow), O(N²) per stage;
+//! - [`Path::Kronecker`]: 2D with flow, X(A_x ⊗ I + I ⊗ A_y) row by row as n×n products,
+//!   O(N²·n) = O(N^2.5) per stage instead of O(N³);
+//! - [`Path::Dense`]: the plain dense product, O(N³) per stage: the reference, and the 1D
+//!   advection path (there A_N is a dense n×n matrix and nothing cheaper is exact).
+//!
+//! The adjoint is the exact discrete adjoint of that RK4 (as in [`crate::adjoint`]): with
+//! ⟨X, Y⟩ = tr(XᵀY), G = B R⁻¹ Bᵀ and W = K̄ Y,
+//!
+//! ```text
+//! F_X*(K̄) = A K̄ + K̄ Aᵀ − K̄ X G − G X K̄ = P + Pᵀ − Σ_i (W_i B_iᵀ + B_i W_iᵀ)/R_i,  P = K̄ Aᵀ
+//! ∂φ/∂B_i  = −(2/R_i) X K̄ X B_i = −(2/R_i) X W_i          (per stage, at the stage's node)
+//! k̄4 = h/6 L,  k̄3 = h/3 L + h X̄4,  k̄2 = h/3 L + h/2 X̄3,  k̄1 = h/6 L + h/2 X̄2,
+//! ∂φ/∂S_{j+1} = L + X̄1 + X̄2 + X̄3 + X̄4
+//! ```
+//!
+//! The stage inputs are not taped: the reverse step recomputes them from S_{j+1} (the same
+//! operations, so the same numbers), which keeps the tape at N²·(M+1) numbers.
+//!
+//! The step count is set by RK4's stability as in [`crate::riccati::rk4_steps_per_interval`],
+//! with the linear part's bound 2‖A_N‖₂ ≤ 2(‖D‖ + (|v_x| + |v_y|)‖C‖₂) in place of
+//! 2a(Nπ)², and the 2D input column's norm bound (the product of the two 1D bounds).
+//!
+//! # Size bound
+//! [`check_size`] (part of [`crate::validate`] through [`crate::riccati::check_size`]): the tape
+//! N²·(M+1) ≤ [`crate::riccati::MAX_TAPE_ENTRIES`], and the work of one sweep, N³·M on the
+//! dense path or N²·n·M on the Kronecker path, ≤ [`MAX_DENSE_WORK`].
+
+use crate::error::{Error, Result};
+use crate::galerkin;
+use crate::packed::dot;
+use crate::riccati::{MAX_STIFF_STEP, MAX_TAPE_ENTRIES, MIN_STEPS_PER_INTERVAL};
+use crate::scenario::Scenario;
+
+/// Bound on the multiply-adds of the linear part of one sweep (N³·M dense, N²·n·M Kronecker):
+/// 2³¹, a few seconds natively.
+pub const MAX_DENSE_WORK: usize = 1 << 31;
+
+/// How the linear part X ↦ X A_N is applied (see the module documentation).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Path {
+    /// A_N diagonal (no advection).
+    Diagonal,
+    /// 2D: A_N = A_x ⊗ I + I ⊗ A_y applied by its factors.
+    Kronecker,
+    /// The dense product (the reference).
+    Dense,
+}
+
+impl Path {
+    /// The fastest exact path for the scenario: diagonal without advection, Kronecker in 2D
+    /// with advection, dense in 1D with advection.
+    pub fn for_scenario(s: &Scenario) -> Path {
+        if s.advection == 0.0 && (s.dimension == 1 || s.advection_y == 0.0) {
+            Path::Diagonal
+        } else if s.dimension == 2 {
+            Path::Kronecker
+        } else {
+            Path::Dense
+        }
+    }
+}
+
+/// The linear part's operator.
+#[derive(Debug, Clone)]
+enum Linear {
+    Diagonal(Vec<f64>),
+    Dense {
+        a: Vec<f64>,
+        at: Vec<f64>,
+    },
+    Kron {
+        n: usize,
+        ax: Vec<f64>,
+        ay: Vec<f64>,
+        axt: Vec<f64>,
+        ayt: Vec<f64>,
+    },
+}
+
+fn transpose(n: usize, a: &[f64]) -> Vec<f64> {
+    let mut t = vec![0.0; n * n];
+    for r in 0..n {
+        for c in 0..n {
+            t[c * n + r] = a[r * n + c];
+        }
+    }
+    t
+}
+
+impl Linear {
+    fn new(s: &Scenario, path: Path) -> Linear {
+        let n = s.modes;
+        match path {
+            Path::Diagonal => {
+                let l = galerkin::eigenvalues(n, s.diffusivity);
+                Linear::Diagonal(if s.dimension == 1 {
+                    l
+                } else {
+                    (0..n * n).map(|r| l[r / n] + l[r % n]).collect()
+                })
+            }
+            Path::Dense => {
+                let a = galerkin::system_matrix(s);
+                let at = transpose(s.n_modes(), &a);
+                Linear::Dense { a, at }
+            }
+            Path::Kronecker => {
+                assert_eq!(s.dimension, 2, "the Kronecker path is 2D");
+                let ax = galerkin::system_matrix_1d(n, s.diffusivity, s.advection);
+                let ay = galerkin::system_matrix_1d(n, s.diffusivity, s.advection_y);
+                Linear::Kron {
+                    n,
+                    axt: transpose(n, &ax),
+                    ayt: transpose(n, &ay),
+                    ax,
+                    ay,
+                }
+            }
+        }
+    }
+
+    /// out = X A (or X Aᵀ when `transposed`), X N×N row-major.
+    fn right_mul(&self, x: &[f64], nn: usize, transposed: bool, out: &mut [f64]) {
+        match self {
+            Linear::Diagonal(l) => {
+                for (orow, xrow) in out.chunks_exact_mut(nn).zip(x.chunks_exact(nn)) {
+                    for ((o, &xv), &lv) in orow.iter_mut().zip(xrow).zip(l) {
+                        *o = xv * lv;
+                    }
+                }
+            }
+            Linear::Dense { a, at } => {
+                // (X A)_rc = X_r· · A_·c = X_r· · (Aᵀ)_c·
+                let rows = if transposed { a } else { at };
+                for (orow, xrow) in out.chunks_exact_mut(nn).zip(x.chunks_exact(nn)) {
+                    for (o, arow) in orow.iter_mut().zip(rows.chunks_exact(nn)) {
+                        *o = dot(xrow, arow);
+                    }
+                }
+            }
+            Linear::Kron {
+                n,
+                ax,
+                ay,
+                axt,
+                ayt,
+            } => {
+                // Row r of X as an n×n matrix X_r: (X (A_x ⊗ I + I ⊗ A_y))_r = A_xᵀ X_r + X_r A_y.
+                let n = *n;
+                let (fx, fy) = if transposed { (axt, ayt) } else { (ax, ay) };
+                for (o, xr) in out.chunks_exact_mut(nn).zip(x.chunks_exact(nn)) {
+                    o.fill(0.0);
+                    for j in 0..n {
+                        let xj = &xr[j * n..(j + 1) * n];
+                        for l in 0..n {
+                            let a = fx[j * n + l];
+                            if a != 0.0 {
+                                for (ov, &xv) in o[l * n..(l + 1) * n].iter_mut().zip(xj) {
+                                    *ov += a * xv;
+                                }
+                            }
+                        }
+                    }
+                    for l in 0..n {
+                        for k in 0..n {
+                            let xv = xr[l * n + k];
+                            let orow = &mut o[l * n..(l + 1) * n];
+                            for (ov, &fv) in orow.iter_mut().zip(&fy[k * n..(k + 1) * n]) {
+                                *ov += xv * fv;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The tape of one RK4 sweep with a general A_N: B (and ∂B/∂ξ) at every node, S_j at every
+/// step, the reverse sweep. Positions and gradients are per axis: node j, actuator i, axis c
+/// at `[j·m·d + i·d + c]`.
+#[derive(Debug, Clone)]
+pub struct DenseTape {
+    path: Path,
+    /// N = n^d.
+    pub(crate) n: usize,
+    modes: usize,
+    dim: usize,
+    m: usize,
+    steps: usize,
+    n_sub: usize,
+    h: f64,
+    lin: Linear,
+    q: f64,
+    qf: f64,
+    rinv: Vec<f64>,
+    gains: Vec<f64>,
+    widths: Vec<f64>,
+    /// B at node j, column i: `b[j·N·m + i·N + a]`.
+    b: Vec<f64>,
+    /// ∂B_i/∂ξ_{i,c} at node j: `db[((j·m + i)·d + c)·N + a]`.
+    db: Vec<f64>,
+    derivative: bool,
+    /// S_j, j = 0..=M, full row-major.
+    s: Vec<f64>,
+    xs: [Vec<f64>; 4],
+    ks: [Vec<f64>; 4],
+    ys: [Vec<f64>; 4],
+    mbuf: Vec<f64>,
+    scratch: Vec<f64>,
+}
+
+/// Where one RK4 stage takes B: stage st of step j uses node `2j + NODE_OFFSET[st]`.
+const NODE_OFFSET: [usize; 4] = [2, 1, 1, 0];
+
+impl DenseTape {
+    /// A tape for the scenario on `path` with `n_sub` steps per guidance interval.
+    pub fn new(s: &Scenario, path: Path, n_sub: usize) -> DenseTape {
+        let n = s.n_modes();
+        let m = s.m();
+        let n_sub = n_sub.max(1);
+        let steps = n_sub * s.intervals;
+        let nodes = 2 * steps + 1;
+        let nn = n * n;
+        DenseTape {
+            path,
+            n,
+            modes: s.modes,
+            dim: s.dimension,
+            m,
+            steps,
+            n_sub,
+            h: s.horizon / steps as f64,
+            lin: Linear::new(s, path),
+            q: s.state_weight,
+            qf: s.terminal_weight,
+            rinv: s.actuators.iter().map(|a| 1.0 / a.control_weight).collect(),
+            gains: s.actuators.iter().map(|a| a.gain).collect(),
+            widths: s.actuators.iter().map(|a| a.half_width).collect(),
+            b: vec![0.0; nodes * n * m],
+            db: vec![0.0; nodes * n * m * s.dimension],
+            derivative: false,
+            s: vec![0.0; (steps + 1) * nn],
+            xs: std::array::from_fn(|_| vec![0.0; nn]),
+            ks: std::array::from_fn(|_| vec![0.0; nn]),
+            ys: std::array::from_fn(|_| vec![0.0; n * m]),
+            mbuf: vec![0.0; nn],
+            scratch: vec![0.0; 4 * s.modes],
+        }
+    }
+
+    /// The kernel of the linear part.
+    pub fn path(&self) -> Path {
+        self.path
+    }
+    /// Number of steps M.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+    /// Steps per guidance interval.
+    pub fn steps_per_interval(&self) -> usize {
+        self.n_sub
+    }
+    /// Step size h.
+    pub fn step_size(&self) -> f64 {
+        self.h
+    }
+    /// S at t_j = j·h (row-major N×N).
+    pub fn s_at(&self, j: usize) -> &[f64] {
+        let nn = self.n * self.n;
+        &self.s[j * nn..(j + 1) * nn]
+    }
+    /// S_N(0).
+    pub fn s0(&self) -> &[f64] {
+        self.s_at(0)
+    }
+    /// B at node j, the m columns one after the other.
+    pub fn b_at(&self, node: usize) -> &[f64] {
+        let nm = self.n * self.m;
+        &self.b[node * nm..(node + 1) * nm]
+    }
+
+    /// Fills B (and ∂B/∂ξ per axis if `derivative`) from the positions `xi[j·m·d + i·d + c]`.
+    pub fn set_positions(&mut self, xi: &[f64], derivative: bool) {
+        let (n, m, d) = (self.n, self.m, self.dim);
+        self.derivative = derivative;
+        for j in 0..2 * self.steps + 1 {
+            for i in 0..m {
+                let o = (j * m + i) * n;
+                let col = &mut self.b[o..o + n];
+                let p = &xi[(j * m + i) * d..(j * m + i + 1) * d];
+                let od = (j * m + i) * d * n;
+                if d == 1 {
+                    let dcol = derivative.then(|| &mut self.db[od..od + n]);
+                    galerkin::input_column(self.gains[i], self.widths[i], p[0], col, dcol);
+                } else {
+                    let dcol = derivative.then(|| self.db[od..od + 2 * n].split_at_mut(n));
+                    galerkin::input_column_2d(
+                        self.gains[i],
+                        self.widths[i],
+                        [p[0], p[1]],
+                        &mut self.scratch,
+                        col,
+                        dcol,
+                    );
+                }
+            }
+        }
+        debug_assert_eq!(self.scratch.len(), 4 * self.modes);
+    }
+
+    /// k = F(X) = XA + (XA)ᵀ + qI − Y R⁻¹ Yᵀ with Y = X B (written into `y`).
+    #[allow(clippy::too_many_arguments)]
+    fn rhs(
+        lin: &Linear,
+        n: usize,
+        m: usize,
+        q: f64,
+        rinv: &[f64],
+        x: &[f64],
+        b: &[f64],
+        y: &mut [f64],
+        k: &mut [f64],
+        mbuf: &mut [f64],
+    ) {
+        for i in 0..m {
+            let bi = &b[i * n..(i + 1) * n];
+            for a in 0..n {
+                y[i * n + a] = dot(&x[a * n..(a + 1) * n], bi);
+            }
+        }
+        lin.right_mul(x, n, false, mbuf);
+        for a in 0..n {
+            for c in 0..n {
+                k[a * n + c] = mbuf[a * n + c] + mbuf[c * n + a];
+            }
+            for i in 0..m {
+                let w = y[i * n + a] * rinv[i];
+                let yi = &y[i * n..(i + 1) * n];
+                for (kc, &yc) in k[a * n..(a + 1) * n].iter_mut().zip(yi) {
+                    *kc -= w * yc;
+                }
+            }
+            k[a * n + a] += q;
+        }
+    }
+
+    /// The four stages of step j from S_{j+1}: X_st, Y_st, k_st.
+    fn stages(&mut self, j: usize) {
+        let (n, m, h) = (self.n, self.m, self.h);
+        let nn = n * n;
+        let nm = n * m;
+        self.xs[0].copy_from_slice(&self.s[(j + 1) * nn..(j + 2) * nn]);
+        #[allow(clippy::needless_range_loop)] // st indexes four parallel arrays
+        for st in 0..4 {
+            if st > 0 {
+                let c = if st == 3 { h } else { 0.5 * h };
+                let (lo, hi) = self.xs.split_at_mut(st);
+                for ((xo, &x1), &kp) in hi[0].iter_mut().zip(&lo[0]).zip(&self.ks[st - 1]) {
+                    *xo = x1 + c * kp;
+                }
+            }
+            let node = 2 * j + NODE_OFFSET[st];
+            Self::rhs(
+                &self.lin,
+                n,
+                m,
+                self.q,
+                &self.rinv,
+                &self.xs[st],
+                &self.b[node * nm..(node + 1) * nm],
+                &mut self.ys[st],
+                &mut self.ks[st],
+                &mut self.mbuf,
+            );
+        }
+    }
+
+    /// Runs the backward sweep from S(t_f) = q_f I. Fails with [`Error::NonFinite`] if S
+    /// stops being finite.
+    pub fn sweep(&mut self) -> Result<()> {
+        let (n, h) = (self.n, self.h);
+        let nn = n * n;
+        let last = &mut self.s[self.steps * nn..];
+        last.fill(0.0);
+        for a in 0..n {
+            last[a * n + a] = self.qf;
+        }
+        for j in (0..self.steps).rev() {
+            self.stages(j);
+            let sj = &mut self.s[j * nn..(j + 1) * nn];
+            let [k1, k2, k3, k4] = &self.ks;
+            for (r, sv) in sj.iter_mut().enumerate() {
+                *sv = self.xs[0][r] + h / 6.0 * (k1[r] + 2.0 * k2[r] + 2.0 * k3[r] + k4[r]);
+            }
+            let trace: f64 = (0..n).map(|a| sj[a * n + a]).sum();
+            if !trace.is_finite() {
+                return Err(Error::NonFinite {
+                    stage: "Riccati sweep",
+                    time: j as f64 * h,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Reverse sweep: from `l0` = ∂φ/∂S_0 (symmetric, row-major N×N), writes ∂φ/∂ξ at node j,
+    /// actuator i, axis c into `g_nodes[j·m·d + i·d + c]`. Needs a sweep after
+    /// [`DenseTape::set_positions`] with `derivative = true`.
+    pub fn reverse(&mut self, l0: &[f64], g_nodes: &mut [f64]) {
+        let (n, m, d, h) = (self.n, self.m, self.dim, self.h);
+        let (nn, nm) = (n * n, n * m);
+        let nodes = 2 * self.steps + 1;
+        let mut bbar = vec![0.0; nodes * nm];
+        let mut l = l0.to_vec();
+        let mut l_next = vec![0.0; nn];
+        let mut kb = vec![0.0; nn];
+        let mut xbar = vec![0.0; nn];
+        let mut w = vec![0.0; nm];
+        let mut p = vec![0.0; nn];
+        for j in 0..self.steps {
+            self.stages(j);
+            l_next.copy_from_slice(&l);
+            // (stage, coefficient of L, coefficient of the previous X̄)
+            for (st, cl, cx) in [
+                (3, h / 6.0, 0.0),
+                (2, h / 3.0, h),
+                (1, h / 3.0, 0.5 * h),
+                (0, h / 6.0, 0.5 * h),
+            ] {
+                for ((k, &lv), &xv) in kb.iter_mut().zip(&l).zip(&xbar) {
+                    *k = cl * lv + cx * xv;
+                }
+                let node = 2 * j + NODE_OFFSET[st];
+                let b = &self.b[node * nm..(node + 1) * nm];
+                let (x, y) = (&self.xs[st], &self.ys[st]);
+                // W_i = K̄ Y_i
+                for i in 0..m {
+                    let yi = &y[i * n..(i + 1) * n];
+                    for a in 0..n {
+                        w[i * n + a] = dot(&kb[a * n..(a + 1) * n], yi);
+                    }
+                }
+                // ∂φ/∂B_i += −(2/R_i) X W_i
+                for i in 0..m {
+                    let wi = &w[i * n..(i + 1) * n];
+                    let bb = &mut bbar[node * nm + i * n..node * nm + (i + 1) * n];
+                    for (a, v) in bb.iter_mut().enumerate() {
+                        *v -= 2.0 * self.rinv[i] * dot(&x[a * n..(a + 1) * n], wi);
+                    }
+                }
+                // X̄ = P + Pᵀ − Σ_i (W_i B_iᵀ + B_i W_iᵀ)/R_i, P = K̄ Aᵀ
+                self.lin.right_mul(&kb, n, true, &mut p);
+                for a in 0..n {
+                    for c in 0..n {
+                        let mut v = p[a * n + c] + p[c * n + a];
+                        for i in 0..m {
+                            v -= self.rinv[i]
+                                * (w[i * n + a] * b[i * n + c] + b[i * n + a] * w[i * n + c]);
+                        }
+                        xbar[a * n + c] = v;
+                    }
+                }
+                for (ln, &xv) in l_next.iter_mut().zip(&xbar) {
+                    *ln += xv;
+                }
+            }
+            std::mem::swap(&mut l, &mut l_next);
+            xbar.fill(0.0);
+        }
+        // ∂φ/∂ξ_{i,c} = ∂φ/∂B_i · ∂B_i/∂ξ_{i,c}
+        for node in 0..nodes {
+            for i in 0..m {
+                let bb = &bbar[node * nm + i * n..node * nm + (i + 1) * n];
+                for c in 0..d {
+                    let o = ((node * m + i) * d + c) * n;
+                    g_nodes[(node * m + i) * d + c] = dot(bb, &self.db[o..o + n]);
+                }
+            }
+        }
+    }
+}
+
+/// The spectral norm of the advection matrix C on n modes (its largest singular value).
+fn advection_norm(n: usize) -> f64 {
+    let c = galerkin::advection_matrix(n);
+    let cm = nalgebra::DMatrix::from_row_slice(n, n, &c);
+    let ctc = cm.transpose() * &cm;
+    nalgebra::SymmetricEigen::new(ctc)
+        .eigenvalues
+        .iter()
+        .fold(0.0f64, |acc, &v| acc.max(v))
+        .sqrt()
+}
+
+/// Stiffness bound of the Riccati right-hand side (cf. [`crate::riccati::stiffness`]):
+/// (linear part 2‖A_N‖₂ bound, quadratic part 2‖S‖‖G‖ bound), with
+/// ‖A_N‖₂ ≤ aπ²·d·n² + (|v_x| + |v_y|)‖C‖₂ and, in 2D, the unit column's squared norm at most
+/// the square of the 1D bound (the column is a product of two 1D columns).
+pub fn stiffness(s: &Scenario) -> (f64, f64) {
+    let n = s.modes;
+    let np = n as f64 * std::f64::consts::PI;
+    let speed = s.advection.abs()
+        + if s.dimension == 2 {
+            s.advection_y.abs()
+        } else {
+            0.0
+        };
+    let c_norm = if speed > 0.0 { advection_norm(n) } else { 0.0 };
+    let linear = 2.0 * (s.diffusivity * np * np * s.dimension as f64 + speed * c_norm);
+    let s_bound = s.terminal_weight + s.state_weight * s.horizon;
+    let mut col = vec![0.0; n];
+    let g_bound: f64 = s
+        .actuators
+        .iter()
+        .map(|a| {
+            let mut max_norm2 = 0.0f64;
+            let grid = 16 * n + 64;
+            for j in 0..=grid {
+                galerkin::input_column(1.0, a.half_width, j as f64 / grid as f64, &mut col, None);
+                max_norm2 = max_norm2.max(col.iter().map(|c| c * c).sum());
+            }
+            let one = (1.1 * max_norm2).min((2.0 * n as f64).min(0.5 / a.half_width));
+            a.gain * a.gain * one.powi(s.dimension as i32) / a.control_weight
+        })
+        .sum();
+    (linear, 2.0 * s_bound * g_bound)
+}
+
+/// RK4 steps per guidance interval: at least [`MIN_STEPS_PER_INTERVAL`], and h·ρ ≤
+/// [`MAX_STIFF_STEP`] for ρ the sum of the two parts of [`stiffness`].
+pub fn steps_per_interval(s: &Scenario) -> usize {
+    let interval = s.horizon / s.intervals as f64;
+    let (l, q) = stiffness(s);
+    let by = (interval * (l + q) / MAX_STIFF_STEP).ceil();
+    let by = if by.is_finite() && by < 1e9 {
+        by as usize
+    } else {
+        usize::MAX / 4
+    };
+    by.max(MIN_STEPS_PER_INTERVAL)
+}
+
+/// Refuses a 2D or advection scenario whose sweep would be too large (see the module
+/// documentation), naming the field to lower: `modes` when the mode count alone makes the
+/// tape too large, else the field that makes the problem stiff (`diffusivity`, `advection`,
+/// or the actuator with the largest gain²/control_weight).
+pub fn check_size(s: &Scenario) -> Result<()> {
+    let n = s.n_modes();
+    let steps = steps_per_interval(s).saturating_mul(s.intervals);
+    let tape = n.saturating_mul(n).saturating_mul(steps.saturating_add(1));
+    let per_step = match Path::for_scenario(s) {
+        Path::Dense => n * n * n,
+        Path::Kronecker => n * n * s.modes,
+        Path::Diagonal => 0,
+    };
+    let work = per_step.saturating_mul(steps);
+    if tape <= MAX_TAPE_ENTRIES && work <= MAX_DENSE_WORK {
+        return Ok(());
+    }
+    let (linear, quadratic) = stiffness(s);
+    let min_tape = n * n * (MIN_STEPS_PER_INTERVAL * s.intervals + 1);
+    let field = if min_tape > MAX_TAPE_ENTRIES
+        || per_step.saturating_mul(MIN_STEPS_PER_INTERVAL * s.intervals) > MAX_DENSE_WORK
+    {
+        "modes".to_string()
+    } else if linear >= quadratic {
+        let np = s.modes as f64 * std::f64::consts::PI;
+        if 2.0 * s.diffusivity * np * np * s.dimension as f64 >= 0.5 * linear {
+            "diffusivity".to_string()
+        } else {
+            "advection".to_string()
+        }
+    } else {
+        let worst = (0..s.m())
+            .max_by(|&i, &j| {
+                let r = |k: usize| s.actuators[k].gain.powi(2) / s.actuators[k].control_weight;
+                r(i).total_cmp(&r(j))
+            })
+            .unwrap_or(0);
+        format!("actuators[{worst}].control_weight")
+    };
+    Err(Error::invalid(
+        field,
+        format!(
+            "the Riccati sweep would need {steps} RK4 steps on N = {n} modes (stiffness {:.3e} from \
+             the linear part, {:.3e} from the actuators): a tape of {tape} numbers and {work} \
+             multiply-adds of the linear part",
+            linear, quadratic
+        ),
+        format!(
+            "a tape of at most {MAX_TAPE_ENTRIES} numbers (N² × steps) and at most {MAX_DENSE_WORK} \
+             multiply-adds (N³ × steps dense, N² × n × steps in 2D): fewer modes or intervals, or \
+             a less stiff scenario"
+        ),
+    ))
+}
