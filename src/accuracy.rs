@@ -45,16 +45,31 @@ fn refined(criterion: &Criterion, fine: &Scenario) -> Criterion {
     match criterion {
         Criterion::WorstCase => Criterion::WorstCase,
         Criterion::Known(z0) => match &fine.initial_condition {
-            Some(InitialCondition::Samples(_)) => {
+            Some(InitialCondition::Samples(_)) | Some(InitialCondition::Grid(_)) => {
                 Criterion::Known(fine.initial_coefficients().expect("samples are given"))
             }
-            _ => {
-                let mut padded = z0.clone();
-                padded.resize(fine.modes, 0.0);
-                Criterion::Known(padded)
-            }
+            _ => Criterion::Known(pad(z0, fine)),
         },
     }
+}
+
+/// Coefficients of a scenario with fewer modes per axis, padded with zeros to `fine`'s (in 2D
+/// each x index's row of y coefficients is padded).
+fn pad(z0: &[f64], fine: &Scenario) -> Vec<f64> {
+    if fine.dimension == 1 {
+        let mut padded = z0.to_vec();
+        padded.resize(fine.modes, 0.0);
+        return padded;
+    }
+    let n = (z0.len() as f64).sqrt().round() as usize;
+    let nf = fine.modes;
+    let mut out = vec![0.0; nf * nf];
+    for j in 0..n.min(nf) {
+        for k in 0..n.min(nf) {
+            out[j * nf + k] = z0[j * n + k];
+        }
+    }
+    out
 }
 
 /// The errors of the cost of `guidance` (K·m values) for `s` under `criterion`.
@@ -64,7 +79,11 @@ pub fn error_estimate(
     guidance: &[f64],
 ) -> Result<ErrorEstimate> {
     let scheme = Scheme::for_scenario(s);
-    let n_sub = riccati::steps_per_interval(s, scheme);
+    let n_sub = if s.is_extended() {
+        crate::dense::steps_per_interval(s)
+    } else {
+        riccati::steps_per_interval(s, scheme)
+    };
     let cost_with = |sc: &Scenario, c: &Criterion, scheme, n_sub| -> Result<f64> {
         Ok(Objective::with_scheme(sc, c.clone(), scheme, n_sub)?
             .evaluate(guidance)?
@@ -73,12 +92,18 @@ pub fn error_estimate(
     let cost = cost_with(s, criterion, scheme, n_sub)?;
     let finer = cost_with(s, criterion, scheme, 2 * n_sub)?;
     let time = (finer - cost).abs() * 16.0 / 15.0;
-    let refined_modes = (2 * s.modes).min(MAX_MODES);
+    let max_modes = if s.dimension == 2 {
+        crate::scenario::MAX_MODES_2D
+    } else {
+        MAX_MODES
+    };
+    let refined_modes = (2 * s.modes).min(max_modes);
     let modes = if refined_modes > s.modes {
         let mut fine = s.clone();
         fine.modes = refined_modes;
-        if let Some(InitialCondition::Coefficients(c)) = &mut fine.initial_condition {
-            c.resize(refined_modes, 0.0);
+        if let Some(InitialCondition::Coefficients(c)) = &fine.initial_condition {
+            let padded = pad(c, &fine);
+            fine.initial_condition = Some(InitialCondition::Coefficients(padded));
         }
         // A refinement too large to sweep (the tape bound) leaves the mode error unknown.
         match Objective::new(&fine, refined(criterion, &fine)) {

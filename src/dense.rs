@@ -39,6 +39,7 @@
 //! N²·(M+1) ≤ [`crate::riccati::MAX_TAPE_ENTRIES`], and the work of one sweep, N³·M on the
 //! dense path or N²·n·M on the Kronecker path, ≤ [`MAX_DENSE_WORK`].
 
+use crate::dense_splitting::Split;
 use crate::error::{Error, Result};
 use crate::galerkin;
 use crate::packed::dot;
@@ -222,6 +223,10 @@ pub struct DenseTape {
     ys: [Vec<f64>; 4],
     mbuf: Vec<f64>,
     scratch: Vec<f64>,
+    /// The splitting's two sweeps (at h and 2h; empty for RK4), [`crate::dense_splitting`].
+    split: Vec<Split>,
+    /// The splitting's extrapolated S_N(0).
+    s0x: Vec<f64>,
 }
 
 /// Where one RK4 stage takes B: stage st of step j uses node `2j + NODE_OFFSET[st]`.
@@ -260,7 +265,31 @@ impl DenseTape {
             ys: std::array::from_fn(|_| vec![0.0; n * m]),
             mbuf: vec![0.0; nn],
             scratch: vec![0.0; 4 * s.modes],
+            split: Vec::new(),
+            s0x: Vec::new(),
         }
+    }
+
+    /// A tape for the Strang splitting of [`crate::dense_splitting`] with `n_sub` steps per
+    /// guidance interval (raised to an even count), extrapolated from the sweeps at h and 2h.
+    /// B is evaluated on the same nodes as RK4's (the splitting reads the step midpoints);
+    /// [`DenseTape::s_at`] gives the sweep at h.
+    pub fn splitting(s: &Scenario, n_sub: usize) -> DenseTape {
+        let n_sub = n_sub.max(2).next_multiple_of(2);
+        let mut t = DenseTape::new(s, Path::for_scenario(s), n_sub);
+        let (steps, h) = (t.steps, t.h);
+        t.s = Vec::new();
+        t.split = vec![
+            Split::new(s, steps, h, 1),
+            Split::new(s, steps / 2, 2.0 * h, 2),
+        ];
+        t.s0x = vec![0.0; t.n * t.n];
+        t
+    }
+
+    /// Whether this tape is the splitting's.
+    pub fn is_splitting(&self) -> bool {
+        !self.split.is_empty()
     }
 
     /// The kernel of the linear part.
@@ -279,19 +308,38 @@ impl DenseTape {
     pub fn step_size(&self) -> f64 {
         self.h
     }
-    /// S at t_j = j·h (row-major N×N).
+    /// S at t_j = j·h (row-major N×N; for the splitting, its sweep at h).
     pub fn s_at(&self, j: usize) -> &[f64] {
         let nn = self.n * self.n;
-        &self.s[j * nn..(j + 1) * nn]
+        let s = match self.split.first() {
+            Some(fine) => &fine.s,
+            None => &self.s,
+        };
+        &s[j * nn..(j + 1) * nn]
     }
-    /// S_N(0).
+    /// S_N(0) (for the splitting, the extrapolated (4 S_h − S_2h)/3).
     pub fn s0(&self) -> &[f64] {
-        self.s_at(0)
+        if self.split.is_empty() {
+            self.s_at(0)
+        } else {
+            &self.s0x
+        }
     }
     /// B at node j, the m columns one after the other.
     pub fn b_at(&self, node: usize) -> &[f64] {
         let nm = self.n * self.m;
         &self.b[node * nm..(node + 1) * nm]
+    }
+
+    /// The Riccati right-hand side F(X) = A_NᵀX + X A_N + Q − X B R⁻¹ Bᵀ X for symmetric X
+    /// and the m columns `b` (for the closed loop's interpolant).
+    pub fn riccati_rhs(&self, x: &[f64], b: &[f64], out: &mut [f64]) {
+        let (n, m) = (self.n, self.m);
+        let mut y = vec![0.0; n * m];
+        let mut mbuf = vec![0.0; n * n];
+        Self::rhs(
+            &self.lin, n, m, self.q, &self.rinv, x, b, &mut y, out, &mut mbuf,
+        );
     }
 
     /// Fills B (and ∂B/∂ξ per axis if `derivative`) from the positions `xi[j·m·d + i·d + c]`.
@@ -393,6 +441,21 @@ impl DenseTape {
     /// Runs the backward sweep from S(t_f) = q_f I. Fails with [`Error::NonFinite`] if S
     /// stops being finite.
     pub fn sweep(&mut self) -> Result<()> {
+        if !self.split.is_empty() {
+            for sp in &mut self.split {
+                if !sp.sweep(&self.b) {
+                    return Err(Error::NonFinite {
+                        stage: "Riccati sweep",
+                        time: 0.0,
+                    });
+                }
+            }
+            let (f, c) = (self.split[0].s0(), self.split[1].s0());
+            for ((e, &f), &c) in self.s0x.iter_mut().zip(f).zip(c) {
+                *e = (4.0 * f - c) / 3.0;
+            }
+            return Ok(());
+        }
         let (n, h) = (self.n, self.h);
         let nn = n * n;
         let last = &mut self.s[self.steps * nn..];
@@ -422,10 +485,18 @@ impl DenseTape {
     /// actuator i, axis c into `g_nodes[j·m·d + i·d + c]`. Needs a sweep after
     /// [`DenseTape::set_positions`] with `derivative = true`.
     pub fn reverse(&mut self, l0: &[f64], g_nodes: &mut [f64]) {
-        let (n, m, d, h) = (self.n, self.m, self.dim, self.h);
+        let (n, m, h) = (self.n, self.m, self.h);
         let (nn, nm) = (n * n, n * m);
         let nodes = 2 * self.steps + 1;
         let mut bbar = vec![0.0; nodes * nm];
+        if !self.split.is_empty() {
+            for (weight, sp) in [4.0 / 3.0, -1.0 / 3.0].into_iter().zip(&mut self.split) {
+                let lw: Vec<f64> = l0.iter().map(|v| weight * v).collect();
+                sp.reverse(&lw, &self.b, &mut bbar);
+            }
+            self.contract(&bbar, g_nodes);
+            return;
+        }
         let mut l = l0.to_vec();
         let mut l_next = vec![0.0; nn];
         let mut kb = vec![0.0; nn];
@@ -482,8 +553,14 @@ impl DenseTape {
             std::mem::swap(&mut l, &mut l_next);
             xbar.fill(0.0);
         }
-        // ∂φ/∂ξ_{i,c} = ∂φ/∂B_i · ∂B_i/∂ξ_{i,c}
-        for node in 0..nodes {
+        self.contract(&bbar, g_nodes);
+    }
+
+    /// ∂φ/∂ξ_{i,c} = ∂φ/∂B_i · ∂B_i/∂ξ_{i,c} at every node.
+    fn contract(&self, bbar: &[f64], g_nodes: &mut [f64]) {
+        let (n, m, d) = (self.n, self.m, self.dim);
+        let nm = n * m;
+        for node in 0..2 * self.steps + 1 {
             for i in 0..m {
                 let bb = &bbar[node * nm + i * n..node * nm + (i + 1) * n];
                 for c in 0..d {

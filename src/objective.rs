@@ -133,6 +133,16 @@ impl Objective {
         Objective::build(s, criterion, None, Some(DenseTape::new(s, path, n_sub)))
     }
 
+    /// A 2D or advection objective on the splitting of [`crate::dense_splitting`] with `n_sub`
+    /// steps per guidance interval.
+    pub fn with_dense_splitting(
+        s: &Scenario,
+        criterion: Criterion,
+        n_sub: usize,
+    ) -> Result<Objective> {
+        Objective::build(s, criterion, None, Some(DenseTape::splitting(s, n_sub)))
+    }
+
     fn build(
         s: &Scenario,
         criterion: Criterion,
@@ -310,7 +320,7 @@ impl Objective {
         Ok((ev, spec, weights))
     }
 
-    /// For each symmetric `l0s[r]` (N×N), the gradient of ⟨l0s[r], S_N(0)⟩ + J_m at `p`: one
+    /// For each symmetric matrix L of `l0s` (N×N), the gradient of ⟨L, S_N(0)⟩ + J_m at `p`: one
     /// forward sweep and one reverse sweep per matrix (for the optimality measure of
     /// [`crate::optimize::eigenspace`]).
     pub fn linear_gradients(&mut self, p: &[f64], l0s: &[Vec<f64>]) -> Result<Vec<Vec<f64>>> {

@@ -39,21 +39,33 @@ pub struct Simulation {
     pub grid: Vec<f64>,
     /// Times of the rows of `field` (the interval boundaries).
     pub field_times: Vec<f64>,
-    /// z(x, t) on `grid` at each of `field_times`.
+    /// z(x, t) on `grid` at each of `field_times` (1D).
     pub field: Vec<Vec<f64>>,
+    /// 2D: z(x, y, t) on `grid` × `grid` at each of `field_times`, rows by y (first y = 0),
+    /// each row by x. Absent in 1D.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub field_2d: Vec<Vec<Vec<f64>>>,
 }
 
 /// Largest number of x points of the field output.
 pub const MAX_GRID_POINTS: usize = 1001;
+/// Largest number of points per axis of the 2D field output.
+pub const MAX_GRID_POINTS_2D: usize = 101;
 
 /// Simulates the closed loop from `z0` (N coefficients) under `guidance` (K·m values); the
 /// field is sampled at `grid_points` x values (2..=[`MAX_GRID_POINTS`]) at every interval boundary.
+///
+/// A 2D or advection scenario goes to [`simulate_dense`] (guidance K·m·d values, N = n^d
+/// coefficients, in 2D `grid_points` per axis, at most [`MAX_GRID_POINTS_2D`]).
 pub fn simulate(
     s: &Scenario,
     guidance: &[f64],
     z0: &[f64],
     grid_points: usize,
 ) -> Result<Simulation> {
+    if s.is_extended() {
+        return simulate_dense(s, guidance, z0, grid_points);
+    }
     let n = s.modes;
     let m = s.m();
     if z0.len() != n || z0.iter().any(|v| !v.is_finite()) {
@@ -145,6 +157,7 @@ pub fn simulate(
             .collect(),
         field_times: Vec::with_capacity(s.intervals + 1),
         field: Vec::with_capacity(s.intervals + 1),
+        field_2d: Vec::new(),
     };
     let (mut k1, mut k2, mut k3, mut k4) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let mut zt = vec![0.0; n];
@@ -205,6 +218,164 @@ pub fn simulate(
     rhs(&z, st, tape.b_at(2 * steps), &mut k1, &mut u, &mut sz);
     record(steps, &z, &u, &mut out);
     cost += tape.qf * dot(&z, &z);
+    out.cost = cost;
+    Ok(out)
+}
+
+/// The closed loop of a 2D or advection scenario on the dense sweep's grid:
+///
+/// ```text
+/// Z' = A_N Z + B_N(ξ(t)) u,   u = −R⁻¹ B_Nᵀ S_N(t) Z,   Z(0) = Z0,
+/// J  = ∫ (Zᵀ Q Z + uᵀ R u) dt + Z(t_f)ᵀ Q_f Z(t_f)   (= Z0ᵀ S_N(0) Z0)
+/// ```
+///
+/// RK4 on the steps of [`crate::dense::DenseTape`] (its stable step), S at a step's midpoint
+/// from the cubic Hermite interpolant of S and dS/dt = −F(S) at the step ends, as in 1D.
+pub fn simulate_dense(
+    s: &Scenario,
+    guidance: &[f64],
+    z0: &[f64],
+    grid_points: usize,
+) -> Result<Simulation> {
+    let n = s.n_modes();
+    let (m, w) = (s.m(), s.width());
+    if z0.len() != n || z0.iter().any(|v| !v.is_finite()) {
+        return Err(Error::invalid(
+            "initial_condition",
+            format!("got {} values", z0.len()),
+            format!("{n} finite coefficients"),
+        ));
+    }
+    let max_grid = if s.dimension == 2 {
+        MAX_GRID_POINTS_2D
+    } else {
+        MAX_GRID_POINTS
+    };
+    if !(2..=max_grid).contains(&grid_points) {
+        return Err(Error::invalid(
+            "grid_points",
+            format!("got {grid_points}"),
+            format!("a whole number in [2, {max_grid}]"),
+        ));
+    }
+    let mut objective = Objective::new(s, Criterion::Known(z0.to_vec()))?;
+    let predicted_cost = objective.evaluate(guidance)?.pde;
+    let tape = objective
+        .dense_tape()
+        .expect("an extended scenario has a dense tape");
+    let (steps, h) = (tape.steps(), tape.step_size());
+    let n2 = n * n;
+    let a = galerkin::system_matrix(s);
+    let rinv: Vec<f64> = s.actuators.iter().map(|a| 1.0 / a.control_weight).collect();
+    let (q, qf) = (s.state_weight, s.terminal_weight);
+    let mut sdot = vec![0.0; (steps + 1) * n2];
+    for j in 0..=steps {
+        let f = &mut sdot[j * n2..(j + 1) * n2];
+        tape.riccati_rhs(tape.s_at(j), tape.b_at(2 * j), f);
+        f.iter_mut().for_each(|v| *v = -*v);
+    }
+    let n_sub = steps / s.intervals;
+    let mut nodes = vec![0.0; (2 * steps + 1) * w];
+    objective
+        .motion()
+        .nodes(guidance, objective.boundaries(), &mut nodes);
+    let rhs = |z: &[f64], smat: &[f64], b: &[f64], dz: &mut [f64], u: &mut [f64]| -> f64 {
+        let sz: Vec<f64> = (0..n).map(|r| dot(&smat[r * n..(r + 1) * n], z)).collect();
+        let mut running = q * dot(z, z);
+        for i in 0..m {
+            u[i] = -rinv[i] * dot(&b[i * n..(i + 1) * n], &sz);
+            running += u[i] * u[i] / rinv[i];
+        }
+        for r in 0..n {
+            let mut v = dot(&a[r * n..(r + 1) * n], z);
+            for i in 0..m {
+                v += b[i * n + r] * u[i];
+            }
+            dz[r] = v;
+        }
+        running
+    };
+    let grid: Vec<f64> = (0..grid_points)
+        .map(|j| j as f64 / (grid_points - 1) as f64)
+        .collect();
+    let mut out = Simulation {
+        times: Vec::with_capacity(steps + 1),
+        norms: Vec::with_capacity(steps + 1),
+        states: Vec::with_capacity(steps + 1),
+        controls: Vec::with_capacity(steps + 1),
+        positions: Vec::with_capacity(steps + 1),
+        cost: 0.0,
+        predicted_cost,
+        grid,
+        field_times: Vec::new(),
+        field: Vec::new(),
+        field_2d: Vec::new(),
+    };
+    let record = |j: usize, z: &[f64], u: &[f64], out: &mut Simulation| {
+        out.times.push(j as f64 * h);
+        out.norms.push(dot(z, z).sqrt());
+        out.states.push(z.to_vec());
+        out.controls.push(u.to_vec());
+        out.positions
+            .push(nodes[2 * j * w..(2 * j + 1) * w].to_vec());
+        if j % n_sub == 0 {
+            out.field_times.push(j as f64 * h);
+            if s.dimension == 2 {
+                out.field_2d
+                    .push(galerkin::field_2d(z, s.modes, &out.grid, &out.grid));
+            } else {
+                out.field.push(galerkin::field(z, &out.grid));
+            }
+        }
+    };
+    let mut z = z0.to_vec();
+    let mut cost = 0.0;
+    let mut k = [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+    let mut zt = vec![0.0; n];
+    let (mut u, mut scratch) = (vec![0.0; m], vec![0.0; m]);
+    let mut s_mid = vec![0.0; n2];
+    for j in 0..steps {
+        let (s0, s1) = (tape.s_at(j), tape.s_at(j + 1));
+        let (d0, d1) = (
+            &sdot[j * n2..(j + 1) * n2],
+            &sdot[(j + 1) * n2..(j + 2) * n2],
+        );
+        for idx in 0..n2 {
+            s_mid[idx] = 0.5 * (s0[idx] + s1[idx]) + h / 8.0 * (d0[idx] - d1[idx]);
+        }
+        let (b0, bm, b1) = (tape.b_at(2 * j), tape.b_at(2 * j + 1), tape.b_at(2 * j + 2));
+        let c1 = rhs(&z, s0, b0, &mut k[0], &mut u);
+        record(j, &z, &u, &mut out);
+        let mut c = [c1, 0.0, 0.0, 0.0];
+        for st in 1..4 {
+            let frac = if st == 3 { h } else { 0.5 * h };
+            for r in 0..n {
+                zt[r] = z[r] + frac * k[st - 1][r];
+            }
+            let (smat, b) = if st == 3 { (s1, b1) } else { (&s_mid[..], bm) };
+            let (_, rest) = k.split_at_mut(st);
+            c[st] = rhs(&zt, smat, b, &mut rest[0], &mut scratch);
+        }
+        for r in 0..n {
+            z[r] += h / 6.0 * (k[0][r] + 2.0 * (k[1][r] + k[2][r]) + k[3][r]);
+        }
+        cost += h / 6.0 * (c[0] + 2.0 * (c[1] + c[2]) + c[3]);
+        if !cost.is_finite() || z.iter().any(|v| !v.is_finite()) {
+            return Err(Error::NonFinite {
+                stage: "closed-loop simulation",
+                time: (j + 1) as f64 * h,
+            });
+        }
+    }
+    rhs(
+        &z,
+        tape.s_at(steps),
+        tape.b_at(2 * steps),
+        &mut k[0],
+        &mut u,
+    );
+    record(steps, &z, &u, &mut out);
+    cost += qf * dot(&z, &z);
     out.cost = cost;
     Ok(out)
 }

@@ -5,6 +5,10 @@
 //! placement minimises a_IC² λ_max(S_N(0; ξ)) + that cost over ξ ∈ [0, 1]^m, here by
 //! coordinate sweeps: a scan of [`SCAN_POINTS`] positions per actuator followed by a
 //! golden-section refinement, repeated until a sweep no longer improves the cost.
+//!
+//! In 2D the positions are the m·2 coordinates (actuator-major: ξ_1x, ξ_1y, ξ_2x, …) and the
+//! search is over [0, 1]^(2m): the same coordinate sweeps, one coordinate at a time, so the
+//! scan of an x coordinate crosses the square at the actuator's current y.
 
 use serde::Serialize;
 
@@ -20,7 +24,7 @@ pub const MAX_SWEEPS: usize = 6;
 /// The cost of a parked team.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Parked {
-    /// The positions.
+    /// The positions (m·d values, actuator-major).
     pub positions: Vec<f64>,
     /// Total cost (PDE part + parked mobility cost).
     pub total: f64,
@@ -32,11 +36,19 @@ pub struct Parked {
 
 fn parked_scenario(s: &Scenario, positions: &[f64]) -> Scenario {
     let mut t = s.clone();
-    for (a, &x) in t.actuators.iter_mut().zip(positions) {
-        a.start = x;
+    let d = s.dimension;
+    for (i, x) in positions.chunks_exact(d).enumerate() {
+        t.set_start(i, x);
+    }
+    for a in t.actuators.iter_mut().chain(t.actuators_y.iter_mut()) {
         a.drift = 0.0;
     }
     t
+}
+
+/// Every actuator's start, m·d values (actuator-major).
+fn starts(s: &Scenario) -> Vec<f64> {
+    (0..s.m()).flat_map(|i| s.start_of(i)).collect()
 }
 
 /// Evaluates parked teams of one scenario at any positions.
@@ -49,7 +61,7 @@ pub struct Parking {
 impl Parking {
     /// Prepares the evaluator (drift set to 0 for every actuator).
     pub fn new(s: &Scenario, criterion: Criterion) -> Result<Parking> {
-        let scenario = parked_scenario(s, &s.actuators.iter().map(|a| a.start).collect::<Vec<_>>());
+        let scenario = parked_scenario(s, &starts(s));
         let objective = Objective::new(&scenario, criterion)?;
         let zero = vec![0.0; objective.dim()];
         Ok(Parking {
@@ -76,8 +88,7 @@ impl Parking {
 
 /// The cost of parking every actuator at its start (p ≡ 0, α = 0).
 pub fn parked_at_start(s: &Scenario, criterion: Criterion) -> Result<Parked> {
-    let starts: Vec<f64> = s.actuators.iter().map(|a| a.start).collect();
-    Parking::new(s, criterion)?.cost(&starts)
+    Parking::new(s, criterion)?.cost(&starts(s))
 }
 
 /// The best stationary placement in [0, 1]^m, from the actuators' starts (clamped to [0, 1]):
@@ -135,11 +146,7 @@ impl PlacementSearch {
     /// Starts from the actuators' starts (clamped to [0, 1]), evaluating the team there.
     pub fn new(s: &Scenario, criterion: Criterion) -> Result<PlacementSearch> {
         let mut parking = Parking::new(s, criterion)?;
-        let x: Vec<f64> = s
-            .actuators
-            .iter()
-            .map(|a| a.start.clamp(0.0, 1.0))
-            .collect();
+        let x: Vec<f64> = starts(s).iter().map(|v| v.clamp(0.0, 1.0)).collect();
         let best = parking.cost(&x)?;
         Ok(PlacementSearch {
             phase: Phase::Scan {

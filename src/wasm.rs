@@ -100,6 +100,16 @@ struct Chained {
     estimate: Option<crate::accuracy::ErrorEstimate>,
 }
 
+/// A z0 profile: on `xs` in 1D; in 2D on the solution's 2D profile grid
+/// ([`optimize::profile_of`]), flattened row by row.
+fn profile(s: &Scenario, coefficients: &[f64], xs: &[f64]) -> Vec<f64> {
+    if s.dimension == 2 {
+        optimize::profile_of(s, coefficients)
+    } else {
+        crate::galerkin::field(coefficients, xs)
+    }
+}
+
 /// The closed loop under `guidance` from the criterion's z0 (the given one for P1, else
 /// `worst_case_ic`), both z0 profiles on `profile_points` x, the parked cost, and (when
 /// `estimate`) the cost's error bars.
@@ -122,10 +132,8 @@ fn chain(
         .collect();
     Ok(Chained {
         simulation: crate::simulate::simulate(s, guidance, z0, grid_points)?,
-        worst_profile: crate::galerkin::field(worst_case_ic, &xs),
-        given_profile: s
-            .initial_coefficients()
-            .map(|c| crate::galerkin::field(&c, &xs)),
+        worst_profile: profile(s, worst_case_ic, &xs),
+        given_profile: s.initial_coefficients().map(|c| profile(s, &c, &xs)),
         parked: crate::stationary::parked_at_start(s, criterion.clone())?,
         estimate: if estimate {
             Some(crate::accuracy::error_estimate(s, criterion, guidance)?)

@@ -271,3 +271,60 @@ fn a_2d_scenario_reads_back_identically_and_a_1d_one_is_written_as_before() {
     assert!(flow.to_json().contains("\"advection\": 0.25"));
     assert_eq!(Scenario::from_json(&flow.to_json()).unwrap(), flow);
 }
+
+#[test]
+fn the_splitting_converges_to_the_dense_rk4_reference_and_its_gradient_is_exact() {
+    let mut rng = Lcg(0x2d_0005);
+    for case in 0..3 {
+        let s = if case == 2 {
+            // 1D with flow: the dense exponential.
+            diffusion_guidance::validate(
+                r#"{"modes": 5, "intervals": 2, "advection": -0.7, "actuators": [{"start": 0.35, "half_width": 0.08}]}"#,
+            )
+            .unwrap()
+        } else {
+            let mut s = random_scenario(&mut rng, case == 1);
+            s.intervals = 2;
+            s.modes = 3;
+            diffusion_guidance::validate(&s.to_json()).unwrap()
+        };
+        let p = test_guidance(s.intervals * s.width(), case);
+        let mut reference =
+            Objective::with_path(&s, Criterion::WorstCase, Path::Dense, 1024).unwrap();
+        reference.evaluate(&p).unwrap();
+        let smax = reference.s0().iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let mut errors = Vec::new();
+        for n_sub in [64, 128, 256, 512] {
+            let mut split =
+                Objective::with_dense_splitting(&s, Criterion::WorstCase, n_sub).unwrap();
+            assert!(split.dense_tape().unwrap().is_splitting());
+            split.evaluate(&p).unwrap();
+            errors.push(
+                reference
+                    .s0()
+                    .iter()
+                    .zip(split.s0())
+                    .fold(0.0f64, |m, (x, y)| m.max((x - y).abs())),
+            );
+        }
+        // Fourth order: each halving of h divides the error by about 16.
+        for w in errors.windows(2) {
+            assert!(
+                w[1] < w[0] / 8.0 || w[1] < 1e-12 * smax,
+                "case {case}: {errors:?}"
+            );
+        }
+        assert!(
+            errors[3] <= 1e-10 * smax,
+            "case {case}: {errors:?} of {smax:e}"
+        );
+        // Its own gradient: central differences of the same discrete (split) objective.
+        let mut coarse = Objective::with_dense_splitting(&s, Criterion::WorstCase, 4).unwrap();
+        coarse.smoothing = 0.02;
+        let (err, gmax) = fd_mismatch(&mut coarse, &p);
+        assert!(
+            err <= 1e-6 * gmax.max(1e-3),
+            "case {case}: {err:e} vs {gmax:e}"
+        );
+    }
+}

@@ -17,7 +17,12 @@
 //! times λ_max, then polished on the exact λ_max; the better of the two end points (by the
 //! exact cost) is kept.
 //!
+//! In 2D the continuation is the main path of every AP run (the two largest eigenvalues cross
+//! at the optimum as a rule), and a 2D or advection AP solution reports the top eigenspace's
+//! multiplicity and the smallest subgradient over it ([`eigenspace`]).
+//!
 //! # Modules
+//! [`eigenspace`] (the top eigenspace and its optimality measure),
 //! [`run`] (one L-BFGS run through argmin, and the smoothing continuation), [`starts`] (the
 //! documented start set), [`multistart`] (the stepped, shardable multistart, its merge and its
 //! threads), [`compare`](mod@compare) (the paper's experiment, one sweep point).
@@ -29,6 +34,7 @@ use crate::objective::Criterion;
 use crate::scenario::Scenario;
 
 pub mod compare;
+pub mod eigenspace;
 pub mod multistart;
 pub mod run;
 pub mod starts;
@@ -173,7 +179,9 @@ pub struct Solution {
     pub eigen_gap: f64,
     /// The worst-case initial condition a_IC·v: its N mode coefficients.
     pub worst_case_ic: Vec<f64>,
-    /// Its profile z0(x) at [`PROFILE_POINTS`] equally spaced x in [0, 1].
+    /// Its profile z0(x) at [`PROFILE_POINTS`] equally spaced x in [0, 1]; in 2D z0(x, y)
+    /// on the [`PROFILE_POINTS_2D`]² grid of [0, 1]², row by row from y = 0 (each row from
+    /// x = 0), flattened.
     pub worst_case_profile: Vec<f64>,
     /// L-BFGS iterations (all phases).
     pub iterations: usize,
@@ -183,6 +191,11 @@ pub struct Solution {
     pub termination: Termination,
     /// Whether the smoothed-λ_max continuation produced this point.
     pub smoothed: bool,
+    /// AP in 2D or with advection: the top eigenspace of S_N(0), its multiplicity and the
+    /// first-order optimality measure that fits it ([`eigenspace`]). Absent for the paper's 1D
+    /// model, whose result files are unchanged.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub top_eigenspace: Option<eigenspace::TopEigenspace>,
 }
 
 impl Solution {
@@ -205,6 +218,23 @@ fn rows(flat: &[f64], m: usize) -> Vec<Vec<f64>> {
 
 /// Points of the worst-case profile stored in a [`Solution`].
 pub const PROFILE_POINTS: usize = 101;
+/// Points per axis of the 2D worst-case profile stored in a [`Solution`].
+pub const PROFILE_POINTS_2D: usize = 21;
+
+/// The field of N coefficients on the profile grid of a [`Solution`] (see
+/// [`Solution::worst_case_profile`]).
+pub fn profile_of(s: &Scenario, coefficients: &[f64]) -> Vec<f64> {
+    let grid = |k: usize| -> Vec<f64> { (0..k).map(|j| j as f64 / (k - 1) as f64).collect() };
+    if s.dimension == 2 {
+        let g = grid(PROFILE_POINTS_2D);
+        crate::galerkin::field_2d(coefficients, s.modes, &g, &g)
+            .into_iter()
+            .flatten()
+            .collect()
+    } else {
+        crate::galerkin::field(coefficients, &grid(PROFILE_POINTS))
+    }
+}
 
 /// The criterion a scenario asks for.
 pub fn criterion_for(s: &Scenario, known_ic: bool) -> Result<Criterion> {

@@ -189,7 +189,7 @@ impl MultistartRun {
         }
         Ok(MultistartRun {
             proto: Objective::new(s, criterion)?,
-            motion: Motion::new(s),
+            motion: Motion::new(&s.axis_scenario()),
             scenario: s.clone(),
             starts,
             first,
@@ -293,7 +293,7 @@ impl MultistartRun {
                 None => &self.starts[0].guidance,
             },
         };
-        let m = self.scenario.m();
+        let m = self.scenario.width();
         let mut bounds = vec![0.0; (self.scenario.intervals + 1) * m];
         self.motion.boundaries(guidance, &mut bounds);
         bounds.chunks(m).map(|c| c.to_vec()).collect()

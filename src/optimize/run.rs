@@ -8,10 +8,8 @@ use argmin::solver::linesearch::MoreThuenteLineSearch;
 use argmin::solver::quasinewton::LBFGS;
 use nalgebra::DVector;
 
-use super::PROFILE_POINTS;
 use super::{rows, Cost, Options, Problem as Which, Progress, Solution, Termination};
 use crate::error::{Error, Result};
-use crate::galerkin;
 use crate::objective::{Criterion, Evaluation, Objective};
 use crate::scenario::Scenario;
 
@@ -252,15 +250,15 @@ fn describe(s: &Scenario, objective: &mut Objective, guidance: &[f64]) -> Result
     let ev = ev?;
     let a = s.ic_norm_squared.sqrt();
     let worst_case_ic: Vec<f64> = ev.top_vector.iter().map(|v| a * v).collect();
-    let xs: Vec<f64> = (0..PROFILE_POINTS)
-        .map(|j| j as f64 / (PROFILE_POINTS - 1) as f64)
-        .collect();
+    let worst_case_profile = super::profile_of(s, &worst_case_ic);
+    let top_eigenspace = super::eigenspace::report(s, objective, guidance)?;
     Ok(Solution {
-        worst_case_profile: galerkin::field(&worst_case_ic, &xs),
+        worst_case_profile,
+        top_eigenspace,
         problem: Which::of(objective.criterion()),
         start: String::new(),
-        guidance: rows(guidance, s.m()),
-        trajectory: rows(objective.boundaries(), s.m()),
+        guidance: rows(guidance, s.width()),
+        trajectory: rows(objective.boundaries(), s.width()),
         cost: Cost {
             total: ev.total,
             pde: ev.pde,
@@ -305,7 +303,9 @@ pub fn finish(s: &Scenario, run: Run, options: Options) -> Result<Solution> {
     best.iterations = iterations;
     best.evaluations = evaluations;
     best.termination = termination.unwrap_or(Termination::MaxIterations);
-    if best.gap_small() {
+    // In 2D the top eigenvalues of S_N(0) cross at the optimum as a rule: the smoothing
+    // continuation is the main path there, not only after a small gap.
+    if best.gap_small() || (best.problem == Which::AP && s.dimension == 2) {
         let (mut its, mut evs) = (iterations, evaluations);
         let mut p = p;
         let mut last = Termination::MaxIterations;

@@ -26,7 +26,15 @@ pub const START_DISPLACEMENT: f64 = 0.2;
 ///
 /// with D = [`START_DISPLACEMENT`]. The set is closed under d → −d, which mirrors a start
 /// about the actuator's position, so mirrored scenarios get mirrored starts.
+///
+/// In 2D (rows of m·2 values, actuator-major) each displacement is along one axis: `parked`,
+/// then `x constant ±`, `x sine 1 ±`, `x sine 2 ±` (the displacement on x, none on y), then
+/// the same six on y — 13 starts, with the (−1)^i factor as in 1D. The set is closed under
+/// the mirror of either axis and under the swap x ↔ y, the symmetries of the square.
 pub fn default_starts(s: &Scenario) -> Vec<Start> {
+    if s.dimension == 2 {
+        return default_starts_2d(s);
+    }
     let (k, m, t) = (s.intervals, s.m(), s.horizon);
     let d = START_DISPLACEMENT;
     let make = |label: String, rate: &dyn Fn(f64) -> f64| -> Start {
@@ -59,13 +67,48 @@ pub fn default_starts(s: &Scenario) -> Vec<Start> {
     starts
 }
 
+fn default_starts_2d(s: &Scenario) -> Vec<Start> {
+    let (k, m, t) = (s.intervals, s.m(), s.horizon);
+    let d = START_DISPLACEMENT;
+    let make = |label: String, axis: usize, rate: &dyn Fn(f64) -> f64| -> Start {
+        let mut g = vec![0.0; k * m * 2];
+        for row in 0..k {
+            let tm = (row as f64 + 0.5) * t / k as f64;
+            for (i, a) in s.actuators.iter().enumerate() {
+                let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
+                if a.steering.abs() > 1e-12 {
+                    g[row * m * 2 + 2 * i + axis] = sign * rate(tm) / a.steering;
+                }
+            }
+        }
+        Start { label, guidance: g }
+    };
+    let mut starts = vec![make("parked".into(), 0, &|_| 0.0)];
+    for (axis, name) in [(0, "x"), (1, "y")] {
+        for (sign, sn) in [(1.0, "+"), (-1.0, "−")] {
+            starts.push(make(format!("{name} constant {sn}"), axis, &|_| {
+                sign * d / t
+            }));
+        }
+        for freq in 1..=2 {
+            for (sign, sn) in [(1.0, "+"), (-1.0, "−")] {
+                let w = freq as f64 * PI / t;
+                starts.push(make(format!("{name} sine {freq} {sn}"), axis, &move |x| {
+                    sign * d * w * (w * x).cos()
+                }));
+            }
+        }
+    }
+    starts
+}
+
 /// The starts of an interactive solve: `warm` (K·m values, e.g. the previous optimum) first,
 /// labelled `"warm start"`, when it has the right length and is finite; then the default set
 /// when `multistart` is set or there is no usable warm start.
 pub fn starts_with_warm(s: &Scenario, warm: Option<Vec<f64>>, multistart: bool) -> Vec<Start> {
     let mut starts = Vec::new();
     if let Some(w) = warm {
-        if w.len() == s.intervals * s.m() && w.iter().all(|v| v.is_finite()) {
+        if w.len() == s.intervals * s.width() && w.iter().all(|v| v.is_finite()) {
             starts.push(Start {
                 label: "warm start".into(),
                 guidance: w,

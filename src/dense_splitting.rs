@@ -1,0 +1,443 @@
+//! Strang splitting of the general-A_N Riccati equation ([`crate::dense`]), the stiff case's
+//! scheme: the linear part exactly by a precomputed exp(A_N h/2) (A_N is constant in time),
+//! the rank-m quadratic part exactly in closed form, Richardson-extrapolated to fourth order.
+//!
+//! In reversed time τ, with E = exp(A_N h/2) and W = q ∫_0^{h/2} exp(A_Nᵀ s) exp(A_N s) ds, step
+//! j goes from S_{j+1} to S_j through
+//!
+//! ```text
+//! X   = Eᵀ S_{j+1} E + W                       (dS/dτ = AᵀS + SA + Q for h/2)
+//! Z   = X − Y M⁻¹ Yᵀ,  Y = X B,  M = R/h + BᵀY   (dS/dτ = −S B R⁻¹ Bᵀ S for h, B at the midpoint)
+//! S_j = Eᵀ Z E + W
+//! ```
+//!
+//! (the quadratic flow is S(h)⁻¹ = S⁻¹ + hG, written by Woodbury so that it holds for singular
+//! S too). Symmetric in time, so S_h has an error expansion in h², and (4 S_h − S_2h)/3 is
+//! fourth order. In 2D E = E_x ⊗ E_y, so X ↦ EᵀXE costs O(N²·n) as the Kronecker kernel of
+//! the RK4 path; in 1D with flow it is dense, O(N³) per step (not per stage).
+//!
+//! The adjoint, with L = ∂φ/∂S_j, T = Y M⁻¹, U = Tᵀ Z̄ T:
+//!
+//! ```text
+//! Z̄ = E L Eᵀ
+//! X̄ = Z̄ − (Z̄ T Bᵀ + B Tᵀ Z̄) + B U Bᵀ,    ∂φ/∂B += −2 X Z̄ T + 2 Y U
+//! ∂φ/∂S_{j+1} = E X̄ Eᵀ
+//! ```
+//!
+//! # Not the default
+//! [`crate::objective::Objective::new`] uses RK4 ([`crate::dense`]); this scheme is reached by
+//! [`crate::objective::Objective::with_dense_splitting`]. It converges at fourth order to the
+//! RK4 reference, but with a large constant where the actuators move (B(ξ(t)) is frozen over
+//! each step): λ_max of a 1D scenario with flow (N = 6, K = 3, w = 0.08, `tests/two_d.rs`)
+//! changes by 1.5e-5, 9e-7, 5.6e-8, 3.5e-9 from n = 8 → 16 → 32 → 64 → 128 steps per interval,
+//! so the 5e-9 accuracy that the 1D splitting is held to needs about 128 steps per interval,
+//! more than RK4's stability bound asks for in the scenarios measured (5 to 70). A higher-order
+//! treatment of the moving input is the missing piece before it can be the stiff case's
+//! default.
+//!
+//! W is computed by composite 8-point Gauss–Legendre quadrature with panels short enough that
+//! ‖A_N‖·(panel) ≤ 1/2 (the integrand is entire; the quadrature error is then below 1e-16
+//! relative); E_s at each node by nalgebra's matrix exponential (of the n×n factors in 2D).
+
+use nalgebra::DMatrix;
+
+use crate::galerkin;
+use crate::packed::dot;
+use crate::scenario::Scenario;
+
+/// How E acts: X ↦ X E.
+#[derive(Debug, Clone)]
+pub(crate) enum Exp {
+    /// E diagonal.
+    Diagonal(Vec<f64>),
+    /// E dense (N×N) and Eᵀ.
+    Dense { e: Vec<f64>, et: Vec<f64> },
+    /// E = E_x ⊗ E_y (n×n factors) and their transposes.
+    Kron {
+        n: usize,
+        ex: Vec<f64>,
+        ey: Vec<f64>,
+        ext: Vec<f64>,
+        eyt: Vec<f64>,
+    },
+}
+
+fn to_vec(m: &DMatrix<f64>) -> Vec<f64> {
+    let n = m.nrows();
+    let mut v = vec![0.0; n * n];
+    for r in 0..n {
+        for c in 0..n {
+            v[r * n + c] = m[(r, c)];
+        }
+    }
+    v
+}
+
+fn expm(a: &[f64], n: usize, t: f64) -> DMatrix<f64> {
+    (DMatrix::from_row_slice(n, n, a) * t).exp()
+}
+
+impl Exp {
+    /// out = X E (or X Eᵀ when `transposed`), X N×N.
+    fn right_mul(&self, x: &[f64], nn: usize, transposed: bool, out: &mut [f64]) {
+        match self {
+            Exp::Diagonal(e) => {
+                for (orow, xrow) in out.chunks_exact_mut(nn).zip(x.chunks_exact(nn)) {
+                    for ((o, &xv), &ev) in orow.iter_mut().zip(xrow).zip(e) {
+                        *o = xv * ev;
+                    }
+                }
+            }
+            Exp::Dense { e, et } => {
+                let rows = if transposed { e } else { et };
+                for (orow, xrow) in out.chunks_exact_mut(nn).zip(x.chunks_exact(nn)) {
+                    for (o, erow) in orow.iter_mut().zip(rows.chunks_exact(nn)) {
+                        *o = dot(xrow, erow);
+                    }
+                }
+            }
+            Exp::Kron {
+                n,
+                ex,
+                ey,
+                ext,
+                eyt,
+            } => {
+                // Row r as an n×n matrix X_r: (X (E_x ⊗ E_y))_r = E_xᵀ X_r E_y.
+                let n = *n;
+                let (fx, fy) = if transposed { (ext, eyt) } else { (ex, ey) };
+                let mut tmp = vec![0.0; n * n];
+                for (o, xr) in out.chunks_exact_mut(nn).zip(x.chunks_exact(nn)) {
+                    // tmp = X_r E_y
+                    for l in 0..n {
+                        let trow = &mut tmp[l * n..(l + 1) * n];
+                        trow.fill(0.0);
+                        for k in 0..n {
+                            let xv = xr[l * n + k];
+                            for (t, &f) in trow.iter_mut().zip(&fy[k * n..(k + 1) * n]) {
+                                *t += xv * f;
+                            }
+                        }
+                    }
+                    // o = E_xᵀ tmp: o[l][q] = Σ_j E_x[j][l] tmp[j][q]
+                    o.fill(0.0);
+                    for j in 0..n {
+                        for l in 0..n {
+                            let a = fx[j * n + l];
+                            if a != 0.0 {
+                                for (ov, &tv) in o[l * n..(l + 1) * n]
+                                    .iter_mut()
+                                    .zip(&tmp[j * n..(j + 1) * n])
+                                {
+                                    *ov += a * tv;
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// out = Eᵀ X E (or E X Eᵀ when `adjoint`) for symmetric X; `tmp` N×N scratch.
+    fn conjugate(&self, x: &[f64], nn: usize, adjoint: bool, tmp: &mut [f64], out: &mut [f64]) {
+        // X E, then (X E)ᵀ E = Eᵀ X E; adjoint: X Eᵀ, then (X Eᵀ)ᵀ Eᵀ = E X Eᵀ.
+        self.right_mul(x, nn, adjoint, tmp);
+        for r in 0..nn {
+            for c in r + 1..nn {
+                tmp.swap(r * nn + c, c * nn + r);
+            }
+        }
+        self.right_mul(tmp, nn, adjoint, out);
+    }
+}
+
+/// E = exp(A_N t) and W = q ∫_0^t exp(A_Nᵀ s) exp(A_N s) ds for the scenario.
+pub(crate) fn exponentials(s: &Scenario, t: f64) -> (Exp, Vec<f64>) {
+    let n = s.modes;
+    let nn = s.n_modes();
+    let q = s.state_weight;
+    let still = s.advection == 0.0 && (s.dimension == 1 || s.advection_y == 0.0);
+    if still {
+        let l = galerkin::eigenvalues(n, s.diffusivity);
+        let lam: Vec<f64> = if s.dimension == 1 {
+            l
+        } else {
+            (0..nn).map(|r| l[r / n] + l[r % n]).collect()
+        };
+        let mut w = vec![0.0; nn * nn];
+        for (r, &lv) in lam.iter().enumerate() {
+            // q ∫ e^{2λs} ds = q t (e^{2λt} − 1)/(2λt)
+            let x = 2.0 * lv * t;
+            let f = if x.abs() < 1e-8 {
+                1.0 + 0.5 * x
+            } else {
+                x.exp_m1() / x
+            };
+            w[r * nn + r] = q * t * f;
+        }
+        return (
+            Exp::Diagonal(lam.iter().map(|l| (l * t).exp()).collect()),
+            w,
+        );
+    }
+    // Gauss–Legendre nodes and weights on [−1, 1], 8 points.
+    const GL: [(f64, f64); 4] = [
+        (0.183_434_642_495_649_8, 0.362_683_783_378_362),
+        (0.525_532_409_916_329, 0.313_706_645_877_887_3),
+        (0.796_666_477_413_626_7, 0.222_381_034_453_374_5),
+        (0.960_289_856_497_536_3, 0.101_228_536_290_376_26),
+    ];
+    let nodes: Vec<(f64, f64)> = GL.iter().flat_map(|&(x, w)| [(-x, w), (x, w)]).collect();
+    let (ax, ay) = if s.dimension == 2 {
+        (
+            galerkin::system_matrix_1d(n, s.diffusivity, s.advection),
+            galerkin::system_matrix_1d(n, s.diffusivity, s.advection_y),
+        )
+    } else {
+        (galerkin::system_matrix(s), Vec::new())
+    };
+    let norm = |a: &[f64]| a.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let a_norm = norm(&ax) + norm(&ay);
+    let panels = ((a_norm * t) / 0.5).ceil().max(1.0) as usize;
+    let ph = t / panels as f64;
+    let mut w = vec![0.0; nn * nn];
+    for p in 0..panels {
+        for &(x, wt) in &nodes {
+            let sp = ph * (p as f64 + 0.5 * (x + 1.0));
+            let weight = q * 0.5 * ph * wt;
+            if s.dimension == 2 {
+                let (exs, eys) = (expm(&ax, n, sp), expm(&ay, n, sp));
+                let px = to_vec(&(exs.transpose() * &exs));
+                let py = to_vec(&(eys.transpose() * &eys));
+                for j in 0..n {
+                    for k in 0..n {
+                        for l in 0..n {
+                            for m in 0..n {
+                                w[(j * n + k) * nn + l * n + m] +=
+                                    weight * px[j * n + l] * py[k * n + m];
+                            }
+                        }
+                    }
+                }
+            } else {
+                let es = expm(&ax, nn, sp);
+                let pm = to_vec(&(es.transpose() * &es));
+                for (wv, pv) in w.iter_mut().zip(&pm) {
+                    *wv += weight * pv;
+                }
+            }
+        }
+    }
+    let e = if s.dimension == 2 {
+        let (ex, ey) = (to_vec(&expm(&ax, n, t)), to_vec(&expm(&ay, n, t)));
+        let tr = |a: &[f64]| {
+            let mut o = vec![0.0; n * n];
+            for r in 0..n {
+                for c in 0..n {
+                    o[c * n + r] = a[r * n + c];
+                }
+            }
+            o
+        };
+        Exp::Kron {
+            n,
+            ext: tr(&ex),
+            eyt: tr(&ey),
+            ex,
+            ey,
+        }
+    } else {
+        let em = expm(&ax, nn, t);
+        Exp::Dense {
+            e: to_vec(&em),
+            et: to_vec(&em.transpose()),
+        }
+    };
+    (e, w)
+}
+
+/// One Strang sweep of `steps` steps of size h; its step j takes B at node stride·(2j + 1)
+/// of the fine grid.
+#[derive(Debug, Clone)]
+pub(crate) struct Split {
+    n: usize,
+    m: usize,
+    steps: usize,
+    h: f64,
+    stride: usize,
+    exp: Exp,
+    w: Vec<f64>,
+    qf: f64,
+    r: Vec<f64>,
+    /// S_j, j = 0..=steps.
+    pub(crate) s: Vec<f64>,
+    /// X of every step (the quadratic flow's input).
+    x: Vec<f64>,
+    /// Y = X B and M⁻¹ of every step.
+    y: Vec<f64>,
+    kinv: Vec<f64>,
+    tmp: Vec<f64>,
+    z: Vec<f64>,
+}
+
+impl Split {
+    pub(crate) fn new(s: &Scenario, steps: usize, h: f64, stride: usize) -> Split {
+        let n = s.n_modes();
+        let m = s.m();
+        let (exp, w) = exponentials(s, 0.5 * h);
+        Split {
+            n,
+            m,
+            steps,
+            h,
+            stride,
+            exp,
+            w,
+            qf: s.terminal_weight,
+            r: s.actuators.iter().map(|a| a.control_weight).collect(),
+            s: vec![0.0; (steps + 1) * n * n],
+            x: vec![0.0; steps * n * n],
+            y: vec![0.0; steps * n * m],
+            kinv: vec![0.0; steps * m * m],
+            tmp: vec![0.0; n * n],
+            z: vec![0.0; n * n],
+        }
+    }
+
+    /// S_N(0) of this sweep.
+    pub(crate) fn s0(&self) -> &[f64] {
+        &self.s[..self.n * self.n]
+    }
+
+    /// The sweep from S(t_f) = q_f I with B at the fine nodes (`b[node·N·m + i·N + a]`).
+    pub(crate) fn sweep(&mut self, b_all: &[f64]) -> bool {
+        let (n, m) = (self.n, self.m);
+        let (nn, nm) = (n * n, n * m);
+        let last = &mut self.s[self.steps * nn..];
+        last.fill(0.0);
+        for a in 0..n {
+            last[a * n + a] = self.qf;
+        }
+        for j in (0..self.steps).rev() {
+            let node = self.stride * (2 * j + 1);
+            let b = &b_all[node * nm..(node + 1) * nm];
+            let x = &mut self.x[j * nn..(j + 1) * nn];
+            self.exp.conjugate(
+                &self.s[(j + 1) * nn..(j + 2) * nn],
+                n,
+                false,
+                &mut self.tmp,
+                x,
+            );
+            for (xv, wv) in x.iter_mut().zip(&self.w) {
+                *xv += wv;
+            }
+            let y = &mut self.y[j * nm..(j + 1) * nm];
+            for i in 0..m {
+                for a in 0..n {
+                    y[i * n + a] = dot(&x[a * n..(a + 1) * n], &b[i * n..(i + 1) * n]);
+                }
+            }
+            let mut mm = DMatrix::from_fn(m, m, |i, k| {
+                dot(&b[i * n..(i + 1) * n], &y[k * n..(k + 1) * n])
+            });
+            for i in 0..m {
+                mm[(i, i)] += self.r[i] / self.h;
+            }
+            let Some(kinv) = mm.try_inverse() else {
+                return false;
+            };
+            let kv = &mut self.kinv[j * m * m..(j + 1) * m * m];
+            for i in 0..m {
+                for k in 0..m {
+                    kv[i * m + k] = kinv[(i, k)];
+                }
+            }
+            // Z = X − Y K Yᵀ
+            self.z.copy_from_slice(x);
+            for a in 0..n {
+                for i in 0..m {
+                    let mut t = 0.0;
+                    for k in 0..m {
+                        t += y[k * n + a] * kv[k * m + i];
+                    }
+                    let zr = &mut self.z[a * n..(a + 1) * n];
+                    for (zv, &yc) in zr.iter_mut().zip(&y[i * n..(i + 1) * n]) {
+                        *zv -= t * yc;
+                    }
+                }
+            }
+            let (lo, _) = self.s.split_at_mut((j + 1) * nn);
+            let sj = &mut lo[j * nn..];
+            self.exp.conjugate(&self.z, n, false, &mut self.tmp, sj);
+            for (sv, wv) in sj.iter_mut().zip(&self.w) {
+                *sv += wv;
+            }
+            if !sj[0].is_finite() {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// Reverse sweep from `l0` = ∂φ/∂S_0, adding ∂φ/∂B at the fine nodes to `bbar`.
+    pub(crate) fn reverse(&mut self, l0: &[f64], b_all: &[f64], bbar: &mut [f64]) {
+        let (n, m) = (self.n, self.m);
+        let (nn, nm) = (n * n, n * m);
+        let mut l = l0.to_vec();
+        let mut zb = vec![0.0; nn];
+        let mut xb = vec![0.0; nn];
+        let mut t = vec![0.0; nm];
+        let mut zt = vec![0.0; nm];
+        let mut u = vec![0.0; m * m];
+        for j in 0..self.steps {
+            let node = self.stride * (2 * j + 1);
+            let b = &b_all[node * nm..(node + 1) * nm];
+            let (x, y) = (&self.x[j * nn..(j + 1) * nn], &self.y[j * nm..(j + 1) * nm]);
+            let kv = &self.kinv[j * m * m..(j + 1) * m * m];
+            self.exp.conjugate(&l, n, true, &mut self.tmp, &mut zb);
+            // T = Y K (column i: Σ_k Y_k K_ki), Z̄T, U = Tᵀ Z̄ T
+            for i in 0..m {
+                for a in 0..n {
+                    t[i * n + a] = (0..m).map(|k| y[k * n + a] * kv[k * m + i]).sum();
+                }
+            }
+            for i in 0..m {
+                for a in 0..n {
+                    zt[i * n + a] = dot(&zb[a * n..(a + 1) * n], &t[i * n..(i + 1) * n]);
+                }
+            }
+            for i in 0..m {
+                for k in 0..m {
+                    u[i * m + k] = dot(&t[i * n..(i + 1) * n], &zt[k * n..(k + 1) * n]);
+                }
+            }
+            // X̄ = Z̄ − (Z̄T Bᵀ + B (Z̄T)ᵀ) + B U Bᵀ
+            for a in 0..n {
+                for c in 0..n {
+                    let mut v = zb[a * n + c];
+                    for i in 0..m {
+                        v -= zt[i * n + a] * b[i * n + c] + b[i * n + a] * zt[i * n + c];
+                        for k in 0..m {
+                            v += b[i * n + a] * u[i * m + k] * b[k * n + c];
+                        }
+                    }
+                    xb[a * n + c] = v;
+                }
+            }
+            // ∂φ/∂B_i += −2 X (Z̄T)_i + 2 Σ_k Y_k U_ki
+            for i in 0..m {
+                let bb = &mut bbar[node * nm + i * n..node * nm + (i + 1) * n];
+                for (a, v) in bb.iter_mut().enumerate() {
+                    let mut g = -2.0 * dot(&x[a * n..(a + 1) * n], &zt[i * n..(i + 1) * n]);
+                    for k in 0..m {
+                        g += 2.0 * y[k * n + a] * u[k * m + i];
+                    }
+                    *v += g;
+                }
+            }
+            self.exp.conjugate(&xb, n, true, &mut self.tmp, &mut l);
+        }
+    }
+}
