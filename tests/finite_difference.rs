@@ -66,7 +66,9 @@ fn fd_cost(m: usize, steps: usize) -> f64 {
     };
     // F(P) = AᵀP + PA + Q − P b bᵀ P / R in reversed time.
     let f = |p: &[f64], b: &[f64]| -> Vec<f64> {
-        let pb: Vec<f64> = (0..m).map(|i| (0..m).map(|j| p[i * m + j] * b[j]).sum()).collect();
+        let pb: Vec<f64> = (0..m)
+            .map(|i| (0..m).map(|j| p[i * m + j] * b[j]).sum())
+            .collect();
         let mut out = vec![0.0; m * m];
         for i in 0..m {
             for j in 0..m {
@@ -87,7 +89,9 @@ fn fd_cost(m: usize, steps: usize) -> f64 {
     for j in (0..steps).rev() {
         let (t1, tm, t0) = ((j + 1) as f64 * h, (j as f64 + 0.5) * h, j as f64 * h);
         let (b1, bm, b0) = (column(t1), column(tm), column(t0));
-        let add = |x: &[f64], k: &[f64], c: f64| -> Vec<f64> { x.iter().zip(k).map(|(a, b)| a + c * b).collect() };
+        let add = |x: &[f64], k: &[f64], c: f64| -> Vec<f64> {
+            x.iter().zip(k).map(|(a, b)| a + c * b).collect()
+        };
         let k1 = f(&p, &b1);
         let k2 = f(&add(&p, &k1, 0.5 * h), &bm);
         let k3 = f(&add(&p, &k2, 0.5 * h), &bm);
@@ -97,7 +101,9 @@ fn fd_cost(m: usize, steps: usize) -> f64 {
         }
     }
     let z: Vec<f64> = (1..=m).map(|i| z0(i as f64 * dx)).collect();
-    (0..m).map(|i| (0..m).map(|j| z[i] * p[i * m + j] * z[j]).sum::<f64>()).sum()
+    (0..m)
+        .map(|i| (0..m).map(|j| z[i] * p[i * m + j] * z[j]).sum::<f64>())
+        .sum()
 }
 
 /// Z0ᵀ S_N(0) Z0 of the library's Galerkin model on n modes, same guidance.
@@ -123,7 +129,10 @@ fn the_galerkin_cost_and_an_independent_finite_difference_cost_converge_to_each_
         .into_iter()
         .map(|m| (m, fd_cost(m, 8 * m)))
         .collect();
-    let gal: Vec<(usize, f64)> = [4, 8, 16, 32].into_iter().map(|n| (n, galerkin_cost(n))).collect();
+    let gal: Vec<(usize, f64)> = [4, 8, 16, 32]
+        .into_iter()
+        .map(|n| (n, galerkin_cost(n)))
+        .collect();
     println!("| method | size | Z0ᵀ S(0) Z0 |\n|---|---|---|");
     for (m, v) in &fd {
         println!("| finite differences | M = {m} points | {v:.8} |");
@@ -141,11 +150,17 @@ fn the_galerkin_cost_and_an_independent_finite_difference_cost_converge_to_each_
         (extrapolated - best_gal).abs() / best_gal
     );
     assert!((extrapolated - best_gal).abs() < 5e-4 * best_gal);
-    println!("relative difference at the finest sizes: {:.2e}", (best_fd - best_gal).abs() / best_gal);
+    println!(
+        "relative difference at the finest sizes: {:.2e}",
+        (best_fd - best_gal).abs() / best_gal
+    );
     // Each refinement brings FD closer to the finest Galerkin value, and the two meet.
     let d: Vec<f64> = fd.iter().map(|(_, v)| (v - best_gal).abs()).collect();
     assert!(d[1] < d[0] && d[2] < d[1], "{d:?}");
     let e: Vec<f64> = gal.iter().map(|(_, v)| (v - best_fd).abs()).collect();
     assert!(e[1] < e[0], "{e:?}");
-    assert!((best_fd - best_gal).abs() < 5e-3 * best_gal, "{best_fd} vs {best_gal}");
+    assert!(
+        (best_fd - best_gal).abs() < 5e-3 * best_gal,
+        "{best_fd} vs {best_gal}"
+    );
 }

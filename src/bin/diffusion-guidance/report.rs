@@ -19,6 +19,38 @@ pub fn scenario_value(s: &Scenario) -> Value {
 
 /// A short description of the scenario.
 pub fn describe_scenario(name: &str, s: &Scenario) -> String {
+    if s.is_extended() {
+        let starts: Vec<String> = (0..s.m())
+            .map(|i| {
+                let p: Vec<String> = s
+                    .start_of(i)
+                    .iter()
+                    .map(|x| format!("{}", round9(*x)))
+                    .collect();
+                if s.dimension == 2 {
+                    format!("({})", p.join(", "))
+                } else {
+                    p.join(", ")
+                }
+            })
+            .collect();
+        let v = if s.dimension == 2 {
+            format!("({}, {})", s.advection, s.advection_y)
+        } else {
+            format!("{}", s.advection)
+        };
+        return format!(
+            "{name}: d = {}, n = {} modes per axis (N = {}), v = {v}, K = {} intervals, m = {} actuator{}, ξ0 = {}, a_IC² = {}",
+            s.dimension,
+            s.modes,
+            s.n_modes(),
+            s.intervals,
+            s.m(),
+            if s.m() == 1 { "" } else { "s" },
+            starts.join(", "),
+            s.ic_norm_squared
+        );
+    }
     let starts: Vec<String> = s
         .actuators
         .iter()

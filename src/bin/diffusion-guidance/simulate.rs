@@ -50,7 +50,7 @@ pub fn load(input: &Input, which: Which) -> CliResult<Loaded> {
         value: result.clone(),
     }
     .scenario()?;
-    let (k, m, n) = (scenario.intervals, scenario.m(), scenario.modes);
+    let (k, m, n) = (scenario.intervals, scenario.width(), scenario.n_modes());
     let rows_allowed = format!("{k} rows of {m} numbers (the guidance of a `solve` result)");
     let rows = result
         .get("guidance")
@@ -113,7 +113,46 @@ pub fn simulate(name: &str, l: &Loaded, grid: usize) -> CliResult<Simulation> {
 }
 
 /// The simulation as CSV: one row per time step of the Riccati grid with t, ‖Z‖, u_i, ξ_i,
-/// then z(x, t) at each grid point.
+/// then z(x, t) at each grid point. In 2D (`modes` n per axis): ξ_i as `xi{i}x`, `xi{i}y`, then
+/// z(x, y, t) at every point of the grid × grid, columns `z(x;y)` row by row from y = 0.
+pub fn csv_for(sim: &Simulation, s: &diffusion_guidance::Scenario) -> String {
+    if s.dimension != 2 {
+        return csv(sim);
+    }
+    let m = s.m();
+    let mut t = String::from("t,norm");
+    for i in 1..=m {
+        let _ = write!(t, ",u{i}");
+    }
+    for i in 1..=m {
+        let _ = write!(t, ",xi{i}x,xi{i}y");
+    }
+    let r6 = |x: f64| (x * 1e6).round() / 1e6;
+    for y in &sim.grid {
+        for x in &sim.grid {
+            let _ = write!(t, ",z({};{})", r6(*x), r6(*y));
+        }
+    }
+    t.push('\n');
+    for j in 0..sim.times.len() {
+        let _ = write!(t, "{},{}", sim.times[j], sim.norms[j]);
+        for u in &sim.controls[j] {
+            let _ = write!(t, ",{u}");
+        }
+        for x in &sim.positions[j] {
+            let _ = write!(t, ",{x}");
+        }
+        for row in galerkin::field_2d(&sim.states[j], s.modes, &sim.grid, &sim.grid) {
+            for z in row {
+                let _ = write!(t, ",{z}");
+            }
+        }
+        t.push('\n');
+    }
+    t
+}
+
+/// The 1D simulation as CSV (see [`csv_for`]).
 pub fn csv(sim: &Simulation) -> String {
     let m = sim.controls.first().map_or(0, Vec::len);
     let mut t = String::from("t,norm");
@@ -182,7 +221,7 @@ pub fn run(a: &SimulateArgs) -> CliResult<()> {
         v["z0"] = json!(loaded.z0);
         serde_json::to_string(&v).expect("a simulation serialises") + "\n"
     } else {
-        csv(&sim)
+        csv_for(&sim, &loaded.scenario)
     };
     match &a.out {
         Some(out) if out.as_os_str() != "-" => {

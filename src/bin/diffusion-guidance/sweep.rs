@@ -22,6 +22,8 @@ use crate::report::scenario_value;
 pub struct Row {
     /// Initial position.
     pub xi0: f64,
+    /// The start's y in a 2D sweep (the grid of starts is `--xi0` on both axes).
+    pub yi0: Option<f64>,
     /// a_IC².
     pub aic2: f64,
     /// V(AP).
@@ -40,7 +42,28 @@ pub struct Row {
 pub const HEADER: &str = "xi0,aic2,v_ap,v_p1,v_stationary,iterations,seconds";
 
 /// The sweep as CSV text.
+/// The header of a 2D sweep (V over the square of starts).
+pub const HEADER_2D: &str = "xi0,yi0,aic2,v_ap,v_p1,v_stationary,iterations,seconds";
+
 pub fn csv(rows: &[Row]) -> String {
+    if rows.iter().any(|r| r.yi0.is_some()) {
+        let mut t = format!("{HEADER_2D}\n");
+        for r in rows {
+            let _ = writeln!(
+                t,
+                "{},{},{},{},{},{},{},{:.3}",
+                r.xi0,
+                r.yi0.unwrap_or(f64::NAN),
+                r.aic2,
+                r.v_ap,
+                r.v_p1,
+                r.v_stationary,
+                r.iterations,
+                r.seconds
+            );
+        }
+        return t;
+    }
     let mut t = format!("{HEADER}\n");
     for r in rows {
         let _ = writeln!(
@@ -80,6 +103,7 @@ pub fn parse_csv(name: &str, text: &str) -> CliResult<Vec<Row>> {
         };
         rows.push(Row {
             xi0: num(0)?,
+            yi0: None,
             aic2: num(1)?,
             v_ap: num(2)?,
             v_p1: num(3)?,
@@ -94,8 +118,18 @@ pub fn parse_csv(name: &str, text: &str) -> CliResult<Vec<Row>> {
 /// The base scenario with actuator 0 at `xi0` and a_IC² = `aic2`, validated by the library
 /// (so an out-of-range value is reported with the field's range).
 pub fn point_scenario(base: &Scenario, xi0: f64, aic2: f64) -> CliResult<Scenario> {
+    point_scenario_at(base, &[xi0], aic2)
+}
+
+/// The sweep point with the actuator's start at `start` (d numbers).
+pub fn point_scenario_at(base: &Scenario, start: &[f64], aic2: f64) -> CliResult<Scenario> {
+    let xi0 = if base.dimension == 2 {
+        serde_json::json!(start)
+    } else {
+        serde_json::json!(start[0])
+    };
     let mut v = scenario_value(base);
-    v["actuators"][0]["start"] = serde_json::json!(xi0);
+    v["actuators"][0]["start"] = xi0.clone();
     v["ic_norm_squared"] = serde_json::json!(aic2);
     diffusion_guidance::validate_value(&v)
         .map_err(|e| CliError::library(&format!("sweep point ξ0 = {xi0}, a_IC² = {aic2}"), e))
@@ -114,13 +148,14 @@ pub fn check_base(name: &str, base: &Scenario) -> CliResult<()> {
 
 /// One sweep point ([`optimize::sweep_point`]); `threaded`: each multistart on every core,
 /// else on this thread.
-fn point(x: f64, a: f64, s: &Scenario, threaded: bool) -> CliResult<Row> {
+fn point(x: f64, y: Option<f64>, a: f64, s: &Scenario, threaded: bool) -> CliResult<Row> {
     let t0 = Instant::now();
     let what = format!("sweep point ξ0 = {x}, a_IC² = {a}");
     let c = optimize::sweep_point(s, Options::default(), threaded)
         .map_err(|e| CliError::library(&what, e))?;
     Ok(Row {
         xi0: x,
+        yi0: y,
         aic2: a,
         v_ap: c.ap.best.cost.total,
         v_p1: c.p1.best.cost.total,
@@ -137,8 +172,16 @@ pub fn compute(base: &Scenario, xi0: &[f64], aic2: &[f64], jobs: usize) -> CliRe
     // Validate every point before the first solve.
     let mut points = Vec::new();
     for &a in aic2 {
-        for &x in xi0 {
-            points.push((x, a, point_scenario(base, x, a)?));
+        if base.dimension == 2 {
+            for &y in xi0 {
+                for &x in xi0 {
+                    points.push((x, Some(y), a, point_scenario_at(base, &[x, y], a)?));
+                }
+            }
+        } else {
+            for &x in xi0 {
+                points.push((x, None, a, point_scenario(base, x, a)?));
+            }
         }
     }
     let threaded = jobs <= 1;
@@ -158,8 +201,8 @@ pub fn compute(base: &Scenario, xi0: &[f64], aic2: &[f64], jobs: usize) -> CliRe
                 if i >= points.len() || failed.load(Ordering::Relaxed) {
                     break;
                 }
-                let (x, a, s) = &points[i];
-                if tx.send((i, point(*x, *a, s, threaded))).is_err() {
+                let (x, y, a, s) = &points[i];
+                if tx.send((i, point(*x, *y, *a, s, threaded))).is_err() {
                     break;
                 }
             });
