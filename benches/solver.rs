@@ -1,7 +1,8 @@
 //! Criterion benchmarks of the paper example (ξ0 = 0.5, a_IC² = 10): one cost and one
 //! cost-and-gradient with each time scheme (`rk4`, today's default there, and `splitting`),
 //! one single-start AP solve and the full multistart; and the largest scenarios, N = 64 with
-//! both schemes. Run with `cargo bench --bench solver`; figures in docs/performance.md.
+//! both schemes; and the 2D preset of issue 15 (`two_d_n8_k50_m2`). Run with
+//! `cargo bench --bench solver`; figures in docs/performance.md.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion as Bench};
 use diffusion_guidance::optimize::{default_starts, solve, solve_from, Options};
@@ -122,5 +123,38 @@ fn limits(c: &mut Bench) {
     group.finish();
 }
 
-criterion_group!(solver, benches, limits);
+/// The 2D preset of issue 15: n = 8 modes per axis (N = 64), K = 50, two actuators in a
+/// cross flow v = (0.3, 0), footprint half width 0.1: one cost and one cost-and-gradient on
+/// the Kronecker RK4 path (its stability bound sets the step count, `dense::steps_per_interval`),
+/// and the same on the dense reference path.
+fn two_d(c: &mut Bench) {
+    use diffusion_guidance::dense::{self, Path};
+    let s = diffusion_guidance::validate(
+        r#"{"dimension": 2, "modes": 8, "intervals": 50, "advection": [0.3, 0],
+            "actuators": [{"start": [0.3, 0.5], "half_width": 0.1},
+                          {"start": [0.7, 0.5], "half_width": 0.1}]}"#,
+    )
+    .expect("the 2D preset is valid");
+    let p = default_starts(&s)[1].guidance.clone();
+    let n_sub = dense::steps_per_interval(&s);
+    let mut group = c.benchmark_group("two_d_n8_k50_m2");
+    group.sample_size(10);
+    for (label, path) in [("kronecker", Path::Kronecker), ("dense", Path::Dense)] {
+        let mut obj = Objective::with_path(&s, Criterion::WorstCase, path, n_sub).unwrap();
+        let mut g = vec![0.0; obj.dim()];
+        group.bench_function(format!("cost/{label}"), |b| {
+            b.iter(|| obj.evaluate(black_box(&p)).unwrap().total)
+        });
+        group.bench_function(format!("cost_and_gradient/{label}"), |b| {
+            b.iter(|| {
+                obj.evaluate_with_gradient(black_box(&p), &mut g)
+                    .unwrap()
+                    .total
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(solver, benches, limits, two_d);
 criterion_main!(solver);

@@ -538,12 +538,16 @@ impl DenseTape {
                 self.lin.right_mul(&kb, n, true, &mut p);
                 for a in 0..n {
                     for c in 0..n {
-                        let mut v = p[a * n + c] + p[c * n + a];
-                        for i in 0..m {
-                            v -= self.rinv[i]
-                                * (w[i * n + a] * b[i * n + c] + b[i * n + a] * w[i * n + c]);
+                        xbar[a * n + c] = p[a * n + c] + p[c * n + a];
+                    }
+                    // Row a: − Σ_i (W_ai B_i· + B_ai W_i·)/R_i, vectorised along the row.
+                    let xr = &mut xbar[a * n..(a + 1) * n];
+                    for i in 0..m {
+                        let (wa, ba) = (w[i * n + a] * self.rinv[i], b[i * n + a] * self.rinv[i]);
+                        let (bi, wi) = (&b[i * n..(i + 1) * n], &w[i * n..(i + 1) * n]);
+                        for ((x, &bc), &wc) in xr.iter_mut().zip(bi).zip(wi) {
+                            *x -= wa * bc + ba * wc;
                         }
-                        xbar[a * n + c] = v;
                     }
                 }
                 for (ln, &xv) in l_next.iter_mut().zip(&xbar) {
@@ -584,8 +588,18 @@ fn advection_norm(n: usize) -> f64 {
         .sqrt()
 }
 
+/// (1 − eˣ)/(−x) = (eˣ − 1)/x, accurate near 0.
+pub(crate) fn phi1(x: f64) -> f64 {
+    if x.abs() < 1e-8 {
+        1.0 + 0.5 * x
+    } else {
+        x.exp_m1() / x
+    }
+}
+
 /// Stiffness bound of the Riccati right-hand side (cf. [`crate::riccati::stiffness`]):
-/// (linear part 2‖A_N‖₂ bound, quadratic part 2‖S‖‖G‖ bound), with
+/// (linear part 2‖A_N‖₂ bound, quadratic part 2‖S‖‖G‖ bound), with ‖S‖ bounded by the
+/// uncontrolled cost (below, tighter than the 1D q_f + q·t_f since A_N's symmetric part is D),
 /// ‖A_N‖₂ ≤ aπ²·d·n² + (|v_x| + |v_y|)‖C‖₂ and, in 2D, the unit column's squared norm at most
 /// the square of the 1D bound (the column is a product of two 1D columns).
 pub fn stiffness(s: &Scenario) -> (f64, f64) {
@@ -599,7 +613,14 @@ pub fn stiffness(s: &Scenario) -> (f64, f64) {
         };
     let c_norm = if speed > 0.0 { advection_norm(n) } else { 0.0 };
     let linear = 2.0 * (s.diffusivity * np * np * s.dimension as f64 + speed * c_norm);
-    let s_bound = s.terminal_weight + s.state_weight * s.horizon;
+    // ‖S(τ)‖ ≤ the uncontrolled cost's ‖P(τ)‖ ≤ q_f e^{2μτ} + q (1 − e^{2μτ})/(−2μ), with μ the
+    // log-norm of A_N: the largest eigenvalue of its symmetric part D (C is skew), −aπ²d;
+    // monotone in τ, so its largest value is at τ = 0 or τ = t_f.
+    let mu2 = -2.0 * s.diffusivity * std::f64::consts::PI.powi(2) * s.dimension as f64;
+    let e = (mu2 * s.horizon).exp();
+    let s_bound = s.terminal_weight.max(
+        s.terminal_weight * e + s.state_weight * s.horizon * crate::dense::phi1(mu2 * s.horizon),
+    );
     let mut col = vec![0.0; n];
     let g_bound: f64 = s
         .actuators

@@ -3,6 +3,8 @@
 //! Optimal guidance of a team of mobile actuators controlling the 1D diffusion
 //! `z_t = a z_xx + Σ b_i u_i(t) K_i(ξ_i(t))` on [0, 1] with Dirichlet boundaries, when the
 //! initial condition is unknown except for its norm (problem AP) or known (problem P1).
+//! The same problems with advection, `z_t = aΔz − v·∇z + …`, on [0, 1] or the square [0, 1]²
+//! (`../shared/design/advection-2d.md`) go through [`dense`] instead of [`riccati`].
 //!
 //! The modules follow the mathematics:
 //! [`scenario`] (the input format and its field tables, read by [`parse`], described for the
