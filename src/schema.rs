@@ -1,7 +1,8 @@
 //! The scenario format as the page reads it (the wasm binding's `scenarioSchema`, and
 //! `diffusion-guidance schema`): the field tables of [`crate::scenario`] (key, symbol,
 //! meaning, unit, default, allowed range, step), the ways of giving z₀, the size limits and
-//! the sweep's grid. The page's editor inputs, labels, placeholders, About table, share-link
+//! the sweep's grid. A field with `per_axis: true` (`advection`, an actuator's `start` and
+//! `target`) is a number in 1D and a list `[x, y]` in 2D (`dimension`). The page's editor inputs, labels, placeholders, About table, share-link
 //! diff and sweep checks are built from it, so it writes no default or limit of its own.
 //!
 //! A field added to a table (with its place in [`Scenario`] or [`Actuator`]) is parsed,
@@ -34,6 +35,8 @@ pub struct Limits {
     pub actuators: usize,
     /// Most initial-condition samples.
     pub samples: usize,
+    /// Most modes per axis in 2D ([`crate::scenario::MAX_MODES_2D`]; N = modes²).
+    pub modes_2d: usize,
 }
 
 /// The whole format, as the page reads it (`scenarioSchema()` in the browser).
@@ -66,6 +69,7 @@ pub fn schema() -> Schema {
             result_bytes: crate::result::MAX_RESULT_BYTES,
             actuators: MAX_ACTUATORS,
             samples: MAX_SAMPLES,
+            modes_2d: crate::scenario::MAX_MODES_2D,
         },
         sweep: crate::grid::SweepSpec::get(),
     }
@@ -127,5 +131,25 @@ mod tests {
         assert_eq!(v["top"][2]["allowed"], "a number in (0, 1]");
         assert_eq!(v["actuator"][1]["default"], 0.005);
         assert_eq!(v["limits"]["actuators"], MAX_ACTUATORS);
+    }
+
+    #[test]
+    fn the_schema_describes_the_2d_fields_and_which_are_per_axis() {
+        let v = serde_json::to_value(schema()).unwrap();
+        let top = v["top"].as_array().unwrap();
+        let find = |list: &[serde_json::Value], key: &str| {
+            list.iter().find(|f| f["key"] == key).cloned().unwrap()
+        };
+        assert_eq!(
+            find(top, "dimension")["allowed"],
+            "a whole number in [1, 2]"
+        );
+        assert_eq!(find(top, "advection")["per_axis"], true);
+        assert!(find(top, "modes").get("per_axis").is_none());
+        let act = v["actuator"].as_array().unwrap();
+        assert_eq!(find(act, "start")["per_axis"], true);
+        assert_eq!(find(act, "target")["per_axis"], true);
+        assert!(find(act, "gain").get("per_axis").is_none());
+        assert_eq!(v["limits"]["modes_2d"], crate::scenario::MAX_MODES_2D);
     }
 }
