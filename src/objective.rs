@@ -206,6 +206,18 @@ impl Objective {
         }
     }
 
+    /// The objective a 2D AP run starts on: smoothed from its first iteration, with
+    /// μ = 10⁻² λ_max(S_N(0)) at the start `p` (the top eigenvalues cross as a rule in 2D, so
+    /// the smoothing continuation is the main path there; [`crate::optimize::run::finish`]
+    /// continues it to μ = 0). Unchanged otherwise (1D, P1, or a smoothing already set).
+    pub fn smoothed_for_start(mut self, p: &[f64]) -> Result<Objective> {
+        if self.dimension == 2 && self.criterion == Criterion::WorstCase && self.smoothing == 0.0 {
+            let top = self.evaluate(p)?.lambda_max;
+            self.smoothing = 1e-2 * top.abs();
+        }
+        Ok(self)
+    }
+
     /// The sweep of a 2D or advection scenario (`None` for the paper's 1D model).
     pub fn dense_tape(&self) -> Option<&DenseTape> {
         self.dense.as_ref()

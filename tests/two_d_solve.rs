@@ -152,3 +152,20 @@ fn p1_at_the_2d_worst_case_costs_no_more_than_ap_and_parking_best_no_more_than_a
     assert!(best.total <= parked.total);
     assert!(best.positions.iter().all(|x| (0.0..=1.0).contains(x)));
 }
+
+#[test]
+fn a_2d_ap_run_is_smoothed_from_its_first_iteration_and_1d_and_p1_runs_are_not() {
+    let s = two_d("");
+    let p = default_starts(&s)[0].guidance.clone();
+    let obj = Objective::new(&s, Criterion::WorstCase).unwrap();
+    let top = obj.clone().evaluate(&p).unwrap().lambda_max;
+    let smoothed = obj.smoothed_for_start(&p).unwrap();
+    assert!((smoothed.smoothing - 1e-2 * top).abs() <= 1e-15 * top);
+    let z0 = vec![1.0; s.n_modes()];
+    let p1 = Objective::new(&s, Criterion::Known(z0)).unwrap();
+    assert_eq!(p1.smoothed_for_start(&p).unwrap().smoothing, 0.0);
+    let one = Scenario::default();
+    let q = default_starts(&one)[0].guidance.clone();
+    let o = Objective::new(&one, Criterion::WorstCase).unwrap();
+    assert_eq!(o.smoothed_for_start(&q).unwrap().smoothing, 0.0);
+}

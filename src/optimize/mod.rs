@@ -18,7 +18,11 @@
 //! exact cost) is kept.
 //!
 //! In 2D the continuation is the main path of every AP run (the two largest eigenvalues cross
-//! at the optimum as a rule), and a 2D or advection AP solution reports the top eigenspace's
+//! at the optimum as a rule): the run is smoothed from its first iteration, with
+//! μ = 10⁻² λ_max at its start ([`crate::objective::Objective::smoothed_for_start`]), then
+//! continued to 10⁻³, 10⁻⁴ and 0 as above. (On a 2D scenario with flow, n = 3, K = 4, plain
+//! L-BFGS first and the continuation after it reached 0.7638; smoothing from the start 0.7581,
+//! in fewer iterations.) A 2D or advection AP solution reports the top eigenspace's
 //! multiplicity and the smallest subgradient over it ([`eigenspace`]).
 //!
 //! # Modules

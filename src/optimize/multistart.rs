@@ -211,7 +211,8 @@ impl MultistartRun {
         match &mut self.run {
             None => {
                 let start = &self.starts[self.current].guidance;
-                self.run = Some(Run::new(self.proto.clone(), start, self.options)?);
+                let objective = self.proto.clone().smoothed_for_start(start)?;
+                self.run = Some(Run::new(objective, start, self.options)?);
             }
             Some(run) => {
                 run.step()?;

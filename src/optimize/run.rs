@@ -281,7 +281,8 @@ pub fn solve_from(
     start: &[f64],
     options: Options,
 ) -> Result<Solution> {
-    solve_from_objective(s, Objective::new(s, criterion)?, start, options)
+    let objective = Objective::new(s, criterion)?.smoothed_for_start(start)?;
+    solve_from_objective(s, objective, start, options)
 }
 
 fn solve_from_objective(
