@@ -218,7 +218,7 @@ impl MultistartRun {
         }
         Ok(MultistartRun {
             proto: Objective::new(s, criterion)?,
-            motion: Motion::new(s),
+            motion: Motion::new(&s.axis_scenario()),
             scenario: s.clone(),
             starts,
             first,
@@ -263,10 +263,10 @@ impl MultistartRun {
     /// and its secant prediction, with the trail's curvature pairs.
     fn following_run(&self, trail: &Trail) -> Result<Run> {
         let mut start = trail.guidance.clone();
+        let mut objective = self.proto.clone().smoothed_for_start(&start)?;
         if let Some(before) = trail.previous.as_ref().filter(|b| b.len() == start.len()) {
             let predicted: Vec<f64> = start.iter().zip(before).map(|(a, b)| 2.0 * a - b).collect();
             if predicted.iter().all(|v| v.is_finite()) {
-                let mut objective = self.proto.clone();
                 let here = objective.evaluate(&start)?.objective;
                 if objective.evaluate(&predicted)?.objective < here {
                     start = predicted;
@@ -274,7 +274,7 @@ impl MultistartRun {
             }
         }
         Run::with_memory(
-            self.proto.clone(),
+            objective,
             &start,
             self.options,
             Some(trail.curvature.clone()),
@@ -291,11 +291,11 @@ impl MultistartRun {
             None => {
                 self.run = Some(match (&self.followed, self.current) {
                     (Some(trail), 0) => self.following_run(trail)?,
-                    _ => Run::new(
-                        self.proto.clone(),
-                        &self.starts[self.current].guidance,
-                        self.options,
-                    )?,
+                    _ => {
+                        let start = &self.starts[self.current].guidance;
+                        let objective = self.proto.clone().smoothed_for_start(start)?;
+                        Run::new(objective, start, self.options)?
+                    }
                 });
             }
             Some(run) => {
@@ -386,7 +386,7 @@ impl MultistartRun {
                 None => &self.starts[0].guidance,
             },
         };
-        let m = self.scenario.m();
+        let m = self.scenario.width();
         let mut bounds = vec![0.0; (self.scenario.intervals + 1) * m];
         self.motion.boundaries(guidance, &mut bounds);
         bounds.chunks(m).map(|c| c.to_vec()).collect()
