@@ -71,6 +71,13 @@ fn main() {
         ev.eigen_gap,
         ev.eigen_gap / ev.lambda_max
     );
-    println!("Hessian eigenvalues, largest: {:.4e} {:.4e} {:.4e}", eig[0], eig[1], eig[2]);
-    println!("Hessian eigenvalues, smallest: {:.4e} {:.4e}", eig[n - 2], eig[n - 1]);
+    println!(
+        "Hessian eigenvalues, largest: {:.4e} {:.4e} {:.4e}",
+        eig[0], eig[1], eig[2]
+    );
+    println!(
+        "Hessian eigenvalues, smallest: {:.4e} {:.4e}",
+        eig[n - 2],
+        eig[n - 1]
+    );
 }
