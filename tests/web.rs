@@ -56,7 +56,7 @@ fn wasm_solver_steps_and_reports_progress() {
 fn placement_stepped_in_the_browser_beats_every_point_of_a_grid() {
     use diffusion_guidance::stationary::Parking;
     use diffusion_guidance::wasm::Placement;
-    use diffusion_guidance::{Criterion, Scenario};
+    use diffusion_guidance::Criterion;
     let json = r#"{"intervals": 10, "modes": 6, "actuators": [{"start": 0.1}, {"start": 0.7}]}"#;
     let get = |v: &wasm_bindgen::JsValue, k: &str| js_sys::Reflect::get(v, &k.into()).unwrap();
     let mut search = Placement::new(json, false).unwrap();

@@ -562,12 +562,14 @@ mod tests {
     fn following_a_drag_takes_fewer_evaluations() {
         let base = Scenario::default();
         let criterion = crate::optimize::criterion_for(&base, false).unwrap();
+        // The best start of the documented set alone ("sine 3 +"; the whole multistart takes
+        // long enough in the browser's test runner to time out its driver).
         let mut cold = MultistartRun::new(
             &base,
             criterion.clone(),
             default_starts(&base),
-            0,
-            1,
+            7,
+            9,
             Options::default(),
         )
         .unwrap();
