@@ -3,7 +3,7 @@
 // next to the field it names. It holds the draft (the texts typed); it never validates.
 
 import { ACTUATOR_COLOURS } from './chart.js';
-import { actuatorFields, limits, newActuator, topFields } from './scenario.js';
+import { actuatorFields, draftDimension, limits, newActuator, topFields } from './scenario.js';
 
 const el = (tag, props = {}, ...children) => {
   const node = document.createElement(tag);
@@ -42,9 +42,8 @@ export function createEditor(root, { onChange, onSelect }) {
   const knownIc = root.querySelector('#known-ic');
   const general = root.querySelector('#scenario-error');
 
-  function field(path, f, value, assign) {
-    const id = idFor(path);
-    const input = el('input', {
+  function input(id, path, f, value, assign, label) {
+    const node = el('input', {
       id,
       type: 'text',
       inputMode: f.range.whole ? 'numeric' : 'decimal',
@@ -55,14 +54,50 @@ export function createEditor(root, { onChange, onSelect }) {
       dataset: { path, step: String(f.step) },
       'aria-describedby': `${id}-error`,
     });
-    input.addEventListener('input', () => {
-      assign(input.value);
+    if (label) node.setAttribute('aria-label', label);
+    node.addEventListener('input', () => {
+      assign(node.value);
       onChange('input');
     });
-    input.addEventListener('keydown', (event) => nudge(event, input, f, assign));
-    const label = el('label', { htmlFor: id }, symbol(f.symbol), ' ', el('span', { className: 'meaning' }, f.meaning));
+    node.addEventListener('keydown', (event) => nudge(event, node, f, assign));
+    return node;
+  }
+
+  // One field: a text input; a per-axis field in 2D: x and y inputs (the error, which names
+  // the field, shows under both); `dimension`: a switch between its allowed values.
+  function field(path, f, value, assign) {
+    const id = idFor(path);
     const error = el('p', { id: `${id}-error`, className: 'field-error', hidden: true, dataset: { errorFor: path } });
-    return el('div', { className: 'field', dataset: { path } }, label, input, error);
+    const label = (forId) => el('label', { htmlFor: forId }, symbol(f.symbol), ' ', el('span', { className: 'meaning' }, f.meaning));
+    if (f.key === 'dimension' && f.range.whole) {
+      const select = el('select', { id, dataset: { path }, 'aria-describedby': `${id}-error` });
+      for (let d = f.range.min; d <= f.range.max; d++) select.append(new Option(`${d}D`, String(d)));
+      select.value = String(value).trim() === '' ? String(f.default) : String(value);
+      select.addEventListener('change', () => {
+        assign(select.value);
+        renderTop();
+        renderActuators();
+        onChange('structure');
+      });
+      return el('div', { className: 'field', dataset: { path } }, label(id), select, error);
+    }
+    if (!f.per_axis) {
+      return el('div', { className: 'field', dataset: { path } }, label(id), input(id, path, f, value, assign), error);
+    }
+    // The draft holds a per-axis field as [x, y] texts; the inputs write into that pair.
+    const [vx, vy] = value;
+    const setAxis = (axis) => (v) => {
+      value[axis] = v;
+    };
+    if (draftDimension(draft) !== 2) {
+      return el('div', { className: 'field', dataset: { path } }, label(id), input(id, path, f, vx, setAxis(0)), error);
+    }
+    const x = input(id, path, f, vx, setAxis(0), `${f.meaning}, x`);
+    const y = input(`${id}-y`, path, f, vy, setAxis(1), `${f.meaning}, y`);
+    y.dataset.axis = 'y';
+    x.dataset.axis = 'x';
+    const pair = el('div', { className: 'axis-pair' }, el('span', { className: 'axis' }, 'x'), x, el('span', { className: 'axis' }, 'y'), y);
+    return el('div', { className: 'field per-axis', dataset: { path } }, label(id), pair, error);
   }
 
   // ArrowUp/ArrowDown step a number (Shift: ×10, Alt: ×0.1); Enter solves at once.
@@ -133,7 +168,7 @@ export function createEditor(root, { onChange, onSelect }) {
   }
 
   addButton.addEventListener('click', () => {
-    draft.actuators.push(newActuator(freeSpot(draft.actuators.map((a) => Number(a.start)))));
+    draft.actuators.push(newActuator(freeSpot(draft.actuators.map((a) => Number(a.start[0])))));
     renderActuators();
     onChange('structure');
   });
@@ -158,9 +193,19 @@ export function createEditor(root, { onChange, onSelect }) {
     set knownIc(v) {
       knownIc.checked = Boolean(v);
     },
-    /** The actuator starts as numbers (NaN where the text is not one). */
+    /** The space dimension the draft is in (1 or 2). */
+    get dimension() {
+      return draftDimension(draft);
+    },
+    /**
+     * The actuator starts: numbers in 1D, [x, y] in 2D (NaN where the text is not one; an
+     * empty text is the field's default).
+     */
     starts() {
-      return draft.actuators.map((a) => (a.start.trim() === '' ? 0.5 : Number(a.start)));
+      const f = actuatorFields().find((g) => g.key === 'start');
+      const num = (t) => (t.trim() === '' ? f.default : Number(t));
+      const two = draftDimension(draft) === 2;
+      return draft.actuators.map((a) => (two ? [num(a.start[0]), num(a.start[1])] : num(a.start[0])));
     },
     setDraft(next) {
       draft = structuredClone(next);
@@ -169,12 +214,16 @@ export function createEditor(root, { onChange, onSelect }) {
       renderIc();
       editor.clearErrors();
     },
-    /** Sets actuator i's start (a drag on a canvas, a key press). */
+    /** Sets actuator i's start (a drag on a canvas, a key press): a number, or [x, y] in 2D. */
     setStart(i, value) {
-      const text = String(Number(value.toFixed(3)));
-      draft.actuators[i].start = text;
-      const input = root.querySelector(`#${idFor(`actuators[${i}].start`)}`);
-      if (input) input.value = text;
+      const round = (v) => String(Number(v.toFixed(3)));
+      const texts = Array.isArray(value) ? value.map(round) : [round(value)];
+      const id = idFor(`actuators[${i}].start`);
+      texts.forEach((text, axis) => {
+        draft.actuators[i].start[axis] = text;
+        const node = root.querySelector(`#${id}${axis === 1 ? '-y' : ''}`);
+        if (node) node.value = text;
+      });
     },
     setInitialCondition(kind, values) {
       draft.ic = { kind, text: values.map((v) => String(v)).join(', ') };
@@ -191,8 +240,9 @@ export function createEditor(root, { onChange, onSelect }) {
       const node = target ?? general;
       node.textContent = message;
       node.hidden = false;
-      const input = target?.parentElement?.querySelector('input, textarea');
-      if (input && target.parentElement.classList.contains('field')) input.setAttribute('aria-invalid', 'true');
+      if (target?.parentElement?.classList.contains('field')) {
+        for (const input of target.parentElement.querySelectorAll('input, select')) input.setAttribute('aria-invalid', 'true');
+      }
       if (target?.dataset.errorFor === 'initial_condition') icText.setAttribute('aria-invalid', 'true');
       return node;
     },

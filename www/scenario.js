@@ -108,30 +108,52 @@ export function presetIndex(diff, knownIc) {
   return PRESETS.findIndex((p) => p.knownIc === knownIc && canonical(p.scenario) === key);
 }
 
+/** The space dimension of a draft (1 unless its text says 2). */
+export const draftDimension = (draft) => (String(draft.top.dimension ?? '').trim() === '2' ? 2 : 1);
+
 /**
  * The scenario object for the editor's text values. An empty text leaves the field out (its
  * default applies); a text that is not a number is passed on as a string so that the
- * library's validation names the field.
+ * library's validation names the field. A per-axis field's draft is [x, y] texts: in 1D its x
+ * is written as a number, in 2D both as [x, y] (an empty one as the field's default, since the
+ * pair must be whole).
  */
 export function scenarioFromDraft(draft) {
+  const two = draftDimension(draft) === 2;
+  const value = (f, text) => {
+    if (!f.per_axis) return parseValue(text);
+    const [x, y] = text;
+    if (!two) return parseValue(x);
+    const xs = [parseValue(x), parseValue(y)];
+    return xs.every((v) => v === undefined) ? undefined : xs.map((v) => v ?? f.default);
+  };
   const out = {};
   for (const f of topFields()) {
-    const v = parseValue(draft.top[f.key]);
+    const v = value(f, draft.top[f.key]);
     if (v !== undefined) out[f.key] = v;
   }
   out.actuators = draft.actuators.map((a) => {
     const o = {};
     for (const f of actuatorFields()) {
-      const v = parseValue(a[f.key]);
+      const v = value(f, a[f.key]);
       if (v !== undefined) o[f.key] = v;
     }
     return o;
   });
   if (draft.ic.kind !== 'none') {
-    const values = draft.ic.text
-      .split(/[\s,;]+/)
-      .filter((t) => t !== '')
-      .map((t) => parseValue(t));
+    const numbers = (line) =>
+      line
+        .split(/[\s,]+/)
+        .filter((t) => t !== '')
+        .map((t) => parseValue(t));
+    // A 2D grid of samples: one row (y) per line or per ';'.
+    const values =
+      two && draft.ic.kind === 'samples'
+        ? draft.ic.text
+            .split(/[;\n]+/)
+            .map(numbers)
+            .filter((row) => row.length > 0)
+        : numbers(draft.ic.text.replaceAll(';', ' '));
     out.initial_condition = { [draft.ic.kind]: values };
   }
   return out;
@@ -144,34 +166,46 @@ function parseValue(text) {
   return Number.isFinite(x) ? x : t;
 }
 
+// A field's draft text(s) from a complete scenario's value: [x, y] for a per-axis field (a
+// 1D value's y is the default, so that switching to 2D starts from it).
+function draftValue(f, v) {
+  const text = (x) => (x === undefined ? '' : String(x));
+  if (!f.per_axis) return text(v ?? f.default);
+  if (Array.isArray(v)) return [text(v[0] ?? f.default), text(v[1] ?? f.default)];
+  return [text(v ?? f.default), text(f.default)];
+}
+
 /** The editor's text values for a complete scenario (as `validateScenario` returns it). */
 export function draftFromScenario(s) {
-  const text = (x) => (x === undefined ? '' : String(x));
-  const top = Object.fromEntries(topFields().map((f) => [f.key, text(s[f.key] ?? f.default)]));
+  const top = Object.fromEntries(topFields().map((f) => [f.key, draftValue(f, s[f.key])]));
   const actuators = (s.actuators?.length ? s.actuators : [{}]).map((a) =>
-    Object.fromEntries(actuatorFields().map((f) => [f.key, text(a[f.key] ?? f.default)])),
+    Object.fromEntries(actuatorFields().map((f) => [f.key, draftValue(f, a[f.key])])),
   );
   let ic = { kind: 'none', text: '' };
   const given = s.initial_condition;
   if (given?.coefficients) ic = { kind: 'coefficients', text: given.coefficients.join(', ') };
+  else if (given?.samples && Array.isArray(given.samples[0])) ic = { kind: 'samples', text: given.samples.map((row) => row.join(', ')).join(';\n') };
   else if (given?.samples) ic = { kind: 'samples', text: given.samples.join(', ') };
   return { top, actuators, ic };
 }
 
-/** A new actuator's text values: the defaults, started at `start`. */
+/** A new actuator's text values: the defaults, started at `start` (x; y the default). */
 export function newActuator(start) {
-  const a = Object.fromEntries(actuatorFields().map((f) => [f.key, String(f.default)]));
-  a.start = String(start);
+  const a = Object.fromEntries(actuatorFields().map((f) => [f.key, draftValue(f, undefined)]));
+  a.start[0] = String(start);
   return a;
 }
+
+// Whether a complete scenario's value is the field's default (each component of a per-axis one).
+const isDefault = (f, v) => (Array.isArray(v) ? v.every((x) => x === f.default) : v === f.default);
 
 /** What a complete scenario changes from the defaults (the share link's content). */
 export function diffFromDefaults(s) {
   const out = {};
-  for (const f of topFields()) if (s[f.key] !== f.default) out[f.key] = s[f.key];
+  for (const f of topFields()) if (s[f.key] !== undefined && !isDefault(f, s[f.key])) out[f.key] = s[f.key];
   const acts = s.actuators.map((a) => {
     const o = {};
-    for (const f of actuatorFields()) if (a[f.key] !== f.default) o[f.key] = a[f.key];
+    for (const f of actuatorFields()) if (!isDefault(f, a[f.key])) o[f.key] = a[f.key];
     return o;
   });
   if (!(acts.length === 1 && Object.keys(acts[0]).length === 0)) out.actuators = acts;

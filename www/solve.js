@@ -137,6 +137,7 @@ export function setupSolve(app) {
       shown != null &&
       shown.knownIc === knownIc &&
       shown.scenario.intervals === complete.intervals &&
+      (shown.scenario.dimension ?? 1) === (complete.dimension ?? 1) &&
       shown.scenario.actuators.length === complete.actuators.length;
     startSolve({ key, scenario: complete, text, knownIc, warmStart: warm ? shown.best.guidance.flat() : null, t0 });
   }
@@ -204,7 +205,7 @@ export function setupSolve(app) {
     // Legend and colours in start order, whichever worker reported first.
     if (added) model.history = new Map([...model.history].sort((a, b) => a[1].start - b[1].start));
     model.bestCost = summary.bestCost;
-    if (summary.leader) model.live = { trajectory: summary.leader.trajectory, horizon: rec.scenario.horizon };
+    if (summary.leader) model.live = { trajectory: summary.leader.trajectory, horizon: rec.scenario.horizon, dimension: rec.scenario.dimension ?? 1 };
     const lead = summary.leader;
     if (rec.warm) {
       setProgress(`Re-solving from the previous optimum · iteration ${lead.iteration} · cost ${sig(lead.cost, 8)}`);
