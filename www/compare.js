@@ -19,8 +19,19 @@ export function setupCompare(app) {
   let ap = null; // the AP result the panels use: the shown one, or the last of the same scenario
   let timer = 0; // pending start of the panels' work
 
+  // The comparisons are the 1D paper's; a 2D result pauses them with a note saying so.
+  const twoD = (r) => r?.scenario.dimension === 2;
+  const notIn2d = () => {
+    for (const name of ['known', 'paint', 'stationary']) {
+      document.getElementById(`compare-${name}`).dataset.state = 'unavailable';
+      const line = document.getElementById(`${name}-status`);
+      line.textContent = 'This comparison is for the 1D interval; switch the dimension to 1D to see it.';
+      delete line.dataset.state;
+    }
+  };
   const update = () => {
     timer = 0;
+    if (twoD(latest)) return notIn2d();
     if (latest && !app.pool.busy()) for (const p of panels) p.update(latest, ap);
   };
   const later = () => {
@@ -29,7 +40,10 @@ export function setupCompare(app) {
   };
   app.on('result', (r) => {
     latest = r;
-    if (r.best.problem === 'AP') ap = r;
+    if (twoD(r)) {
+      for (const p of panels) p.stop();
+      ap = null;
+    } else if (r.best.problem === 'AP') ap = r;
     else if (ap && !sameProblemData(ap.scenario, r.scenario)) ap = null;
     later();
   });

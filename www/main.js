@@ -9,7 +9,7 @@ import { setupCompare } from './compare.js';
 import { createEditor } from './editor.js';
 import { setupExports } from './exports.js';
 import { $ } from './format.js';
-import { attachStartDragging } from './interact.js';
+import { attachSquareDragging, attachStartDragging } from './interact.js';
 import { createJobs } from './jobs.js';
 import { createLessons } from './lessons.js';
 import { setupLinks } from './links.js';
@@ -74,6 +74,18 @@ app.pool = createPool(
 );
 app.jobs = createJobs(app, showStatus);
 
+// The views' headings follow the dimension of the result they show.
+app.on('result', (r) => {
+  const two = r.scenario.dimension === 2;
+  $('map-heading').textContent = two ? 'Field z(x, y, t) on the square under the optimal closed loop' : 'Field z(x, t) under the optimal closed loop';
+  $('ic-heading').textContent = two ? 'Worst-case initial condition z₀(x, y)' : 'Worst-case initial condition';
+  $('map').setAttribute(
+    'aria-label',
+    two
+      ? 'Heatmap of z(x, y) at the player\'s time with each actuator\'s path and footprint; drag a dot to move that actuator\'s start'
+      : "Space-time map of z(x, t) with the actuator trajectories; drag a dot to move that actuator's start",
+  );
+});
 setupSolve(app);
 setupResult(app);
 setupPlayer(app);
@@ -88,26 +100,26 @@ setupCompare(app);
 setupExports(app);
 setupSweep(app);
 
-for (const view of [views.map, views.norms]) {
-  attachStartDragging(view, {
-    starts: () => model.starts,
-    selected: () => model.selected,
-    select(i) {
-      model.selected = i;
-      app.redraw('map', 'norms');
-    },
-    move(i, xi, final) {
-      app.editor.setStart(i, xi);
-      model.starts = app.editor.starts();
-      app.redraw('map', 'norms');
-      if (final) app.requestSolve();
-      else app.throttle();
-    },
-    scrub: app.player.scrub,
-    step: app.player.step,
-    togglePlay: app.player.toggle,
-  });
-}
+const dragHooks = {
+  starts: () => model.starts,
+  selected: () => model.selected,
+  select(i) {
+    model.selected = i;
+    app.redraw('map', 'norms');
+  },
+  move(i, xi, final) {
+    app.editor.setStart(i, xi);
+    model.starts = app.editor.starts();
+    app.redraw('map', 'norms');
+    if (final) app.requestSolve();
+    else app.throttle();
+  },
+  scrub: (t) => app.player.scrub(t),
+  step: (dk) => app.player.step(dk),
+  togglePlay: () => app.player.toggle(),
+};
+for (const view of [views.map, views.norms]) attachStartDragging(view, dragHooks);
+attachSquareDragging(views.map, dragHooks);
 
 // On a narrow screen the editor is shown on request (style.css), so the result comes first.
 const editorToggle = $('editor-toggle');

@@ -28,6 +28,8 @@ import {
   ticks,
 } from './chart.js';
 
+import { createSquareField, createSquareInitial, drawControls, isSquare, squareResult } from './views2d.js';
+
 const SUB = '₀₁₂₃₄₅₆₇₈₉';
 const sub = (n) => String(n).replace(/\d/g, (d) => SUB[d]);
 const colour = (i) => ACTUATOR_COLOURS[i % ACTUATOR_COLOURS.length];
@@ -52,8 +54,16 @@ function timeMarker(ctx, rect, x, t, theme) {
 
 // Trajectories ξᵢ(t) through the K + 1 interval boundaries, with a halo so they read on
 // any background.
-function trajectories(ctx, rows, horizon, x, y, theme, { halo = false, dashed = false } = {}) {
+// A 2D row holds (x, y) per actuator (dim 2): x solid, y dashed, in the actuator's colour.
+function trajectories(ctx, rows, horizon, x, y, theme, { halo = false, dashed = false, dim = 1 } = {}) {
   if (!rows?.length) return;
+  if (dim === 2) {
+    for (const axis of [0, 1]) {
+      const picked = rows.map((r) => r.filter((_, c) => c % 2 === axis));
+      trajectories(ctx, picked, horizon, x, y, theme, { halo, dashed: dashed || axis === 1 });
+    }
+    return;
+  }
   const m = rows[0].length;
   const ts = rows.map((_, k) => (horizon * k) / (rows.length - 1));
   ctx.save();
@@ -107,6 +117,9 @@ function actuatorLegend(m, extra = []) {
 }
 
 const horizonOf = (model) => model.result?.scenario.horizon ?? model.live?.horizon ?? 1;
+// The shown result when it is on the interval and the editor is too (a 2D result, or a 2D
+// draft, has the square's views: views2d.js).
+const lineResult = (model) => (isSquare(model) || model.result?.scenario.dimension === 2 ? null : model.result);
 
 /** (1) z(x, t) under the optimal closed loop, t across and x up, with the trajectories. */
 export function createMapView(canvas, model) {
@@ -139,8 +152,10 @@ export function createMapView(canvas, model) {
     return cache;
   }
 
+  const square = createSquareField();
   const view = createCanvasView(canvas, (ctx, w, h, theme) => {
-    const r = model.result;
+    if (isSquare(model)) return square(ctx, w, h, theme, model, view);
+    const r = lineResult(model);
     const horizon = horizonOf(model);
     const m = r?.scenario.actuators.length ?? model.starts.length;
     const lg = legend(ctx, theme, actuatorLegend(m), w - 60);
@@ -205,7 +220,8 @@ export function createProfileView(canvas, model) {
   };
 
   return createCanvasView(canvas, (ctx, w, h, theme) => {
-    const r = model.result;
+    if (isSquare(model) && squareResult(model)) return drawControls(ctx, w, h, theme, model);
+    const r = lineResult(model);
     const sim = r?.sim;
     const items = [
       { label: 'z(x, t)', colour: theme.ink },
@@ -280,7 +296,9 @@ export function createNormView(canvas, model) {
     const sim = r?.sim;
     const horizon = horizonOf(model);
     const m = r?.scenario.actuators.length ?? model.starts.length;
+    const dim = r?.scenario.dimension ?? 1;
     const extra = [{ label: '‖Z(t)‖', colour: theme.ink }];
+    if (dim === 2) extra.push({ label: 'x solid, y dashed', colour: theme.muted, kind: 'dash' });
     if (model.live) extra.push({ label: 'optimiser now', colour: theme.muted, kind: 'dash' });
     const lg = legend(ctx, theme, actuatorLegend(m, extra), w - 60);
     const top = 10 + lg.height + 6;
@@ -295,7 +313,7 @@ export function createNormView(canvas, model) {
     canvas.dataset.handles = [x(0), y(1), y(0) - y(1)].map((v) => v.toFixed(1)).join(',');
     const xTicks = ticks(0, horizon, 5);
     axes(ctx, upper, theme, { x, y: yn, xTicks, yTicks: ticks(0, nMax, 3), yLabel: '‖Z(t)‖', xTickLabels: false, yTickPad: HANDLE_RADIUS + 6 });
-    axes(ctx, lower, theme, { x, y, xTicks, yTicks: ticks(0, 1, 4), xLabel: 'time t', yLabel: 'position ξ', yTickPad: HANDLE_RADIUS + 6 });
+    axes(ctx, lower, theme, { x, y, xTicks, yTicks: ticks(0, 1, 4), xLabel: 'time t', yLabel: dim === 2 ? 'position ξ (x, y)' : 'position ξ', yTickPad: HANDLE_RADIUS + 6 });
     lg.draw(upper.x, 8);
     if (sim) {
       ctx.save();
@@ -303,7 +321,7 @@ export function createNormView(canvas, model) {
       ctx.lineWidth = 2;
       polyline(ctx, sim.times, sim.norms, x, yn);
       ctx.restore();
-      trajectories(ctx, r.best.trajectory, horizon, x, y, theme);
+      trajectories(ctx, r.best.trajectory, horizon, x, y, theme, { dim });
       const t = sim.field_times[model.time] ?? 0;
       timeMarker(ctx, upper, x, t, theme);
       timeMarker(ctx, lower, x, t, theme);
@@ -313,7 +331,7 @@ export function createNormView(canvas, model) {
     if (model.live) {
       ctx.save();
       ctx.globalAlpha = 0.9;
-      trajectories(ctx, model.live.trajectory, model.live.horizon, x, y, theme, { dashed: true });
+      trajectories(ctx, model.live.trajectory, model.live.horizon, x, y, theme, { dashed: true, dim: model.live.dimension ?? 1 });
       ctx.restore();
     }
     handles(ctx, model.starts, x(0), y, model.selected, theme);
@@ -324,8 +342,10 @@ export function createNormView(canvas, model) {
 
 /** (4) The worst-case initial condition z₀(x) = a_IC vᵀΦ_N(x) (and the given one, for P1). */
 export function createInitialView(canvas, model) {
+  const square = createSquareInitial();
   return createCanvasView(canvas, (ctx, w, h, theme) => {
-    const r = model.result;
+    if (isSquare(model) && squareResult(model)) return square(ctx, w, h, theme, model);
+    const r = lineResult(model);
     const showGiven = Boolean(r?.knownIc && r.givenProfile);
     const items = [{ label: 'worst-case z₀ (a_IC·v)', colour: theme.ink }];
     if (showGiven) items.push({ label: 'given z₀ (P1)', colour: SERIES_COLOURS[1] });

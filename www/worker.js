@@ -119,7 +119,7 @@ async function solve({ id, scenario, knownIc = false, multistart = true, warmSta
       }
     }
     const result = solver.result();
-    const loop = solver.closedLoop(101, 201);
+    const loop = solver.closedLoop(...closedLoopPoints(scenario));
     postMessage({ type: 'result', id, result, ...loop, seconds: (performance.now() - t0) / 1000 });
   } catch (e) {
     fail(id, e);
@@ -127,6 +127,18 @@ async function solve({ id, scenario, knownIc = false, multistart = true, warmSta
     solver?.free();
     if (current === job) current = null;
   }
+}
+
+// The field's points (per axis in 2D, where z(x, y, t) is drawn as a heatmap per interval) and
+// the 1D z₀ profile's points.
+function closedLoopPoints(text) {
+  let two = false;
+  try {
+    two = JSON.parse(text).dimension === 2;
+  } catch {
+    // The Solver refuses the text itself.
+  }
+  return two ? [41, 201] : [101, 201];
 }
 
 // The library's closed loop of a guidance, as a result's (Solver.closedLoop): one parse.
