@@ -175,7 +175,7 @@ export function axes(
   ctx,
   rect,
   theme,
-  { x, y, xTicks, yTicks, xLabel, yLabel, xFormat = tickLabel, yFormat = tickLabel, xTickLabels = true, grid = true, yTickPad = 5 },
+  { x, y, xTicks, yTicks, xLabel, yLabel, xFormat = tickLabel, yFormat = tickLabel, xTickLabels = true, grid = true, yTickPad = 5, yLabelX = 12 },
 ) {
   ctx.save();
   ctx.lineWidth = 1;
@@ -225,7 +225,7 @@ export function axes(
     ctx.fillText(xLabel, rect.x + rect.w / 2, rect.y + rect.h + 36);
   }
   if (yLabel) {
-    ctx.translate(12, rect.y + rect.h / 2);
+    ctx.translate(yLabelX, rect.y + rect.h / 2);
     ctx.rotate(-Math.PI / 2);
     ctx.textAlign = 'center';
     ctx.textBaseline = 'middle';

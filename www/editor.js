@@ -118,8 +118,10 @@ export function createEditor(root, { onChange, onSelect }) {
   }
 
   function renderTop() {
+    // The dimension first: it decides which inputs the others have.
+    const fields = [...topFields()].sort((a, b) => (b.key === 'dimension') - (a.key === 'dimension'));
     topBox.replaceChildren(
-      ...topFields().map((f) =>
+      ...fields.map((f) =>
         field(f.key, f, draft.top[f.key], (v) => {
           draft.top[f.key] = v;
         }),

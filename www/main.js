@@ -78,6 +78,7 @@ app.jobs = createJobs(app, showStatus);
 app.on('result', (r) => {
   const two = r.scenario.dimension === 2;
   $('map-heading').textContent = two ? 'Field z(x, y, t) on the square under the optimal closed loop' : 'Field z(x, t) under the optimal closed loop';
+  $('profile-heading').firstChild.textContent = two ? 'Controls uᵢ(t), with the field map at ' : 'Profile at time ';
   $('ic-heading').textContent = two ? 'Worst-case initial condition z₀(x, y)' : 'Worst-case initial condition';
   $('map').setAttribute(
     'aria-label',

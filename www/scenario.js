@@ -94,6 +94,37 @@ export const PRESETS = [
     scenario: { actuators: [{ start: 0.2 }] },
     knownIc: false,
   },
+  // The square [0, 1]² (dimension 2, N = modes²): a footprint of half side 0.05 so that it
+  // shows on the map, and few modes and intervals, since a 2D multistart takes 10–100 times
+  // a 1D one of the same N and K (the dense sweep and the smoothing continuation): these take
+  // 20 s to 2 min on two busy workers.
+  {
+    name: '2D: one actuator in still water',
+    caption: 'On the square: Play shows z(x, y, t) with the path and the footprint; the worst-case z₀ is below.',
+    scenario: { dimension: 2, modes: 3, intervals: 10, actuators: [{ start: [0.3, 0.3], half_width: 0.05 }] },
+    knownIc: false,
+  },
+  {
+    name: '2D: two actuators in a cross flow',
+    caption: 'The flow v = (0.5, 0) crosses the line the two actuators start on: watch their paths against it.',
+    scenario: {
+      dimension: 2,
+      modes: 3,
+      intervals: 10,
+      advection: [0.5, 0],
+      actuators: [
+        { start: [0.5, 0.25], half_width: 0.05 },
+        { start: [0.5, 0.75], half_width: 0.05 },
+      ],
+    },
+    knownIc: false,
+  },
+  {
+    name: '2D: a strong flow, v = (2, 0)',
+    caption: 'The flow carries z to the right faster than it diffuses: the actuator works upstream of the worst-case z₀.',
+    scenario: { dimension: 2, modes: 3, intervals: 10, advection: [2, 0], actuators: [{ half_width: 0.05 }] },
+    knownIc: false,
+  },
 ];
 
 // JSON with every object's keys sorted, so that equal scenarios compare equal as text.

@@ -51,16 +51,18 @@ const absMax = (arrays) => {
   return max || 1;
 };
 
-// The square's rectangle in a canvas of w × h below a legend of height `top`.
-function squareRect(w, h, top, left = 56) {
+// The square's rectangle in a canvas of w × h below a legend of height `top`, centred
+// across with room for the axis on the left and the colour bar on the right.
+function squareRect(w, h, top) {
+  const left = 56;
   const side = Math.max(10, Math.min(w - left - BAR, h - top - 44));
-  return { x: left, y: top, w: side, h: side };
+  return { x: Math.max(left, Math.round((w - side - BAR + left) / 2)), y: top, w: side, h: side };
 }
 
 function squareAxes(ctx, rect, theme, grid) {
   const x = scale(0, 1, rect.x, rect.x + rect.w);
   const y = scale(0, 1, rect.y + rect.h, rect.y);
-  axes(ctx, rect, theme, { x, y, xTicks: ticks(0, 1, 5), yTicks: ticks(0, 1, 5), xLabel: 'x', yLabel: 'y', grid, yTickPad: 6 });
+  axes(ctx, rect, theme, { x, y, xTicks: ticks(0, 1, 5), yTicks: ticks(0, 1, 5), xLabel: 'x', yLabel: 'y', grid, yTickPad: 6, yLabelX: rect.x - 44 });
   return { x, y };
 }
 

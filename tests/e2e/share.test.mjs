@@ -75,6 +75,7 @@ test('every preset solves, shows its caption, and its link opens the same scenar
     assert.equal(await page.inputValue('#preset'), '0', 'the paper example is recognised as the first preset');
     assert.deepEqual(await page.locator('#preset option:not([disabled])').allTextContents(), PRESETS.map((p) => p.name));
     for (const [i, preset] of PRESETS.entries()) {
+      if (preset.scenario.dimension === 2) continue; // two_d.test.mjs solves those (minutes each)
       const before = await seq(page);
       const t0 = Date.now();
       await page.selectOption('#preset', String(i));

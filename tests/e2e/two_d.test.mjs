@@ -7,12 +7,41 @@
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { ARTIFACTS, ink, nextFrames, openPage, solved, total, useBrowser, waitForResult, waitForState, shownSeq } from './harness.mjs';
+import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { deflateRawSync } from 'node:zlib';
+import { ARTIFACTS, ink, nextFrames, openPage, runCli, shownSeq, solved, total, useBrowser, waitForResult, waitForState } from './harness.mjs';
+import { decodeLink, encodeLink, useSchema } from '../../www/scenario.js';
 
-const { url } = useBrowser();
+useBrowser();
+useSchema(JSON.parse(await runCli(['schema'])));
 
 const TWO_D_TIMEOUT = 240_000; // a 2D multistart on a busy 2-core machine
 const shownDiff = async (page) => JSON.parse(await page.inputValue('#scenario-json'));
+const zLink = (value) => `#z=${deflateRawSync(Buffer.from(JSON.stringify(value))).toString('base64url')}`;
+
+// A small 2D scenario with a flow (N = 9, the dense path), whose multistart takes about 30 s
+// natively on this machine.
+const SQUARE = {
+  dimension: 2,
+  modes: 3,
+  intervals: 10,
+  advection: [0.4, -0.2],
+  actuators: [{ start: [0.3, 0.6], half_width: 0.05 }],
+};
+
+// The native CLI's result for a scenario.
+async function nativeSolve(scenario) {
+  const dir = mkdtempSync(join(tmpdir(), 'dg-2d-'));
+  try {
+    const out = join(dir, 'result.json');
+    await runCli(['solve', '-', '--out', out], JSON.stringify(scenario));
+    return JSON.parse(readFileSync(out, 'utf8'));
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+}
 
 test('the dimension switch shows x and y inputs, and switching back and forth keeps every value', async () => {
   const { page, context, problems } = await openPage();
@@ -69,6 +98,162 @@ test('a 2D field of the wrong shape is refused naming it, and the page keeps wha
   assert.ok(await message.isVisible());
   assert.match(await message.textContent(), /actuators\[0\]\.start/);
   assert.equal(await page.getAttribute('#f-actuators-0-start-y', 'aria-invalid'), 'true');
+  assert.deepEqual(problems, []);
+  await context.close();
+});
+
+test('a 2D link opens the same scenario, and the page writes it back', async () => {
+  const hash = await encodeLink(SQUARE, false);
+  assert.deepEqual(JSON.parse((await decodeLink(`#${hash}`)).text), { version: 1, ...SQUARE });
+  const { page, context, problems } = await openPage({ path: `#${hash}` });
+  await waitForState(page, 'done', TWO_D_TIMEOUT);
+  assert.equal(await page.inputValue('#f-dimension'), '2');
+  assert.deepEqual(
+    await Promise.all(['#f-actuators-0-start', '#f-actuators-0-start-y', '#f-advection', '#f-advection-y'].map((id) => page.inputValue(id))),
+    ['0.3', '0.6', '0.4', '-0.2'],
+  );
+  assert.deepEqual(await shownDiff(page), SQUARE);
+  const written = await decodeLink(new URL(page.url()).hash);
+  assert.deepEqual(JSON.parse(written.text), { version: 1, ...SQUARE });
+  assert.deepEqual(problems, []);
+  await context.close();
+});
+
+test('a 2D scenario solves on the worker pool to the native library\'s cost, and the square views are drawn', async (t) => {
+  const native = await nativeSolve(SQUARE);
+  const { page, context, problems } = await openPage({ path: zLink(SQUARE), deviceScaleFactor: 2 });
+  await waitForState(page, 'done', TWO_D_TIMEOUT);
+  const cost = await total(page);
+  const rel = Math.abs(cost - native.cost.total) / native.cost.total;
+  t.diagnostic(`page J = ${cost}, native J = ${native.cost.total} (relative ${rel.toExponential(2)}); ${await page.textContent('#progress')}`);
+  assert.ok(Number.isFinite(cost) && cost > 0);
+  assert.ok(rel <= 1e-6, `page ${cost} against native ${native.cost.total}`);
+  assert.equal(await page.getAttribute('#solve-time', 'data-mode'), 'cold-2');
+  await nextFrames(page);
+  // The heatmaps fill their squares; the controls and ‖Z(t)‖ have ink.
+  for (const id of ['map', 'initial']) {
+    const drawn = await ink(page, id);
+    t.diagnostic(`${id}: ${(100 * drawn.fraction).toFixed(1)} % ink, ${drawn.colours} colours`);
+    assert.ok(drawn.fraction > 0.9 && drawn.colours > 50, `${id} heatmap: ${JSON.stringify(drawn)}`);
+  }
+  for (const id of ['profile', 'norms']) assert.ok((await ink(page, id)).fraction > 0.005, id);
+  // The player moves the heatmap: another frame, other pixels.
+  const frame = () => page.evaluate(() => document.getElementById('map').toDataURL());
+  const first = await frame();
+  await page.fill('#time', '7');
+  await page.dispatchEvent('#time', 'input');
+  await nextFrames(page);
+  assert.notEqual(await frame(), first, 'scrubbing redraws the field');
+  for (const [w, h] of [
+    [1280, 800],
+    [390, 844],
+  ]) {
+    await page.setViewportSize({ width: w, height: h });
+    await page.evaluate(() => window.scrollTo(0, 0));
+    await nextFrames(page);
+    await page.screenshot({ path: `${ARTIFACTS}/two-d-${w}x${h}.png`, fullPage: false });
+    assert.ok(await page.evaluate(() => document.documentElement.scrollWidth <= window.innerWidth), `nothing is wider than ${w} px`);
+  }
+  assert.deepEqual(problems, []);
+  await context.close();
+});
+
+test('dragging a start in the square (mouse and touch) re-solves warm', async () => {
+  const { page, context, problems } = await openPage({ path: zLink(SQUARE) });
+  await waitForState(page, 'done', TWO_D_TIMEOUT);
+  // Where the square view draws the point (x, y) (data-square: left, top, side).
+  const at = async (x, y) => {
+    await page.locator('#map').scrollIntoViewIfNeeded();
+    const box = await page.locator('#map').boundingBox();
+    const [left, top, side] = (await page.getAttribute('#map', 'data-square')).split(',').map(Number);
+    return { x: box.x + left + x * side, y: box.y + top + (1 - y) * side };
+  };
+  let before = await shownSeq(page);
+  let cost = await total(page);
+  const from = await at(0.3, 0.6);
+  const to = await at(0.6, 0.4);
+  await page.mouse.move(from.x, from.y);
+  await page.mouse.down();
+  for (let k = 1; k <= 10; k++) await page.mouse.move(from.x + ((to.x - from.x) * k) / 10, from.y + ((to.y - from.y) * k) / 10);
+  await page.mouse.up();
+  assert.ok(Math.abs(Number(await page.inputValue('#f-actuators-0-start')) - 0.6) <= 0.006);
+  assert.ok(Math.abs(Number(await page.inputValue('#f-actuators-0-start-y')) - 0.4) <= 0.006);
+  await waitForResult(page, before, TWO_D_TIMEOUT);
+  await waitForState(page, 'done', TWO_D_TIMEOUT);
+  assert.equal(await page.getAttribute('#solve-time', 'data-mode'), 'warm');
+  assert.notEqual(await total(page), cost, 'the result is for the dragged start');
+  assert.deepEqual((await shownDiff(page)).actuators[0].start, [0.6, 0.4]);
+
+  // A finger.
+  before = await shownSeq(page);
+  cost = await total(page);
+  const a = await at(0.6, 0.4);
+  const b = await at(0.2, 0.2);
+  await page.evaluate(
+    ([p, q]) => {
+      const canvas = document.getElementById('map');
+      const fire = (type, c) =>
+        canvas.dispatchEvent(new PointerEvent(type, { pointerId: 9, pointerType: 'touch', isPrimary: true, button: 0, buttons: 1, clientX: c.x, clientY: c.y, bubbles: true }));
+      fire('pointerdown', p);
+      for (let k = 1; k <= 5; k++) fire('pointermove', { x: p.x + ((q.x - p.x) * k) / 5, y: p.y + ((q.y - p.y) * k) / 5 });
+      fire('pointerup', q);
+    },
+    [a, b],
+  );
+  assert.ok(Math.abs(Number(await page.inputValue('#f-actuators-0-start')) - 0.2) <= 0.006);
+  assert.ok(Math.abs(Number(await page.inputValue('#f-actuators-0-start-y')) - 0.2) <= 0.006);
+  await waitForResult(page, before, TWO_D_TIMEOUT);
+  await waitForState(page, 'done', TWO_D_TIMEOUT);
+  assert.equal(await page.getAttribute('#solve-time', 'data-mode'), 'warm');
+  assert.notEqual(await total(page), cost, 'the result is for the start moved by touch');
+  assert.deepEqual(problems, []);
+  await context.close();
+});
+
+test('a 2D result exported as JSON imports back to the same scenario and cost, and a 2D preset solves', async (t) => {
+  const { page, context, problems } = await openPage({ path: zLink(SQUARE), acceptDownloads: true });
+  await waitForState(page, 'done', TWO_D_TIMEOUT);
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-json')]);
+  const exported = JSON.parse(readFileSync(await download.path(), 'utf8'));
+  assert.equal(exported.scenario.dimension, 2);
+  assert.deepEqual(exported.scenario.actuators[0].start, SQUARE.actuators[0].start);
+  assert.equal(exported.cost.total, await total(page));
+  // The native CLI reads the page's file: the same scenario solves to the same cost.
+  const dir = mkdtempSync(join(tmpdir(), 'dg-2d-'));
+  try {
+    const file = join(dir, 'page.json');
+    writeFileSync(file, JSON.stringify(exported));
+    const out = join(dir, 'native.json');
+    await runCli(['solve', file, '--out', out]);
+    const native = JSON.parse(readFileSync(out, 'utf8'));
+    t.diagnostic(`exported J = ${exported.cost.total}, native solve of the file J = ${native.cost.total}`);
+    assert.ok(Math.abs(native.cost.total - exported.cost.total) <= 1e-6 * exported.cost.total);
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+  // Another scenario first, then the file: the page goes back to the file's scenario and cost.
+  let before = await shownSeq(page);
+  await page.selectOption('#f-dimension', '1');
+  await waitForResult(page, before, TWO_D_TIMEOUT);
+  before = await shownSeq(page);
+  await page.setInputFiles('#import-file', { name: 'square.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(exported)) });
+  await waitForResult(page, before, TWO_D_TIMEOUT);
+  assert.equal(await page.inputValue('#f-dimension'), '2');
+  assert.deepEqual(await shownDiff(page), SQUARE);
+  assert.equal(await total(page), exported.cost.total);
+
+  // The 2D presets are recognised after loading, and each solves.
+  const names = await page.locator('#preset option').allTextContents();
+  for (const name of names.filter((n) => n.startsWith('2D'))) {
+    before = await shownSeq(page);
+    const t0 = Date.now();
+    await page.selectOption('#preset', { label: name });
+    await waitForResult(page, before, TWO_D_TIMEOUT);
+    await waitForState(page, 'done', TWO_D_TIMEOUT);
+    t.diagnostic(`${name}: J = ${await total(page)} in ${((Date.now() - t0) / 1000).toFixed(1)} s`);
+    assert.equal(await page.inputValue('#f-dimension'), '2');
+    assert.equal(await page.locator('#preset option:checked').textContent(), name);
+  }
   assert.deepEqual(problems, []);
   await context.close();
 });
