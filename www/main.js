@@ -78,6 +78,9 @@ app.jobs = createJobs(app, showStatus);
 app.on('result', (r) => {
   const two = r.scenario.dimension === 2;
   $('map-heading').textContent = two ? 'Field z(x, y, t) on the square under the optimal closed loop' : 'Field z(x, t) under the optimal closed loop';
+  $('map-caption').textContent = two
+    ? 'Seen from above at the player’s time: each path over the square, its footprint now, its start as a dot. Drag a dot to move that start (keys: 1–8 pick an actuator, arrows move it, , and . step time, space plays).'
+    : "The paper's Fig. 3 seen from above. Drag a dot at t = 0 to move an actuator's start (keys: 1–8 pick an actuator, ↑/↓ move it, ←/→ step time, space plays).";
   $('profile-heading').firstChild.textContent = two ? 'Controls uᵢ(t), with the field map at ' : 'Profile at time ';
   $('ic-heading').textContent = two ? 'Worst-case initial condition z₀(x, y)' : 'Worst-case initial condition';
   $('map').setAttribute(

@@ -97,7 +97,7 @@ export const PRESETS = [
   // The square [0, 1]² (dimension 2, N = modes²): a footprint of half side 0.05 so that it
   // shows on the map, and few modes and intervals, since a 2D multistart takes 10–100 times
   // a 1D one of the same N and K (the dense sweep and the smoothing continuation): these take
-  // 20 s to 2 min on two busy workers.
+  // 20 s to 3 min on two busy workers.
   {
     name: '2D: one actuator in still water',
     caption: 'On the square: Play shows z(x, y, t) with the path and the footprint; the worst-case z₀ is below.',
@@ -121,7 +121,7 @@ export const PRESETS = [
   },
   {
     name: '2D: a strong flow, v = (2, 0)',
-    caption: 'The flow carries z to the right faster than it diffuses: the actuator works upstream of the worst-case z₀.',
+    caption: 'The flow carries z to the right: the actuator heads upstream, to x ≈ 0.2, left of the worst-case z₀’s centre.',
     scenario: { dimension: 2, modes: 3, intervals: 10, advection: [2, 0], actuators: [{ half_width: 0.05 }] },
     knownIc: false,
   },

@@ -10,10 +10,12 @@ import { download } from './exports.js';
 import { SERIES_COLOURS, axes, clipTo, createCanvasView, extent, legend, message, polyline, scale, ticks, zeroLine } from './chart.js';
 import { $, byIds, row, sig, status } from './format.js';
 import { sweepSpec } from './scenario.js';
+import { drawSquareSweep, squarePoints } from './sweep2d.js';
 
 // The grid's defaults and bounds are the library's (scenario.js sweepSpec: the most points,
 // ξ0 in the domain, a_IC² as the field ic_norm_squared).
 const CSV_HEADER = 'xi0,aic2,v_ap,v_p1,v_stationary,iterations,seconds';
+const CSV_HEADER_2D = 'xi0,yi0,aic2,v_ap,v_p1,v_stationary,iterations,seconds'; // the CLI's 2D sweep
 
 class InputError extends Error {
   constructor(input, message) {
@@ -76,17 +78,21 @@ function readGrid(ui) {
 // The CLI's sweep::csv. Rust's `{}` and String(x) both write the shortest text that reads
 // back as the same double (String switches to an exponent below 1e-6, Rust never does).
 function csv(rows) {
-  const lines = rows.map((r) => [r.xi0, r.aic2, r.v_ap, r.v_p1, r.v_stationary, r.iterations, r.seconds.toFixed(3)].join(','));
-  return `${[CSV_HEADER, ...lines].join('\n')}\n`;
+  const two = rows.some((r) => r.yi0 !== undefined);
+  const lines = rows.map((r) => [r.xi0, ...(two ? [r.yi0] : []), r.aic2, r.v_ap, r.v_p1, r.v_stationary, r.iterations, r.seconds.toFixed(3)].join(','));
+  return `${[two ? CSV_HEADER_2D : CSV_HEADER, ...lines].join('\n')}\n`;
 }
 
 // As the CLI's point_scenario.
-function pointScenario(base, { xi0, aic2 }) {
+function pointScenario(base, { xi0, yi0, aic2 }) {
   const s = structuredClone(base);
-  s.actuators[0].start = xi0;
+  s.actuators[0].start = yi0 === undefined ? xi0 : [xi0, yi0];
   s.ic_norm_squared = aic2;
   return JSON.stringify(s);
 }
+
+// A point's start, as the progress line names it.
+const where = (p) => (p.yi0 === undefined ? `ξ0 = ${p.xi0}` : `(ξ0, η0) = (${p.xi0}, ${p.yi0})`);
 
 // "8 s", "2 min 05 s".
 function clock(seconds) {
@@ -162,6 +168,7 @@ const gapOf = (r) => r.v_ap - r.v_p1;
 function createCostsView(canvas, shown) {
   return createCanvasView(canvas, (ctx, w, h, theme) => {
     const run = shown();
+    if (run?.two) return drawSquareSweep(ctx, w, h, theme, run, (r) => r.v_ap, 'V(AP)');
     const gs = run ? groups(run) : [];
     const items = gs.flatMap((g) => [
       { label: `V(AP), a_IC² = ${g.aic2}`, colour: g.colour },
@@ -180,6 +187,7 @@ function createCostsView(canvas, shown) {
 function createGapView(canvas, shown) {
   return createCanvasView(canvas, (ctx, w, h, theme) => {
     const run = shown();
+    if (run?.two) return drawSquareSweep(ctx, w, h, theme, run, gapOf, 'V(AP) − V(P1)');
     const gs = run ? groups(run) : [];
     const items = gs.map((g) => ({ label: `a_IC² = ${g.aic2}`, colour: g.colour }));
     const values = gs.flatMap((g) => g.rows.map(gapOf));
@@ -265,8 +273,20 @@ export function setupSweep(app) {
       refuse(`The editor’s scenario: actuators: got ${m} actuators; allowed: exactly 1 for a sweep over ξ0.`);
       return;
     }
+    // On the square the starts are the grid ξ0 × ξ0 (the CLI's --xi0 on both axes).
+    const two = v.scenario.dimension === 2;
+    if (two) {
+      grid.points = squarePoints(grid.xi0, grid.aic2);
+      const MAX_POINTS = sweepSpec().max_points;
+      if (grid.points.length > MAX_POINTS) {
+        refuse(`ξ0 step: got ${ui.step.value.trim()}, which makes ${grid.xi0.length} × ${grid.xi0.length} starts × ${grid.aic2.length} a_IC² values = ${grid.points.length} points on the square; allowed: at most ${MAX_POINTS} points in all`);
+        ui.step.setAttribute('aria-invalid', 'true');
+        return;
+      }
+    }
     run = {
       ...grid,
+      two,
       rows: grid.points.map(() => null),
       base: v.scenario,
       inFlight: new Map(),
@@ -299,7 +319,7 @@ export function setupSweep(app) {
           (answer) => arrived(r, index, answer),
           (e) => {
             if (!e.cancelled && !r.failure) {
-              r.failure = `ξ0 = ${point.xi0}, a_IC² = ${point.aic2}: ${e.message}`;
+              r.failure = `${where(point)}, a_IC² = ${point.aic2}: ${e.message}`;
               stop(r);
             }
           },
@@ -313,9 +333,10 @@ export function setupSweep(app) {
   }
 
   function arrived(r, index, { ap, p1, parked, seconds }) {
-    const { xi0, aic2 } = r.points[index];
+    const { xi0, yi0, aic2 } = r.points[index];
     r.rows[index] = {
       xi0,
+      ...(yi0 === undefined ? {} : { yi0 }),
       aic2,
       v_ap: ap.best.cost.total,
       v_p1: p1.best.cost.total,
@@ -356,7 +377,7 @@ export function setupSweep(app) {
     for (const { point, phase, finished, starts, task } of r.inFlight.values()) {
       if (!task.started) continue; // still queued
       if (starts) share += ((phase === 'P1' ? 1 : 0) + finished / starts) / 2;
-      running.push(`ξ0 = ${point.xi0}, a_IC² = ${point.aic2}: ${phase} ${finished}/${starts ?? '…'} starts`);
+      running.push(`${where(point)}, a_IC² = ${point.aic2}: ${phase} ${finished}/${starts ?? '…'} starts`);
     }
     const left = share > 0 ? ` · about ${clock((elapsed * (r.points.length - share)) / share)} left` : '';
     setState('running', `Sweep · ${r.done}/${r.points.length} points done · ${clock(elapsed)} elapsed${left} · ${running.length ? `running ${running.join('; ')}` : 'waiting for a worker'}`);
@@ -366,7 +387,7 @@ export function setupSweep(app) {
     ui.rows.replaceChildren(
       ...r.rows.filter(Boolean).map((p) =>
         row([
-          [String(p.xi0), p.xi0],
+          [p.yi0 === undefined ? String(p.xi0) : `(${p.xi0}, ${p.yi0})`, p.xi0],
           [String(p.aic2), p.aic2],
           [sig(p.v_ap, 10), p.v_ap],
           [sig(p.v_p1, 10), p.v_p1],

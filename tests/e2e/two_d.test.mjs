@@ -59,7 +59,11 @@ test('the dimension switch shows x and y inputs, and switching back and forth ke
   await page.fill('#f-actuators-0-start-y', '0.7');
   await page.fill('#f-advection-y', '0.2');
   await page.press('#f-advection-y', 'Enter');
-  await page.waitForFunction(() => document.querySelector('#scenario-json').value.includes('"dimension"'));
+  // The JSON box follows the last valid edit (the switch itself was one, with y at its default).
+  await page.waitForFunction(() => {
+    const diff = JSON.parse(document.querySelector('#scenario-json').value);
+    return diff.dimension === 2 && diff.advection?.[1] === 0.2 && diff.actuators?.[0].start?.[1] === 0.7;
+  });
   const diff = await shownDiff(page);
   assert.equal(diff.dimension, 2);
   assert.deepEqual(diff.actuators[0].start, [0.3, 0.7]);
@@ -254,6 +258,40 @@ test('a 2D result exported as JSON imports back to the same scenario and cost, a
     assert.equal(await page.inputValue('#f-dimension'), '2');
     assert.equal(await page.locator('#preset option:checked').textContent(), name);
   }
+  assert.deepEqual(problems, []);
+  await context.close();
+});
+
+test('Figure 1 on the square: V(AP) over a grid of 2D starts in the worker pool, drawn as a heatmap', async (t) => {
+  const { page, context, problems } = await openPage({ path: zLink(SQUARE), acceptDownloads: true });
+  await waitForState(page, 'done', TWO_D_TIMEOUT);
+  await page.fill('#sweep-from', '0.3');
+  await page.fill('#sweep-to', '0.7');
+  await page.fill('#sweep-step', '0.4');
+  await page.fill('#sweep-aic2', '1');
+  const t0 = Date.now();
+  await page.click('#sweep-run');
+  await page.waitForFunction(() => document.getElementById('sweep-progress').dataset.state === 'running');
+  await page.waitForFunction(() => ['done', 'error'].includes(document.getElementById('sweep-progress').dataset.state), null, { timeout: 2 * TWO_D_TIMEOUT });
+  t.diagnostic(`${await page.textContent('#sweep-progress')} (${((Date.now() - t0) / 1000).toFixed(0)} s)`);
+  assert.equal(await page.getAttribute('#sweep-progress', 'data-state'), 'done');
+  assert.equal(await page.getAttribute('#sweep-progress', 'data-total'), '4');
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#sweep-csv')]);
+  const lines = readFileSync(await download.path(), 'utf8').trim().split('\n');
+  assert.equal(lines[0], 'xi0,yi0,aic2,v_ap,v_p1,v_stationary,iterations,seconds');
+  const rows = lines.slice(1).map((l) => l.split(',').map(Number));
+  assert.deepEqual(
+    rows.map((r) => [r[0], r[1]]),
+    [
+      [0.3, 0.3],
+      [0.7, 0.3],
+      [0.3, 0.7],
+      [0.7, 0.7],
+    ],
+  );
+  for (const r of rows) assert.ok(Number.isFinite(r[3]) && r[4] <= r[3] + 1e-12, `V(P1) ≤ V(AP) at (${r[0]}, ${r[1]})`);
+  const drawn = await ink(page, 'sweep-costs');
+  assert.ok(drawn.fraction > 0.9, `the heatmap fills its square: ${JSON.stringify(drawn)}`);
   assert.deepEqual(problems, []);
   await context.close();
 });
