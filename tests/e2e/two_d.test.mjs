@@ -290,6 +290,7 @@ test('Figure 1 on the square: V(AP) over a grid of 2D starts in the worker pool,
     ],
   );
   for (const r of rows) assert.ok(Number.isFinite(r[3]) && r[4] <= r[3] + 1e-12, `V(P1) ≤ V(AP) at (${r[0]}, ${r[1]})`);
+  await page.locator('#sweep-costs').screenshot({ path: `${ARTIFACTS}/two-d-sweep.png` });
   const drawn = await ink(page, 'sweep-costs');
   assert.ok(drawn.fraction > 0.9, `the heatmap fills its square: ${JSON.stringify(drawn)}`);
   assert.deepEqual(problems, []);
