@@ -95,9 +95,9 @@ export const PRESETS = [
     knownIc: false,
   },
   // The square [0, 1]² (dimension 2, N = modes²): a footprint of half side 0.05 so that it
-  // shows on the map, and few modes and intervals, since a 2D multistart takes 10–100 times
-  // a 1D one of the same N and K (the dense sweep and the smoothing continuation): these take
-  // 20 s to 3 min on two busy workers.
+  // shows on the map, and few modes and intervals, since a 2D multistart costs far more than
+  // a 1D one of the same N and K (the dense sweep, the smoothing continuation): these take
+  // 3 to 18 s on two busy workers.
   {
     name: '2D: one actuator in still water',
     caption: 'On the square: Play shows z(x, y, t) with the path and the footprint; the worst-case z₀ is below.',
