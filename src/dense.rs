@@ -43,7 +43,7 @@ use crate::dense_splitting::Split;
 use crate::error::{Error, Result};
 use crate::galerkin;
 use crate::packed::dot;
-use crate::riccati::{MAX_STIFF_STEP, MAX_TAPE_ENTRIES, MIN_STEPS_PER_INTERVAL};
+use crate::riccati::{MAX_TAPE_ENTRIES, MIN_STEPS_PER_INTERVAL};
 use crate::scenario::Scenario;
 
 /// Bound on the multiply-adds of the linear part of one sweep (N³·M dense, N²·n·M Kronecker):
@@ -621,18 +621,11 @@ pub fn stiffness(s: &Scenario) -> (f64, f64) {
     let s_bound = s.terminal_weight.max(
         s.terminal_weight * e + s.state_weight * s.horizon * crate::dense::phi1(mu2 * s.horizon),
     );
-    let mut col = vec![0.0; n];
     let g_bound: f64 = s
         .actuators
         .iter()
         .map(|a| {
-            let mut max_norm2 = 0.0f64;
-            let grid = 16 * n + 64;
-            for j in 0..=grid {
-                galerkin::input_column(1.0, a.half_width, j as f64 / grid as f64, &mut col, None);
-                max_norm2 = max_norm2.max(col.iter().map(|c| c * c).sum());
-            }
-            let one = (1.1 * max_norm2).min((2.0 * n as f64).min(0.5 / a.half_width));
+            let one = crate::riccati::unit_column_bound(a.half_width, n);
             a.gain * a.gain * one.powi(s.dimension as i32) / a.control_weight
         })
         .sum();
@@ -640,17 +633,10 @@ pub fn stiffness(s: &Scenario) -> (f64, f64) {
 }
 
 /// RK4 steps per guidance interval: at least [`MIN_STEPS_PER_INTERVAL`], and h·ρ ≤
-/// [`MAX_STIFF_STEP`] for ρ the sum of the two parts of [`stiffness`].
+/// [`MAX_STIFF_STEP`](crate::riccati::MAX_STIFF_STEP) for ρ the sum of the two parts of [`stiffness`].
 pub fn steps_per_interval(s: &Scenario) -> usize {
-    let interval = s.horizon / s.intervals as f64;
     let (l, q) = stiffness(s);
-    let by = (interval * (l + q) / MAX_STIFF_STEP).ceil();
-    let by = if by.is_finite() && by < 1e9 {
-        by as usize
-    } else {
-        usize::MAX / 4
-    };
-    by.max(MIN_STEPS_PER_INTERVAL)
+    crate::riccati::stable_steps(s.horizon / s.intervals as f64, l + q)
 }
 
 /// Refuses a 2D or advection scenario whose sweep would be too large (see the module

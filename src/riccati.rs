@@ -198,23 +198,40 @@ pub fn stiffness(s: &Scenario) -> (f64, f64) {
     let n = s.modes as f64 * std::f64::consts::PI;
     let diffusion = 2.0 * s.diffusivity * n * n;
     let s_bound = s.terminal_weight + s.state_weight * s.horizon;
-    let mut col = vec![0.0; s.modes];
     let g_bound: f64 = s
         .actuators
         .iter()
-        .map(|a| {
-            let mut max_norm2 = 0.0f64;
-            let grid = 16 * s.modes + 64;
-            for j in 0..=grid {
-                let xi = j as f64 / grid as f64;
-                galerkin::input_column(1.0, a.half_width, xi, &mut col, None);
-                max_norm2 = max_norm2.max(col.iter().map(|c| c * c).sum());
-            }
-            let bound = (1.1 * max_norm2).min((2.0 * s.modes as f64).min(0.5 / a.half_width));
-            a.gain * a.gain * bound / a.control_weight
-        })
+        .map(|a| a.gain * a.gain * unit_column_bound(a.half_width, s.modes) / a.control_weight)
         .sum();
     (diffusion, 2.0 * s_bound * g_bound)
+}
+
+/// The bound of [`stiffness`] on max_ξ ‖B̂(ξ)‖² for the unit-gain input column of a footprint
+/// of half width `half_width` on `modes` sine modes: sampled on 16·modes + 64 positions,
+/// enlarged by 10 %, at most min(2·modes, 1/(2w)). [`crate::dense::stiffness`] uses it per axis.
+pub(crate) fn unit_column_bound(half_width: f64, modes: usize) -> f64 {
+    let mut col = vec![0.0; modes];
+    let mut max_norm2 = 0.0f64;
+    let grid = 16 * modes + 64;
+    for j in 0..=grid {
+        let xi = j as f64 / grid as f64;
+        galerkin::input_column(1.0, half_width, xi, &mut col, None);
+        max_norm2 = max_norm2.max(col.iter().map(|c| c * c).sum());
+    }
+    (1.1 * max_norm2).min((2.0 * modes as f64).min(0.5 / half_width))
+}
+
+/// Steps per interval of length `interval` that keep h·ρ ≤ [`MAX_STIFF_STEP`] for the
+/// stiffness bound ρ, and at least [`MIN_STEPS_PER_INTERVAL`] (a huge or non-finite bound
+/// gives a count that every size check refuses).
+pub(crate) fn stable_steps(interval: f64, rho: f64) -> usize {
+    let by_stability = (interval * rho / MAX_STIFF_STEP).ceil();
+    let by_stability = if by_stability.is_finite() && by_stability < 1e9 {
+        by_stability as usize
+    } else {
+        usize::MAX / 4
+    };
+    by_stability.max(MIN_STEPS_PER_INTERVAL)
 }
 
 /// RK4 steps per guidance interval: at least [`MIN_STEPS_PER_INTERVAL`]
@@ -222,15 +239,8 @@ pub fn stiffness(s: &Scenario) -> (f64, f64) {
 /// [`MAX_STIFF_STEP`] for the stiffness bound ρ of [`stiffness`],
 /// which keeps every step inside classical RK4's stability region.
 pub fn rk4_steps_per_interval(s: &Scenario) -> usize {
-    let interval = s.horizon / s.intervals as f64;
     let (d, q) = stiffness(s);
-    let by_stability = (interval * (d + q) / MAX_STIFF_STEP).ceil();
-    let by_stability = if by_stability.is_finite() && by_stability < 1e9 {
-        by_stability as usize
-    } else {
-        usize::MAX / 4
-    };
-    by_stability.max(MIN_STEPS_PER_INTERVAL)
+    stable_steps(s.horizon / s.intervals as f64, d + q)
 }
 
 /// Total RK4 steps of the Riccati sweep, K · [`rk4_steps_per_interval`] (the bound on the
