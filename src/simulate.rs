@@ -178,13 +178,7 @@ pub fn simulate(
     };
     for j in 0..steps {
         let (s0, s1) = (tape.s_at(j), tape.s_at(j + 1));
-        let (d0, d1) = (
-            &sdot[j * n2..(j + 1) * n2],
-            &sdot[(j + 1) * n2..(j + 2) * n2],
-        );
-        for idx in 0..n2 {
-            s_mid[idx] = 0.5 * (s0[idx] + s1[idx]) + h / 8.0 * (d0[idx] - d1[idx]);
-        }
+        hermite_midpoint(s0, s1, &sdot[j * n2..(j + 2) * n2], h, &mut s_mid);
         let (b0, bm, b1) = (tape.b_at(2 * j), tape.b_at(2 * j + 1), tape.b_at(2 * j + 2));
         let c1 = rhs(&z, s0, b0, &mut k1, &mut u, &mut sz);
         record(j, &z, &u, &mut out);
@@ -336,13 +330,7 @@ pub fn simulate_dense(
     let mut s_mid = vec![0.0; n2];
     for j in 0..steps {
         let (s0, s1) = (tape.s_at(j), tape.s_at(j + 1));
-        let (d0, d1) = (
-            &sdot[j * n2..(j + 1) * n2],
-            &sdot[(j + 1) * n2..(j + 2) * n2],
-        );
-        for idx in 0..n2 {
-            s_mid[idx] = 0.5 * (s0[idx] + s1[idx]) + h / 8.0 * (d0[idx] - d1[idx]);
-        }
+        hermite_midpoint(s0, s1, &sdot[j * n2..(j + 2) * n2], h, &mut s_mid);
         let (b0, bm, b1) = (tape.b_at(2 * j), tape.b_at(2 * j + 1), tape.b_at(2 * j + 2));
         let c1 = rhs(&z, s0, b0, &mut k[0], &mut u);
         record(j, &z, &u, &mut out);
@@ -378,6 +366,15 @@ pub fn simulate_dense(
     cost += qf * dot(&z, &z);
     out.cost = cost;
     Ok(out)
+}
+
+/// S at the midpoint of a step of length `h` from the cubic Hermite interpolant of S and Ṡ at
+/// its ends (`sdot` holds Ṡ at the start, then at the end).
+fn hermite_midpoint(s0: &[f64], s1: &[f64], sdot: &[f64], h: f64, out: &mut [f64]) {
+    let (d0, d1) = sdot.split_at(out.len());
+    for (idx, o) in out.iter_mut().enumerate() {
+        *o = 0.5 * (s0[idx] + s1[idx]) + h / 8.0 * (d0[idx] - d1[idx]);
+    }
 }
 
 #[cfg(test)]
