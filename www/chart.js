@@ -389,6 +389,25 @@ export function clipTo(ctx, rect, margin = 0) {
   ctx.clip();
 }
 
+/**
+ * An actuator's path: the polyline in `colour`, dashed (a live or secondary path) or solid,
+ * over a halo in the panel colour when `halo` is set (so it reads over a heatmap).
+ */
+export function track(ctx, xs, ys, x, y, { colour, dashed = false, halo = false, theme }) {
+  if (halo) {
+    ctx.strokeStyle = theme.panel;
+    ctx.globalAlpha = 0.85;
+    ctx.lineWidth = 5;
+    ctx.setLineDash([]);
+    polyline(ctx, xs, ys, x, y);
+    ctx.globalAlpha = 1;
+  }
+  ctx.strokeStyle = colour;
+  ctx.lineWidth = dashed ? 1.5 : 2.25;
+  ctx.setLineDash(dashed ? [5, 4] : []);
+  polyline(ctx, xs, ys, x, y);
+}
+
 export function polyline(ctx, xs, ys, x, y) {
   ctx.beginPath();
   for (let i = 0; i < xs.length; i++) {

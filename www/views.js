@@ -22,6 +22,7 @@ import {
   logTicks,
   message,
   polyline,
+  track,
   zeroLine,
   rightAxis,
   scale,
@@ -71,18 +72,7 @@ function trajectories(ctx, rows, horizon, x, y, theme, { halo = false, dashed = 
   ctx.rect(x(0), y(1), x(horizon) - x(0), y(0) - y(1));
   ctx.clip();
   for (let i = 0; i < m; i++) {
-    const xi = rows.map((r) => r[i]);
-    if (halo) {
-      ctx.strokeStyle = theme.panel;
-      ctx.globalAlpha = 0.85;
-      ctx.lineWidth = 5;
-      polyline(ctx, ts, xi, x, y);
-      ctx.globalAlpha = 1;
-    }
-    ctx.strokeStyle = colour(i);
-    ctx.lineWidth = dashed ? 1.5 : 2.25;
-    ctx.setLineDash(dashed ? [5, 4] : []);
-    polyline(ctx, ts, xi, x, y);
+    track(ctx, ts, rows.map((r) => r[i]), x, y, { colour: colour(i), dashed, halo, theme });
   }
   ctx.restore();
 }

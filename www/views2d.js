@@ -9,7 +9,7 @@
 //
 // A guidance row and a trajectory row hold m·2 numbers, actuator-major (x₁, y₁, x₂, y₂, …).
 
-import { ACTUATOR_COLOURS, axes, clipTo, colourBar, diverging, legend, message, polyline, scale, ticks, zeroLine } from './chart.js';
+import { ACTUATOR_COLOURS, axes, clipTo, colourBar, diverging, legend, message, polyline, scale, ticks, track, zeroLine } from './chart.js';
 
 const colour = (i) => ACTUATOR_COLOURS[i % ACTUATOR_COLOURS.length];
 const SUB = '₀₁₂₃₄₅₆₇₈₉';
@@ -94,17 +94,7 @@ function paths(ctx, rows, x, y, theme, { dashed = false } = {}) {
   for (let i = 0; i < m; i++) {
     const xs = rows.map((r) => r[2 * i]);
     const ys = rows.map((r) => r[2 * i + 1]);
-    if (!dashed) {
-      ctx.strokeStyle = theme.panel;
-      ctx.globalAlpha = 0.85;
-      ctx.lineWidth = 5;
-      polyline(ctx, xs, ys, x, y);
-      ctx.globalAlpha = 1;
-    }
-    ctx.strokeStyle = colour(i);
-    ctx.lineWidth = dashed ? 1.5 : 2.25;
-    ctx.setLineDash(dashed ? [5, 4] : []);
-    polyline(ctx, xs, ys, x, y);
+    track(ctx, xs, ys, x, y, { colour: colour(i), dashed, halo: !dashed, theme });
   }
   ctx.restore();
 }

@@ -136,7 +136,8 @@ test('a cold solve reports progress, and Cancel stops it keeping the previous re
           const pending = document.body.hasAttribute('data-pending'); // the JSON being validated
           const solving = document.body.dataset.state === 'solving';
           const drawn = Number(document.getElementById('cost-plot').dataset.draws ?? 0) > drawsBefore;
-          const ready = p.dataset.starts !== undefined && Number(p.dataset.count) >= 3 && p.textContent.startsWith('Multistart ·') && drawn;
+          const counted = /^Multistart · \d+\/\d+ starts done/.test(p.textContent); // the line shows the number of starts
+          const ready = p.dataset.starts !== undefined && Number(p.dataset.count) >= 3 && counted && drawn;
           return !pending && (!solving || ready) && { state: document.body.dataset.state, text: p.textContent, starts: p.dataset.starts, cancel: !document.getElementById('cancel').disabled };
         },
         drawsBefore,
