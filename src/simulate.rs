@@ -165,16 +165,8 @@ pub fn simulate(
     let mut scratch_u = vec![0.0; m];
     let mut sz = vec![0.0; n];
     let record = |j: usize, z: &[f64], u: &[f64], out: &mut Simulation| {
-        out.times.push(j as f64 * h);
-        out.norms.push(dot(z, z).sqrt());
-        out.states.push(z.to_vec());
-        out.controls.push(u.to_vec());
-        out.positions
-            .push(nodes[2 * j * m..(2 * j + 1) * m].to_vec());
-        if j % n_sub == 0 {
-            out.field_times.push(j as f64 * h);
-            out.field.push(galerkin::field(z, &out.grid));
-        }
+        let position = &nodes[2 * j * m..(2 * j + 1) * m];
+        out.record(s, j as f64 * h, z, u, position, j % n_sub == 0);
     };
     for j in 0..steps {
         let (s0, s1) = (tape.s_at(j), tape.s_at(j + 1));
@@ -273,8 +265,12 @@ pub fn simulate_dense(
     objective
         .motion()
         .nodes(guidance, objective.boundaries(), &mut nodes);
+    let sz = std::cell::RefCell::new(vec![0.0; n]);
     let rhs = |z: &[f64], smat: &[f64], b: &[f64], dz: &mut [f64], u: &mut [f64]| -> f64 {
-        let sz: Vec<f64> = (0..n).map(|r| dot(&smat[r * n..(r + 1) * n], z)).collect();
+        let mut sz = sz.borrow_mut();
+        for (r, v) in sz.iter_mut().enumerate() {
+            *v = dot(&smat[r * n..(r + 1) * n], z);
+        }
         let mut running = q * dot(z, z);
         for i in 0..m {
             u[i] = -rinv[i] * dot(&b[i * n..(i + 1) * n], &sz);
@@ -306,21 +302,8 @@ pub fn simulate_dense(
         field_2d: Vec::new(),
     };
     let record = |j: usize, z: &[f64], u: &[f64], out: &mut Simulation| {
-        out.times.push(j as f64 * h);
-        out.norms.push(dot(z, z).sqrt());
-        out.states.push(z.to_vec());
-        out.controls.push(u.to_vec());
-        out.positions
-            .push(nodes[2 * j * w..(2 * j + 1) * w].to_vec());
-        if j % n_sub == 0 {
-            out.field_times.push(j as f64 * h);
-            if s.dimension == 2 {
-                out.field_2d
-                    .push(galerkin::field_2d(z, s.modes, &out.grid, &out.grid));
-            } else {
-                out.field.push(galerkin::field(z, &out.grid));
-            }
-        }
+        let position = &nodes[2 * j * w..(2 * j + 1) * w];
+        out.record(s, j as f64 * h, z, u, position, j % n_sub == 0);
     };
     let mut z = z0.to_vec();
     let mut cost = 0.0;
@@ -366,6 +349,35 @@ pub fn simulate_dense(
     cost += qf * dot(&z, &z);
     out.cost = cost;
     Ok(out)
+}
+
+impl Simulation {
+    /// Appends the state at time `t`: ‖Z‖, Z, u, the positions, and (when `snapshot`) z on the
+    /// grid (on the grid × grid in 2D).
+    fn record(
+        &mut self,
+        s: &Scenario,
+        t: f64,
+        z: &[f64],
+        u: &[f64],
+        position: &[f64],
+        snapshot: bool,
+    ) {
+        self.times.push(t);
+        self.norms.push(dot(z, z).sqrt());
+        self.states.push(z.to_vec());
+        self.controls.push(u.to_vec());
+        self.positions.push(position.to_vec());
+        if snapshot {
+            self.field_times.push(t);
+            if s.dimension == 2 {
+                self.field_2d
+                    .push(galerkin::field_2d(z, s.modes, &self.grid, &self.grid));
+            } else {
+                self.field.push(galerkin::field(z, &self.grid));
+            }
+        }
+    }
 }
 
 /// S at the midpoint of a step of length `h` from the cubic Hermite interpolant of S and Ṡ at

@@ -116,65 +116,43 @@ pub fn simulate(name: &str, l: &Loaded, grid: usize) -> CliResult<Simulation> {
 /// then z(x, t) at each grid point. In 2D (`modes` n per axis): ξ_i as `xi{i}x`, `xi{i}y`, then
 /// z(x, y, t) at every point of the grid × grid, columns `z(x;y)` row by row from y = 0.
 pub fn csv_for(sim: &Simulation, s: &diffusion_guidance::Scenario) -> String {
-    if s.dimension != 2 {
-        return csv(sim);
-    }
-    let m = s.m();
+    let two = s.dimension == 2;
+    let m = sim.controls.first().map_or(0, Vec::len);
+    let r6 = |x: f64| (x * 1e6).round() / 1e6;
     let mut t = String::from("t,norm");
     for i in 1..=m {
         let _ = write!(t, ",u{i}");
     }
     for i in 1..=m {
-        let _ = write!(t, ",xi{i}x,xi{i}y");
+        let _ = if two {
+            write!(t, ",xi{i}x,xi{i}y")
+        } else {
+            write!(t, ",xi{i}")
+        };
     }
-    let r6 = |x: f64| (x * 1e6).round() / 1e6;
-    for y in &sim.grid {
-        for x in &sim.grid {
-            let _ = write!(t, ",z({};{})", r6(*x), r6(*y));
-        }
-    }
-    t.push('\n');
-    for j in 0..sim.times.len() {
-        let _ = write!(t, "{},{}", sim.times[j], sim.norms[j]);
-        for u in &sim.controls[j] {
-            let _ = write!(t, ",{u}");
-        }
-        for x in &sim.positions[j] {
-            let _ = write!(t, ",{x}");
-        }
-        for row in galerkin::field_2d(&sim.states[j], s.modes, &sim.grid, &sim.grid) {
-            for z in row {
-                let _ = write!(t, ",{z}");
+    if two {
+        for y in &sim.grid {
+            for x in &sim.grid {
+                let _ = write!(t, ",z({};{})", r6(*x), r6(*y));
             }
         }
-        t.push('\n');
-    }
-    t
-}
-
-/// The 1D simulation as CSV (see [`csv_for`]).
-pub fn csv(sim: &Simulation) -> String {
-    let m = sim.controls.first().map_or(0, Vec::len);
-    let mut t = String::from("t,norm");
-    for i in 1..=m {
-        let _ = write!(t, ",u{i}");
-    }
-    for i in 1..=m {
-        let _ = write!(t, ",xi{i}");
-    }
-    for x in &sim.grid {
-        let _ = write!(t, ",z({})", (x * 1e6).round() / 1e6);
+    } else {
+        for x in &sim.grid {
+            let _ = write!(t, ",z({})", r6(*x));
+        }
     }
     t.push('\n');
     for j in 0..sim.times.len() {
         let _ = write!(t, "{},{}", sim.times[j], sim.norms[j]);
-        for u in &sim.controls[j] {
-            let _ = write!(t, ",{u}");
+        for v in sim.controls[j].iter().chain(&sim.positions[j]) {
+            let _ = write!(t, ",{v}");
         }
-        for x in &sim.positions[j] {
-            let _ = write!(t, ",{x}");
-        }
-        for z in galerkin::field(&sim.states[j], &sim.grid) {
+        let field = if two {
+            galerkin::field_2d(&sim.states[j], s.modes, &sim.grid, &sim.grid).concat()
+        } else {
+            galerkin::field(&sim.states[j], &sim.grid)
+        };
+        for z in field {
             let _ = write!(t, ",{z}");
         }
         t.push('\n');
