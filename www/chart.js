@@ -408,6 +408,29 @@ export function track(ctx, xs, ys, x, y, { colour, dashed = false, halo = false,
   polyline(ctx, xs, ys, x, y);
 }
 
+/** rows[j][i] → an off-screen image in the diverging map, row j drawn upwards; `max` the colour scale's half range. */
+export function heatmap(rows, max) {
+  const ny = rows.length;
+  const nx = rows[0].length;
+  const off = document.createElement('canvas');
+  off.width = nx;
+  off.height = ny;
+  const octx = off.getContext('2d');
+  const data = octx.createImageData(nx, ny);
+  for (let j = 0; j < ny; j++) {
+    for (let i = 0; i < nx; i++) {
+      const [r, g, b] = diverging(rows[j][i] / max);
+      const o = ((ny - 1 - j) * nx + i) * 4;
+      data.data[o] = r;
+      data.data[o + 1] = g;
+      data.data[o + 2] = b;
+      data.data[o + 3] = 255;
+    }
+  }
+  octx.putImageData(data, 0, 0);
+  return off;
+}
+
 export function polyline(ctx, xs, ys, x, y) {
   ctx.beginPath();
   for (let i = 0; i < xs.length; i++) {

@@ -16,8 +16,8 @@ import {
   clipTo,
   colourBar,
   createCanvasView,
-  diverging,
   extent,
+  heatmap,
   legend,
   logTicks,
   message,
@@ -117,27 +117,11 @@ export function createMapView(canvas, model) {
 
   function image(sim) {
     if (cache?.sim === sim) return cache;
-    const nt = sim.field.length;
-    const nx = sim.grid.length;
     let max = 0;
     for (const row of sim.field) for (const v of row) max = Math.max(max, Math.abs(v));
     max = max || 1;
-    const off = document.createElement('canvas');
-    off.width = nt;
-    off.height = nx;
-    const octx = off.getContext('2d');
-    const data = octx.createImageData(nt, nx);
-    for (let k = 0; k < nt; k++) {
-      for (let j = 0; j < nx; j++) {
-        const [r, g, b] = diverging(sim.field[k][j] / max);
-        const o = ((nx - 1 - j) * nt + k) * 4;
-        data.data[o] = r;
-        data.data[o + 1] = g;
-        data.data[o + 2] = b;
-        data.data[o + 3] = 255;
-      }
-    }
-    octx.putImageData(data, 0, 0);
+    // Row j of the image is x = grid[j] (drawn upwards), column k the time step k.
+    const off = heatmap(sim.grid.map((_, j) => sim.field.map((f) => f[j])), max);
     cache = { sim, image: off, max };
     return cache;
   }

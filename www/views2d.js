@@ -9,7 +9,7 @@
 //
 // A guidance row and a trajectory row hold m·2 numbers, actuator-major (x₁, y₁, x₂, y₂, …).
 
-import { ACTUATOR_COLOURS, axes, clipTo, colourBar, diverging, legend, message, polyline, scale, ticks, track, zeroLine } from './chart.js';
+import { ACTUATOR_COLOURS, axes, clipTo, colourBar, heatmap, legend, message, polyline, scale, ticks, track, zeroLine } from './chart.js';
 
 const colour = (i) => ACTUATOR_COLOURS[i % ACTUATOR_COLOURS.length];
 const SUB = '₀₁₂₃₄₅₆₇₈₉';
@@ -22,28 +22,6 @@ export const isSquare = (model) => Array.isArray(model.starts[0]);
 /** The shown result when it is on the square, else null. */
 export const squareResult = (model) => (model.result?.scenario.dimension === 2 ? model.result : null);
 
-// rows[j][i] → an off-screen image, row j = y upwards; `max` the colour scale's half range.
-function heatmap(rows, max) {
-  const ny = rows.length;
-  const nx = rows[0].length;
-  const off = document.createElement('canvas');
-  off.width = nx;
-  off.height = ny;
-  const octx = off.getContext('2d');
-  const data = octx.createImageData(nx, ny);
-  for (let j = 0; j < ny; j++) {
-    for (let i = 0; i < nx; i++) {
-      const [r, g, b] = diverging(rows[j][i] / max);
-      const o = ((ny - 1 - j) * nx + i) * 4;
-      data.data[o] = r;
-      data.data[o + 1] = g;
-      data.data[o + 2] = b;
-      data.data[o + 3] = 255;
-    }
-  }
-  octx.putImageData(data, 0, 0);
-  return off;
-}
 
 const absMax = (arrays) => {
   let max = 0;
