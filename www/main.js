@@ -161,6 +161,7 @@ attachShortcuts(document, {
 
 app.pool.ready.then(
   async (version) => {
+    performance.mark('pool-ready');
     // The library's scenario format: the editor, the About panel and the panels are built from it.
     useSchema(app.pool.schema);
     fillAbout(about);

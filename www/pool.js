@@ -7,6 +7,21 @@
 import init, { mergeResults } from './pkg/diffusion_guidance.js';
 
 const WORKER_URL = './worker.js';
+const WASM_URL = new URL('./pkg/diffusion_guidance_bg.wasm', import.meta.url);
+
+// The solver compiled once, for the page and every worker (a WebAssembly.Module is sent to a
+// worker without a copy, and its optimised code is shared). A server that does not send
+// application/wasm (compileStreaming refuses the response) gets the bytes compiled instead.
+async function compileSolver() {
+  try {
+    return await WebAssembly.compileStreaming(fetch(WASM_URL));
+  } catch (e) {
+    if (!(e instanceof TypeError)) throw e;
+    const response = await fetch(WASM_URL);
+    if (!response.ok) throw new Error(`${WASM_URL.pathname}: ${response.status} ${response.statusText}`);
+    return WebAssembly.compile(await response.arrayBuffer());
+  }
+}
 
 /**
  * @param {number} size  number of workers
@@ -32,8 +47,10 @@ export function createPool(size, onRestart, onStatus = () => {}) {
     resolveReady = resolve;
     rejectReady = reject;
   });
+  const compiled = compileSolver();
+  compiled.catch((e) => rejectReady(new Error(`could not load the solver: ${e.message}`)));
   // The module here only merges the workers' shares (mergeResults).
-  const ready = Promise.all([workersReady, init()]).then(([version]) => version);
+  const ready = Promise.all([workersReady, compiled.then((module) => init({ module_or_path: module }))]).then(([version]) => version);
   const pool = { ready, version: null, schema: null, size };
   pool.status = () => {
     let tasks = 0;
@@ -52,6 +69,7 @@ export function createPool(size, onRestart, onStatus = () => {}) {
       die(slot, event.message || 'the worker stopped');
     };
     worker.onmessageerror = () => die(slot, 'a message from the worker could not be read');
+    compiled.then((module) => worker.postMessage({ type: 'module', module }), () => {});
     return slot;
   }
 

@@ -156,6 +156,7 @@ export function setupSolve(app) {
     ui.progress.dataset.count = '0';
     delete ui.progress.dataset.starts;
     setState('solving');
+    performance.mark('solve-sent'); // for tests/e2e/bench.mjs: where the time to a first result goes
     setProgress(rec.warm ? 'Re-solving from the previous optimum…' : `Multistart on ${W} worker${W === 1 ? '' : 's'}…`);
     app.redraw('cost');
     // A solve that ended without a result: the previous result stays.
@@ -243,6 +244,7 @@ export function setupSolve(app) {
     model.result = { seq, key, scenario, knownIc, warm, seconds, latency, ...merged };
     app.emit('result', model.result);
     app.redraw('map', 'profile', 'norms', 'initial', 'cost');
+    performance.mark('result-shown');
     if (current === rec) {
       current = null;
       model.live = null;

@@ -1,7 +1,9 @@
 // The solver worker: owns the wasm module and at most one running Solver, and answers
 // messages. Every number the page shows is computed here. Scenarios travel as JSON text.
 //
-// In:  {type: 'validate', id, scenario, knownIc}
+// In:  {type: 'module', module}               first: the solver's WebAssembly.Module, compiled
+//                                               once by the page for itself and every worker
+//      {type: 'validate', id, scenario, knownIc}
 //      {type: 'solve', id, scenario, knownIc, multistart, warmStart?, first?, stride?}
 //      {type: 'cancel', id}
 //      {type: 'simulate', id, scenario, knownIc, guidance, worstCaseIc, gridPoints, profilePoints}
@@ -68,7 +70,13 @@ function fail(id, e) {
 let current = null; // {id, cancelled}
 let trail = null; // what the last solve's optimum offers a re-solve from it (Solver.trail)
 
-const ready = init().then(
+// The page compiles the wasm once and sends the module (pool.js): one compile and one
+// tier-up to optimised code for all workers, not one per worker, while the page opens.
+let receiveModule;
+const moduleSent = new Promise((resolve) => {
+  receiveModule = resolve;
+});
+const ready = moduleSent.then((module) => init({ module_or_path: module })).then(
   () => {
     postMessage({ type: 'ready', version: version(), schema: scenarioSchema() });
     return true;
@@ -240,6 +248,7 @@ async function runTask(data) {
 }
 
 self.onmessage = async ({ data }) => {
+  if (data?.type === 'module') return receiveModule(data.module);
   if (!(await ready)) return;
   switch (data?.type) {
     case 'validate':
