@@ -1,7 +1,8 @@
 //! Criterion benchmarks of the paper example (ξ0 = 0.5, a_IC² = 10): one cost and one
 //! cost-and-gradient with each time scheme (`rk4`, today's default there, and `splitting`),
 //! one single-start AP solve and the full multistart; and the largest scenarios, N = 64 with
-//! both schemes; and the 2D preset of issue 15 (`two_d_n8_k50_m2`). Run with
+//! both schemes; the 2D preset of issue 15 (`two_d_n8_k50_m2`); and a mild flow on the
+//! eigenbasis path and the sine-basis one (`mild_flow`). Run with
 //! `cargo bench --bench solver`; figures in docs/performance.md.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion as Bench};
@@ -156,5 +157,46 @@ fn two_d(c: &mut Bench) {
     group.finish();
 }
 
-criterion_group!(solver, benches, limits, two_d);
+/// A mild flow (diffusivity 0.1, Péclet number 3–5), where A_N has a real, well-conditioned
+/// eigenbasis: the eigenbasis path against the sine-basis one, 1D N = 32 (dense there) and
+/// the 2D n = 8, K = 50, m = 2 layout (Kronecker there).
+fn mild_flow(c: &mut Bench) {
+    use diffusion_guidance::dense::{self, Path};
+    let cases = [
+        (
+            "1d_n32_k50",
+            r#"{"modes": 32, "diffusivity": 0.1, "advection": 0.5, "intervals": 50}"#,
+            Path::Dense,
+        ),
+        (
+            "2d_n8_k50_m2",
+            r#"{"dimension": 2, "modes": 8, "diffusivity": 0.1, "intervals": 50,
+                "advection": [0.3, 0],
+                "actuators": [{"start": [0.3, 0.5], "half_width": 0.1},
+                              {"start": [0.7, 0.5], "half_width": 0.1}]}"#,
+            Path::Kronecker,
+        ),
+    ];
+    let mut group = c.benchmark_group("mild_flow");
+    group.sample_size(10);
+    for (case, json, sine) in cases {
+        let s = diffusion_guidance::validate(json).expect("valid");
+        let p = default_starts(&s)[1].guidance.clone();
+        let n_sub = dense::steps_per_interval(&s);
+        for (label, path) in [("eigenbasis", Path::Eigenbasis), ("sine_basis", sine)] {
+            let mut obj = Objective::with_path(&s, Criterion::WorstCase, path, n_sub).unwrap();
+            let mut g = vec![0.0; obj.dim()];
+            group.bench_function(format!("{case}/cost_and_gradient/{label}"), |b| {
+                b.iter(|| {
+                    obj.evaluate_with_gradient(black_box(&p), &mut g)
+                        .unwrap()
+                        .total
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(solver, benches, limits, two_d, mild_flow);
 criterion_main!(solver);

@@ -14,8 +14,11 @@
 //! - [`Path::Diagonal`]: A_N diagonal (v = 0, so the 2D square without flow), O(N²) per stage;
 //! - [`Path::Kronecker`]: 2D with flow, X(A_x ⊗ I + I ⊗ A_y) row by row as n×n products,
 //!   O(N²·n) = O(N^2.5) per stage instead of O(N³);
+//! - [`Path::Eigenbasis`]: with flow, where A_N = VΛV⁻¹ with real Λ and a well-conditioned V
+//!   ([`crate::eigenbasis`]): the sweep runs on S̃ = VᵀSV, whose linear part is diagonal,
+//!   O(N²) per stage; S, its derivative and B are taken to and from that basis at the ends;
 //! - [`Path::Dense`]: the plain dense product, O(N³) per stage: the reference, and the 1D
-//!   advection path (there A_N is a dense n×n matrix and nothing cheaper is exact).
+//!   advection path where the eigenbasis is not used.
 //!
 //! The adjoint is the exact discrete adjoint of that RK4 (as in [`crate::adjoint`]): with
 //! ⟨X, Y⟩ = tr(XᵀY), G = B R⁻¹ Bᵀ and W = K̄ Y,
@@ -39,7 +42,10 @@
 //! N²·(M+1) ≤ [`crate::riccati::MAX_TAPE_ENTRIES`], and the work of one sweep, N³·M on the
 //! dense path or N²·n·M on the Kronecker path, ≤ [`MAX_DENSE_WORK`].
 
+use std::sync::OnceLock;
+
 use crate::dense_splitting::Split;
+use crate::eigenbasis::Basis;
 use crate::error::{Error, Result};
 use crate::galerkin;
 use crate::packed::dot;
@@ -59,12 +65,27 @@ pub enum Path {
     Kronecker,
     /// The dense product (the reference).
     Dense,
+    /// The sweep in the eigenbasis of A_N (flow, real eigenvalues, cond(V) bounded).
+    Eigenbasis,
 }
 
 impl Path {
-    /// The fastest exact path for the scenario: diagonal without advection, Kronecker in 2D
-    /// with advection, dense in 1D with advection.
+    /// The fastest path for the scenario: diagonal without advection, else the eigenbasis
+    /// where [`Basis::for_scenario`] gives one, else [`Path::sine_basis`].
     pub fn for_scenario(s: &Scenario) -> Path {
+        match Path::sine_basis(s) {
+            Path::Diagonal => Path::Diagonal,
+            other if Basis::for_scenario(s).is_some() => {
+                let _ = other;
+                Path::Eigenbasis
+            }
+            other => other,
+        }
+    }
+
+    /// The fastest path in the sine basis: diagonal without advection, Kronecker in 2D with
+    /// advection, dense in 1D with advection.
+    pub fn sine_basis(s: &Scenario) -> Path {
         if s.advection == 0.0 && (s.dimension == 1 || s.advection_y == 0.0) {
             Path::Diagonal
         } else if s.dimension == 2 {
@@ -103,9 +124,10 @@ fn transpose(n: usize, a: &[f64]) -> Vec<f64> {
 }
 
 impl Linear {
-    fn new(s: &Scenario, path: Path) -> Linear {
+    fn new(s: &Scenario, path: Path, basis: Option<&Basis>) -> Linear {
         let n = s.modes;
         match path {
+            Path::Eigenbasis => Linear::Diagonal(basis.expect("the eigenbasis").lam.clone()),
             Path::Diagonal => {
                 let l = galerkin::eigenvalues(n, s.diffusivity);
                 Linear::Diagonal(if s.dimension == 1 {
@@ -227,6 +249,19 @@ pub struct DenseTape {
     split: Vec<Split>,
     /// The splitting's extrapolated S_N(0).
     s0x: Vec<f64>,
+    /// [`Path::Eigenbasis`]: the basis; the sweep then runs on S̃ = VᵀSV with B̃ = V⁻¹B.
+    basis: Option<Basis>,
+    /// [`Path::Eigenbasis`]: q·VᵀV and q_f·VᵀV (empty otherwise: the weights are q·I, q_f·I).
+    qm: Vec<f64>,
+    qfm: Vec<f64>,
+    /// [`Path::Eigenbasis`]: B̃ = V⁻¹B at every node (`b` keeps B, for the closed loop).
+    bt: Vec<f64>,
+    /// [`Path::Eigenbasis`]: S_N(0) back in the sine basis.
+    s0b: Vec<f64>,
+    /// [`Path::Eigenbasis`]: every S_j back in the sine basis, made on the first s_at.
+    full: OnceLock<Vec<f64>>,
+    /// [`Path::Eigenbasis`]: the sine-basis linear part, for [`DenseTape::riccati_rhs`].
+    lin_sine: Option<Linear>,
 }
 
 /// Where one RK4 stage takes B: stage st of step j uses node `2j + NODE_OFFSET[st]`.
@@ -241,6 +276,24 @@ impl DenseTape {
         let steps = n_sub * s.intervals;
         let nodes = 2 * steps + 1;
         let nn = n * n;
+        let basis = if path == Path::Eigenbasis {
+            Some(
+                Basis::for_scenario(s)
+                    .expect("Path::Eigenbasis needs a basis (Path::for_scenario)"),
+            )
+        } else {
+            None
+        };
+        let (qm, qfm, bt, s0b, lin_sine) = match &basis {
+            Some(b) => (
+                b.gram(s.state_weight),
+                b.gram(s.terminal_weight),
+                vec![0.0; nodes * n * m],
+                vec![0.0; nn],
+                Some(Linear::new(s, Path::sine_basis(s), None)),
+            ),
+            None => Default::default(),
+        };
         DenseTape {
             path,
             n,
@@ -250,7 +303,7 @@ impl DenseTape {
             steps,
             n_sub,
             h: s.horizon / steps as f64,
-            lin: Linear::new(s, path),
+            lin: Linear::new(s, path, basis.as_ref()),
             q: s.state_weight,
             qf: s.terminal_weight,
             rinv: s.actuators.iter().map(|a| 1.0 / a.control_weight).collect(),
@@ -267,6 +320,13 @@ impl DenseTape {
             scratch: vec![0.0; 4 * s.modes],
             split: Vec::new(),
             s0x: Vec::new(),
+            basis,
+            qm,
+            qfm,
+            bt,
+            s0b,
+            full: OnceLock::new(),
+            lin_sine,
         }
     }
 
@@ -276,7 +336,7 @@ impl DenseTape {
     /// [`DenseTape::s_at`] gives the sweep at h.
     pub fn splitting(s: &Scenario, n_sub: usize) -> DenseTape {
         let n_sub = n_sub.max(2).next_multiple_of(2);
-        let mut t = DenseTape::new(s, Path::for_scenario(s), n_sub);
+        let mut t = DenseTape::new(s, Path::sine_basis(s), n_sub);
         let (steps, h) = (t.steps, t.h);
         t.s = Vec::new();
         t.split = vec![
@@ -311,18 +371,27 @@ impl DenseTape {
     /// S at t_j = j·h (row-major N×N; for the splitting, its sweep at h).
     pub fn s_at(&self, j: usize) -> &[f64] {
         let nn = self.n * self.n;
-        let s = match self.split.first() {
-            Some(fine) => &fine.s,
-            None => &self.s,
+        let s = match (self.split.first(), &self.basis) {
+            (Some(fine), _) => &fine.s,
+            (None, Some(b)) => self.full.get_or_init(|| {
+                let mut f = vec![0.0; self.s.len()];
+                for (dst, src) in f.chunks_exact_mut(nn).zip(self.s.chunks_exact(nn)) {
+                    b.from_basis(src, dst);
+                }
+                f
+            }),
+            (None, None) => &self.s,
         };
         &s[j * nn..(j + 1) * nn]
     }
     /// S_N(0) (for the splitting, the extrapolated (4 S_h − S_2h)/3).
     pub fn s0(&self) -> &[f64] {
-        if self.split.is_empty() {
-            self.s_at(0)
-        } else {
+        if !self.split.is_empty() {
             &self.s0x
+        } else if self.basis.is_some() {
+            &self.s0b
+        } else {
+            self.s_at(0)
         }
     }
     /// B at node j, the m columns one after the other.
@@ -337,8 +406,19 @@ impl DenseTape {
         let (n, m) = (self.n, self.m);
         let mut y = vec![0.0; n * m];
         let mut mbuf = vec![0.0; n * n];
+        let lin = self.lin_sine.as_ref().unwrap_or(&self.lin);
         Self::rhs(
-            &self.lin, n, m, self.q, &self.rinv, x, b, &mut y, out, &mut mbuf,
+            lin,
+            n,
+            m,
+            self.q,
+            &[],
+            &self.rinv,
+            x,
+            b,
+            &mut y,
+            out,
+            &mut mbuf,
         );
     }
 
@@ -369,6 +449,19 @@ impl DenseTape {
             }
         }
         debug_assert_eq!(self.scratch.len(), 4 * self.modes);
+        if let Some(basis) = &self.basis {
+            self.full = OnceLock::new();
+            for (bt, b) in self.bt.chunks_exact_mut(n).zip(self.b.chunks_exact(n)) {
+                basis.to_basis(b, bt);
+            }
+            if derivative {
+                let mut col = vec![0.0; n];
+                for db in self.db.chunks_exact_mut(n) {
+                    basis.to_basis(db, &mut col);
+                    db.copy_from_slice(&col);
+                }
+            }
+        }
     }
 
     /// k = F(X) = XA + (XA)ᵀ + qI − Y R⁻¹ Yᵀ with Y = X B (written into `y`).
@@ -378,6 +471,7 @@ impl DenseTape {
         n: usize,
         m: usize,
         q: f64,
+        qm: &[f64],
         rinv: &[f64],
         x: &[f64],
         b: &[f64],
@@ -403,7 +497,16 @@ impl DenseTape {
                     *kc -= w * yc;
                 }
             }
-            k[a * n + a] += q;
+            if qm.is_empty() {
+                k[a * n + a] += q;
+            } else {
+                for (kc, &qc) in k[a * n..(a + 1) * n]
+                    .iter_mut()
+                    .zip(&qm[a * n..(a + 1) * n])
+                {
+                    *kc += qc;
+                }
+            }
         }
     }
 
@@ -423,14 +526,20 @@ impl DenseTape {
                 }
             }
             let node = 2 * j + NODE_OFFSET[st];
+            let b = if self.basis.is_some() {
+                &self.bt
+            } else {
+                &self.b
+            };
             Self::rhs(
                 &self.lin,
                 n,
                 m,
                 self.q,
+                &self.qm,
                 &self.rinv,
                 &self.xs[st],
-                &self.b[node * nm..(node + 1) * nm],
+                &b[node * nm..(node + 1) * nm],
                 &mut self.ys[st],
                 &mut self.ks[st],
                 &mut self.mbuf,
@@ -459,10 +568,15 @@ impl DenseTape {
         let (n, h) = (self.n, self.h);
         let nn = n * n;
         let last = &mut self.s[self.steps * nn..];
-        last.fill(0.0);
-        for a in 0..n {
-            last[a * n + a] = self.qf;
+        if self.qfm.is_empty() {
+            last.fill(0.0);
+            for a in 0..n {
+                last[a * n + a] = self.qf;
+            }
+        } else {
+            last.copy_from_slice(&self.qfm);
         }
+        self.full = OnceLock::new();
         for j in (0..self.steps).rev() {
             self.stages(j);
             let sj = &mut self.s[j * nn..(j + 1) * nn];
@@ -477,6 +591,9 @@ impl DenseTape {
                     time: j as f64 * h,
                 });
             }
+        }
+        if let Some(b) = &self.basis {
+            b.from_basis(&self.s[..nn], &mut self.s0b);
         }
         Ok(())
     }
@@ -498,6 +615,9 @@ impl DenseTape {
             return;
         }
         let mut l = l0.to_vec();
+        if let Some(basis) = &self.basis {
+            basis.seed_to_basis(l0, &mut l);
+        }
         let mut l_next = vec![0.0; nn];
         let mut kb = vec![0.0; nn];
         let mut xbar = vec![0.0; nn];
@@ -517,7 +637,12 @@ impl DenseTape {
                     *k = cl * lv + cx * xv;
                 }
                 let node = 2 * j + NODE_OFFSET[st];
-                let b = &self.b[node * nm..(node + 1) * nm];
+                let b = if self.basis.is_some() {
+                    &self.bt
+                } else {
+                    &self.b
+                };
+                let b = &b[node * nm..(node + 1) * nm];
                 let (x, y) = (&self.xs[st], &self.ys[st]);
                 // W_i = K̄ Y_i
                 for i in 0..m {
@@ -647,10 +772,11 @@ pub fn check_size(s: &Scenario) -> Result<()> {
     let n = s.n_modes();
     let steps = steps_per_interval(s).saturating_mul(s.intervals);
     let tape = n.saturating_mul(n).saturating_mul(steps.saturating_add(1));
-    let per_step = match Path::for_scenario(s) {
+    // The bound holds for the sine-basis kernels, which the eigenbasis falls back to.
+    let per_step = match Path::sine_basis(s) {
         Path::Dense => n * n * n,
         Path::Kronecker => n * n * s.modes,
-        Path::Diagonal => 0,
+        Path::Diagonal | Path::Eigenbasis => 0,
     };
     let work = per_step.saturating_mul(steps);
     if tape <= MAX_TAPE_ENTRIES && work <= MAX_DENSE_WORK {

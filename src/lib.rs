@@ -19,6 +19,7 @@ pub mod accuracy;
 pub mod adjoint;
 pub mod dense;
 pub mod dense_splitting;
+pub mod eigenbasis;
 pub mod error;
 pub mod field;
 pub mod galerkin;

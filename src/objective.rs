@@ -130,6 +130,13 @@ impl Objective {
                 "2 (the Kronecker path is the square's)",
             ));
         }
+        if path == dense::Path::Eigenbasis && crate::eigenbasis::Basis::for_scenario(s).is_none() {
+            return Err(Error::invalid(
+                "advection",
+                "a flow whose A_N has no real, well-conditioned eigenbasis",
+                "a flow for which eigenbasis::Basis::for_scenario gives a basis (else the sine-basis paths)",
+            ));
+        }
         Objective::build(s, criterion, None, Some(DenseTape::new(s, path, n_sub)))
     }
 

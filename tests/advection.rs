@@ -73,7 +73,13 @@ fn advection_gradient_matches_central_differences_on_random_scenarios() {
             .map(|i| (i as f64 + 0.3 * case as f64).cos())
             .collect();
         let mut p1 = Objective::new(&s, Criterion::Known(z0)).unwrap();
-        assert_eq!(p1.dense_tape().unwrap().path(), Path::Dense);
+        // 1D with flow: the eigenbasis where it is real and well conditioned, else dense.
+        let want = if diffusion_guidance::eigenbasis::Basis::for_scenario(&s).is_some() {
+            Path::Eigenbasis
+        } else {
+            Path::Dense
+        };
+        assert_eq!(p1.dense_tape().unwrap().path(), want);
         let (err, gmax) = fd_mismatch(&mut p1, &p);
         assert!(
             err <= 1e-6 * gmax.max(1e-3),

@@ -7,6 +7,7 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use diffusion_guidance::dense::Path;
+use diffusion_guidance::eigenbasis::Basis;
 use diffusion_guidance::{Criterion, Objective, Scenario};
 use serde_json::json;
 
@@ -76,6 +77,8 @@ fn two_d_gradient_matches_central_differences_with_and_without_flow() {
         let s = random_scenario(&mut rng, still);
         let want = if still {
             Path::Diagonal
+        } else if Basis::for_scenario(&s).is_some() {
+            Path::Eigenbasis
         } else {
             Path::Kronecker
         };
@@ -145,6 +148,97 @@ fn the_fast_kernels_agree_with_the_dense_reference_to_1e_10() {
                 (x - y).abs() <= 1e-10 * gmax,
                 "case {case}: gradient {x} vs {y}"
             );
+        }
+    }
+}
+
+/// A random mild flow (1D or 2D) whose A_N has a real, well-conditioned eigenbasis.
+fn mild_flow(rng: &mut Lcg, dimension: usize) -> Scenario {
+    let m = 1 + (rng.next() * 2.0) as usize;
+    let start = |rng: &mut Lcg| {
+        if dimension == 1 {
+            json!(rng.range(0.1, 0.9))
+        } else {
+            json!([rng.range(0.1, 0.9), rng.range(0.1, 0.9)])
+        }
+    };
+    let acts: Vec<_> = (0..m)
+        .map(|_| {
+            json!({
+                "start": start(rng),
+                "gain": rng.range(0.5, 2.0),
+                "control_weight": rng.range(0.2, 1.0),
+                "guidance_weight": rng.range(0.05, 0.5),
+                "half_width": rng.range(0.08, 0.25),
+            })
+        })
+        .collect();
+    let (modes, v) = if dimension == 1 {
+        (4 + (rng.next() * 8.0) as usize, json!(rng.range(-0.5, 0.5)))
+    } else {
+        (
+            2 + (rng.next() * 4.0) as usize,
+            json!([rng.range(-0.4, 0.4), rng.range(-0.4, 0.4)]),
+        )
+    };
+    let text = json!({
+        "dimension": dimension,
+        "modes": modes,
+        "diffusivity": rng.range(0.08, 0.15),
+        "advection": v,
+        "horizon": rng.range(0.5, 1.0),
+        "intervals": 2 + (rng.next() * 3.0) as usize,
+        "terminal_weight": rng.range(0.0, 2.0),
+        "actuators": acts,
+    });
+    diffusion_guidance::validate(&text.to_string()).unwrap()
+}
+
+#[test]
+fn the_eigenbasis_path_agrees_with_the_dense_reference_and_with_central_differences() {
+    let mut rng = Lcg(0x2d_0003);
+    for case in 0..8 {
+        let s = mild_flow(&mut rng, 1 + case % 2);
+        assert_eq!(Path::for_scenario(&s), Path::Eigenbasis, "case {case}");
+        let n_sub = diffusion_guidance::dense::steps_per_interval(&s);
+        let p = test_guidance(s.intervals * s.width(), case as u64);
+        let mut fast =
+            Objective::with_path(&s, Criterion::WorstCase, Path::Eigenbasis, n_sub).unwrap();
+        let mut dense = Objective::with_path(&s, Criterion::WorstCase, Path::Dense, n_sub).unwrap();
+        fast.smoothing = 0.01;
+        dense.smoothing = 0.01;
+        let (mut g1, mut g2) = (vec![0.0; p.len()], vec![0.0; p.len()]);
+        let a = fast.evaluate_with_gradient(&p, &mut g1).unwrap();
+        let b = dense.evaluate_with_gradient(&p, &mut g2).unwrap();
+        let (sa, sb) = (fast.s0(), dense.s0());
+        let smax = sb.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for (x, y) in sa.iter().zip(sb) {
+            assert!((x - y).abs() <= 1e-10 * smax, "case {case}: S0 {x} vs {y}");
+        }
+        assert!((a.objective - b.objective).abs() <= 1e-10 * b.objective.abs());
+        let gmax = g2.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for (x, y) in g1.iter().zip(&g2) {
+            assert!(
+                (x - y).abs() <= 1e-10 * gmax,
+                "case {case}: gradient {x} vs {y}"
+            );
+        }
+        // P1 on the eigenbasis path against central differences of itself.
+        let z0: Vec<f64> = (0..s.n_modes())
+            .map(|i| (i as f64 * 0.9 + case as f64).cos())
+            .collect();
+        let mut p1 =
+            Objective::with_path(&s, Criterion::Known(z0), Path::Eigenbasis, n_sub).unwrap();
+        let (err, gmax) = fd_mismatch(&mut p1, &p);
+        assert!(
+            err <= 1e-6 * gmax.max(1e-3),
+            "case {case} P1: {err:e} vs {gmax:e}"
+        );
+        // The closed loop reads S_j back in the sine basis.
+        let (fast_s, dense_s) = (fast.dense_tape().unwrap(), dense.dense_tape().unwrap());
+        let j = fast_s.steps() / 2;
+        for (x, y) in fast_s.s_at(j).iter().zip(dense_s.s_at(j)) {
+            assert!((x - y).abs() <= 1e-10 * smax, "case {case}: S_j {x} vs {y}");
         }
     }
 }
