@@ -18,7 +18,7 @@ use crate::cli::{CliError, CliResult, FiguresArgs};
 use crate::input;
 use crate::progress::clock;
 use crate::report::round9;
-use crate::svg::{base64, diverging, legend_row, png, rgb, Axes, Marker, Style, Svg, Ticks};
+use crate::svg::{colour_bar, legend_row, Axes, Marker, Style, Svg, Ticks};
 use crate::sweep::{self, Row};
 
 /// Colours of the a_IC² values, in order.
@@ -325,7 +325,6 @@ fn fig3(case: &Case, at: f64) -> String {
         .chain(field.iter().flatten().copied())
         .fold(0.0f64, |m, v| m.max(v.abs()))
         .max(1e-300);
-    let ct = Ticks::nice(-zmax, zmax, 8);
     let zlim = zmax;
     let heat = Axes {
         left: 80.0,
@@ -335,19 +334,7 @@ fn fig3(case: &Case, at: f64) -> String {
         x: (0.0, 1.0),
         y: (0.0, tf),
     };
-    let pixels: Vec<[u8; 3]> = field
-        .iter()
-        .flatten()
-        .map(|&z| rgb(&diverging(z / zlim)))
-        .collect();
-    svg.raw(&format!(
-        "<image x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" preserveAspectRatio=\"none\" xlink:href=\"data:image/png;base64,{}\"/>",
-        heat.left,
-        heat.top,
-        heat.width,
-        heat.height,
-        base64(&png(NX, NT, &pixels))
-    ));
+    heat.heatmap(&mut svg, &field, zlim);
     heat.title(&mut svg, "z(x, t) and the actuator's position ξ(t) (black)");
     heat.draw_frame(
         &mut svg,
@@ -406,50 +393,7 @@ fn fig3(case: &Case, at: f64) -> String {
         side.series(&mut svg, &pts, &Style::solid(palette(k + 3), 2.2));
     }
 
-    // Colour bar.
-    let (bx, by, bw, bh) = (930.0, 75.0, 20.0, 480.0);
-    let mut stops = String::new();
-    for i in 0..=20 {
-        let f = i as f64 / 20.0;
-        stops.push_str(&format!(
-            "<stop offset=\"{f}\" stop-color=\"{}\"/>",
-            diverging(1.0 - 2.0 * f)
-        ));
-    }
-    svg.raw(&format!(
-        "<defs><linearGradient id=\"cbar\" x1=\"0\" y1=\"0\" x2=\"0\" y2=\"1\">{stops}</linearGradient></defs>"
-    ));
-    svg.rect(bx, by, bw, bh, "url(#cbar)", Some("#444444"));
-    let bar = Axes {
-        left: bx,
-        top: by,
-        width: bw,
-        height: bh,
-        x: (0.0, 1.0),
-        y: (-zlim, zlim),
-    };
-    for &v in ct.values.iter().filter(|v| v.abs() <= zlim * (1.0 + 1e-9)) {
-        let y = bar.sy(v);
-        svg.line(bx + bw, y, bx + bw + 5.0, y, "#444444", 1.0);
-        svg.text(
-            bx + bw + 8.0,
-            y + 4.5,
-            13.0,
-            "start",
-            &ct.label(v),
-            None,
-            None,
-        );
-    }
-    svg.text(
-        bx + bw / 2.0,
-        by - 12.0,
-        15.0,
-        "middle",
-        "z(x, t)",
-        None,
-        Some("bold"),
-    );
+    colour_bar(&mut svg, 930.0, 75.0, 20.0, 480.0, zlim, "z(x, t)");
     svg.text(
         w / 2.0,
         h - 30.0,

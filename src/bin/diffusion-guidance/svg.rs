@@ -450,6 +450,26 @@ impl Axes {
         }
     }
 
+    /// A heat map filling the frame: `rows` of values (the top row first, each from the left),
+    /// sampled at the cells' centres and coloured by [`diverging`] of value / `zlim`, embedded
+    /// as a PNG (which viewers smooth when they scale it).
+    pub fn heatmap(&self, svg: &mut Svg, rows: &[Vec<f64>], zlim: f64) {
+        let (w, h) = (rows.first().map_or(0, Vec::len), rows.len());
+        let pixels: Vec<[u8; 3]> = rows
+            .iter()
+            .flatten()
+            .map(|&z| rgb(&diverging(z / zlim)))
+            .collect();
+        svg.raw(&format!(
+            "<image x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" preserveAspectRatio=\"none\" xlink:href=\"data:image/png;base64,{}\"/>",
+            self.left,
+            self.top,
+            self.width,
+            self.height,
+            base64(&png(w, h, &pixels))
+        ));
+    }
+
     /// A legend box in a corner of the frame (`"ne"`, `"nw"`, `"se"`, `"sw"`), or halfway up
     /// one side (`"w"`, `"e"`).
     pub fn legend(&self, svg: &mut Svg, entries: &[(Style, String)], corner: &str) {
@@ -513,6 +533,59 @@ pub fn legend_row(svg: &mut Svg, entries: &[(Style, String)], cx: f64, y: f64) {
         legend_entry(svg, style, text, x, 34.0, y);
         x += w;
     }
+}
+
+/// A vertical colour bar of [`diverging`] at (`x`, `y`), `w` × `h` pixels, from −`zlim` at the
+/// bottom to `zlim` at the top, with ticks on its right and `title` above it. Its gradient's id
+/// is `cbar`, so a document holds one bar.
+pub fn colour_bar(svg: &mut Svg, x: f64, y: f64, w: f64, h: f64, zlim: f64, title: &str) {
+    let mut stops = String::new();
+    for i in 0..=20 {
+        let f = i as f64 / 20.0;
+        stops.push_str(&format!(
+            "<stop offset=\"{f}\" stop-color=\"{}\"/>",
+            diverging(1.0 - 2.0 * f)
+        ));
+    }
+    svg.raw(&format!(
+        "<defs><linearGradient id=\"cbar\" x1=\"0\" y1=\"0\" x2=\"0\" y2=\"1\">{stops}</linearGradient></defs>"
+    ));
+    svg.rect(x, y, w, h, "url(#cbar)", Some("#444444"));
+    let bar = Axes {
+        left: x,
+        top: y,
+        width: w,
+        height: h,
+        x: (0.0, 1.0),
+        y: (-zlim, zlim),
+    };
+    let ticks = Ticks::nice(-zlim, zlim, 8);
+    for &v in ticks
+        .values
+        .iter()
+        .filter(|v| v.abs() <= zlim * (1.0 + 1e-9))
+    {
+        let ty = bar.sy(v);
+        svg.line(x + w, ty, x + w + 5.0, ty, "#444444", 1.0);
+        svg.text(
+            x + w + 8.0,
+            ty + 4.5,
+            13.0,
+            "start",
+            &ticks.label(v),
+            None,
+            None,
+        );
+    }
+    svg.text(
+        x + w / 2.0,
+        y - 12.0,
+        15.0,
+        "middle",
+        title,
+        None,
+        Some("bold"),
+    );
 }
 
 /// The diverging colour map (blue, white, red) at t ∈ [−1, 1], as `#rrggbb`.
