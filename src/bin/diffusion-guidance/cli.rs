@@ -76,7 +76,17 @@ pub enum Command {
     Sweep(SweepArgs),
     /// The closed loop under a result: t, ‖Z(t)‖, u(t), ξ(t) and z(x, t).
     Simulate(SimulateArgs),
-    /// Recompute and draw the paper's Figures 1–3 as SVG.
+    /// Recompute and draw the paper's Figures 1–3 as SVG; for a 2D scenario, the paths, field
+    /// snapshots and ‖Z(t)‖ of its AP solution.
+    ///
+    /// A 1D scenario gets the paper's Figs. 1–3: fig1.svg (V(AP) and V(P1) against ξ0, from a
+    /// sweep also written as CSV), fig2.svg (‖Z(t)‖ and ξ(t) at --at) and fig3.svg (z(x, t) at
+    /// --at). A 2D scenario ("dimension": 2, any number of actuators) is solved as it is (AP
+    /// from its own starts, with its own a_IC²) and gets fig2d-paths.svg (the paths and
+    /// footprints over the worst-case z0), fig2d-field.svg (z(x, y, t) at t = 0, t_f/4, t_f/2
+    /// and t_f on one colour scale) and fig2d-norm.svg (‖Z(t)‖ and the distance each actuator
+    /// has travelled), with fig2d-result.json, the result drawn (as `solve --out` writes it,
+    /// for `simulate`); --csv, --from-csv, --xi0, --aic2 and --at are for 1D only.
     Figures(FiguresArgs),
     /// The paper's method (fixed-step gradient descent) against ours, from the same start.
     Bench(BenchArgs),
@@ -157,11 +167,16 @@ pub struct SimulateArgs {
     pub out: Option<PathBuf>,
 }
 
+/// The default initial position of Figs. 2 and 3 (`figures --at`).
+pub const DEFAULT_AT: f64 = 0.5;
+
 #[derive(Debug, Args)]
 pub struct FiguresArgs {
-    /// Base scenario (one actuator); the paper's example if omitted.
+    /// Base scenario (one actuator in 1D); the paper's example if omitted.
     pub scenario: Option<String>,
-    /// Directory for fig1.svg, fig2.svg and fig3.svg (created if missing).
+    /// Directory for the figures (created if missing): fig1.svg, fig2.svg and fig3.svg, or
+    /// for a 2D scenario fig2d-paths.svg, fig2d-field.svg, fig2d-norm.svg and
+    /// fig2d-result.json.
     #[arg(long, value_name = "DIR", default_value = ".")]
     pub out_dir: PathBuf,
     /// Where to write the sweep behind Fig. 1 [default: DIR/sweep.csv].
@@ -177,7 +192,7 @@ pub struct FiguresArgs {
     #[arg(long, value_name = "LIST", default_value = DEFAULT_AIC2, value_parser = Grid::parse_aic2)]
     pub aic2: Grid,
     /// Initial position of Figs. 2 and 3.
-    #[arg(long, default_value_t = 0.5, value_name = "XI0")]
+    #[arg(long, default_value_t = DEFAULT_AT, value_name = "XI0")]
     pub at: f64,
 }
 

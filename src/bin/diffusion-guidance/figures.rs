@@ -6,6 +6,8 @@
 //!   start from AP's worst-case initial condition a_IC·v, the one P1 is solved for.
 //! - Fig. 3: z(x, t) under AP's control and guidance at ξ0 = 0.5 (the first a_IC²) as a heat
 //!   map with the actuator's path, the control amplitude u(t) beside it, and a colour bar.
+//!
+//! A 2D scenario gets its own three panels instead ([`figures_2d`]).
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -15,6 +17,7 @@ use diffusion_guidance::optimize::{self, Options, Solution};
 use diffusion_guidance::simulate::{simulate, Simulation};
 
 use crate::cli::{CliError, CliResult, FiguresArgs};
+use crate::figures_2d;
 use crate::input;
 use crate::progress::clock;
 use crate::report::round9;
@@ -34,7 +37,7 @@ struct Case {
     sim_p1: Simulation,
 }
 
-fn palette(i: usize) -> &'static str {
+pub fn palette(i: usize) -> &'static str {
     PALETTE[i % PALETTE.len()]
 }
 
@@ -59,7 +62,7 @@ fn groups(rows: &[Row]) -> Vec<(f64, Vec<Row>)> {
 }
 
 /// The range of the values, or (0, 1) when there are none.
-fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+pub fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
@@ -412,16 +415,30 @@ fn fig3(case: &Case, at: f64) -> String {
     svg.finish()
 }
 
-fn write(dir: &Path, name: &str, text: &str) -> CliResult<PathBuf> {
+/// Writes `text` to `dir`/`name`.
+pub fn write(dir: &Path, name: &str, text: &str) -> CliResult<PathBuf> {
     let path = dir.join(name);
     std::fs::write(&path, text).map_err(|e| CliError::write(&path, e))?;
     Ok(path)
+}
+
+/// The closing line: the files written and the time since `t0`.
+pub fn wrote_line(wrote: &[PathBuf], t0: Instant) {
+    let names: Vec<String> = wrote.iter().map(|p| p.display().to_string()).collect();
+    input::print_stdout(&format!(
+        "wrote {} in {}\n",
+        names.join(", "),
+        clock(t0.elapsed().as_secs_f64())
+    ));
 }
 
 /// `figures`.
 pub fn run(a: &FiguresArgs) -> CliResult<()> {
     let t0 = Instant::now();
     let (name, base) = input::scenario(a.scenario.as_deref())?;
+    if base.dimension == 2 {
+        return figures_2d::run(a, &name, &base, t0);
+    }
     sweep::check_base(&name, &base)?;
     // Validate every point (and read a given CSV) before the first solve.
     let mut at_points = Vec::new();
@@ -472,11 +489,6 @@ pub fn run(a: &FiguresArgs) -> CliResult<()> {
     }
     wrote.push(write(&a.out_dir, "fig2.svg", &fig2(&cases, a.at))?);
     wrote.push(write(&a.out_dir, "fig3.svg", &fig3(&cases[0], a.at))?);
-    let names: Vec<String> = wrote.iter().map(|p| p.display().to_string()).collect();
-    input::print_stdout(&format!(
-        "wrote {} in {}\n",
-        names.join(", "),
-        clock(t0.elapsed().as_secs_f64())
-    ));
+    wrote_line(&wrote, t0);
     Ok(())
 }

@@ -470,6 +470,29 @@ impl Axes {
         ));
     }
 
+    /// A rectangle [x0, x1] × [y0, y1] in data coordinates, clipped to the frame, stroked in
+    /// the style's colour, width and dash (no fill).
+    pub fn rect(&self, svg: &mut Svg, (x0, x1): (f64, f64), (y0, y1): (f64, f64), style: &Style) {
+        let clip = svg.clip(self.left, self.top, self.width, self.height);
+        let (px0, px1) = (self.sx(x0), self.sx(x1));
+        let (py0, py1) = (self.sy(y0), self.sy(y1));
+        svg.raw(&format!(
+            r#"<rect x="{}" y="{}" width="{}" height="{}" {} clip-path="url(#{clip})"/>"#,
+            c(px0.min(px1)),
+            c(py0.min(py1)),
+            c((px1 - px0).abs()),
+            c((py1 - py0).abs()),
+            style.stroke_attrs()
+        ));
+    }
+
+    /// The style's marker at each point, without a line.
+    pub fn markers(&self, svg: &mut Svg, points: &[(f64, f64)], style: &Style) {
+        for &(x, y) in points {
+            style.marker_at(svg, self.sx(x), self.sy(y));
+        }
+    }
+
     /// A legend box in a corner of the frame (`"ne"`, `"nw"`, `"se"`, `"sw"`), or halfway up
     /// one side (`"w"`, `"e"`).
     pub fn legend(&self, svg: &mut Svg, entries: &[(Style, String)], corner: &str) {
