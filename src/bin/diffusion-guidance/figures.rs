@@ -6,6 +6,8 @@
 //!   start from AP's worst-case initial condition a_IC·v, the one P1 is solved for.
 //! - Fig. 3: z(x, t) under AP's control and guidance at ξ0 = 0.5 (the first a_IC²) as a heat
 //!   map with the actuator's path, the control amplitude u(t) beside it, and a colour bar.
+//!
+//! A 2D scenario gets its own three panels instead ([`figures_2d`]).
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -15,10 +17,11 @@ use diffusion_guidance::optimize::{self, Options, Solution};
 use diffusion_guidance::simulate::{simulate, Simulation};
 
 use crate::cli::{CliError, CliResult, FiguresArgs};
+use crate::figures_2d;
 use crate::input;
 use crate::progress::clock;
 use crate::report::round9;
-use crate::svg::{base64, diverging, legend_row, png, rgb, Axes, Marker, Style, Svg, Ticks};
+use crate::svg::{colour_bar, legend_row, Axes, Marker, Style, Svg, Ticks};
 use crate::sweep::{self, Row};
 
 /// Colours of the a_IC² values, in order.
@@ -34,7 +37,7 @@ struct Case {
     sim_p1: Simulation,
 }
 
-fn palette(i: usize) -> &'static str {
+pub fn palette(i: usize) -> &'static str {
     PALETTE[i % PALETTE.len()]
 }
 
@@ -59,7 +62,7 @@ fn groups(rows: &[Row]) -> Vec<(f64, Vec<Row>)> {
 }
 
 /// The range of the values, or (0, 1) when there are none.
-fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+pub fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
@@ -325,7 +328,6 @@ fn fig3(case: &Case, at: f64) -> String {
         .chain(field.iter().flatten().copied())
         .fold(0.0f64, |m, v| m.max(v.abs()))
         .max(1e-300);
-    let ct = Ticks::nice(-zmax, zmax, 8);
     let zlim = zmax;
     let heat = Axes {
         left: 80.0,
@@ -335,19 +337,7 @@ fn fig3(case: &Case, at: f64) -> String {
         x: (0.0, 1.0),
         y: (0.0, tf),
     };
-    let pixels: Vec<[u8; 3]> = field
-        .iter()
-        .flatten()
-        .map(|&z| rgb(&diverging(z / zlim)))
-        .collect();
-    svg.raw(&format!(
-        "<image x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" preserveAspectRatio=\"none\" xlink:href=\"data:image/png;base64,{}\"/>",
-        heat.left,
-        heat.top,
-        heat.width,
-        heat.height,
-        base64(&png(NX, NT, &pixels))
-    ));
+    heat.heatmap(&mut svg, &field, zlim);
     heat.title(&mut svg, "z(x, t) and the actuator's position ξ(t) (black)");
     heat.draw_frame(
         &mut svg,
@@ -406,50 +396,7 @@ fn fig3(case: &Case, at: f64) -> String {
         side.series(&mut svg, &pts, &Style::solid(palette(k + 3), 2.2));
     }
 
-    // Colour bar.
-    let (bx, by, bw, bh) = (930.0, 75.0, 20.0, 480.0);
-    let mut stops = String::new();
-    for i in 0..=20 {
-        let f = i as f64 / 20.0;
-        stops.push_str(&format!(
-            "<stop offset=\"{f}\" stop-color=\"{}\"/>",
-            diverging(1.0 - 2.0 * f)
-        ));
-    }
-    svg.raw(&format!(
-        "<defs><linearGradient id=\"cbar\" x1=\"0\" y1=\"0\" x2=\"0\" y2=\"1\">{stops}</linearGradient></defs>"
-    ));
-    svg.rect(bx, by, bw, bh, "url(#cbar)", Some("#444444"));
-    let bar = Axes {
-        left: bx,
-        top: by,
-        width: bw,
-        height: bh,
-        x: (0.0, 1.0),
-        y: (-zlim, zlim),
-    };
-    for &v in ct.values.iter().filter(|v| v.abs() <= zlim * (1.0 + 1e-9)) {
-        let y = bar.sy(v);
-        svg.line(bx + bw, y, bx + bw + 5.0, y, "#444444", 1.0);
-        svg.text(
-            bx + bw + 8.0,
-            y + 4.5,
-            13.0,
-            "start",
-            &ct.label(v),
-            None,
-            None,
-        );
-    }
-    svg.text(
-        bx + bw / 2.0,
-        by - 12.0,
-        15.0,
-        "middle",
-        "z(x, t)",
-        None,
-        Some("bold"),
-    );
+    colour_bar(&mut svg, 930.0, 75.0, 20.0, 480.0, zlim, "z(x, t)");
     svg.text(
         w / 2.0,
         h - 30.0,
@@ -468,16 +415,30 @@ fn fig3(case: &Case, at: f64) -> String {
     svg.finish()
 }
 
-fn write(dir: &Path, name: &str, text: &str) -> CliResult<PathBuf> {
+/// Writes `text` to `dir`/`name`.
+pub fn write(dir: &Path, name: &str, text: &str) -> CliResult<PathBuf> {
     let path = dir.join(name);
     std::fs::write(&path, text).map_err(|e| CliError::write(&path, e))?;
     Ok(path)
+}
+
+/// The closing line: the files written and the time since `t0`.
+pub fn wrote_line(wrote: &[PathBuf], t0: Instant) {
+    let names: Vec<String> = wrote.iter().map(|p| p.display().to_string()).collect();
+    input::print_stdout(&format!(
+        "wrote {} in {}\n",
+        names.join(", "),
+        clock(t0.elapsed().as_secs_f64())
+    ));
 }
 
 /// `figures`.
 pub fn run(a: &FiguresArgs) -> CliResult<()> {
     let t0 = Instant::now();
     let (name, base) = input::scenario(a.scenario.as_deref())?;
+    if base.dimension == 2 {
+        return figures_2d::run(a, &name, &base, t0);
+    }
     sweep::check_base(&name, &base)?;
     // Validate every point (and read a given CSV) before the first solve.
     let mut at_points = Vec::new();
@@ -528,11 +489,6 @@ pub fn run(a: &FiguresArgs) -> CliResult<()> {
     }
     wrote.push(write(&a.out_dir, "fig2.svg", &fig2(&cases, a.at))?);
     wrote.push(write(&a.out_dir, "fig3.svg", &fig3(&cases[0], a.at))?);
-    let names: Vec<String> = wrote.iter().map(|p| p.display().to_string()).collect();
-    input::print_stdout(&format!(
-        "wrote {} in {}\n",
-        names.join(", "),
-        clock(t0.elapsed().as_secs_f64())
-    ));
+    wrote_line(&wrote, t0);
     Ok(())
 }
