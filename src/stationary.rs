@@ -132,6 +132,8 @@ enum Phase {
 /// (SCAN_POINTS + 40) · m evaluations, each one Riccati sweep.
 pub struct PlacementSearch {
     parking: Parking,
+    /// d: coordinate i of `x` is actuator i / d's axis i % d.
+    dimension: usize,
     x: Vec<f64>,
     best: Parked,
     before: f64,
@@ -155,6 +157,7 @@ impl PlacementSearch {
                 val: best.total,
             },
             before: best.total,
+            dimension: s.dimension,
             parking,
             x,
             best,
@@ -176,9 +179,10 @@ impl PlacementSearch {
         self.evaluations
     }
 
-    /// The sweep under way (0-based) and the actuator it is moving.
-    pub fn position(&self) -> (usize, usize) {
-        (self.sweep, self.i)
+    /// The sweep under way (0-based), the actuator it is moving and which of its coordinates
+    /// (0: x, 1: y in 2D; always 0 in 1D).
+    pub fn position(&self) -> (usize, usize, usize) {
+        (self.sweep, self.i / self.dimension, self.i % self.dimension)
     }
 
     /// The cost with actuator `i` at `v` and the others where they are.
@@ -331,6 +335,26 @@ mod tests {
         let (best, evaluations) = (search.best().clone(), search.evaluations());
         assert!(search.step().unwrap());
         assert_eq!((search.best(), search.evaluations()), (&best, evaluations));
+    }
+
+    #[test]
+    fn a_search_over_the_square_reports_the_actuator_and_the_axis_it_moves() {
+        let s = Scenario::from_json(
+            r#"{"dimension": 2, "modes": 2, "intervals": 2,
+                "actuators": [{"start": [0.3, 0.6]}, {"start": [0.7, 0.2]}]}"#,
+        )
+        .unwrap();
+        let mut search = PlacementSearch::new(&s, Criterion::WorstCase).unwrap();
+        let mut seen = vec![search.position()];
+        while seen.len() < 4 && !search.step().unwrap() {
+            let (sweep, actuator, axis) = search.position();
+            if seen.last() != Some(&(sweep, actuator, axis)) {
+                seen.push((sweep, actuator, axis));
+            }
+        }
+        // Actuator-major: actuator 0's x, its y, then actuator 1's x and y.
+        assert_eq!(seen, [(0, 0, 0), (0, 0, 1), (0, 1, 0), (0, 1, 1)]);
+        assert_eq!(search.best().positions.len(), 4);
     }
 
     #[test]

@@ -407,6 +407,8 @@ struct PlacementReport {
     evaluations: usize,
     sweep: usize,
     actuator: usize,
+    /// Which coordinate of the actuator moves: 0 (x), 1 (y, in 2D).
+    axis: usize,
     best_total: f64,
 }
 
@@ -428,21 +430,23 @@ impl Placement {
         Ok(Placement { search })
     }
 
-    /// One cost evaluation: `{done, evaluations, sweep, actuator, best_total}`.
+    /// One cost evaluation: `{done, evaluations, sweep, actuator, axis, best_total}` (`axis`
+    /// 0 for x, 1 for y: which coordinate of `actuator` the sweep moves).
     pub fn step(&mut self) -> Result<JsValue, JsError> {
         let done = self.search.step().map_err(js)?;
-        let (sweep, actuator) = self.search.position();
+        let (sweep, actuator, axis) = self.search.position();
         to_js(&PlacementReport {
             done,
             evaluations: self.search.evaluations(),
             sweep,
             actuator,
+            axis,
             best_total: self.search.best().total,
         })
     }
 
     /// The best placement so far (the answer once `step` has reported done):
-    /// `{positions, total, pde, lambda_max}`.
+    /// `{positions, total, pde, lambda_max}` (`positions`: m·d values, actuator-major).
     pub fn result(&self) -> Result<JsValue, JsError> {
         to_js(self.search.best())
     }

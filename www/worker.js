@@ -26,7 +26,7 @@
 //      {type: 'simulated', id, simulation, worstProfile, givenProfile, parked, seconds}
 //      {type: 'task-progress', id, phase, finished, starts}   at most one per 100 ms (for
 //                                               placement: phase 'placement', evaluations,
-//                                               sweep, actuator, cost)
+//                                               sweep, actuator, axis (0: x, 1: y), cost)
 //      {type: 'optimized', id, result, seconds}
 //      {type: 'placed', id, placement, seconds}
 //      {type: 'compared', id, ap, p1, parked, seconds}   ap, p1: solve results
@@ -192,11 +192,12 @@ async function drive(stepper, task, describe) {
 
 // The best stationary placement, one cost evaluation per step.
 const place = (task, scenario, knownIc) =>
-  drive(new Placement(scenario, Boolean(knownIc)), task, ({ evaluations, sweep, actuator, best_total: cost }) => ({
+  drive(new Placement(scenario, Boolean(knownIc)), task, ({ evaluations, sweep, actuator, axis, best_total: cost }) => ({
     phase: 'placement',
     evaluations,
     sweep,
     actuator,
+    axis,
     cost,
   }));
 
