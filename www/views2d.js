@@ -13,7 +13,7 @@ import { ACTUATOR_COLOURS, axes, clipTo, colourBar, heatmap, legend, message, po
 
 const colour = (i) => ACTUATOR_COLOURS[i % ACTUATOR_COLOURS.length];
 const SUB = '₀₁₂₃₄₅₆₇₈₉';
-const sub = (n) => String(n).replace(/\d/g, (d) => SUB[d]);
+export const sub = (n) => String(n).replace(/\d/g, (d) => SUB[d]);
 export const HANDLE_RADIUS = 7;
 const BAR = 74; // room right of the square for the colour bar and its labels
 
@@ -23,21 +23,25 @@ export const isSquare = (model) => Array.isArray(model.starts[0]);
 export const squareResult = (model) => (model.result?.scenario.dimension === 2 ? model.result : null);
 
 
-const absMax = (arrays) => {
+/** The largest |v| over arrays of numbers (1 when all are 0). */
+export const absMax = (arrays) => {
   let max = 0;
   for (const a of arrays) for (const v of a) max = Math.max(max, Math.abs(v));
   return max || 1;
 };
 
-// The square's rectangle in a canvas of w × h below a legend of height `top`, centred
-// across with room for the axis on the left and the colour bar on the right.
-function squareRect(w, h, top) {
+/**
+ * The square's rectangle in a canvas of w × h below a legend of height `top`, centred across
+ * with room for the axis on the left and the colour bar on the right.
+ */
+export function squareRect(w, h, top) {
   const left = 56;
   const side = Math.max(10, Math.min(w - left - BAR, h - top - 44));
   return { x: Math.max(left, Math.round((w - side - BAR + left) / 2)), y: top, w: side, h: side };
 }
 
-function squareAxes(ctx, rect, theme, grid) {
+/** The square's axes (x, y in [0, 1]) on `rect`; returns the scales {x, y}. */
+export function squareAxes(ctx, rect, theme, grid) {
   const x = scale(0, 1, rect.x, rect.x + rect.w);
   const y = scale(0, 1, rect.y + rect.h, rect.y);
   axes(ctx, rect, theme, { x, y, xTicks: ticks(0, 1, 5), yTicks: ticks(0, 1, 5), xLabel: 'x', yLabel: 'y', grid, yTickPad: 6, yLabelX: rect.x - 44 });
@@ -63,8 +67,8 @@ function dot(ctx, px, py, fill, theme, ring) {
   ctx.restore();
 }
 
-// Each actuator's path through the trajectory rows (x, y per actuator), with a halo.
-function paths(ctx, rows, x, y, theme, { dashed = false } = {}) {
+/** Each actuator's path through the trajectory rows (x, y per actuator), with a halo unless dashed. */
+export function paths(ctx, rows, x, y, theme, { dashed = false } = {}) {
   if (!rows?.length) return;
   const m = rows[0].length / 2;
   ctx.save();
@@ -75,6 +79,25 @@ function paths(ctx, rows, x, y, theme, { dashed = false } = {}) {
     track(ctx, xs, ys, x, y, { colour: colour(i), dashed, halo: !dashed, theme });
   }
   ctx.restore();
+}
+
+/** A field on the square flattened row by row from y = 0 (a profile of the library's) as rows. */
+export function profileRows(profile) {
+  const n = Math.round(Math.sqrt(profile.length));
+  return Array.from({ length: n }, (_, j) => profile.slice(j * n, (j + 1) * n));
+}
+
+/**
+ * An image from chart.js `heatmap` stretched over the square `rect`, and its colour bar for
+ * ±max labelled `label` on the right.
+ */
+export function squareMap(ctx, rect, theme, image, max, label) {
+  ctx.save();
+  ctx.imageSmoothingEnabled = true;
+  ctx.imageSmoothingQuality = 'high';
+  ctx.drawImage(image, rect.x, rect.y, rect.w, rect.h);
+  ctx.restore();
+  colourBar(ctx, { x: rect.x + rect.w + 14, y: rect.y + 14, w: 12, h: rect.h - 14 }, theme, -max, max, label);
 }
 
 /** The field view on the square; sets view.handles = {rect, x, y, square: true}. */
@@ -92,12 +115,7 @@ export function createSquareField() {
     const k = sim ? Math.min(model.time, sim.field_2d.length - 1) : 0;
     if (sim?.field_2d) {
       if (!cache.frames.has(k)) cache.frames.set(k, heatmap(sim.field_2d[k], cache.max));
-      ctx.save();
-      ctx.imageSmoothingEnabled = true;
-      ctx.imageSmoothingQuality = 'high';
-      ctx.drawImage(cache.frames.get(k), rect.x, rect.y, rect.w, rect.h);
-      ctx.restore();
-      colourBar(ctx, { x: rect.x + rect.w + 14, y: rect.y + 14, w: 12, h: rect.h - 14 }, theme, -cache.max, cache.max, 'z');
+      squareMap(ctx, rect, theme, cache.frames.get(k), cache.max, 'z');
     }
     const { x, y } = squareAxes(ctx, rect, theme, !sim);
     view.handles = { rect, x, y, square: true };
@@ -146,8 +164,8 @@ export function createSquareField() {
   };
 }
 
-// The square's place in CSS pixels, for tools and tests (as the 1D views' data-handles).
-function canvas2dData(canvas, rect) {
+/** The square's place in CSS pixels (data-square: left, top, side), for tools and tests. */
+export function canvas2dData(canvas, rect) {
   canvas.dataset.square = [rect.x, rect.y, rect.w].map((v) => v.toFixed(1)).join(',');
 }
 
@@ -193,15 +211,27 @@ export function drawControls(ctx, w, h, theme, model) {
   return rect;
 }
 
+/** A ring in each actuator's colour at its start ξᵢ(0) (the scenario's actuators[i].start). */
+export function startRings(ctx, scenario, x, y) {
+  scenario.actuators.forEach((a, i) => {
+    const [sx, sy] = a.start;
+    ctx.save();
+    ctx.strokeStyle = colour(i);
+    ctx.lineWidth = 2;
+    ctx.beginPath();
+    ctx.arc(x(sx), y(sy), 5, 0, 2 * Math.PI);
+    ctx.stroke();
+    ctx.restore();
+  });
+}
+
 /** The worst-case z₀(x, y) (and the given one for P1, beside it) with the starts. */
 export function createSquareInitial() {
   let cache = null; // {profile, image, max}
   const image = (profile) => {
     if (cache?.profile === profile) return cache;
-    const n = Math.round(Math.sqrt(profile.length));
-    const rows = Array.from({ length: n }, (_, j) => profile.slice(j * n, (j + 1) * n));
     const max = absMax([profile]);
-    cache = { profile, image: heatmap(rows, max), max };
+    cache = { profile, image: heatmap(profileRows(profile), max), max };
     return cache;
   };
   return function draw(ctx, w, h, theme, model) {
@@ -212,24 +242,10 @@ export function createSquareInitial() {
     const lg = legend(ctx, theme, items, w - 60);
     const rect = squareRect(w, h, 10 + lg.height + 6);
     const { image: img, max } = image(r.worstProfile);
-    ctx.save();
-    ctx.imageSmoothingEnabled = true;
-    ctx.imageSmoothingQuality = 'high';
-    ctx.drawImage(img, rect.x, rect.y, rect.w, rect.h);
-    ctx.restore();
-    colourBar(ctx, { x: rect.x + rect.w + 14, y: rect.y + 14, w: 12, h: rect.h - 14 }, theme, -max, max, 'z₀');
+    squareMap(ctx, rect, theme, img, max, 'z₀');
     const { x, y } = squareAxes(ctx, rect, theme, false);
     lg.draw(rect.x, 8);
-    r.scenario.actuators.forEach((a, i) => {
-      const [sx, sy] = a.start;
-      ctx.save();
-      ctx.strokeStyle = colour(i);
-      ctx.lineWidth = 2;
-      ctx.beginPath();
-      ctx.arc(x(sx), y(sy), 5, 0, 2 * Math.PI);
-      ctx.stroke();
-      ctx.restore();
-    });
+    startRings(ctx, r.scenario, x, y);
     return rect;
   };
 }
