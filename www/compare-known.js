@@ -1,20 +1,36 @@
 // Known versus unknown z₀: P1 solved at the AP result's worst-case z₀ (as the CLI's `compare`),
 // both closed loops (the paper's Fig. 2) and V(P1) ≤ V(AP) (Proposition 1).
 
-import { createPairView } from './compare-charts.js';
+import { createPairView, emptyPair } from './compare-charts.js';
 import { GRID_POINTS, createPanel, percent, withIc } from './compare-panel.js';
 import { $, byIds, duration, put, row, sig } from './format.js';
 
 export function knownVersusUnknown(app) {
   const panel = createPanel(app, 'known', 'P1 at the worst case failed');
   const { section, say, jobs } = panel;
-  const ui = byIds('known', 'note body v-ap v-p1 gap solve verdict');
+  const ui = byIds('known', 'note body v-ap v-p1 gap solve verdict eigenspace');
   const parts = $('known-parts').tBodies[0];
   let shown = null; // {ap, p1, sim, seconds}
+  let working = null; // the AP result being compared
   const labels = ['AP: z₀ unknown (its worst case)', 'P1: z₀ known'];
   const plot = createPairView($('known-plot'), labels, 'Both closed loops appear after the first AP solve.', () =>
-    shown && { scenario: shown.ap.scenario, series: [{ sim: shown.ap.sim, trajectory: shown.ap.best.trajectory }, { sim: shown.sim, trajectory: shown.p1.best.trajectory }] },
+    shown
+      ? { scenario: shown.ap.scenario, series: [{ sim: shown.ap.sim, trajectory: shown.ap.best.trajectory }, { sim: shown.sim, trajectory: shown.p1.best.trajectory }] }
+      : emptyPair(working?.scenario),
   );
+
+  // In 2D and with a flow λ_max is often repeated at the optimum; any unit vector of its
+  // eigenspace is then a worst case, and the library says which one P1 was given.
+  function eigenspace(ap) {
+    const top = ap.best.top_eigenspace;
+    ui.eigenspace.hidden = !top || top.multiplicity < 2;
+    if (top) ui.eigenspace.dataset.multiplicity = String(top.multiplicity);
+    else delete ui.eigenspace.dataset.multiplicity;
+    if (ui.eigenspace.hidden) return;
+    ui.eigenspace.textContent =
+      `λ_max is repeated here: the top ${top.multiplicity} eigenvalues of S_N(0) (${top.values.map((v) => sig(v, 8)).join(', ')}) ` +
+      `agree to the library's tolerance. P1 was solved at z₀ = ${top.worst_case}.`;
+  }
 
   function render() {
     const { ap, p1, sim, seconds } = shown;
@@ -32,6 +48,7 @@ export function knownVersusUnknown(app) {
     );
     put(ui.solve, `${p1.runs.length} starts, ${duration(seconds)}`, seconds);
     const holds = vP1 <= vAp * (1 + 1e-12);
+    eigenspace(ap);
     ui.verdict.className = holds ? 'verdict' : 'verdict warning';
     ui.verdict.textContent = holds
       ? `V(P1) ≤ V(AP), as Proposition 1 says: knowing z₀ lowers the optimal cost by ${percent((vAp - vP1) / vAp)}. ` +
@@ -40,8 +57,17 @@ export function knownVersusUnknown(app) {
     plot.invalidate();
   }
 
+  function clear() {
+    shown = null;
+    for (const el of [ui.vAp, ui.vP1, ui.gap, ui.solve]) put(el, '—');
+    parts.replaceChildren(...['AP', 'P1'].map((name) => row([name, '—', '—', '—'], true)));
+    ui.verdict.textContent = '';
+    ui.eigenspace.hidden = true;
+    delete ui.eigenspace.dataset.multiplicity;
+  }
+
   async function compare(job, ap) {
-    say("Solving P1 at this result's worst-case z₀ (the nine starts and AP's optimum)…", 'solving');
+    say("Solving P1 at this result's worst-case z₀ (the default starts and AP's optimum)…", 'solving');
     const scenario = withIc(ap.scenario, { coefficients: ap.best.worst_case_ic });
     const { result: p1, seconds } = await panel.solveP1(job, scenario, ap.best.guidance.flat(), "Solving P1 at this result's worst-case z₀");
     if (!job.live()) return;
@@ -74,6 +100,10 @@ export function knownVersusUnknown(app) {
         say('', 'unavailable');
         return;
       }
+      // A comparison on the other domain is no reference for this one: cleared, not kept.
+      if (shown && shown.ap.scenario.dimension !== ap.scenario.dimension) clear();
+      working = ap;
+      plot.invalidate();
       jobs.run(ap.seq, (job) => compare(job, ap));
     },
     stop: panel.stop,

@@ -1,158 +1,91 @@
 // A z₀ painted by the user: P1 for it, against what AP's precomputed guidance costs on it
-// (Remark 1: the AP guidance is an initial attempt, suboptimal for P1).
+// (Remark 1: the AP guidance is an initial attempt, suboptimal for P1). The painting surface
+// follows the AP result's dimension: a curve on the interval (compare-paint-curve.js), a
+// heatmap on the square (compare-paint-square.js); the solve and the numbers are the same.
 
-import { SERIES_COLOURS, axes, clipTo, createCanvasView, legend, polyline, scale, ticks, zeroLine } from './chart.js';
-import { createPairView } from './compare-charts.js';
+import { createCanvasView, heatmap } from './chart.js';
+import { createPairView, emptyPair } from './compare-charts.js';
+import { createCurvePainter } from './compare-paint-curve.js';
+import { createSquarePainter } from './compare-paint-square.js';
 import { GRID_POINTS, createPanel, percent, withIc } from './compare-panel.js';
 import { $, byIds, duration, put, sig } from './format.js';
+import { absMax, profileRows, squareAxes, squareMap, squareRect } from './views2d.js';
 
-const SAMPLES = 101; // the painted z₀ on a uniform grid of [0, 1], ends included
 const PROFILE_POINTS = 201;
-
-// Preset shapes of z₀(x), before scaling to ‖z₀‖ ≈ a_IC.
-const SHAPES = {
-  sine: (x) => Math.sin(Math.PI * x),
-  bump: (x) => Math.exp(-(((x - 0.25) / 0.08) ** 2)),
-  step: (x) => (x >= 0.6 && x <= 0.9 ? 1 : 0),
-};
-
-const gridX = (j) => j / (SAMPLES - 1);
-
-// The L² norm of the samples' piecewise-linear interpolant, ∫ ẑ² = Σ h(a² + ab + b²)/3.
-function sampleNorm(z) {
-  let sum = 0;
-  for (let j = 0; j + 1 < z.length; j++) sum += (z[j] * z[j] + z[j] * z[j + 1] + z[j + 1] * z[j + 1]) / 3;
-  return Math.sqrt(sum / (z.length - 1));
-}
 
 export function paintedInitialCondition(app) {
   const panel = createPanel(app, 'paint', 'The painted z₀ could not be solved');
   const { section, say, jobs } = panel;
-  const canvas = $('paint');
-  const ui = byIds('paint', 'results norm v-p1 ap-cost ap-parts gap bound verdict clear scale to-editor');
-  const samples = new Float64Array(SAMPLES);
-  let version = 0; // of the samples; bumped by each stroke, shape or scaling
+  const ui = byIds('paint', 'results norm v-p1 ap-cost ap-parts gap bound verdict clear scale to-editor subtract caption caption-2d');
+  let version = 0; // of the painting; bumped by each stroke, shape or scaling, and by a change of surface
   let ap = null; // the AP result whose guidance is evaluated
   let aIc = 1;
-  let yMax = 2; // the drawing range ±yMax: 2·a_IC, or more for a tall shape (strokes stay inside)
   let shown = null; // {ap, version, coefficients, profile, apSim, p1, p1Sim}
-  let frame = null; // the last draw's {rect, x, y}
 
-  const paint = createCanvasView(canvas, (ctx, w, h, theme) => {
-    const current = shown?.version === version;
-    const items = [{ label: 'painted z₀', colour: theme.muted }];
-    if (current) items.push({ label: `projected on ${shown.coefficients.length} modes`, colour: SERIES_COLOURS[1] });
-    if (ap) items.push({ label: "AP's worst-case z₀", colour: theme.ink, kind: 'dash' });
-    const key = legend(ctx, theme, items, w - 60);
-    const rect = { x: 52, y: 16 + key.height, w: Math.max(10, w - 52 - 14), h: 0 };
-    rect.h = Math.max(10, h - rect.y - 40);
-    const x = scale(0, 1, rect.x, rect.x + rect.w);
-    const y = scale(-yMax, yMax, rect.y + rect.h, rect.y);
-    frame = { rect, x, y };
-    canvas.dataset.yRange = `${-yMax},${yMax}`;
-    axes(ctx, rect, theme, { x, y, xTicks: ticks(0, 1, 5), yTicks: ticks(-yMax, yMax, 4), xLabel: 'position x', yLabel: 'z₀(x)' });
-    key.draw(rect.x, 8);
-    clipTo(ctx, rect);
-    zeroLine(ctx, rect, y, theme);
-    ctx.lineJoin = 'round';
-    if (ap) {
-      ctx.strokeStyle = theme.ink;
-      ctx.lineWidth = 1.25;
-      ctx.setLineDash([5, 4]);
-      polyline(ctx, ap.worstProfile.map((_, j) => j / (ap.worstProfile.length - 1)), ap.worstProfile, x, y);
-      ctx.setLineDash([]);
-    }
-    ctx.strokeStyle = theme.muted;
-    ctx.lineWidth = 5;
-    ctx.globalAlpha = 0.55;
-    polyline(ctx, Array.from(samples, (_, j) => gridX(j)), samples, x, y);
-    ctx.globalAlpha = 1;
-    if (current) {
-      ctx.strokeStyle = SERIES_COLOURS[1];
-      ctx.lineWidth = 2;
-      polyline(ctx, shown.profile.map((_, j) => j / (shown.profile.length - 1)), shown.profile, x, y);
-    }
-    ctx.restore();
-    return rect;
-  });
+  const hooks = { state: () => ({ ap, current: shown?.version === version ? shown : null }), changed };
+  const painters = { 1: createCurvePainter($('paint'), hooks), 2: createSquarePainter($('paint-square'), hooks) };
+  let painter = painters[1];
+  const shapeButtons = [...section.querySelectorAll('[data-shape]')];
 
   const labels = ["AP's guidance on this z₀", 'P1 for this z₀'];
   const paths = createPairView($('paint-plot'), labels, 'Paint z₀ above, or pick a shape.', () =>
-    shown && { scenario: shown.ap.scenario, series: [{ sim: shown.apSim, trajectory: shown.ap.best.trajectory }, { sim: shown.p1Sim, trajectory: shown.p1.best.trajectory }] },
+    shown
+      ? { scenario: shown.ap.scenario, series: [{ sim: shown.apSim, trajectory: shown.ap.best.trajectory }, { sim: shown.p1Sim, trajectory: shown.p1.best.trajectory }] }
+      : emptyPair(ap?.scenario),
   );
 
-  // Sets the samples under the segment a → b (data coordinates) by linear interpolation, so a
-  // fast stroke whose pointer events are far apart leaves no gap; the ends stay at zero.
-  function paintSegment(a, b) {
-    const n = SAMPLES - 1;
-    const [p, q] = a.x <= b.x ? [a, b] : [b, a];
-    let lo = Math.ceil(p.x * n);
-    let hi = Math.floor(q.x * n);
-    if (lo > hi) lo = hi = Math.round(b.x * n); // within one grid cell
-    for (let j = Math.max(1, lo); j <= Math.min(n - 1, hi); j++) {
-      const f = q.x > p.x ? (gridX(j) - p.x) / (q.x - p.x) : 1;
-      samples[j] = p.y + f * (q.y - p.y);
-    }
-  }
+  // On the square, the projection the solver saw is drawn beside the numbers.
+  const projected = createCanvasView($('paint-projected'), (ctx, w, h, theme) => {
+    if (!shown || shown.ap.scenario.dimension !== 2) return null;
+    const rect = squareRect(w, h, 30);
+    const max = absMax([shown.profile]);
+    squareMap(ctx, rect, theme, heatmap(profileRows(shown.profile), max), max, 'z₀');
+    squareAxes(ctx, rect, theme, false);
+    ctx.fillStyle = theme.ink;
+    ctx.font = theme.type(12);
+    ctx.textAlign = 'left';
+    ctx.textBaseline = 'middle';
+    ctx.fillText(`What the solver sees: z₀ projected on ${shown.coefficients.length} modes`, 8, 14);
+    return rect;
+  });
 
-  let stroke = null; // {pointerId, last}
-  const toData = (event) => {
-    const box = canvas.getBoundingClientRect();
-    const { x, y } = frame;
-    return {
-      x: Math.min(1, Math.max(0, x.invert(event.clientX - box.left))),
-      y: Math.min(yMax, Math.max(-yMax, y.invert(event.clientY - box.top))),
-    };
-  };
-  canvas.addEventListener('pointerdown', (event) => {
-    if (event.button !== 0 || !frame || stroke) return;
-    stroke = { pointerId: event.pointerId, last: toData(event) };
-    paintSegment(stroke.last, stroke.last);
-    try {
-      canvas.setPointerCapture(event.pointerId);
-    } catch {
-      // The pointer is already gone; its moves and its release still reach the canvas.
-    }
-    paint.invalidate();
-    event.preventDefault();
-  });
-  canvas.addEventListener('pointermove', (event) => {
-    if (!stroke || event.pointerId !== stroke.pointerId) return;
-    const next = toData(event);
-    paintSegment(stroke.last, next);
-    stroke.last = next;
-    paint.invalidate();
-  });
-  const endStroke = (event) => {
-    if (!stroke || event.pointerId !== stroke.pointerId) return;
-    stroke = null;
-    changed();
-  };
-  canvas.addEventListener('pointerup', endStroke);
-  canvas.addEventListener('pointercancel', endStroke);
+  // The surface for a dimension; a change of it starts from nothing shown.
+  function use(dimension) {
+    const next = painters[dimension === 2 ? 2 : 1];
+    if (next === painter) return;
+    painter = next;
+    for (const p of Object.values(painters)) p.canvas.hidden = p !== painter;
+    ui.caption.hidden = painter !== painters[1];
+    ui.caption2d.hidden = painter !== painters[2];
+    ui.subtract.hidden = painter !== painters[2];
+    $('paint-projected').hidden = painter !== painters[2];
+    for (const b of shapeButtons) b.textContent = painter.shapes[b.dataset.shape];
+    version += 1;
+    shown = null;
+    ui.results.hidden = true;
+    ui.scale.disabled = true;
+    ui.toEditor.disabled = true;
+    painter.invalidate();
+    paths.invalidate();
+  }
 
   function changed() {
     version += 1;
     // What is shown belongs to the previous samples until they are solved.
     ui.scale.disabled = true;
     ui.toEditor.disabled = true;
-    paint.invalidate();
+    painter.invalidate();
     evaluate();
   }
 
-  const fitRange = () => {
-    yMax = Math.max(2 * aIc, 1.15 * Math.max(...samples.map(Math.abs)));
-  };
   function scaleBy(factor) {
-    for (let j = 0; j < SAMPLES; j++) samples[j] *= factor;
-    fitRange();
+    painter.scaleBy(factor);
     changed();
   }
-  for (const button of section.querySelectorAll('[data-shape]')) {
+  for (const button of shapeButtons) {
     button.addEventListener('click', () => {
-      const shape = SHAPES[button.dataset.shape];
-      for (let j = 1; j < SAMPLES - 1; j++) samples[j] = shape(gridX(j));
-      scaleBy(aIc / sampleNorm(samples));
+      painter.shape(button.dataset.shape);
+      changed();
     });
   }
   ui.clear.addEventListener('click', () => scaleBy(0));
@@ -160,6 +93,11 @@ export function paintedInitialCondition(app) {
   ui.scale.addEventListener('click', () => scaleBy(aIc / Math.hypot(...shown.coefficients)));
   ui.toEditor.addEventListener('click', () => {
     app.loadScenario(withIc(shown.ap.scenario, { coefficients: shown.coefficients }), true);
+  });
+  ui.subtract.addEventListener('click', () => {
+    const on = ui.subtract.getAttribute('aria-pressed') !== 'true';
+    ui.subtract.setAttribute('aria-pressed', String(on));
+    painters[2].setSubtract(on);
   });
 
   function render() {
@@ -184,13 +122,14 @@ export function paintedInitialCondition(app) {
     ui.results.hidden = false;
     ui.scale.disabled = z2 === 0;
     ui.toEditor.disabled = false;
-    paint.invalidate();
+    painter.invalidate();
     paths.invalidate();
+    projected.invalidate();
   }
 
   async function solve(job, a, v) {
     say('Projecting z₀ on the modes and solving P1 for it…', 'solving');
-    const scenario = withIc(a.scenario, { samples: Array.from(samples) });
+    const scenario = withIc(a.scenario, { samples: painter.samples() });
     const guidance = a.best.guidance.flat();
     const optimized = panel.solveP1(job, scenario, guidance, 'Solving P1 for the painted z₀');
     const simulate = (g) =>
@@ -214,14 +153,14 @@ export function paintedInitialCondition(app) {
   }
 
   function evaluate() {
-    if (!samples.some((v) => v !== 0)) {
+    if (!painter.any()) {
       jobs.stop();
       shown = null;
       ui.results.hidden = true;
       ui.scale.disabled = true;
       ui.toEditor.disabled = true;
       paths.invalidate();
-      say('Draw z₀(x) above with a mouse, pen or finger, or pick a shape.', 'waiting');
+      say(painter.prompt, 'waiting');
       return;
     }
     if (!ap) {
@@ -239,14 +178,15 @@ export function paintedInitialCondition(app) {
 
   return {
     update(r, latestAp) {
-      const norm = Math.sqrt((latestAp ?? r).scenario.ic_norm_squared);
-      if (norm !== aIc) {
-        aIc = norm;
-        fitRange();
-      }
+      const scenario = (latestAp ?? r).scenario;
+      use(scenario.dimension);
+      const norm = Math.sqrt(scenario.ic_norm_squared);
+      if (norm !== aIc) aIc = norm;
+      painter.setNorm(aIc);
       if (latestAp !== ap) {
         ap = latestAp;
-        paint.invalidate();
+        painter.invalidate();
+        paths.invalidate();
       }
       evaluate();
     },

@@ -1,5 +1,6 @@
-// The paper's comparisons under the result: known versus unknown z₀ (compare-known.js), a
-// painted z₀ (compare-paint.js), mobile versus stationary (compare-stationary.js). Their work
+// The paper's comparisons under the result, on the interval and on the square: known versus
+// unknown z₀ (compare-known.js), a painted z₀ (compare-paint.js), mobile versus stationary
+// (compare-stationary.js). Their work
 // (worker tasks in app.jobs, and simulations) yields to the main solve: a solve starting
 // cancels it, and it is redone for the result shown once the solve has ended.
 
@@ -20,19 +21,8 @@ export function setupCompare(app) {
   let ap = null; // the AP result the panels use: the shown one, or the last of the same scenario
   let timer = 0; // pending start of the panels' work
 
-  // The comparisons are the 1D paper's; a 2D result pauses them with a note saying so.
-  const twoD = (r) => r?.scenario.dimension === 2;
-  const notIn2d = () => {
-    for (const name of ['known', 'paint', 'stationary']) {
-      document.getElementById(`compare-${name}`).dataset.state = 'unavailable';
-      const line = document.getElementById(`${name}-status`);
-      line.textContent = 'This comparison is for the 1D interval; switch the dimension to 1D to see it.';
-      delete line.dataset.state;
-    }
-  };
   const update = () => {
     timer = 0;
-    if (twoD(latest)) return notIn2d();
     if (latest && !app.pool.busy()) for (const p of panels) p.update(latest, ap);
   };
   const later = () => {
@@ -41,10 +31,7 @@ export function setupCompare(app) {
   };
   app.on('result', (r) => {
     latest = r;
-    if (twoD(r)) {
-      for (const p of panels) p.stop();
-      ap = null;
-    } else if (r.best.problem === 'AP') ap = r;
+    if (r.best.problem === 'AP') ap = r;
     else if (ap && !sameProblemData(ap.scenario, r.scenario)) ap = null;
     later();
   });

@@ -123,15 +123,24 @@ export function setupExports(app) {
         else say('That view has not been drawn yet (it is hidden or empty); nothing was saved.', 'error');
       });
       tools.append(button);
-      // One button reads "PNG"; several in one panel are told apart by their canvas.
-      const buttons = [...tools.children];
-      for (const b of buttons) b.textContent = buttons.length === 1 ? 'PNG' : `PNG · ${b.dataset.canvas}`;
+      pngButtons.set(canvas, button);
+      label(canvas);
     }
+  }
+  // A hidden chart (the paint panel's surface for the other dimension) hides its button. One
+  // shown button reads "PNG"; several in one panel are told apart by their canvas.
+  const pngButtons = new WeakMap(); // canvas -> its button
+  function label(canvas) {
+    const button = pngButtons.get(canvas);
+    button.hidden = canvas.hidden;
+    const shown = [...button.parentElement.children].filter((b) => !b.hidden);
+    for (const b of shown) b.textContent = shown.length === 1 ? 'PNG' : `PNG · ${b.dataset.canvas}`;
   }
   addPngButtons();
   new MutationObserver((records) => {
     if (records.some((r) => [...r.addedNodes].some((n) => n.nodeType === Node.ELEMENT_NODE))) addPngButtons();
-  }).observe(document.body, { childList: true, subtree: true });
+    for (const r of records) if (r.type === 'attributes' && pngButtons.has(r.target)) label(r.target);
+  }).observe(document.body, { childList: true, subtree: true, attributes: true, attributeFilter: ['hidden'] });
 
   // ---- CSV and JSON of the shown result
   csvButton.addEventListener('click', () => {

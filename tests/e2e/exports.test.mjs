@@ -138,9 +138,12 @@ test('the CSV is the shown closed loop row for row (t, norm, u, xi) and the JSON
 test('every chart has a PNG button whose file is the canvas at its backing-store size on an opaque panel colour', async (t) => {
   const { page, problems } = await sharedPage();
   await nextFrames(page);
-  const canvases = await page.$$eval('canvas.chart', (cs) =>
-    cs.map((c) => ({ id: c.id, width: c.width, height: c.height, cssWidth: c.clientWidth, panel: getComputedStyle(c.closest('.panel')).backgroundColor })),
+  const all = await page.$$eval('canvas.chart', (cs) =>
+    cs.map((c) => ({ id: c.id, hidden: c.hidden, width: c.width, height: c.height, cssWidth: c.clientWidth, panel: getComputedStyle(c.closest('.panel')).backgroundColor })),
   );
+  // The charts of the other dimension (the square's paint surface in 1D) are hidden, and so are their buttons.
+  const canvases = all.filter((c) => !c.hidden);
+  for (const c of all.filter((x) => x.hidden)) assert.equal(await page.isVisible(`button.png[data-canvas="${c.id}"]`), false, `#${c.id} is hidden, and its PNG button`);
   assert.ok(canvases.length >= 5, `${canvases.length} charts`);
   for (const c of canvases) {
     assert.equal(await page.locator(`button.png[data-canvas="${c.id}"]`).count(), 1, `one PNG button for #${c.id}`);
