@@ -154,6 +154,7 @@ test("a repeated λ_max is named: P1 takes the library's vector of the eigenspac
     t.diagnostic(note);
     assert.ok(await page.isVisible('#known-eigenspace'));
     assert.match(note, /^λ_max is repeated here: the top 2 eigenvalues of S_N\(0\) \([\d.]+, [\d.]+\)/);
+    await page.locator('#compare-known').screenshot({ path: `${ARTIFACTS}/compare2d-known-repeated-1280x800.png` });
     assert.match(note, /P1 was solved at z₀ = a_IC times the eigen-solver's first unit eigenvector of the top eigenspace \(dimension 2; largest-magnitude entry positive\); every unit vector of that eigenspace is a worst case\.$/);
 
     // That vector, copied into the editor, solved natively as P1.
