@@ -101,13 +101,29 @@ const pool = await open(Math.min(4, cores));
 const poolSize = await pool.evaluate(() => Number(/(\d+) workers?/.exec(document.getElementById('status').textContent)[1]));
 const b = await cold(pool);
 
-// (d) A fresh page each time (the browser's HTTP cache may hold the files, as on a second visit).
+// (d) A fresh page each time (the development server sends no-store, so each is a first visit).
+// Where the time goes (the page's performance marks, solve.js and main.js): the page's modules
+// loaded and run (DOMContentLoaded), the workers ready, the first solve sent, its result drawn.
 const first = [];
+const phases = { loaded: [], ready: [], sent: [], solve: [] };
 for (let k = 0; k < REPEAT; k++) {
   const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
   await page.goto(`${url}${hash}`);
-  await waitForResult(page, 0);
-  first.push((await page.evaluate(() => performance.now())) / 1000);
+  const seconds = (await waitForResult(page, 0)).solve;
+  const t = await page.evaluate(() => {
+    const mark = (name) => performance.getEntriesByName(name)[0]?.startTime ?? NaN;
+    return {
+      now: performance.now(),
+      loaded: performance.getEntriesByType('navigation')[0].domContentLoadedEventEnd,
+      ready: mark('pool-ready'),
+      sent: mark('solve-sent'),
+    };
+  });
+  first.push(t.now / 1000);
+  phases.loaded.push(t.loaded / 1000);
+  phases.ready.push(t.ready / 1000);
+  phases.sent.push(t.sent / 1000);
+  phases.solve.push(seconds);
   await page.close();
 }
 
@@ -173,6 +189,10 @@ line('    main thread busy meanwhile', b.busy);
 line('(c) warm re-solve after Δξ0 = 0.01: solve', warm.solve);
 line('    warm re-solve: edit → shown', warm.shown);
 line('(d) opening the page: first result on screen', first);
+line('    the page\'s modules run (DOMContentLoaded)', phases.loaded);
+line('    the workers ready', phases.ready);
+line('    the first solve sent', phases.sent);
+line('    that solve (sent → merged result)', phases.solve);
 console.log(`(e) drag of ξ0 from 0.1 to 0.9 over ${ms((dragEnd - dragStart) / 1000)}: ${during.length} results shown during it (${(during.length / ((dragEnd - dragStart) / 1000)).toFixed(1)} per second), ${shown.length} in all`);
 console.log(`cost (a) ${a.cost}, (b) ${b.cost}`);
 
