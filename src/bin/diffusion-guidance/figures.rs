@@ -175,6 +175,52 @@ fn fig1(rows: &[Row]) -> String {
 }
 
 /// Fig. 2.
+/// The left of the two time panels of Fig. 2 and the 2D norm figure (a 1140-wide canvas):
+/// ‖Z(t)‖ over [0, t_f] with the time ticks `xt`, up to `norm_max`, drawn with its title and
+/// labels.
+pub(crate) fn norm_axes(svg: &mut Svg, xt: &Ticks, tf: f64, norm_max: f64) -> Axes {
+    let nr = Ticks::padded_range(0.0, norm_max * 1.03, 6);
+    let left = Axes {
+        left: 90.0,
+        top: 75.0,
+        width: 440.0,
+        height: 360.0,
+        x: (0.0, tf),
+        y: nr,
+    };
+    left.title(svg, "‖Z(t)‖");
+    left.draw(
+        svg,
+        xt,
+        &Ticks::nice(nr.0, nr.1, 6),
+        "time t",
+        "norm of the PDE state ‖Z(t)‖",
+    );
+    left
+}
+
+/// The right of the two time panels beside [`norm_axes`]: `y` over [0, t_f].
+pub(crate) fn right_time_axes(
+    svg: &mut Svg,
+    xt: &Ticks,
+    tf: f64,
+    y: (f64, f64),
+    title: &str,
+    label: &str,
+) -> Axes {
+    let right = Axes {
+        left: 660.0,
+        top: 75.0,
+        width: 440.0,
+        height: 360.0,
+        x: (0.0, tf),
+        y,
+    };
+    right.title(svg, title);
+    right.draw(svg, xt, &Ticks::nice(y.0, y.1, 5), "time t", label);
+    right
+}
+
 fn fig2(cases: &[Case], at: f64) -> String {
     let (w, h) = (1140.0, 560.0);
     let mut svg = Svg::new(w, h);
@@ -200,23 +246,7 @@ fn fig2(cases: &[Case], at: f64) -> String {
             .iter()
             .flat_map(|c| c.sim_ap.norms.iter().chain(&c.sim_p1.norms).copied()),
     );
-    let nr = Ticks::padded_range(0.0, norms.1 * 1.03, 6);
-    let left = Axes {
-        left: 90.0,
-        top: 75.0,
-        width: 440.0,
-        height: 360.0,
-        x: (0.0, tf),
-        y: nr,
-    };
-    left.title(&mut svg, "‖Z(t)‖");
-    left.draw(
-        &mut svg,
-        &xt,
-        &Ticks::nice(nr.0, nr.1, 6),
-        "time t",
-        "norm of the PDE state ‖Z(t)‖",
-    );
+    let left = norm_axes(&mut svg, &xt, tf, norms.1);
     let pos = range(cases.iter().flat_map(|c| {
         c.sim_ap
             .positions
@@ -226,22 +256,7 @@ fn fig2(cases: &[Case], at: f64) -> String {
             .copied()
     }));
     let pr = (pos.0.min(0.0), pos.1.max(1.0));
-    let right = Axes {
-        left: 660.0,
-        top: 75.0,
-        width: 440.0,
-        height: 360.0,
-        x: (0.0, tf),
-        y: pr,
-    };
-    right.title(&mut svg, "ξ(t)");
-    right.draw(
-        &mut svg,
-        &xt,
-        &Ticks::nice(pr.0, pr.1, 5),
-        "time t",
-        "actuator position ξ(t)",
-    );
+    let right = right_time_axes(&mut svg, &xt, tf, pr, "ξ(t)", "actuator position ξ(t)");
     let mut legend = Vec::new();
     for (i, c) in cases.iter().enumerate() {
         let ap = Style::solid(palette(i), 2.2);

@@ -23,7 +23,7 @@ use diffusion_guidance::simulate::{simulate, Simulation};
 use diffusion_guidance::Scenario;
 
 use crate::cli::{CliError, CliResult, FiguresArgs, DEFAULT_AT};
-use crate::figures::{palette, range, wrote_line};
+use crate::figures::{norm_axes, palette, range, right_time_axes, wrote_line};
 use crate::input;
 use crate::report::round9;
 use crate::svg::{colour_bar, legend_row, Axes, Marker, Style, Svg, Ticks};
@@ -303,23 +303,7 @@ fn norm(s: &Scenario, sim: &Simulation) -> String {
     );
     let tf = sim.times.last().copied().unwrap_or(1.0);
     let xt = Ticks::nice(0.0, tf, 5);
-    let nr = Ticks::padded_range(0.0, range(sim.norms.iter().copied()).1 * 1.03, 6);
-    let left = Axes {
-        left: 90.0,
-        top: 75.0,
-        width: 440.0,
-        height: 360.0,
-        x: (0.0, tf),
-        y: nr,
-    };
-    left.title(&mut svg, "‖Z(t)‖");
-    left.draw(
-        &mut svg,
-        &xt,
-        &Ticks::nice(nr.0, nr.1, 6),
-        "time t",
-        "norm of the PDE state ‖Z(t)‖",
-    );
+    let left = norm_axes(&mut svg, &xt, tf, range(sim.norms.iter().copied()).1);
     let pts: Vec<(f64, f64)> = sim
         .times
         .iter()
@@ -333,20 +317,12 @@ fn norm(s: &Scenario, sim: &Simulation) -> String {
     let distances: Vec<Vec<f64>> = (0..s.m()).map(|i| travelled(sim, i)).collect();
     let dmax = range(distances.iter().flatten().copied()).1;
     let dr = Ticks::padded_range(0.0, dmax.max(1e-3) * 1.03, 5);
-    let right = Axes {
-        left: 660.0,
-        top: 75.0,
-        width: 440.0,
-        height: 360.0,
-        x: (0.0, tf),
-        y: dr,
-    };
-    right.title(&mut svg, "distance travelled");
-    right.draw(
+    let right = right_time_axes(
         &mut svg,
         &xt,
-        &Ticks::nice(dr.0, dr.1, 5),
-        "time t",
+        tf,
+        dr,
+        "distance travelled",
         "distance ∫₀ᵗ |ξ_i′(s)| ds",
     );
     let mut legend = vec![(Style::solid(palette(0), 2.2), "‖Z(t)‖".to_string())];
