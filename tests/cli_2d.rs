@@ -4,37 +4,14 @@
 //! of 2D starts, and a 1D field in a 2D scenario is refused with exit status 2.
 #![cfg(not(target_arch = "wasm32"))]
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+#[path = "common/cli.rs"]
+mod cli;
+use cli::*;
 
 use serde_json::Value;
 
 const SMALL_2D: &str = r#"{"dimension": 2, "modes": 2, "intervals": 3, "advection": [0.4, 0.1],
     "actuators": [{"start": [0.3, 0.5], "half_width": 0.15}]}"#;
-
-fn dir(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("cli2d-{name}"));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_diffusion-guidance"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn ok(args: &[&str]) -> Output {
-    let o = run(args);
-    assert!(
-        o.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    o
-}
 
 #[test]
 fn solve_then_simulate_a_2d_scenario() {

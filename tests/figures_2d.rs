@@ -6,8 +6,9 @@
 //! 1D-only options are refused.
 #![cfg(not(target_arch = "wasm32"))]
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+#[path = "common/cli.rs"]
+mod cli;
+use cli::*;
 
 use roxmltree::{Document, Node};
 
@@ -16,30 +17,6 @@ const SCENARIO: &str = r#"{"dimension": 2, "modes": 3, "intervals": 10,
     "actuators": [{"start": [0.3, 0.4], "half_width": 0.1}]}"#;
 const START: (f64, f64) = (0.3, 0.4);
 const HALF_WIDTH: f64 = 0.1;
-
-fn dir(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("figures2d-{name}"));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_diffusion-guidance"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn ok(args: &[&str]) -> Output {
-    let o = run(args);
-    assert!(
-        o.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    o
-}
 
 fn num(n: Node, attr: &str) -> f64 {
     n.attribute(attr)
