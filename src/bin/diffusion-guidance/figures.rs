@@ -79,15 +79,7 @@ pub fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 fn fig1(rows: &[Row]) -> String {
     let (w, h) = (860.0, 860.0);
     let mut svg = Svg::new(w, h);
-    svg.text(
-        w / 2.0,
-        28.0,
-        17.0,
-        "middle",
-        "Fig. 1: optimal costs of (AP) and (P1) against the initial position ξ0",
-        None,
-        Some("bold"),
-    );
+    svg.heading("Fig. 1: optimal costs of (AP) and (P1) against the initial position ξ0");
     let g = groups(rows);
     let (x0, x1) = range(rows.iter().map(|r| r.xi0));
     let xr = Ticks::padded_range(x0, x1, 8);
@@ -224,18 +216,10 @@ pub(crate) fn right_time_axes(
 fn fig2(cases: &[Case], at: f64) -> String {
     let (w, h) = (1140.0, 560.0);
     let mut svg = Svg::new(w, h);
-    svg.text(
-        w / 2.0,
-        28.0,
-        17.0,
-        "middle",
-        &format!(
-            "Fig. 2: norm of the PDE state and the optimal trajectory, ξ0 = {}",
-            round9(at)
-        ),
-        None,
-        Some("bold"),
-    );
+    svg.heading(&format!(
+        "Fig. 2: norm of the PDE state and the optimal trajectory, ξ0 = {}",
+        round9(at)
+    ));
     let tf = cases
         .first()
         .and_then(|c| c.sim_ap.times.last().copied())
@@ -301,19 +285,11 @@ fn fig3(case: &Case, at: f64) -> String {
     let sim = &case.sim_ap;
     let (w, h) = (1040.0, 660.0);
     let mut svg = Svg::new(w, h);
-    svg.text(
-        w / 2.0,
-        28.0,
-        17.0,
-        "middle",
-        &format!(
-            "Fig. 3: the PDE state z(x, t) under the control and guidance of (AP), ξ0 = {}, {}",
-            round9(at),
-            aic2_label(case.aic2)
-        ),
-        None,
-        Some("bold"),
-    );
+    svg.heading(&format!(
+        "Fig. 3: the PDE state z(x, t) under the control and guidance of (AP), ξ0 = {}, {}",
+        round9(at),
+        aic2_label(case.aic2)
+    ));
     let tf = sim.times.last().copied().unwrap_or(1.0);
     // The field as an image of NX × NT cells, sampled at the cell centres (z is linear in
     // the state, which is interpolated linearly between the Riccati grid's times) and

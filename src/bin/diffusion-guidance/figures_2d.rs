@@ -117,18 +117,10 @@ fn number(ax: &Axes, svg: &mut Svg, (x, y): (f64, f64), i: usize) {
 fn paths(s: &Scenario, ap: &Solution, sim: &Simulation) -> String {
     let (w, h) = (820.0, 730.0);
     let mut svg = Svg::new(w, h);
-    svg.text(
-        w / 2.0,
-        28.0,
-        17.0,
-        "middle",
-        &format!(
-            "The actuators' paths under the guidance of (AP) over the worst-case z0, a_IC² = {}",
-            round9(s.ic_norm_squared)
-        ),
-        None,
-        Some("bold"),
-    );
+    svg.heading(&format!(
+        "The actuators' paths under the guidance of (AP) over the worst-case z0, a_IC² = {}",
+        round9(s.ic_norm_squared)
+    ));
     let sq = square(90.0, 75.0, 540.0);
     let z0 = heat_rows(s, &ap.worst_case_ic, CELLS);
     let zlim = max_abs(z0.iter().flatten());
@@ -213,14 +205,8 @@ fn field(s: &Scenario, sim: &Simulation) -> String {
     let bar_x = left + n * (size + gap) - 24.0;
     let (w, h) = (bar_x + 90.0, 450.0);
     let mut svg = Svg::new(w, h);
-    svg.text(
-        w / 2.0,
-        28.0,
-        17.0,
-        "middle",
+    svg.heading(
         "The PDE state z(x, y, t) under the control and guidance of (AP), from the worst-case z0",
-        None,
-        Some("bold"),
     );
     let steps: Vec<usize> = SNAPSHOTS.iter().map(|&(f, _)| step_at(sim, f)).collect();
     let fields: Vec<Vec<Vec<f64>>> = steps
@@ -292,15 +278,7 @@ fn travelled(sim: &Simulation, i: usize) -> Vec<f64> {
 fn norm(s: &Scenario, sim: &Simulation) -> String {
     let (w, h) = (1140.0, 560.0);
     let mut svg = Svg::new(w, h);
-    svg.text(
-        w / 2.0,
-        28.0,
-        17.0,
-        "middle",
-        "The norm of the PDE state and the distance travelled under (AP)",
-        None,
-        Some("bold"),
-    );
+    svg.heading("The norm of the PDE state and the distance travelled under (AP)");
     let tf = sim.times.last().copied().unwrap_or(1.0);
     let xt = Ticks::nice(0.0, tf, 5);
     let left = norm_axes(&mut svg, &xt, tf, range(sim.norms.iter().copied()).1);

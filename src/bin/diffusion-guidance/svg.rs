@@ -78,6 +78,19 @@ impl Svg {
         );
     }
 
+    /// The figure's title: bold, 17 px, centred across the canvas at its top.
+    pub fn heading(&mut self, content: &str) {
+        self.text(
+            self.width / 2.0,
+            28.0,
+            17.0,
+            "middle",
+            content,
+            None,
+            Some("bold"),
+        );
+    }
+
     /// Text; `anchor` is start, middle or end; `rotate` turns it about its anchor point.
     #[allow(clippy::too_many_arguments)]
     pub fn text(
