@@ -171,7 +171,7 @@ pub fn solve_converged(
         if let Some(InitialCondition::Coefficients(c)) = &mut scenario.initial_condition {
             c.resize(scenario.modes, 0.0);
         }
-        crate::riccati::check_size(&scenario)?;
+        crate::objective::check_size(&scenario)?;
     }
 }
 

@@ -38,7 +38,7 @@
 //! 2a(Nπ)², and the 2D input column's norm bound (the product of the two 1D bounds).
 //!
 //! # Size bound
-//! [`check_size`] (part of [`crate::validate`] through [`crate::riccati::check_size`]): the tape
+//! [`check_size`] (part of [`crate::validate`] through [`crate::objective::check_size`]): the tape
 //! N²·(M+1) ≤ [`crate::riccati::MAX_TAPE_ENTRIES`], and the work of one sweep, N³·M on the
 //! dense path or N²·n·M on the Kronecker path, ≤ [`MAX_DENSE_WORK`].
 

@@ -44,7 +44,7 @@ pub use error::{Error, Result};
 
 /// Parses and validates scenario text for solving: a scenario or a result file
 /// ([`result::read_input`]) and the bound on the Riccati sweep's size
-/// ([`riccati::check_size`]). Every front end reads scenarios through this (or
+/// ([`objective::check_size`]). Every front end reads scenarios through this (or
 /// [`validate_value`]), so a scenario it accepts is never refused later for its size.
 pub fn validate(text: &str) -> Result<Scenario> {
     validate_value(&parse::json_value(text)?)

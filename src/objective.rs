@@ -17,6 +17,17 @@ use crate::riccati::{self, Scheme, Tape};
 use crate::scenario::Scenario;
 use crate::spectrum::Spectrum;
 
+/// The bound on the size of the sweep an objective of `s` runs: [`riccati::check_size`] for
+/// the paper's model, [`dense::check_size`] for 2D or advection. Part of [`crate::validate`];
+/// every objective checks it too.
+pub fn check_size(s: &Scenario) -> Result<()> {
+    if s.is_extended() {
+        dense::check_size(s)
+    } else {
+        riccati::check_size(s)
+    }
+}
+
 /// Which PDE cost the objective uses.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Criterion {
@@ -76,7 +87,7 @@ impl Objective {
     /// [`dense::Path::for_scenario`] with [`dense::steps_per_interval`].
     pub fn new(s: &Scenario, criterion: Criterion) -> Result<Objective> {
         s.validate()?;
-        crate::riccati::check_size(s)?;
+        check_size(s)?;
         if s.is_extended() {
             let path = dense::Path::for_scenario(s);
             return Objective::with_path(s, criterion, path, dense::steps_per_interval(s));
@@ -157,7 +168,7 @@ impl Objective {
         dense: Option<DenseTape>,
     ) -> Result<Objective> {
         s.validate()?;
-        crate::riccati::check_size(s)?;
+        check_size(s)?;
         let n = s.n_modes();
         if let Criterion::Known(z0) = &criterion {
             if z0.len() != n {

@@ -16,12 +16,12 @@ use crate::scenario::Scenario;
 /// minima, so it may be larger than [`crate::scenario::MAX_SCENARIO_BYTES`]).
 pub const MAX_RESULT_BYTES: usize = 8 << 20;
 
-/// [`read_input`], then the bound on the Riccati sweep's size ([`crate::riccati::check_size`],
+/// [`read_input`], then the bound on the Riccati sweep's size ([`crate::objective::check_size`],
 /// its error at the scenario's path in the file): what [`crate::validate`] and the page's
 /// import accept is never refused later.
 pub fn read_for_solving(value: &Value) -> Result<Input> {
     let input = read_input(value)?;
-    crate::riccati::check_size(&input.scenario).map_err(|e| e.under(input.path))?;
+    crate::objective::check_size(&input.scenario).map_err(|e| e.under(input.path))?;
     Ok(input)
 }
 

@@ -146,16 +146,14 @@ pub fn steps_per_interval(s: &Scenario, scheme: Scheme) -> usize {
 /// so this caps it at 4 × 8 bytes × 2²³ = 256 MiB.
 pub const MAX_TAPE_ENTRIES: usize = 1 << 23;
 
-/// A 2D or advection scenario is bounded by [`crate::dense::check_size`] instead.
+/// The paper's model's bound (a 2D or advection scenario has [`crate::dense::check_size`];
+/// [`crate::objective::check_size`] takes the one that applies).
 ///
 /// Refuses a scenario whose RK4 sweep ([`rk4_time_steps`] on N modes) would pass
 /// [`MAX_TAPE_ENTRIES`], naming the field that makes it stiff (the diffusivity, or the
 /// actuator with the largest gain²/control_weight) and what to lower. Part of
 /// [`crate::validate`]; every objective checks it too.
 pub fn check_size(s: &Scenario) -> Result<()> {
-    if s.is_extended() {
-        return crate::dense::check_size(s);
-    }
     let steps = rk4_time_steps(s);
     let entries = steps.saturating_mul(s.modes * s.modes);
     if entries > MAX_TAPE_ENTRIES {

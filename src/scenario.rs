@@ -352,7 +352,7 @@ pub const MAX_DRIFT_HORIZON: f64 = 50.0;
 impl Scenario {
     /// Checks the constraints that involve several fields (and, for scenarios built in code,
     /// the single-field ranges that the parser enforces are assumed). The bound on the Riccati
-    /// sweep's size is the solver's: [`crate::riccati::check_size`], which [`crate::validate`]
+    /// sweep's size is the solver's: [`crate::objective::check_size`], which [`crate::validate`]
     /// adds to parsing.
     pub fn validate(&self) -> Result<()> {
         if self.dimension == 2 && self.modes > MAX_MODES_2D {

@@ -9,7 +9,6 @@
 //!
 //! A 2D scenario gets its own three panels instead ([`figures_2d`]).
 
-use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use diffusion_guidance::galerkin;
@@ -19,15 +18,10 @@ use diffusion_guidance::simulate::{simulate, Simulation};
 use crate::cli::{CliError, CliResult, FiguresArgs};
 use crate::figures_2d;
 use crate::input;
-use crate::progress::clock;
+use crate::panel::{norm_axes, palette, range, right_time_axes, write, wrote_line};
 use crate::report::round9;
 use crate::svg::{colour_bar, legend_row, Axes, Marker, Style, Svg, Ticks};
 use crate::sweep::{self, Row};
-
-/// Colours of the a_IC² values, in order.
-const PALETTE: [&str; 6] = [
-    "#1f5fa8", "#c8332c", "#2a8c3f", "#7d4ea3", "#d47b12", "#444444",
-];
 
 /// The solutions and closed loops at ξ0 = `at` for one a_IC².
 struct Case {
@@ -35,10 +29,6 @@ struct Case {
     ap: Solution,
     sim_ap: Simulation,
     sim_p1: Simulation,
-}
-
-pub fn palette(i: usize) -> &'static str {
-    PALETTE[i % PALETTE.len()]
 }
 
 /// Formats a_IC² for a legend.
@@ -59,20 +49,6 @@ fn groups(rows: &[Row]) -> Vec<(f64, Vec<Row>)> {
         v.sort_by(|a, b| a.xi0.total_cmp(&b.xi0));
     }
     out
-}
-
-/// The range of the values, or (0, 1) when there are none.
-pub fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (lo, hi) = values
-        .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
-            (l.min(v), h.max(v))
-        });
-    if lo.is_finite() {
-        (lo, hi)
-    } else {
-        (0.0, 1.0)
-    }
 }
 
 /// Fig. 1.
@@ -167,52 +143,6 @@ fn fig1(rows: &[Row]) -> String {
 }
 
 /// Fig. 2.
-/// The left of the two time panels of Fig. 2 and the 2D norm figure (a 1140-wide canvas):
-/// ‖Z(t)‖ over [0, t_f] with the time ticks `xt`, up to `norm_max`, drawn with its title and
-/// labels.
-pub(crate) fn norm_axes(svg: &mut Svg, xt: &Ticks, tf: f64, norm_max: f64) -> Axes {
-    let nr = Ticks::padded_range(0.0, norm_max * 1.03, 6);
-    let left = Axes {
-        left: 90.0,
-        top: 75.0,
-        width: 440.0,
-        height: 360.0,
-        x: (0.0, tf),
-        y: nr,
-    };
-    left.title(svg, "‖Z(t)‖");
-    left.draw(
-        svg,
-        xt,
-        &Ticks::nice(nr.0, nr.1, 6),
-        "time t",
-        "norm of the PDE state ‖Z(t)‖",
-    );
-    left
-}
-
-/// The right of the two time panels beside [`norm_axes`]: `y` over [0, t_f].
-pub(crate) fn right_time_axes(
-    svg: &mut Svg,
-    xt: &Ticks,
-    tf: f64,
-    y: (f64, f64),
-    title: &str,
-    label: &str,
-) -> Axes {
-    let right = Axes {
-        left: 660.0,
-        top: 75.0,
-        width: 440.0,
-        height: 360.0,
-        x: (0.0, tf),
-        y,
-    };
-    right.title(svg, title);
-    right.draw(svg, xt, &Ticks::nice(y.0, y.1, 5), "time t", label);
-    right
-}
-
 fn fig2(cases: &[Case], at: f64) -> String {
     let (w, h) = (1140.0, 560.0);
     let mut svg = Svg::new(w, h);
@@ -404,23 +334,6 @@ fn fig3(case: &Case, at: f64) -> String {
         None,
     );
     svg.finish()
-}
-
-/// Writes `text` to `dir`/`name`.
-pub fn write(dir: &Path, name: &str, text: &str) -> CliResult<PathBuf> {
-    let path = dir.join(name);
-    std::fs::write(&path, text).map_err(|e| CliError::write(&path, e))?;
-    Ok(path)
-}
-
-/// The closing line: the files written and the time since `t0`.
-pub fn wrote_line(wrote: &[PathBuf], t0: Instant) {
-    let names: Vec<String> = wrote.iter().map(|p| p.display().to_string()).collect();
-    input::print_stdout(&format!(
-        "wrote {} in {}\n",
-        names.join(", "),
-        clock(t0.elapsed().as_secs_f64())
-    ));
 }
 
 /// `figures`.

@@ -23,8 +23,8 @@ use diffusion_guidance::simulate::{simulate, Simulation};
 use diffusion_guidance::Scenario;
 
 use crate::cli::{CliError, CliResult, FiguresArgs, DEFAULT_AT};
-use crate::figures::{norm_axes, palette, range, right_time_axes, wrote_line};
 use crate::input;
+use crate::panel::{norm_axes, palette, range, right_time_axes, write, wrote_line};
 use crate::report::round9;
 use crate::svg::{colour_bar, legend_row, Axes, Marker, Style, Svg, Ticks};
 
@@ -373,7 +373,7 @@ pub fn run(a: &FiguresArgs, name: &str, s: &Scenario, t0: Instant) -> CliResult<
         (FIELD, field(s, &sim)),
         (NORM, norm(s, &sim)),
     ] {
-        wrote.push(crate::figures::write(&a.out_dir, file, &text)?);
+        wrote.push(write(&a.out_dir, file, &text)?);
     }
     wrote_line(&wrote, t0);
     Ok(())
