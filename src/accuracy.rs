@@ -17,9 +17,8 @@
 use serde::Serialize;
 
 use crate::error::Result;
-use crate::objective::{Criterion, Objective};
+use crate::objective::{Criterion, Objective, TimeScheme};
 use crate::optimize::{self, Multistart, Options, Start};
-use crate::riccati::{self, Scheme};
 use crate::scenario::{InitialCondition, Scenario, MAX_MODES};
 
 /// Default relative mode error that [`solve_converged`] asks for.
@@ -78,14 +77,9 @@ pub fn error_estimate(
     criterion: &Criterion,
     guidance: &[f64],
 ) -> Result<ErrorEstimate> {
-    let scheme = Scheme::for_scenario(s);
-    let n_sub = if s.is_extended() {
-        crate::dense::steps_per_interval(s)
-    } else {
-        riccati::steps_per_interval(s, scheme)
-    };
+    let (scheme, n_sub) = TimeScheme::for_scenario(s);
     let cost_with = |sc: &Scenario, c: &Criterion, scheme, n_sub| -> Result<f64> {
-        Ok(Objective::with_scheme(sc, c.clone(), scheme, n_sub)?
+        Ok(Objective::with_time_scheme(sc, c.clone(), scheme, n_sub)?
             .evaluate(guidance)?
             .total)
     };
@@ -105,8 +99,23 @@ pub fn error_estimate(
             let padded = pad(c, &fine);
             fine.initial_condition = Some(InitialCondition::Coefficients(padded));
         }
-        // A refinement too large to sweep (the tape bound) leaves the mode error unknown.
-        match Objective::new(&fine, refined(criterion, &fine)) {
+        // A refinement too large to sweep (the tape bound) leaves the mode error unknown. In
+        // 2D or with flow the refined cost is RK4's at its stability bound, not the scheme
+        // TimeScheme::for_scenario would choose: choosing sweeps the refined scenario eight
+        // times more, and the two schemes agree to the time error, far below the mode error.
+        let refined_objective = if fine.is_extended() {
+            crate::objective::check_size(&fine).and_then(|()| {
+                Objective::with_time_scheme(
+                    &fine,
+                    refined(criterion, &fine),
+                    TimeScheme::Dense(crate::dense::Path::for_scenario(&fine)),
+                    crate::dense::steps_per_interval(&fine),
+                )
+            })
+        } else {
+            Objective::new(&fine, refined(criterion, &fine))
+        };
+        match refined_objective {
             Ok(mut o) => Some((o.evaluate(guidance)?.total - cost).abs()),
             Err(_) => None,
         }
@@ -178,6 +187,7 @@ pub fn solve_converged(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::riccati;
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
 

@@ -24,16 +24,16 @@
 //! ∂φ/∂S_{j+1} = E X̄ Eᵀ
 //! ```
 //!
-//! # Not the default
-//! [`crate::objective::Objective::new`] uses RK4 ([`crate::dense`]); this scheme is reached by
-//! [`crate::objective::Objective::with_dense_splitting`]. It converges at fourth order to the
-//! RK4 reference, but with a large constant where the actuators move (B(ξ(t)) is frozen over
-//! each step): λ_max of a 1D scenario with flow (N = 6, K = 3, w = 0.08, `tests/two_d.rs`)
-//! changes by 1.5e-5, 9e-7, 5.6e-8, 3.5e-9 from n = 8 → 16 → 32 → 64 → 128 steps per interval,
-//! so the 5e-9 accuracy that the 1D splitting is held to needs about 128 steps per interval,
-//! more than RK4's stability bound asks for in the scenarios measured (5 to 70). A higher-order
-//! treatment of the moving input is the missing piece before it can be the stiff case's
-//! default.
+//! # Where it is used
+//! [`crate::objective::Objective::new`] takes it where
+//! [`crate::objective::TimeScheme::for_scenario`] finds it as accurate as RK4 at RK4's stability
+//! bound with fewer steps (both errors by step halving under moving reference guidances); else
+//! RK4 ([`crate::dense`]). It converges at fourth order to the RK4 reference, with a large
+//! constant where the actuators move (B(ξ(t)) is frozen over each step): λ_max of a 1D
+//! scenario with flow and long intervals (N = 6, K = 3, w = 0.08, `tests/two_d.rs`) changes by
+//! 1.5e-5, 9e-7, 5.6e-8, 3.5e-9 from n = 8 → 16 → 32 → 64 → 128 steps per interval. With short
+//! intervals it is cheaper than RK4 at the same accuracy: the 2D preset of issue 15 (n = 8,
+//! K = 50) takes 6 steps per interval against RK4's 13 (docs/performance.md).
 //!
 //! W is computed by composite 8-point Gauss–Legendre quadrature with panels short enough that
 //! ‖A_N‖·(panel) ≤ 1/2 (the integrand is entire; the quadrature error is then below 1e-16

@@ -28,6 +28,97 @@ pub fn check_size(s: &Scenario) -> Result<()> {
     }
 }
 
+/// How an objective integrates the Riccati equation in time, with its steps per guidance
+/// interval ([`TimeScheme::for_scenario`]): the one place that choice is made, for
+/// [`Objective::new`] and for the step halving of the error estimate ([`crate::accuracy`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TimeScheme {
+    /// The paper's model (1D, no flow): [`crate::riccati`] with this scheme.
+    Paper(Scheme),
+    /// 2D or flow: RK4 on this kernel of [`crate::dense`].
+    Dense(dense::Path),
+    /// 2D or flow: the Strang splitting of [`crate::dense_splitting`].
+    DenseSplitting,
+}
+
+impl TimeScheme {
+    /// The scheme and its steps per interval for `s`.
+    ///
+    /// The paper's model: [`Scheme::for_scenario`] with [`riccati::steps_per_interval`].
+    /// 2D or flow: RK4 on [`dense::Path::for_scenario`] at its stability bound
+    /// ([`dense::steps_per_interval`]), unless that bound is above the accuracy floor
+    /// [`riccati::MIN_STEPS_PER_INTERVAL`] and the splitting is as accurate with fewer steps.
+    /// Both errors are estimated by step halving (both schemes are fourth order, so the error
+    /// at n is 16/15 of the change from n to 2n) of λ_max(S_N(0)) under the moving reference
+    /// guidance of [`riccati::reference_guidances`] and its mirror images (the sign of each
+    /// axis flipped: 2 guidances in 1D, 4 in 2D, so that mirror images of a scenario get the
+    /// same steps), the largest of them: RK4's at its bound, the splitting's at 2 steps,
+    /// carried to n steps as (2/n)⁴. The splitting takes the fewest even steps whose error is
+    /// at most RK4's, if that is fewer than RK4's (a splitting step costs about what an RK4
+    /// step does: two exponentials and a rank-m update against four stages).
+    pub fn for_scenario(s: &Scenario) -> (TimeScheme, usize) {
+        if !s.is_extended() {
+            let scheme = Scheme::for_scenario(s);
+            return (
+                TimeScheme::Paper(scheme),
+                riccati::steps_per_interval(s, scheme),
+            );
+        }
+        let path = dense::Path::for_scenario(s);
+        let rk4 = dense::steps_per_interval(s);
+        let rk4_scheme = (TimeScheme::Dense(path), rk4);
+        if rk4 <= riccati::MIN_STEPS_PER_INTERVAL {
+            return rk4_scheme;
+        }
+        let [_, moving] = riccati::reference_guidances(s);
+        let d = s.dimension;
+        let images: Vec<Vec<f64>> = (0..1usize << d)
+            .map(|flips| {
+                let mut p = moving.clone();
+                for (j, v) in p.iter_mut().enumerate() {
+                    if flips >> (j % d) & 1 == 1 {
+                        *v = -*v;
+                    }
+                }
+                p
+            })
+            .collect();
+        // The largest step-halving error over the images, or None if a sweep fails.
+        let error = |scheme: TimeScheme, n_sub: usize| -> Option<f64> {
+            let mut coarse =
+                Objective::with_time_scheme(s, Criterion::WorstCase, scheme, n_sub).ok()?;
+            let mut fine =
+                Objective::with_time_scheme(s, Criterion::WorstCase, scheme, 2 * n_sub).ok()?;
+            let mut worst = 0.0f64;
+            for p in &images {
+                let (a, b) = (
+                    coarse.evaluate(p).ok()?.lambda_max,
+                    fine.evaluate(p).ok()?.lambda_max,
+                );
+                worst = worst.max((a - b).abs() / b.abs() * 16.0 / 15.0);
+            }
+            worst.is_finite().then_some(worst)
+        };
+        let (Some(e_rk4), Some(e_split)) = (
+            error(TimeScheme::Dense(path), rk4),
+            error(TimeScheme::DenseSplitting, 2),
+        ) else {
+            return rk4_scheme;
+        };
+        if e_rk4 <= 0.0 {
+            return rk4_scheme;
+        }
+        // e_split·(2/n)⁴ ≤ e_rk4, n even.
+        let n = 2.0 * (e_split / e_rk4).powf(0.25);
+        let split = (n.ceil() as usize).max(2).next_multiple_of(2);
+        if split < rk4 {
+            (TimeScheme::DenseSplitting, split)
+        } else {
+            rk4_scheme
+        }
+    }
+}
+
 /// Which PDE cost the objective uses.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Criterion {
@@ -81,19 +172,26 @@ pub struct Objective {
 
 impl Objective {
     /// Builds the evaluator for a validated scenario.
-    /// The time scheme is [`Scheme::for_scenario`], its step [`riccati::steps_per_interval`].
-    ///
-    /// A 2D or advection scenario ([`Scenario::is_extended`]) is swept by [`crate::dense`] on
-    /// [`dense::Path::for_scenario`] with [`dense::steps_per_interval`].
+    /// The time scheme and its step are [`TimeScheme::for_scenario`]'s.
     pub fn new(s: &Scenario, criterion: Criterion) -> Result<Objective> {
         s.validate()?;
         check_size(s)?;
-        if s.is_extended() {
-            let path = dense::Path::for_scenario(s);
-            return Objective::with_path(s, criterion, path, dense::steps_per_interval(s));
+        let (scheme, n_sub) = TimeScheme::for_scenario(s);
+        Objective::with_time_scheme(s, criterion, scheme, n_sub)
+    }
+
+    /// The objective on a given [`TimeScheme`] with `n_sub` steps per guidance interval.
+    pub fn with_time_scheme(
+        s: &Scenario,
+        criterion: Criterion,
+        scheme: TimeScheme,
+        n_sub: usize,
+    ) -> Result<Objective> {
+        match scheme {
+            TimeScheme::Paper(scheme) => Objective::with_scheme(s, criterion, scheme, n_sub),
+            TimeScheme::Dense(path) => Objective::with_path(s, criterion, path, n_sub),
+            TimeScheme::DenseSplitting => Objective::with_dense_splitting(s, criterion, n_sub),
         }
-        let scheme = Scheme::for_scenario(s);
-        Objective::with_scheme(s, criterion, scheme, riccati::steps_per_interval(s, scheme))
     }
 
     /// The objective with `n_sub` RK4 steps per guidance interval instead of the automatic

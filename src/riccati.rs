@@ -88,28 +88,16 @@ pub fn steps_per_interval(s: &Scenario, scheme: Scheme) -> usize {
     match scheme {
         Scheme::Rk4 => rk4_steps_per_interval(s),
         Scheme::Splitting => {
-            // λ_max(S_N(0)) under two reference guidances: none (drift only), and one that
-            // moves every actuator by ±0.25 and back twice over the horizon.
+            let references = reference_guidances(s);
             let top = |n_sub: usize| -> Option<[f64; 2]> {
                 let mut tape = Tape::with_scheme(s, Scheme::Splitting, n_sub);
                 let motion = crate::motion::Motion::with_steps_per_interval(s, n_sub);
-                let (k, m) = (s.intervals, s.m());
-                let w = 4.0 * std::f64::consts::PI / s.horizon;
-                let mut bounds = vec![0.0; (k + 1) * m];
-                let mut nodes = vec![0.0; motion.node_count() * m];
+                let mut bounds = vec![0.0; (s.intervals + 1) * s.m()];
+                let mut nodes = vec![0.0; motion.node_count() * s.m()];
                 let mut out = [0.0; 2];
-                for (r, amplitude) in [0.0, 0.25].into_iter().enumerate() {
-                    let mut p = vec![0.0; k * m];
-                    for row in 0..k {
-                        let t = (row as f64 + 0.5) * s.horizon / k as f64;
-                        for (i, a) in s.actuators.iter().enumerate() {
-                            if a.steering.abs() > 1e-12 {
-                                p[row * m + i] = amplitude * w * (w * t).cos() / a.steering;
-                            }
-                        }
-                    }
-                    motion.boundaries(&p, &mut bounds);
-                    motion.nodes(&p, &bounds, &mut nodes);
+                for (r, p) in references.iter().enumerate() {
+                    motion.boundaries(p, &mut bounds);
+                    motion.nodes(p, &bounds, &mut nodes);
                     tape.set_positions(&nodes, false);
                     tape.sweep().ok()?;
                     out[r] = crate::spectrum::Spectrum::new(tape.s0(), s.modes)
@@ -140,6 +128,26 @@ pub fn steps_per_interval(s: &Scenario, scheme: Scheme) -> usize {
             n_sub
         }
     }
+}
+
+/// The two reference guidances of a splitting's step estimate (K × m·d values, row k, actuator
+/// i, axis c at `k·m·d + i·d + c`): none (drift only), and one that moves every actuator by
+/// ±0.25 on each axis and back twice over the horizon.
+pub fn reference_guidances(s: &Scenario) -> [Vec<f64>; 2] {
+    let (k, width, d) = (s.intervals, s.width(), s.dimension);
+    let w = 4.0 * std::f64::consts::PI / s.horizon;
+    let mut moving = vec![0.0; k * width];
+    for row in 0..k {
+        let t = (row as f64 + 0.5) * s.horizon / k as f64;
+        for (i, a) in s.actuators.iter().enumerate() {
+            if a.steering.abs() > 1e-12 {
+                for c in 0..d {
+                    moving[row * width + i * d + c] = 0.25 * w * (w * t).cos() / a.steering;
+                }
+            }
+        }
+    }
+    [vec![0.0; k * width], moving]
 }
 
 /// Bound on N² × (number of RK4 steps): the Riccati tape holds four N×N matrices per step,

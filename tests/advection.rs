@@ -73,13 +73,18 @@ fn advection_gradient_matches_central_differences_on_random_scenarios() {
             .map(|i| (i as f64 + 0.3 * case as f64).cos())
             .collect();
         let mut p1 = Objective::new(&s, Criterion::Known(z0)).unwrap();
-        // 1D with flow: the eigenbasis where it is real and well conditioned, else dense.
-        let want = if diffusion_guidance::eigenbasis::Basis::for_scenario(&s).is_some() {
-            Path::Eigenbasis
-        } else {
-            Path::Dense
+        // 1D with flow: RK4 in the eigenbasis where it is real and well conditioned, else
+        // dense, or the splitting (on the dense kernel) where it needs fewer steps.
+        use diffusion_guidance::objective::TimeScheme;
+        let (want, splitting) = match TimeScheme::for_scenario(&s).0 {
+            TimeScheme::Dense(path) => (path, false),
+            _ => (Path::Dense, true),
         };
-        assert_eq!(p1.dense_tape().unwrap().path(), want);
+        let tape = p1.dense_tape().unwrap();
+        assert_eq!((tape.path(), tape.is_splitting()), (want, splitting));
+        if diffusion_guidance::eigenbasis::Basis::for_scenario(&s).is_none() {
+            assert_eq!(want, Path::Dense);
+        }
         let (err, gmax) = fd_mismatch(&mut p1, &p);
         assert!(
             err <= 1e-6 * gmax.max(1e-3),

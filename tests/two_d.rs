@@ -8,6 +8,7 @@
 
 use diffusion_guidance::dense::Path;
 use diffusion_guidance::eigenbasis::Basis;
+use diffusion_guidance::objective::TimeScheme;
 use diffusion_guidance::{Criterion, Objective, Scenario};
 use serde_json::json;
 
@@ -75,20 +76,33 @@ fn two_d_gradient_matches_central_differences_with_and_without_flow() {
     for case in 0..8 {
         let still = case % 3 == 0;
         let s = random_scenario(&mut rng, still);
-        let want = if still {
+        // RK4 on the diagonal, eigenbasis or Kronecker kernel, or the splitting (on the
+        // sine-basis kernel) where it needs fewer steps (objective::TimeScheme).
+        let sine = if still {
             Path::Diagonal
-        } else if Basis::for_scenario(&s).is_some() {
-            Path::Eigenbasis
         } else {
             Path::Kronecker
         };
+        let (want, splitting) = match TimeScheme::for_scenario(&s).0 {
+            TimeScheme::Dense(path) => (path, false),
+            _ => (sine, true),
+        };
+        if !splitting {
+            let fast = if !still && Basis::for_scenario(&s).is_some() {
+                Path::Eigenbasis
+            } else {
+                sine
+            };
+            assert_eq!(want, fast);
+        }
         let p = test_guidance(s.intervals * s.width(), case);
         let n = s.n_modes();
         let z0: Vec<f64> = (0..n)
             .map(|i| (i as f64 * 0.7 + case as f64).sin())
             .collect();
         let mut p1 = Objective::new(&s, Criterion::Known(z0)).unwrap();
-        assert_eq!(p1.dense_tape().unwrap().path(), want);
+        let tape = p1.dense_tape().unwrap();
+        assert_eq!((tape.path(), tape.is_splitting()), (want, splitting));
         let (err, gmax) = fd_mismatch(&mut p1, &p);
         assert!(
             err <= 1e-6 * gmax.max(1e-3),
