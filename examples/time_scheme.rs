@@ -21,11 +21,11 @@ fn main() {
                               {"start": [0.7, 0.5], "half_width": 0.1}]}"#,
         ),
         (
-            "page preset: still water",
+            "still water, n = 3, K = 10 (defaults)",
             r#"{"dimension": 2, "modes": 3, "intervals": 10}"#,
         ),
         (
-            "page preset: strong flow v = (2, 0)",
+            "strong flow v = (2, 0), w = 0.05, n = 3, K = 10",
             r#"{"dimension": 2, "modes": 3, "intervals": 10, "advection": [2, 0],
                 "actuators": [{"half_width": 0.05}]}"#,
         ),
