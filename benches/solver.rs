@@ -1,7 +1,8 @@
 //! Criterion benchmarks of the paper example (ξ0 = 0.5, a_IC² = 10): one cost and one
 //! cost-and-gradient with each time scheme (`rk4`, today's default there, and `splitting`),
 //! one single-start AP solve and the full multistart; and the largest scenarios, N = 64 with
-//! both schemes; the 2D preset of issue 15 (`two_d_n8_k50_m2`); and a mild flow on the
+//! both schemes; the 2D preset of issue 15 (`two_d_n8_k50_m2`: today's default beside RK4 on the
+//! Kronecker kernel and the dense reference); and a mild flow on the
 //! eigenbasis path and the sine-basis one (`mild_flow`). Run with
 //! `cargo bench --bench solver`; figures in docs/performance.md.
 
@@ -140,8 +141,17 @@ fn two_d(c: &mut Bench) {
     let n_sub = dense::steps_per_interval(&s);
     let mut group = c.benchmark_group("two_d_n8_k50_m2");
     group.sample_size(10);
+    // Today's default (objective::TimeScheme: the splitting at its chosen steps) beside RK4
+    // at its stability bound on the Kronecker kernel (the default before) and the dense
+    // reference.
+    let mut objectives = vec![("default", Objective::new(&s, Criterion::WorstCase).unwrap())];
     for (label, path) in [("kronecker", Path::Kronecker), ("dense", Path::Dense)] {
-        let mut obj = Objective::with_path(&s, Criterion::WorstCase, path, n_sub).unwrap();
+        objectives.push((
+            label,
+            Objective::with_path(&s, Criterion::WorstCase, path, n_sub).unwrap(),
+        ));
+    }
+    for (label, mut obj) in objectives {
         let mut g = vec![0.0; obj.dim()];
         group.bench_function(format!("cost/{label}"), |b| {
             b.iter(|| obj.evaluate(black_box(&p)).unwrap().total)
