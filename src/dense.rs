@@ -764,21 +764,38 @@ pub fn steps_per_interval(s: &Scenario) -> usize {
     crate::riccati::stable_steps(s.horizon / s.intervals as f64, l + q)
 }
 
+/// The size of an RK4 sweep of `s` with `n_sub` steps per interval: (tape numbers N²·(M+1),
+/// multiply-adds of its linear part, those per step). The work is the sine-basis kernels',
+/// which the eigenbasis falls back to.
+fn sweep_size(s: &Scenario, n_sub: usize) -> (usize, usize, usize) {
+    let n = s.n_modes();
+    let steps = n_sub.saturating_mul(s.intervals);
+    let tape = n.saturating_mul(n).saturating_mul(steps.saturating_add(1));
+    let per_step = match Path::sine_basis(s) {
+        Path::Dense => n * n * n,
+        Path::Kronecker => n * n * s.modes,
+        Path::Diagonal | Path::Eigenbasis => 0,
+    };
+    (tape, per_step.saturating_mul(steps), per_step)
+}
+
+/// Whether an RK4 sweep of `s` with `n_sub` steps per interval is within the bounds of
+/// [`check_size`] (a tape of at most [`MAX_TAPE_ENTRIES`] numbers, at most [`MAX_DENSE_WORK`]
+/// multiply-adds).
+pub fn fits(s: &Scenario, n_sub: usize) -> bool {
+    let (tape, work, _) = sweep_size(s, n_sub);
+    tape <= MAX_TAPE_ENTRIES && work <= MAX_DENSE_WORK
+}
+
 /// Refuses a 2D or advection scenario whose sweep would be too large (see the module
 /// documentation), naming the field to lower: `modes` when the mode count alone makes the
 /// tape too large, else the field that makes the problem stiff (`diffusivity`, `advection`,
 /// or the actuator with the largest gain²/control_weight).
 pub fn check_size(s: &Scenario) -> Result<()> {
     let n = s.n_modes();
-    let steps = steps_per_interval(s).saturating_mul(s.intervals);
-    let tape = n.saturating_mul(n).saturating_mul(steps.saturating_add(1));
-    // The bound holds for the sine-basis kernels, which the eigenbasis falls back to.
-    let per_step = match Path::sine_basis(s) {
-        Path::Dense => n * n * n,
-        Path::Kronecker => n * n * s.modes,
-        Path::Diagonal | Path::Eigenbasis => 0,
-    };
-    let work = per_step.saturating_mul(steps);
+    let n_sub = steps_per_interval(s);
+    let (tape, work, per_step) = sweep_size(s, n_sub);
+    let steps = n_sub.saturating_mul(s.intervals);
     if tape <= MAX_TAPE_ENTRIES && work <= MAX_DENSE_WORK {
         return Ok(());
     }

@@ -47,7 +47,8 @@ impl TimeScheme {
     /// The paper's model: [`Scheme::for_scenario`] with [`riccati::steps_per_interval`].
     /// 2D or flow: RK4 on [`dense::Path::for_scenario`] at its stability bound
     /// ([`dense::steps_per_interval`]), unless that bound is above the accuracy floor
-    /// [`riccati::MIN_STEPS_PER_INTERVAL`] and the splitting is as accurate with fewer steps.
+    /// [`riccati::MIN_STEPS_PER_INTERVAL`], RK4 at twice its steps still fits the size bound
+    /// ([`dense::fits`]), and the splitting is as accurate with fewer steps.
     /// Both errors are estimated by step halving (both schemes are fourth order, so the error
     /// at n is 16/15 of the change from n to 2n) of λ_max(S_N(0)) under the moving reference
     /// guidance of [`riccati::reference_guidances`] and its mirror images (the sign of each
@@ -67,7 +68,8 @@ impl TimeScheme {
         let path = dense::Path::for_scenario(s);
         let rk4 = dense::steps_per_interval(s);
         let rk4_scheme = (TimeScheme::Dense(path), rk4);
-        if rk4 <= riccati::MIN_STEPS_PER_INTERVAL {
+        // The estimate sweeps RK4 at twice its steps: never beyond what check_size admits.
+        if rk4 <= riccati::MIN_STEPS_PER_INTERVAL || !dense::fits(s, 2 * rk4) {
             return rk4_scheme;
         }
         let [_, moving] = riccati::reference_guidances(s);
