@@ -65,15 +65,26 @@ fn benches(c: &mut Bench) {
                 .total
         })
     });
-    group.bench_function("multistart_ap", |b| {
-        b.iter(|| {
-            solve(&s, Criterion::WorstCase, &[], Options::default())
-                .unwrap()
-                .best
-                .cost
-                .total
-        })
-    });
+    // Today's multistart (the ∓ starts mapped from the ± ones by the mirror x ↦ 1 − x) beside
+    // the baseline that runs every start.
+    for (label, symmetry) in [
+        ("multistart_ap", true),
+        ("multistart_ap/every_start", false),
+    ] {
+        let options = Options {
+            symmetry,
+            ..Options::default()
+        };
+        group.bench_function(label, |b| {
+            b.iter(|| {
+                solve(&s, Criterion::WorstCase, &[], options)
+                    .unwrap()
+                    .best
+                    .cost
+                    .total
+            })
+        });
+    }
     group.finish();
 }
 

@@ -124,7 +124,7 @@ fn minima_value(ms: &Multistart) -> Value {
         ms.minima
             .iter()
             .map(|m| {
-                json!({
+                let mut v = json!({
                     "start": m.start,
                     "cost": m.cost,
                     "lambda_max": m.lambda_max,
@@ -133,7 +133,11 @@ fn minima_value(ms: &Multistart) -> Value {
                     "termination": m.termination,
                     "final_position": m.trajectory.last().cloned().unwrap_or_default(),
                     "starts_with_equal_cost": reaching(ms, m),
-                })
+                });
+                if let Some(of) = &m.image_of {
+                    v["image_of"] = json!(of);
+                }
+                v
             })
             .collect(),
     )

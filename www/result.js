@@ -54,8 +54,9 @@ export function setupResult(app) {
       ? `The eigen-gap is small (${sig(rel, 2)} of λmax): the two largest eigenvalues of S_N(0) nearly cross, so λmax is barely differentiable here and the worst-case z₀ may switch between two shapes under a small edit.`
       : '';
     $('runs').tBodies[0].replaceChildren(
-      ...r.runs.map(({ start, cost, iterations }) => {
-        const tr = row([start, sig(cost, 10), String(iterations)]);
+      ...r.runs.map(({ start, cost, iterations, image_of: of }) => {
+        // A start a symmetry maps onto an earlier one is not run: its solution is that one's mapped.
+        const tr = row([start, sig(cost, 10), of === undefined ? String(iterations) : `${iterations} (image of ${of})`]);
         if (start === best.start) tr.className = 'best';
         return tr;
       }),

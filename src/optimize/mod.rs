@@ -28,7 +28,8 @@
 //! # Modules
 //! [`eigenspace`] (the top eigenspace and its optimality measure),
 //! [`run`] (one L-BFGS run through argmin, and the smoothing continuation), [`starts`] (the
-//! documented start set), [`multistart`] (the stepped, shardable multistart, its merge and its
+//! documented start set), [`symmetry`] (the starts a symmetry of the scenario maps onto
+//! earlier ones, whose runs a multistart derives), [`multistart`] (the stepped, shardable multistart, its merge and its
 //! threads), [`compare`](mod@compare) (the paper's experiment, one sweep point).
 
 use serde::{Deserialize, Serialize};
@@ -42,6 +43,7 @@ pub mod eigenspace;
 pub mod multistart;
 pub mod run;
 pub mod starts;
+pub mod symmetry;
 
 pub use compare::{compare, sweep_point, Comparison, SweepPoint};
 pub use multistart::{
@@ -69,6 +71,10 @@ pub struct Options {
     pub max_iterations: usize,
     /// Number of L-BFGS correction pairs.
     pub memory: usize,
+    /// Whether a multistart derives the run of a start that is the image of an earlier one
+    /// under a symmetry of the scenario from that run, instead of running it
+    /// ([`symmetry`]); `false` runs every start (the baseline).
+    pub symmetry: bool,
 }
 
 impl Default for Options {
@@ -78,6 +84,7 @@ impl Default for Options {
             gradient_tolerance: 1e-9,
             max_iterations: 1000,
             memory: 20,
+            symmetry: true,
         }
     }
 }
@@ -195,6 +202,11 @@ pub struct Solution {
     pub termination: Termination,
     /// Whether the smoothed-λ_max continuation produced this point.
     pub smoothed: bool,
+    /// The start whose solution this one is the image of under a symmetry of the scenario
+    /// ([`symmetry`]): its guidance mapped, its cost that start's (then `iterations` is 0 and
+    /// `evaluations` 1). Absent for a start that was run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub image_of: Option<String>,
     /// AP in 2D or with advection: the top eigenspace of S_N(0), its multiplicity and the
     /// first-order optimality measure that fits it ([`eigenspace`]). Absent for the paper's 1D
     /// model, whose result files are unchanged.

@@ -5,7 +5,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::run::{finish, Curvature, Run};
+use super::run::{describe, finish, Curvature, Run};
+use super::symmetry::{self, Symmetry};
 use super::{Options, Solution, Start};
 use crate::error::{Error, Result};
 use crate::motion::Motion;
@@ -21,6 +22,9 @@ pub struct RunSummary {
     pub cost: f64,
     /// Its L-BFGS iterations (all phases).
     pub iterations: usize,
+    /// The start whose run this one is the image of ([`Solution::image_of`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub image_of: Option<String>,
 }
 
 /// The outcome of a multistart (or of one share of it).
@@ -32,6 +36,10 @@ pub struct Multistart {
     pub minima: Vec<Solution>,
     /// Per start, in start order.
     pub runs: Vec<RunSummary>,
+    /// One share's: the position of each of its runs in the whole start list, for
+    /// [`merge_shares`] (empty for a whole multistart, whose runs are in start order).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub order: Vec<usize>,
 }
 
 /// Two solutions are the same minimum when their costs agree to 10⁻⁶ relative and their
@@ -75,6 +83,7 @@ pub fn gather(solutions: Vec<Solution>) -> Result<Multistart> {
             start: s.start.clone(),
             cost: s.cost.total,
             iterations: s.iterations,
+            image_of: s.image_of.clone(),
         })
         .collect();
     let minima: Vec<Solution> = distinct(solutions.into_iter().map(|s| ((), s)).collect())
@@ -82,35 +91,41 @@ pub fn gather(solutions: Vec<Solution>) -> Result<Multistart> {
         .map(|(_, s)| s)
         .collect();
     let best = minima.first().cloned().ok_or_else(none_run)?;
-    Ok(Multistart { best, minima, runs })
+    Ok(Multistart {
+        best,
+        minima,
+        runs,
+        order: Vec::new(),
+    })
 }
 
-/// Merges the results of the W shares of one multistart, share w having run starts w, w + W, …
-/// ([`MultistartRun::new`] with `first` = w, `stride` = W): runs back in start order, the
-/// minima of all shares told apart again. Returns the merged result and the share its best
+/// Merges the results of the W shares of one multistart ([`MultistartRun::new`] with
+/// `first` = w, `stride` = W; each share's `order` says which starts it ran, and a share
+/// without one ran starts w, w + W, …): runs back in start order, the minima of all shares
+/// told apart again. Returns the merged result and the share its best
 /// came from. It equals [`gather`] over every start's solution (the minima could differ only if
 /// a share dropped a solution as the same minimum as one that another share's lower minimum
 /// then absorbed, which would need minima closer than the tolerances of [`same_minimum`]).
 pub fn merge_shares(parts: Vec<Multistart>) -> Result<(Multistart, usize)> {
     let stride = parts.len();
-    let longest = parts.iter().map(|p| p.runs.len()).max().unwrap_or(0);
     let mut runs = Vec::new();
-    for k in 0..longest {
-        for p in &parts {
-            if let Some(r) = p.runs.get(k) {
-                runs.push(r.clone());
-            }
-        }
-    }
     // Start order of each minimum: its share's run of the same label (labels are unique
     // within a multistart), numbered in the whole list.
     let mut candidates = Vec::new();
     for (w, p) in parts.into_iter().enumerate() {
+        let order: Vec<usize> = if p.order.len() == p.runs.len() {
+            p.order.clone()
+        } else {
+            (0..p.runs.len()).map(|k| w + k * stride).collect()
+        };
         for m in p.minima {
             let k = p.runs.iter().position(|r| r.start == m.start).unwrap_or(0);
-            candidates.push(((w + k * stride, w), m));
+            candidates.push(((order[k], w), m));
         }
+        runs.extend(order.into_iter().zip(p.runs));
     }
+    runs.sort_by_key(|r| r.0);
+    let runs = runs.into_iter().map(|r| r.1).collect();
     candidates.sort_by_key(|c| c.0 .0);
     let kept = distinct(candidates);
     let share = kept.first().map(|k| k.0 .1).ok_or_else(none_run)?;
@@ -120,6 +135,7 @@ pub fn merge_shares(parts: Vec<Multistart>) -> Result<(Multistart, usize)> {
             best: minima[0].clone(),
             minima,
             runs,
+            order: Vec::new(),
         },
         share,
     ))
@@ -183,9 +199,12 @@ pub struct MultistartRun {
     scenario: Scenario,
     proto: Objective,
     motion: Motion,
+    /// This share's starts, in start order.
     starts: Vec<Start>,
-    first: usize,
-    stride: usize,
+    /// Their positions in the whole list.
+    index: Vec<usize>,
+    /// For each, the earlier start of this share whose run it is the image of, and the map.
+    image: Vec<Option<(usize, Symmetry)>>,
     options: Options,
     /// The running (or next) start, an index in `starts`.
     current: usize,
@@ -199,8 +218,15 @@ pub struct MultistartRun {
 }
 
 impl MultistartRun {
-    /// Prepares the share of `starts` made of starts `first`, `first + stride`, … (every start
-    /// with `first` = 0, `stride` = 1); nothing is evaluated yet. Fails when the share is empty.
+    /// Prepares share `first` of `stride` shares of `starts` (every start with `first` = 0,
+    /// `stride` = 1); nothing is evaluated yet. Fails when the share is empty.
+    ///
+    /// When the scenario has symmetries ([`symmetry`], and [`Options::symmetry`] is set), a
+    /// start that a symmetry maps an earlier start onto is not run: its solution is that
+    /// start's mapped (one evaluation). The shares are then made of whole orbits (the starts
+    /// run, each with its images: orbits `first`, `first + stride`, …), if there are at
+    /// least `stride` of them; otherwise, and without symmetries, share w runs starts w,
+    /// w + W, … .
     pub fn new(
         s: &Scenario,
         criterion: Criterion,
@@ -210,7 +236,31 @@ impl MultistartRun {
         options: Options,
     ) -> Result<MultistartRun> {
         let stride = stride.max(1);
-        let starts: Vec<Start> = starts.into_iter().skip(first).step_by(stride).collect();
+        let symmetries = if options.symmetry {
+            symmetry::of(s, &criterion)
+        } else {
+            Vec::new()
+        };
+        let orbits = symmetry::orbits(s, &symmetries, &starts);
+        let runs: Vec<usize> = (0..starts.len()).filter(|&j| orbits[j].is_none()).collect();
+        let index: Vec<usize> = if symmetries.is_empty() || runs.len() < stride {
+            (first..starts.len()).step_by(stride).collect()
+        } else {
+            let mine: Vec<usize> = runs.iter().copied().skip(first).step_by(stride).collect();
+            let root = |j: usize| orbits[j].as_ref().map_or(j, |(r, _)| *r);
+            (0..starts.len())
+                .filter(|&j| mine.contains(&root(j)))
+                .collect()
+        };
+        let image = index
+            .iter()
+            .map(|&j| {
+                let (r, sym) = orbits[j].clone()?;
+                let local = index.iter().position(|&k| k == r)?;
+                Some((local, sym))
+            })
+            .collect();
+        let starts: Vec<Start> = index.iter().map(|&j| starts[j].clone()).collect();
         if starts.is_empty() {
             return Err(Error::Optimizer {
                 message: "this share of the starts is empty".into(),
@@ -221,8 +271,8 @@ impl MultistartRun {
             motion: Motion::new(&s.axis_scenario()),
             scenario: s.clone(),
             starts,
-            first,
-            stride,
+            index,
+            image,
             options,
             current: 0,
             run: None,
@@ -237,7 +287,7 @@ impl MultistartRun {
     /// guidance, bit for bit (the caller's warm start is the shown optimum), and nothing has
     /// been evaluated yet. Returns whether the trail is followed.
     pub fn follow(&mut self, trail: Trail) -> bool {
-        let fits = self.first == 0
+        let fits = self.index[0] == 0
             && self.solutions.is_empty()
             && self.run.is_none()
             && self.starts[0].guidance == trail.guidance;
@@ -281,11 +331,52 @@ impl MultistartRun {
         )
     }
 
+    /// The solution of the current start, the image of an earlier one's under `sym`.
+    fn image_of(&self, r: usize, sym: &Symmetry) -> Result<Solution> {
+        let of = &self.solutions[r];
+        let g = sym.guidance(&self.scenario, &of.flat_guidance());
+        let mut objective = self.proto.clone();
+        let mut sol = describe(&self.scenario, &mut objective, &g)?;
+        // The objective is invariant: the evaluated cost agrees with `of`'s to round-off,
+        // and taking `of`'s keeps a pair of images tied, the start run first.
+        sol.cost = of.cost.clone();
+        sol.lambda_max = of.lambda_max;
+        sol.eigen_gap = of.eigen_gap;
+        sol.termination = of.termination;
+        sol.smoothed = of.smoothed;
+        sol.image_of = Some(of.start.clone());
+        Ok(sol)
+    }
+
+    /// Records the current start's solution; returns whether the share is done.
+    fn finished(&mut self, mut sol: Solution) -> Result<bool> {
+        sol.start = self.starts[self.current].label.clone();
+        self.solutions.push(sol);
+        self.current += 1;
+        if self.current == self.starts.len() {
+            let mut result = gather(self.solutions.clone())?;
+            if self.index.iter().enumerate().any(|(k, &j)| k != j) {
+                result.order = self.index.clone();
+            }
+            self.result = Some(result);
+            return Ok(true);
+        }
+        Ok(false)
+    }
+
     /// One step: starts the next run (one evaluation) or advances the running one by one
-    /// L-BFGS iteration, finishing it when it stops. Returns whether the share is done.
+    /// L-BFGS iteration, finishing it when it stops; or, for a start that is the image of an
+    /// earlier one, maps that one's solution (one evaluation). Returns whether the share is
+    /// done.
     pub fn step(&mut self) -> Result<bool> {
         if self.result.is_some() {
             return Ok(true);
+        }
+        if self.run.is_none() {
+            if let Some((r, sym)) = self.image[self.current].clone() {
+                let sol = self.image_of(r, &sym)?;
+                return self.finished(sol);
+            }
         }
         match &mut self.run {
             None => {
@@ -305,7 +396,7 @@ impl MultistartRun {
         if self.run.as_ref().is_some_and(|r| r.is_done()) {
             let run = self.run.take().expect("checked above");
             let curvature = run.curvature();
-            let mut sol = finish(&self.scenario, run, self.options)?;
+            let sol = finish(&self.scenario, run, self.options)?;
             if self
                 .best_curvature
                 .as_ref()
@@ -313,13 +404,7 @@ impl MultistartRun {
             {
                 self.best_curvature = Some((sol.cost.total, curvature));
             }
-            sol.start = self.starts[self.current].label.clone();
-            self.solutions.push(sol);
-            self.current += 1;
-            if self.current == self.starts.len() {
-                self.result = Some(gather(self.solutions.clone())?);
-                return Ok(true);
-            }
+            return self.finished(sol);
         }
         Ok(false)
     }
@@ -361,7 +446,7 @@ impl MultistartRun {
             }
         };
         StepReport {
-            run: self.first + index * self.stride,
+            run: self.index.get(index).copied().unwrap_or(0),
             label,
             iteration,
             cost,
@@ -622,6 +707,118 @@ mod tests {
         // A trail is not followed from another guidance.
         let mut other = warm(&base, &vec![0.0; plain_guidance.len()]);
         assert!(!other.follow(trail.unwrap()));
+    }
+
+    /// The paper's actuator (ξ0 = 0.5, its own mirror image) on a short horizon.
+    fn mirrored() -> Scenario {
+        Scenario::from_json(r#"{"intervals": 8, "modes": 6}"#).unwrap()
+    }
+
+    fn every_start() -> Options {
+        Options {
+            symmetry: false,
+            ..Options::default()
+        }
+    }
+
+    #[test]
+    fn an_image_start_gets_the_mirrored_solution_of_the_start_run() {
+        let s = mirrored();
+        let starts = default_starts(&s);
+        let solve = |options: Options| {
+            let mut run =
+                MultistartRun::new(&s, Criterion::WorstCase, starts.clone(), 0, 1, options)
+                    .unwrap();
+            run.run_to_end().unwrap();
+            (run.result().unwrap().clone(), run.solutions)
+        };
+        let (mapped, mapped_solutions) = solve(Options::default());
+        let (all, all_solutions) = solve(every_start());
+        assert_eq!(mapped.runs.len(), all.runs.len());
+        let images: Vec<&RunSummary> = mapped
+            .runs
+            .iter()
+            .filter(|r| r.image_of.is_some())
+            .collect();
+        assert_eq!(images.len(), 4, "the four ∓ starts");
+        assert!(all.runs.iter().all(|r| r.image_of.is_none()));
+        // The same minima, at the costs running every start finds.
+        assert_eq!(mapped.minima.len(), all.minima.len());
+        for (a, b) in mapped.minima.iter().zip(&all.minima) {
+            assert!((a.cost.total - b.cost.total).abs() <= 1e-9 * b.cost.total);
+        }
+        assert_eq!(
+            mapped.best.image_of, None,
+            "the best is a start that was run"
+        );
+        let mut objective = Objective::new(&s, Criterion::WorstCase).unwrap();
+        for (k, r) in mapped.runs.iter().enumerate() {
+            let Some(of) = &r.image_of else { continue };
+            let image = &mapped_solutions[k];
+            let original = mapped_solutions.iter().find(|m| &m.start == of).unwrap();
+            assert_eq!(image.image_of.as_ref(), Some(of));
+            assert_eq!((image.iterations, image.evaluations), (0, 1));
+            for (a, b) in image.trajectory.iter().zip(&original.trajectory) {
+                assert!((a[0] - (1.0 - b[0])).abs() < 1e-14);
+            }
+            // the cost stated is the image's own, to round-off
+            let own = objective.evaluate(&image.flat_guidance()).unwrap().total;
+            assert!(
+                (own - image.cost.total).abs() <= 1e-13 * own,
+                "{own} vs {}",
+                image.cost.total
+            );
+            // and the run it stands for, when done, ends where the image is
+            let real = &all_solutions[k];
+            assert!((real.cost.total - image.cost.total).abs() <= 1e-9 * real.cost.total);
+            let gap = real
+                .trajectory
+                .iter()
+                .zip(&image.trajectory)
+                .map(|(a, b)| (a[0] - b[0]).abs())
+                .fold(0.0, f64::max);
+            assert!(gap < 1e-4, "start {k}: trajectories {gap} apart");
+        }
+    }
+
+    #[test]
+    fn shares_of_orbits_merged_equal_the_one_call_multistart() {
+        let s = mirrored();
+        let starts = default_starts(&s);
+        let whole = one_call(&s, starts.clone());
+        let shares = |w: usize, options: Options| -> Multistart {
+            let parts = (0..w)
+                .map(|first| {
+                    let mut run = MultistartRun::new(
+                        &s,
+                        Criterion::WorstCase,
+                        starts.clone(),
+                        first,
+                        w,
+                        options,
+                    )
+                    .unwrap();
+                    run.run_to_end().unwrap().clone()
+                })
+                .collect();
+            merge(parts).unwrap()
+        };
+        // 5 orbits: shares of 3 and 2 orbits, or of 2, 2 and 1
+        for w in [2, 3] {
+            assert_eq!(shares(w, Options::default()), whole, "W = {w}");
+        }
+        // More shares than orbits: each runs its own starts, as without symmetry.
+        let mut run = MultistartRun::new(
+            &s,
+            Criterion::WorstCase,
+            starts.clone(),
+            0,
+            1,
+            every_start(),
+        )
+        .unwrap();
+        let all = run.run_to_end().unwrap().clone();
+        assert_eq!(shares(6, Options::default()), all);
     }
 
     #[test]

@@ -266,7 +266,11 @@ impl Run {
 
 /// Evaluates the exact cost of `guidance` and packages it as a [`Solution`]; the caller fills
 /// in the run statistics (iterations, evaluations, termination, start).
-fn describe(s: &Scenario, objective: &mut Objective, guidance: &[f64]) -> Result<Solution> {
+pub(super) fn describe(
+    s: &Scenario,
+    objective: &mut Objective,
+    guidance: &[f64],
+) -> Result<Solution> {
     let saved = objective.smoothing;
     objective.smoothing = 0.0;
     let ev = objective.evaluate(guidance);
@@ -295,6 +299,7 @@ fn describe(s: &Scenario, objective: &mut Objective, guidance: &[f64]) -> Result
         evaluations: 1,
         termination: Termination::Gradient,
         smoothed: false,
+        image_of: None,
     })
 }
 

@@ -109,6 +109,10 @@ pub struct SolveArgs {
     /// The relative mode error --converged asks for.
     #[arg(long, value_name = "REL", default_value_t = diffusion_guidance::accuracy::MODE_TOLERANCE, value_parser = positive)]
     pub mode_tolerance: f64,
+    /// Run every start, also those that a symmetry of the scenario maps onto an earlier one
+    /// (by default their solutions are the earlier ones' mapped): the baseline.
+    #[arg(long)]
+    pub every_start: bool,
     /// Write the result as JSON to this file (`-`: standard output, the summary then goes to
     /// standard error).
     #[arg(long, value_name = "RESULT.json")]

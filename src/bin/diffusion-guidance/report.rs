@@ -91,7 +91,7 @@ pub fn summary(title: &str, ms: &Multistart, seconds: Option<f64>) -> String {
     );
     let _ = writeln!(
         t,
-        "  optimiser   {} iterations, {} evaluations, stopped by {}{}; best of {} starts (\"{}\")",
+        "  optimiser   {} iterations, {} evaluations, stopped by {}{}; best of {} starts{} (\"{}\")",
         b.iterations,
         b.evaluations,
         b.termination.as_str(),
@@ -101,6 +101,10 @@ pub fn summary(title: &str, ms: &Multistart, seconds: Option<f64>) -> String {
             ""
         },
         ms.runs.len(),
+        match ms.runs.iter().filter(|r| r.image_of.is_some()).count() {
+            0 => String::new(),
+            k => format!(", {k} of them images of others by symmetry"),
+        },
         b.start
     );
     let finals: Vec<String> = b
@@ -118,8 +122,13 @@ pub fn summary(title: &str, ms: &Multistart, seconds: Option<f64>) -> String {
                 .last()
                 .map(|r| r.iter().map(|x| format!("{x:.4}")).collect())
                 .unwrap_or_default();
+            let image = m
+                .image_of
+                .as_ref()
+                .map(|r| format!(", the image of \"{r}\" by symmetry"))
+                .unwrap_or_default();
             format!(
-                "{:.8} (ξ(t_f) = {}, from \"{}\")",
+                "{:.8} (ξ(t_f) = {}, from \"{}\"{image})",
                 m.cost.total,
                 last.join(", "),
                 m.start
@@ -177,12 +186,16 @@ pub fn solve(a: &SolveArgs) -> CliResult<()> {
     };
     let t0 = Instant::now();
     let lib = |e| CliError::library(&name, e);
+    let options = Options {
+        symmetry: !a.every_start,
+        ..Options::default()
+    };
     let (s, ms, estimate, tried) = if a.converged {
-        let c = accuracy::solve_converged(&s, a.known_ic, a.mode_tolerance, Options::default())
-            .map_err(lib)?;
+        let c =
+            accuracy::solve_converged(&s, a.known_ic, a.mode_tolerance, options).map_err(lib)?;
         (c.scenario, c.result, c.estimate, c.modes_tried)
     } else {
-        let ms = optimize::solve(&s, criterion.clone(), &[], Options::default()).map_err(lib)?;
+        let ms = optimize::solve(&s, criterion.clone(), &[], options).map_err(lib)?;
         let e = accuracy::error_estimate(&s, &criterion, &ms.best.flat_guidance()).map_err(lib)?;
         let modes = s.modes;
         (s, ms, e, vec![modes])
