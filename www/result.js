@@ -56,10 +56,16 @@ export function setupResult(app) {
     $('runs').tBodies[0].replaceChildren(
       ...r.runs.map(({ start, cost, iterations, image_of: of }) => {
         // A start a symmetry maps onto an earlier one is not run: its solution is that one's mapped.
-        const tr = row([start, sig(cost, 10), of === undefined ? String(iterations) : `${iterations} (image of ${of})`]);
+        const tr = row([start, sig(cost, 10), of === undefined ? String(iterations) : [`${iterations} *`, iterations]]);
+        if (of !== undefined) tr.cells[2].title = `The image of "${of}" under a symmetry of the scenario: its solution is that start's, mapped, not run again.`;
         if (start === best.start) tr.className = 'best';
         return tr;
       }),
     );
+    const images = r.runs.filter((run) => run.image_of !== undefined);
+    $('runs-note').hidden = images.length === 0;
+    $('runs-note').textContent = images.length
+      ? `* ${images.length} of the ${r.runs.length} starts are images of earlier ones under a symmetry of the scenario (${images.map((run) => `${run.start} of ${run.image_of}`).join(', ')}): their solutions are those starts' mapped, not run again.`
+      : '';
   });
 }

@@ -52,6 +52,14 @@ test('the default page solves the paper example to the native cost within 1e-9 r
     assert.ok(Math.abs(pde + mobility - wasm) <= 1e-12 * wasm, `pde ${pde} + mobility ${mobility} != total ${wasm}`);
     assert.match(await page.textContent('#progress'), /^Done in .*9 starts on \d workers?/);
     assert.equal(await page.locator('#runs tbody tr').count(), 9);
+    // ξ0 = 0.5 is its own mirror image: each "−" start is the image of its "+" twin, not run.
+    const rows = await page.$$eval('#runs tbody tr', (trs) => trs.map((tr) => [...tr.cells].map((td) => td.textContent)));
+    for (const [start, cost, iterations] of rows.filter(([start]) => start.endsWith('−'))) {
+      const twin = rows.find(([s]) => s === start.replace('−', '+'));
+      assert.equal(iterations, '0 *', start);
+      assert.equal(cost, twin[1], `${start} has ${twin[0]}'s cost`);
+    }
+    assert.match(await page.textContent('#runs-note'), /^\* 4 of the 9 starts are images of earlier ones .*constant − of constant \+/);
 
     await nextFrames(page);
     await page.screenshot({ path: `${ARTIFACTS}/page-1280x800.png`, fullPage: true });
