@@ -372,7 +372,7 @@ impl DenseTape {
     pub fn s_at(&self, j: usize) -> &[f64] {
         let nn = self.n * self.n;
         let s = match (self.split.first(), &self.basis) {
-            (Some(fine), _) => &fine.s,
+            (Some(fine), _) => fine.s_all(),
             (None, Some(b)) => self.full.get_or_init(|| {
                 let mut f = vec![0.0; self.s.len()];
                 for (dst, src) in f.chunks_exact_mut(nn).zip(self.s.chunks_exact(nn)) {

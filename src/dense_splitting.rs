@@ -39,6 +39,8 @@
 //! ‖A_N‖·(panel) ≤ 1/2 (the integrand is entire; the quadrature error is then below 1e-16
 //! relative); E_s at each node by nalgebra's matrix exponential (of the n×n factors in 2D).
 
+use std::sync::OnceLock;
+
 use nalgebra::DMatrix;
 
 use crate::galerkin;
@@ -77,7 +79,56 @@ fn expm(a: &[f64], n: usize, t: f64) -> DMatrix<f64> {
     (DMatrix::from_row_slice(n, n, a) * t).exp()
 }
 
+/// The row-major product of two n×n matrices.
+fn product(a: &[f64], b: &[f64], n: usize) -> Vec<f64> {
+    let mut o = vec![0.0; n * n];
+    for r in 0..n {
+        for k in 0..n {
+            let v = a[r * n + k];
+            for (ov, &bv) in o[r * n..(r + 1) * n].iter_mut().zip(&b[k * n..(k + 1) * n]) {
+                *ov += v * bv;
+            }
+        }
+    }
+    o
+}
+
+fn transpose(a: &[f64], n: usize) -> Vec<f64> {
+    let mut o = vec![0.0; n * n];
+    for r in 0..n {
+        for c in 0..n {
+            o[c * n + r] = a[r * n + c];
+        }
+    }
+    o
+}
+
 impl Exp {
+    /// E² (E = exp(A_N t) gives exp(A_N 2t)); in 2D (E_x ⊗ E_y)² = E_x² ⊗ E_y².
+    fn squared(&self) -> Exp {
+        match self {
+            Exp::Diagonal(e) => Exp::Diagonal(e.iter().map(|v| v * v).collect()),
+            Exp::Dense { e, .. } => {
+                let nn = (e.len() as f64).sqrt().round() as usize;
+                let e2 = product(e, e, nn);
+                Exp::Dense {
+                    et: transpose(&e2, nn),
+                    e: e2,
+                }
+            }
+            Exp::Kron { n, ex, ey, .. } => {
+                let (ex2, ey2) = (product(ex, ex, *n), product(ey, ey, *n));
+                Exp::Kron {
+                    n: *n,
+                    ext: transpose(&ex2, *n),
+                    eyt: transpose(&ey2, *n),
+                    ex: ex2,
+                    ey: ey2,
+                }
+            }
+        }
+    }
+
     /// out = X E (or X Eᵀ when `transposed`), X N×N.
     fn right_mul(&self, x: &[f64], nn: usize, transposed: bool, out: &mut [f64]) {
         match self {
@@ -259,6 +310,11 @@ pub(crate) fn exponentials(s: &Scenario, t: f64) -> (Exp, Vec<f64>) {
 
 /// One Strang sweep of `steps` steps of size h; its step j takes B at node stride·(2j + 1)
 /// of the fine grid.
+///
+/// The linear half steps that meet between two steps are taken as one: X_{j−1} = E₂ᵀ Z_j E₂ + W₂
+/// with E₂ = E², W₂ = EᵀWE + W (the flow for h), which is Eᵀ S_j E + W with S_j = Eᵀ Z_j E + W,
+/// so a step costs one conjugation instead of two (and its reverse one). S_j itself is only
+/// made for [`Split::s_all`] (the closed loop's); S_0 always.
 #[derive(Debug, Clone)]
 pub(crate) struct Split {
     n: usize,
@@ -268,16 +324,22 @@ pub(crate) struct Split {
     stride: usize,
     exp: Exp,
     w: Vec<f64>,
+    /// E² and EᵀWE + W: the linear flow over a whole step.
+    exp2: Exp,
+    w2: Vec<f64>,
     qf: f64,
     r: Vec<f64>,
-    /// S_j, j = 0..=steps.
-    pub(crate) s: Vec<f64>,
+    /// S_0.
+    s0: Vec<f64>,
+    /// S_j, j = 0..=steps, made from Z on the first [`Split::s_all`] after a sweep.
+    s: OnceLock<Vec<f64>>,
     /// X of every step (the quadratic flow's input).
     x: Vec<f64>,
     /// Y = X B and M⁻¹ of every step.
     y: Vec<f64>,
     kinv: Vec<f64>,
     tmp: Vec<f64>,
+    /// Z of every step (the quadratic flow's output).
     z: Vec<f64>,
 }
 
@@ -286,6 +348,13 @@ impl Split {
         let n = s.n_modes();
         let m = s.m();
         let (exp, w) = exponentials(s, 0.5 * h);
+        let exp2 = exp.squared();
+        let mut tmp = vec![0.0; n * n];
+        let mut w2 = vec![0.0; n * n];
+        exp.conjugate(&w, n, false, &mut tmp, &mut w2);
+        for (a, b) in w2.iter_mut().zip(&w) {
+            *a += b;
+        }
         Split {
             n,
             m,
@@ -294,28 +363,50 @@ impl Split {
             stride,
             exp,
             w,
+            exp2,
+            w2,
             qf: s.terminal_weight,
             r: s.actuators.iter().map(|a| a.control_weight).collect(),
-            s: vec![0.0; (steps + 1) * n * n],
+            s0: vec![0.0; n * n],
+            s: OnceLock::new(),
             x: vec![0.0; steps * n * n],
             y: vec![0.0; steps * n * m],
             kinv: vec![0.0; steps * m * m],
-            tmp: vec![0.0; n * n],
-            z: vec![0.0; n * n],
+            tmp,
+            z: vec![0.0; steps * n * n],
         }
     }
 
     /// S_N(0) of this sweep.
     pub(crate) fn s0(&self) -> &[f64] {
-        &self.s[..self.n * self.n]
+        &self.s0
+    }
+
+    /// S_j at every step, j = 0..=steps (row-major N×N each), from the last sweep.
+    pub(crate) fn s_all(&self) -> &[f64] {
+        self.s.get_or_init(|| {
+            let nn = self.n * self.n;
+            let mut s = vec![0.0; (self.steps + 1) * nn];
+            let mut tmp = vec![0.0; nn];
+            for (sj, zj) in s.chunks_exact_mut(nn).zip(self.z.chunks_exact(nn)) {
+                self.exp.conjugate(zj, self.n, false, &mut tmp, sj);
+                for (sv, wv) in sj.iter_mut().zip(&self.w) {
+                    *sv += wv;
+                }
+            }
+            for a in 0..self.n {
+                s[self.steps * nn + a * self.n + a] = self.qf;
+            }
+            s
+        })
     }
 
     /// The sweep from S(t_f) = q_f I with B at the fine nodes (`b[node·N·m + i·N + a]`).
     pub(crate) fn sweep(&mut self, b_all: &[f64]) -> bool {
         let (n, m) = (self.n, self.m);
         let (nn, nm) = (n * n, n * m);
-        let last = &mut self.s[self.steps * nn..];
-        last.fill(0.0);
+        self.s = OnceLock::new();
+        let mut last = vec![0.0; nn];
         for a in 0..n {
             last[a * n + a] = self.qf;
         }
@@ -323,15 +414,18 @@ impl Split {
             let node = self.stride * (2 * j + 1);
             let b = &b_all[node * nm..(node + 1) * nm];
             let x = &mut self.x[j * nn..(j + 1) * nn];
-            self.exp.conjugate(
-                &self.s[(j + 1) * nn..(j + 2) * nn],
-                n,
-                false,
-                &mut self.tmp,
-                x,
-            );
-            for (xv, wv) in x.iter_mut().zip(&self.w) {
+            // X_j = Eᵀ S_{j+1} E + W, from S_M = q_f I or, merged, E₂ᵀ Z_{j+1} E₂ + W₂.
+            let (from, exp, w) = if j + 1 == self.steps {
+                (&last[..], &self.exp, &self.w)
+            } else {
+                (&self.z[(j + 1) * nn..(j + 2) * nn], &self.exp2, &self.w2)
+            };
+            exp.conjugate(from, n, false, &mut self.tmp, x);
+            for (xv, wv) in x.iter_mut().zip(w) {
                 *xv += wv;
+            }
+            if !x[0].is_finite() {
+                return false;
             }
             let y = &mut self.y[j * nm..(j + 1) * nm];
             for i in 0..m {
@@ -355,37 +449,34 @@ impl Split {
                 }
             }
             // Z = X − Y K Yᵀ
-            self.z.copy_from_slice(x);
+            let z = &mut self.z[j * nn..(j + 1) * nn];
+            z.copy_from_slice(x);
             for a in 0..n {
                 for i in 0..m {
                     let mut t = 0.0;
                     for k in 0..m {
                         t += y[k * n + a] * kv[k * m + i];
                     }
-                    let zr = &mut self.z[a * n..(a + 1) * n];
+                    let zr = &mut z[a * n..(a + 1) * n];
                     for (zv, &yc) in zr.iter_mut().zip(&y[i * n..(i + 1) * n]) {
                         *zv -= t * yc;
                     }
                 }
             }
-            let (lo, _) = self.s.split_at_mut((j + 1) * nn);
-            let sj = &mut lo[j * nn..];
-            self.exp.conjugate(&self.z, n, false, &mut self.tmp, sj);
-            for (sv, wv) in sj.iter_mut().zip(&self.w) {
-                *sv += wv;
-            }
-            if !sj[0].is_finite() {
-                return false;
-            }
         }
-        true
+        // S_0 = Eᵀ Z_0 E + W
+        self.exp
+            .conjugate(&self.z[..nn], n, false, &mut self.tmp, &mut self.s0);
+        for (sv, wv) in self.s0.iter_mut().zip(&self.w) {
+            *sv += wv;
+        }
+        self.s0.iter().all(|v| v.is_finite())
     }
 
     /// Reverse sweep from `l0` = ∂φ/∂S_0, adding ∂φ/∂B at the fine nodes to `bbar`.
     pub(crate) fn reverse(&mut self, l0: &[f64], b_all: &[f64], bbar: &mut [f64]) {
         let (n, m) = (self.n, self.m);
         let (nn, nm) = (n * n, n * m);
-        let mut l = l0.to_vec();
         let mut zb = vec![0.0; nn];
         let mut xb = vec![0.0; nn];
         let mut t = vec![0.0; nm];
@@ -396,7 +487,12 @@ impl Split {
             let b = &b_all[node * nm..(node + 1) * nm];
             let (x, y) = (&self.x[j * nn..(j + 1) * nn], &self.y[j * nm..(j + 1) * nm]);
             let kv = &self.kinv[j * m * m..(j + 1) * m * m];
-            self.exp.conjugate(&l, n, true, &mut self.tmp, &mut zb);
+            // Z̄_0 = E L_0 Eᵀ; then, merged, Z̄_j = E₂ X̄_{j−1} E₂ᵀ (= E L_j Eᵀ, L_j = E X̄_{j−1} Eᵀ).
+            if j == 0 {
+                self.exp.conjugate(l0, n, true, &mut self.tmp, &mut zb);
+            } else {
+                self.exp2.conjugate(&xb, n, true, &mut self.tmp, &mut zb);
+            }
             // T = Y K (column i: Σ_k Y_k K_ki), Z̄T, U = Tᵀ Z̄ T
             for i in 0..m {
                 for a in 0..n {
@@ -437,7 +533,6 @@ impl Split {
                     *v += g;
                 }
             }
-            self.exp.conjugate(&xb, n, true, &mut self.tmp, &mut l);
         }
     }
 }
