@@ -185,6 +185,15 @@ impl Linear {
                 // Row r of X as an n×n matrix X_r: (X (A_x ⊗ I + I ⊗ A_y))_r = A_xᵀ X_r + X_r A_y.
                 let n = *n;
                 let (fx, fy) = if transposed { (axt, ayt) } else { (ax, ay) };
+                macro_rules! sized {
+                    ($($k:literal)*) => {
+                        match n {
+                            $($k => return kron_sum_rows::<$k>(x, fx, fy, out),)*
+                            _ => {}
+                        }
+                    };
+                }
+                sized!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
                 for (o, xr) in out.chunks_exact_mut(nn).zip(x.chunks_exact(nn)) {
                     o.fill(0.0);
                     for j in 0..n {
@@ -209,6 +218,34 @@ impl Linear {
                     }
                 }
             }
+        }
+    }
+}
+
+/// `out` = A_xᵀ X_r + X_r A_y for each row r of `x` (X_r its n×n matrix, row-major): the
+/// Kronecker kernel of [`Linear::right_mul`] with n fixed at compile time, so that each output
+/// row is summed in registers (n ≤ [`crate::scenario::MAX_MODES_2D`]). The sums run in the
+/// same order as the general loop's, so the results are the same.
+fn kron_sum_rows<const N: usize>(x: &[f64], fx: &[f64], fy: &[f64], out: &mut [f64]) {
+    let nn = N * N;
+    for (o, xr) in out.chunks_exact_mut(nn).zip(x.chunks_exact(nn)) {
+        for (l, orow) in o.chunks_exact_mut(N).enumerate() {
+            let mut acc = [0.0f64; N];
+            for j in 0..N {
+                let a = fx[j * N + l];
+                let xj = &xr[j * N..j * N + N];
+                for q in 0..N {
+                    acc[q] += a * xj[q];
+                }
+            }
+            for k in 0..N {
+                let xv = xr[l * N + k];
+                let fr = &fy[k * N..k * N + N];
+                for q in 0..N {
+                    acc[q] += xv * fr[q];
+                }
+            }
+            orow.copy_from_slice(&acc);
         }
     }
 }

@@ -103,6 +103,40 @@ fn transpose(a: &[f64], n: usize) -> Vec<f64> {
     o
 }
 
+/// `out` = E_xᵀ X_r E_y for each row r of `x` (X_r its n×n matrix, row-major): the Kronecker
+/// kernel of [`Exp::right_mul`] with n fixed at compile time, so that each output row is summed
+/// in registers (n ≤ [`crate::scenario::MAX_MODES_2D`]). The sums run in the same order as the
+/// general loop's, so the results are the same.
+fn kron_rows<const N: usize>(x: &[f64], fx: &[f64], fy: &[f64], out: &mut [f64]) {
+    let nn = N * N;
+    let mut t = [[0.0f64; N]; N];
+    for (o, xr) in out.chunks_exact_mut(nn).zip(x.chunks_exact(nn)) {
+        // t = X_r E_y
+        for (l, tl) in t.iter_mut().enumerate() {
+            let mut acc = [0.0f64; N];
+            for k in 0..N {
+                let xv = xr[l * N + k];
+                let fr = &fy[k * N..k * N + N];
+                for q in 0..N {
+                    acc[q] += xv * fr[q];
+                }
+            }
+            *tl = acc;
+        }
+        // o = E_xᵀ t: o[l][q] = Σ_j E_x[j][l] t[j][q]
+        for (l, orow) in o.chunks_exact_mut(N).enumerate() {
+            let mut acc = [0.0f64; N];
+            for (j, tj) in t.iter().enumerate() {
+                let a = fx[j * N + l];
+                for q in 0..N {
+                    acc[q] += a * tj[q];
+                }
+            }
+            orow.copy_from_slice(&acc);
+        }
+    }
+}
+
 impl Exp {
     /// E² (E = exp(A_N t) gives exp(A_N 2t)); in 2D (E_x ⊗ E_y)² = E_x² ⊗ E_y².
     fn squared(&self) -> Exp {
@@ -157,6 +191,15 @@ impl Exp {
                 // Row r as an n×n matrix X_r: (X (E_x ⊗ E_y))_r = E_xᵀ X_r E_y.
                 let n = *n;
                 let (fx, fy) = if transposed { (ext, eyt) } else { (ex, ey) };
+                macro_rules! sized {
+                    ($($k:literal)*) => {
+                        match n {
+                            $($k => return kron_rows::<$k>(x, fx, fy, out),)*
+                            _ => {}
+                        }
+                    };
+                }
+                sized!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
                 let mut tmp = vec![0.0; n * n];
                 for (o, xr) in out.chunks_exact_mut(nn).zip(x.chunks_exact(nn)) {
                     // tmp = X_r E_y
