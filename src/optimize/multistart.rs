@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::run::{describe, finish, Curvature, Run};
+use super::run::{describe, Continuation, Curvature, Finishing, Run};
 use super::symmetry::{self, Symmetry};
 use super::{Options, Solution, Start};
 use crate::error::{Error, Result};
@@ -194,6 +194,29 @@ impl Trail {
     }
 }
 
+/// The start being run: its L-BFGS run, then (where needed) its smoothing continuation, with
+/// the curvature pairs of the run.
+enum Running {
+    Main(Box<Run>),
+    Continuing(Box<Continuation>, Box<Curvature>),
+}
+
+impl Running {
+    fn progress(&self) -> super::Progress {
+        match self {
+            Running::Main(run) => run.progress(),
+            Running::Continuing(c, _) => c.progress(),
+        }
+    }
+
+    fn guidance(&self) -> &[f64] {
+        match self {
+            Running::Main(run) => run.guidance(),
+            Running::Continuing(c, _) => c.guidance(),
+        }
+    }
+}
+
 /// A multistart over one share of a start list, advanced one L-BFGS iteration at a time.
 pub struct MultistartRun {
     scenario: Scenario,
@@ -208,7 +231,7 @@ pub struct MultistartRun {
     options: Options,
     /// The running (or next) start, an index in `starts`.
     current: usize,
-    run: Option<Run>,
+    run: Option<Running>,
     solutions: Vec<Solution>,
     result: Option<Multistart>,
     /// The trail followed by the first start (set by [`MultistartRun::follow`]).
@@ -365,9 +388,10 @@ impl MultistartRun {
     }
 
     /// One step: starts the next run (one evaluation) or advances the running one by one
-    /// L-BFGS iteration, finishing it when it stops; or, for a start that is the image of an
-    /// earlier one, maps that one's solution (one evaluation). Returns whether the share is
-    /// done.
+    /// L-BFGS iteration; when it stops, describes it and, where it needs the smoothing
+    /// continuation, starts that, whose phases then advance one iteration a step too
+    /// ([`Continuation`]); or, for a start that is the image of an earlier one, maps that
+    /// one's solution (one evaluation). Returns whether the share is done.
     pub fn step(&mut self) -> Result<bool> {
         if self.result.is_some() {
             return Ok(true);
@@ -380,33 +404,55 @@ impl MultistartRun {
         }
         match &mut self.run {
             None => {
-                self.run = Some(match (&self.followed, self.current) {
-                    (Some(trail), 0) => self.following_run(trail)?,
-                    _ => {
-                        let start = &self.starts[self.current].guidance;
-                        let objective = self.proto.clone().smoothed_for_start(start)?;
-                        Run::new(objective, start, self.options)?
-                    }
-                });
+                self.run = Some(Running::Main(Box::new(
+                    match (&self.followed, self.current) {
+                        (Some(trail), 0) => self.following_run(trail)?,
+                        _ => {
+                            let start = &self.starts[self.current].guidance;
+                            let objective = self.proto.clone().smoothed_for_start(start)?;
+                            Run::new(objective, start, self.options)?
+                        }
+                    },
+                )));
             }
-            Some(run) => {
+            Some(Running::Main(run)) => {
                 run.step()?;
             }
-        }
-        if self.run.as_ref().is_some_and(|r| r.is_done()) {
-            let run = self.run.take().expect("checked above");
-            let curvature = run.curvature();
-            let sol = finish(&self.scenario, run, self.options)?;
-            if self
-                .best_curvature
-                .as_ref()
-                .is_none_or(|(c, _)| sol.cost.total < *c)
-            {
-                self.best_curvature = Some((sol.cost.total, curvature));
+            Some(Running::Continuing(c, _)) => {
+                let Some(sol) = c.step()? else {
+                    return Ok(false);
+                };
+                let Some(Running::Continuing(_, curvature)) = self.run.take() else {
+                    unreachable!("matched above")
+                };
+                return self.record(sol, *curvature);
             }
-            return self.finished(sol);
+        }
+        if let Some(Running::Main(run)) = self
+            .run
+            .take_if(|r| matches!(r, Running::Main(run) if run.is_done()))
+        {
+            let curvature = run.curvature();
+            match Continuation::start(&self.scenario, *run, self.options)? {
+                Finishing::Done(sol) => return self.record(*sol, curvature),
+                Finishing::Continue(c) => {
+                    self.run = Some(Running::Continuing(c, Box::new(curvature)))
+                }
+            }
         }
         Ok(false)
+    }
+
+    /// Records a start's solution, keeping the curvature pairs of the lowest-cost run.
+    fn record(&mut self, sol: Solution, curvature: Curvature) -> Result<bool> {
+        if self
+            .best_curvature
+            .as_ref()
+            .is_none_or(|(c, _)| sol.cost.total < *c)
+        {
+            self.best_curvature = Some((sol.cost.total, curvature));
+        }
+        self.finished(sol)
     }
 
     /// Steps until the share is done.
@@ -819,6 +865,44 @@ mod tests {
         .unwrap();
         let all = run.run_to_end().unwrap().clone();
         assert_eq!(shares(6, Options::default()), all);
+    }
+
+    /// In 2D every AP run is continued with smoothing; its phases advance one iteration a step
+    /// like the run itself (a caller keeps reporting and can stop between them), to the
+    /// solution the unstepped [`crate::optimize::solve_from`] gives.
+    #[test]
+    fn the_smoothing_continuation_advances_one_iteration_a_step() {
+        let s = Scenario::from_json(
+            r#"{"dimension": 2, "modes": 3, "intervals": 4, "advection": [0.3, 0.1],
+                "actuators": [{"start": [0.3, 0.6]}]}"#,
+        )
+        .unwrap();
+        let starts = default_starts(&s);
+        let mut run =
+            MultistartRun::new(&s, Criterion::WorstCase, starts.clone(), 1, 13, every_start())
+                .unwrap();
+        let (mut steps, mut last) = (0, 0);
+        while !run.step().unwrap() {
+            steps += 1;
+            let r = run.report();
+            assert!(r.iteration >= last, "iterations {last} then {}", r.iteration);
+            last = r.iteration;
+        }
+        let sol = run.result().unwrap().best.clone();
+        assert!(sol.smoothed || sol.iterations > last, "the continuation ran");
+        assert!(steps >= sol.iterations, "{steps} steps for {} iterations", sol.iterations);
+        let once = crate::optimize::solve_from(
+            &s,
+            Criterion::WorstCase,
+            &starts[1].guidance,
+            every_start(),
+        )
+        .unwrap();
+        assert_eq!(sol.cost, once.cost);
+        assert_eq!(
+            (sol.iterations, sol.evaluations),
+            (once.iterations, once.evaluations)
+        );
     }
 
     #[test]

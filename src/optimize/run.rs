@@ -325,40 +325,130 @@ fn solve_from_objective(
     finish(s, run, options)
 }
 
-/// Turns a stopped run into a [`Solution`]; for AP, continues it on the smoothed λ_max when
-/// the relative eigen-gap is below [`GAP_TOLERANCE`](super::GAP_TOLERANCE) (see the module documentation).
-pub fn finish(s: &Scenario, run: Run, options: Options) -> Result<Solution> {
-    let (mut objective, p, iterations, evaluations, termination) = run.into_parts();
-    let mut best = describe(s, &mut objective, &p)?;
-    best.iterations = iterations;
-    best.evaluations = evaluations;
-    best.termination = termination.unwrap_or(Termination::MaxIterations);
-    // In 2D the top eigenvalues of S_N(0) cross at the optimum as a rule: the smoothing
-    // continuation is the main path there, not only after a small gap.
-    if best.gap_small() || (best.problem == Which::AP && s.dimension == 2) {
-        let (mut its, mut evs) = (iterations, evaluations);
-        let mut p = p;
-        let mut last = Termination::MaxIterations;
-        for mu in [1e-2, 1e-3, 1e-4, 0.0] {
-            objective.smoothing = mu * best.lambda_max.abs();
-            let mut run = Run::new(objective, &p, options)?;
-            run.run_to_end()?;
-            let (o, q, i, e, t) = run.into_parts();
-            objective = o;
-            p = q;
-            its += i;
-            evs += e;
-            last = t.unwrap_or(Termination::MaxIterations);
+/// The smoothing levels of the continuation, times λ_max at the end of the first phase.
+const CONTINUATION: [f64; 4] = [1e-2, 1e-3, 1e-4, 0.0];
+
+/// The smoothing continuation of a stopped run, advanced one L-BFGS iteration at a time
+/// ([`Continuation::step`]), so that a caller keeps reporting progress and can abandon it
+/// between steps (in 2D it takes most of a run's evaluations).
+pub struct Continuation {
+    scenario: Scenario,
+    options: Options,
+    /// The first phase's end point, described.
+    first: Solution,
+    /// The phase running (an index in [`CONTINUATION`]) and its run (taken out only while
+    /// the next phase is set up).
+    phase: usize,
+    run: Option<Run>,
+    /// Iterations and evaluations of the phases before the running one.
+    iterations: usize,
+    evaluations: usize,
+}
+
+/// What [`Continuation::start`] gives: the solution, or the continuation that will give it.
+pub enum Finishing {
+    /// No continuation is needed.
+    Done(Box<Solution>),
+    /// The continuation to step.
+    Continue(Box<Continuation>),
+}
+
+impl Continuation {
+    /// Describes a stopped run; for AP, starts the continuation on the smoothed λ_max when
+    /// the relative eigen-gap is below [`GAP_TOLERANCE`](super::GAP_TOLERANCE), and always in
+    /// 2D (see the module documentation). Its first phase's run is set up (one evaluation).
+    pub fn start(s: &Scenario, run: Run, options: Options) -> Result<Finishing> {
+        let (mut objective, p, iterations, evaluations, termination) = run.into_parts();
+        let mut first = describe(s, &mut objective, &p)?;
+        first.iterations = iterations;
+        first.evaluations = evaluations;
+        first.termination = termination.unwrap_or(Termination::MaxIterations);
+        // In 2D the top eigenvalues of S_N(0) cross at the optimum as a rule: the smoothing
+        // continuation is the main path there, not only after a small gap.
+        if !(first.gap_small() || (first.problem == Which::AP && s.dimension == 2)) {
+            return Ok(Finishing::Done(Box::new(first)));
+        }
+        objective.smoothing = CONTINUATION[0] * first.lambda_max.abs();
+        let run = Run::new(objective, &p, options)?;
+        Ok(Finishing::Continue(Box::new(Continuation {
+            scenario: s.clone(),
+            options,
+            first,
+            phase: 0,
+            run: Some(run),
+            iterations,
+            evaluations,
+        })))
+    }
+
+    /// The running phase's progress, its iterations and evaluations counted from the start of
+    /// the whole run.
+    pub fn progress(&self) -> Progress {
+        let p = self.running().progress();
+        Progress {
+            iteration: self.iterations + p.iteration,
+            evaluations: self.evaluations + p.evaluations,
+            ..p
+        }
+    }
+
+    /// The running phase's guidance.
+    pub fn guidance(&self) -> &[f64] {
+        self.running().guidance()
+    }
+
+    fn running(&self) -> &Run {
+        self.run.as_ref().expect("a phase is running between steps")
+    }
+
+    /// Advances the running phase by one iteration, or starts the next phase (one evaluation)
+    /// when it has stopped; after the last phase, returns the better (by the exact cost) of
+    /// the first phase's end point and the continuation's.
+    pub fn step(&mut self) -> Result<Option<Solution>> {
+        let run = self.run.as_mut().expect("a phase is running between steps");
+        if !run.is_done() {
+            run.step()?;
+            return Ok(None);
+        }
+        let run = self.run.take().expect("checked above");
+        let (mut objective, p, i, e, t) = run.into_parts();
+        self.iterations += i;
+        self.evaluations += e;
+        self.phase += 1;
+        if let Some(mu) = CONTINUATION.get(self.phase) {
+            objective.smoothing = mu * self.first.lambda_max.abs();
+            self.run = Some(Run::new(objective, &p, self.options)?);
+            return Ok(None);
         }
         objective.smoothing = 0.0;
-        let mut candidate = describe(s, &mut objective, &p)?;
+        let mut best = self.first.clone();
+        let mut candidate = describe(&self.scenario, &mut objective, &p)?;
         if candidate.cost.total < best.cost.total {
             candidate.smoothed = true;
-            candidate.termination = last;
+            candidate.termination = t.unwrap_or(Termination::MaxIterations);
             best = candidate;
         }
-        best.iterations = its;
-        best.evaluations = evs;
+        best.iterations = self.iterations;
+        best.evaluations = self.evaluations;
+        Ok(Some(best))
     }
-    Ok(best)
+
+    /// Steps until the continuation gives its solution.
+    pub fn run_to_end(mut self) -> Result<Solution> {
+        loop {
+            if let Some(solution) = self.step()? {
+                return Ok(solution);
+            }
+        }
+    }
+}
+
+/// Turns a stopped run into a [`Solution`]; for AP, continues it on the smoothed λ_max when
+/// the relative eigen-gap is below [`GAP_TOLERANCE`](super::GAP_TOLERANCE) (see the module
+/// documentation), running the [`Continuation`] to its end.
+pub fn finish(s: &Scenario, run: Run, options: Options) -> Result<Solution> {
+    match Continuation::start(s, run, options)? {
+        Finishing::Done(solution) => Ok(*solution),
+        Finishing::Continue(c) => c.run_to_end(),
+    }
 }
