@@ -878,19 +878,36 @@ mod tests {
         )
         .unwrap();
         let starts = default_starts(&s);
-        let mut run =
-            MultistartRun::new(&s, Criterion::WorstCase, starts.clone(), 1, 13, every_start())
-                .unwrap();
+        let mut run = MultistartRun::new(
+            &s,
+            Criterion::WorstCase,
+            starts.clone(),
+            1,
+            13,
+            every_start(),
+        )
+        .unwrap();
         let (mut steps, mut last) = (0, 0);
         while !run.step().unwrap() {
             steps += 1;
             let r = run.report();
-            assert!(r.iteration >= last, "iterations {last} then {}", r.iteration);
+            assert!(
+                r.iteration >= last,
+                "iterations {last} then {}",
+                r.iteration
+            );
             last = r.iteration;
         }
         let sol = run.result().unwrap().best.clone();
-        assert!(sol.smoothed || sol.iterations > last, "the continuation ran");
-        assert!(steps >= sol.iterations, "{steps} steps for {} iterations", sol.iterations);
+        assert!(
+            sol.smoothed || sol.iterations > last,
+            "the continuation ran"
+        );
+        assert!(
+            steps >= sol.iterations,
+            "{steps} steps for {} iterations",
+            sol.iterations
+        );
         let once = crate::optimize::solve_from(
             &s,
             Criterion::WorstCase,
