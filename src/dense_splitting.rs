@@ -44,7 +44,6 @@ use std::sync::OnceLock;
 use nalgebra::DMatrix;
 
 use crate::galerkin;
-use crate::packed::dot;
 use crate::scenario::Scenario;
 
 /// How E acts: X ↦ X E.
@@ -77,6 +76,26 @@ fn to_vec(m: &DMatrix<f64>) -> Vec<f64> {
 
 fn expm(a: &[f64], n: usize, t: f64) -> DMatrix<f64> {
     (DMatrix::from_row_slice(n, n, a) * t).exp()
+}
+
+/// The dot product of two slices of equal length, in four interleaved partial sums (rows here
+/// are N = n² long: the four sums run side by side instead of one chain of N additions).
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut s = [0.0f64; 4];
+    let (ac, bc) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = ac
+        .remainder()
+        .iter()
+        .zip(bc.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in ac.zip(bc) {
+        for k in 0..4 {
+            s[k] += x[k] * y[k];
+        }
+    }
+    (s[0] + s[1]) + (s[2] + s[3]) + tail
 }
 
 /// The row-major product of two n×n matrices.
@@ -552,17 +571,18 @@ impl Split {
                     u[i * m + k] = dot(&t[i * n..(i + 1) * n], &zt[k * n..(k + 1) * n]);
                 }
             }
-            // X̄ = Z̄ − (Z̄T Bᵀ + B (Z̄T)ᵀ) + B U Bᵀ
+            // X̄ = Z̄ − (Z̄T Bᵀ + B (Z̄T)ᵀ) + B U Bᵀ, row by row: row a is Z̄_a − Σ_i (Z̄T)_ia B_i
+            // − Σ_i B_ia (Z̄T)_i + Σ_k β_k B_k with β_k = Σ_i B_ia U_ik.
             for a in 0..n {
-                for c in 0..n {
-                    let mut v = zb[a * n + c];
-                    for i in 0..m {
-                        v -= zt[i * n + a] * b[i * n + c] + b[i * n + a] * zt[i * n + c];
-                        for k in 0..m {
-                            v += b[i * n + a] * u[i * m + k] * b[k * n + c];
-                        }
+                let row = &mut xb[a * n..(a + 1) * n];
+                row.copy_from_slice(&zb[a * n..(a + 1) * n]);
+                for i in 0..m {
+                    let (bi, zti) = (&b[i * n..(i + 1) * n], &zt[i * n..(i + 1) * n]);
+                    let (p, q) = (zt[i * n + a], b[i * n + a]);
+                    let beta: f64 = (0..m).map(|k| b[k * n + a] * u[k * m + i]).sum();
+                    for ((v, &bc), &zc) in row.iter_mut().zip(bi).zip(zti) {
+                        *v += (beta - p) * bc - q * zc;
                     }
-                    xb[a * n + c] = v;
                 }
             }
             // ∂φ/∂B_i += −2 X (Z̄T)_i + 2 Σ_k Y_k U_ki
