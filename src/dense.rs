@@ -185,15 +185,7 @@ impl Linear {
                 // Row r of X as an n×n matrix X_r: (X (A_x ⊗ I + I ⊗ A_y))_r = A_xᵀ X_r + X_r A_y.
                 let n = *n;
                 let (fx, fy) = if transposed { (axt, ayt) } else { (ax, ay) };
-                macro_rules! sized {
-                    ($($k:literal)*) => {
-                        match n {
-                            $($k => return kron_sum_rows::<$k>(x, fx, fy, out),)*
-                            _ => {}
-                        }
-                    };
-                }
-                sized!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
+                fixed_size!(n, kron_sum_rows(x, fx, fy, out));
                 for (o, xr) in out.chunks_exact_mut(nn).zip(x.chunks_exact(nn)) {
                     o.fill(0.0);
                     for j in 0..n {
@@ -222,6 +214,26 @@ impl Linear {
     }
 }
 
+/// Calls `kernel::<n>(args)` and returns from the enclosing function when n is one of the
+/// per-axis mode counts 2D allows (1 ..= [`crate::scenario::MAX_MODES_2D`]), so the kernel
+/// runs with n fixed at compile time; falls through otherwise.
+macro_rules! fixed_size {
+    ($n:expr, $kernel:ident $args:tt) => {
+        fixed_size!(@ $n, $kernel $args, 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)
+    };
+    (@ $n:expr, $kernel:ident $args:tt, $($k:literal)*) => {
+        match $n {
+            $($k => return $kernel::<$k> $args,)*
+            _ => {}
+        }
+    };
+}
+pub(crate) use fixed_size;
+const _: () = assert!(
+    crate::scenario::MAX_MODES_2D <= 16,
+    "fixed_size! covers 1..=16"
+);
+
 /// `out` = A_xᵀ X_r + X_r A_y for each row r of `x` (X_r its n×n matrix, row-major): the
 /// Kronecker kernel of [`Linear::right_mul`] with n fixed at compile time, so that each output
 /// row is summed in registers (n ≤ [`crate::scenario::MAX_MODES_2D`]). The sums run in the
@@ -231,22 +243,22 @@ fn kron_sum_rows<const N: usize>(x: &[f64], fx: &[f64], fy: &[f64], out: &mut [f
     for (o, xr) in out.chunks_exact_mut(nn).zip(x.chunks_exact(nn)) {
         for (l, orow) in o.chunks_exact_mut(N).enumerate() {
             let mut acc = [0.0f64; N];
-            for j in 0..N {
-                let a = fx[j * N + l];
-                let xj = &xr[j * N..j * N + N];
-                for q in 0..N {
-                    acc[q] += a * xj[q];
-                }
+            for (j, xj) in xr.chunks_exact(N).enumerate() {
+                axpy(&mut acc, fx[j * N + l], xj);
             }
-            for k in 0..N {
-                let xv = xr[l * N + k];
-                let fr = &fy[k * N..k * N + N];
-                for q in 0..N {
-                    acc[q] += xv * fr[q];
-                }
+            for (k, fr) in fy.chunks_exact(N).enumerate() {
+                axpy(&mut acc, xr[l * N + k], fr);
             }
             orow.copy_from_slice(&acc);
         }
+    }
+}
+
+/// acc += a·x (N values), for the fixed-size kernels.
+#[inline(always)]
+pub(crate) fn axpy<const N: usize>(acc: &mut [f64; N], a: f64, x: &[f64]) {
+    for (s, &v) in acc.iter_mut().zip(x) {
+        *s += a * v;
     }
 }
 

@@ -43,6 +43,7 @@ use std::sync::OnceLock;
 
 use nalgebra::DMatrix;
 
+use crate::dense::{axpy, fixed_size};
 use crate::galerkin;
 use crate::scenario::Scenario;
 
@@ -131,14 +132,10 @@ fn kron_rows<const N: usize>(x: &[f64], fx: &[f64], fy: &[f64], out: &mut [f64])
     let mut t = [[0.0f64; N]; N];
     for (o, xr) in out.chunks_exact_mut(nn).zip(x.chunks_exact(nn)) {
         // t = X_r E_y
-        for (l, tl) in t.iter_mut().enumerate() {
+        for (tl, xl) in t.iter_mut().zip(xr.chunks_exact(N)) {
             let mut acc = [0.0f64; N];
-            for k in 0..N {
-                let xv = xr[l * N + k];
-                let fr = &fy[k * N..k * N + N];
-                for q in 0..N {
-                    acc[q] += xv * fr[q];
-                }
+            for (&xv, fr) in xl.iter().zip(fy.chunks_exact(N)) {
+                axpy(&mut acc, xv, fr);
             }
             *tl = acc;
         }
@@ -146,10 +143,7 @@ fn kron_rows<const N: usize>(x: &[f64], fx: &[f64], fy: &[f64], out: &mut [f64])
         for (l, orow) in o.chunks_exact_mut(N).enumerate() {
             let mut acc = [0.0f64; N];
             for (j, tj) in t.iter().enumerate() {
-                let a = fx[j * N + l];
-                for q in 0..N {
-                    acc[q] += a * tj[q];
-                }
+                axpy(&mut acc, fx[j * N + l], tj);
             }
             orow.copy_from_slice(&acc);
         }
@@ -210,15 +204,7 @@ impl Exp {
                 // Row r as an n×n matrix X_r: (X (E_x ⊗ E_y))_r = E_xᵀ X_r E_y.
                 let n = *n;
                 let (fx, fy) = if transposed { (ext, eyt) } else { (ex, ey) };
-                macro_rules! sized {
-                    ($($k:literal)*) => {
-                        match n {
-                            $($k => return kron_rows::<$k>(x, fx, fy, out),)*
-                            _ => {}
-                        }
-                    };
-                }
-                sized!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
+                fixed_size!(n, kron_rows(x, fx, fy, out));
                 let mut tmp = vec![0.0; n * n];
                 for (o, xr) in out.chunks_exact_mut(nn).zip(x.chunks_exact(nn)) {
                     // tmp = X_r E_y

@@ -585,9 +585,13 @@ mod tests {
         .unwrap()
     }
 
+    /// Share `first` of `w` of an AP multistart over `starts`.
+    fn share(s: &Scenario, starts: &[Start], first: usize, w: usize, o: Options) -> MultistartRun {
+        MultistartRun::new(s, Criterion::WorstCase, starts.to_vec(), first, w, o).unwrap()
+    }
+
     fn one_call(s: &Scenario, starts: Vec<Start>) -> Multistart {
-        let mut run =
-            MultistartRun::new(s, Criterion::WorstCase, starts, 0, 1, Options::default()).unwrap();
+        let mut run = share(s, &starts, 0, 1, Options::default());
         run.run_to_end().unwrap().clone()
     }
 
@@ -603,15 +607,7 @@ mod tests {
         for w in [2, 3] {
             let parts: Vec<Multistart> = (0..w)
                 .map(|first| {
-                    let mut run = MultistartRun::new(
-                        &s,
-                        Criterion::WorstCase,
-                        starts.clone(),
-                        first,
-                        w,
-                        Options::default(),
-                    )
-                    .unwrap();
+                    let mut run = share(&s, &starts, first, w, Options::default());
                     let mut steps = 0;
                     while !run.step().unwrap() {
                         steps += 1;
@@ -772,9 +768,7 @@ mod tests {
         let s = mirrored();
         let starts = default_starts(&s);
         let solve = |options: Options| {
-            let mut run =
-                MultistartRun::new(&s, Criterion::WorstCase, starts.clone(), 0, 1, options)
-                    .unwrap();
+            let mut run = share(&s, &starts, 0, 1, options);
             run.run_to_end().unwrap();
             (run.result().unwrap().clone(), run.solutions)
         };
@@ -835,15 +829,7 @@ mod tests {
         let shares = |w: usize, options: Options| -> Multistart {
             let parts = (0..w)
                 .map(|first| {
-                    let mut run = MultistartRun::new(
-                        &s,
-                        Criterion::WorstCase,
-                        starts.clone(),
-                        first,
-                        w,
-                        options,
-                    )
-                    .unwrap();
+                    let mut run = share(&s, &starts, first, w, options);
                     run.run_to_end().unwrap().clone()
                 })
                 .collect();
@@ -854,15 +840,7 @@ mod tests {
             assert_eq!(shares(w, Options::default()), whole, "W = {w}");
         }
         // More shares than orbits: each runs its own starts, as without symmetry.
-        let mut run = MultistartRun::new(
-            &s,
-            Criterion::WorstCase,
-            starts.clone(),
-            0,
-            1,
-            every_start(),
-        )
-        .unwrap();
+        let mut run = share(&s, &starts, 0, 1, every_start());
         let all = run.run_to_end().unwrap().clone();
         assert_eq!(shares(6, Options::default()), all);
     }
@@ -878,15 +856,7 @@ mod tests {
         )
         .unwrap();
         let starts = default_starts(&s);
-        let mut run = MultistartRun::new(
-            &s,
-            Criterion::WorstCase,
-            starts.clone(),
-            1,
-            13,
-            every_start(),
-        )
-        .unwrap();
+        let mut run = share(&s, &starts, 1, 13, every_start());
         let (mut steps, mut last) = (0, 0);
         while !run.step().unwrap() {
             steps += 1;

@@ -43,27 +43,23 @@ pub struct Symmetry {
 impl Symmetry {
     /// The image of a point of the domain (d coordinates).
     fn point(&self, p: &[f64]) -> Vec<f64> {
+        self.apply(p, |c| 1.0 - c)
+    }
+
+    /// The image of a velocity (the map's linear part).
+    fn vector(&self, v: &[f64]) -> Vec<f64> {
+        self.apply(v, |c| -c)
+    }
+
+    /// The swap, then `mirror` on each mirrored coordinate.
+    fn apply(&self, p: &[f64], mirror: impl Fn(f64) -> f64) -> Vec<f64> {
         let mut q = p.to_vec();
         if self.swap && q.len() == 2 {
             q.swap(0, 1);
         }
         for (c, &f) in q.iter_mut().zip(&self.flip) {
             if f {
-                *c = 1.0 - *c;
-            }
-        }
-        q
-    }
-
-    /// The image of a velocity (the map's linear part).
-    fn vector(&self, v: &[f64]) -> Vec<f64> {
-        let mut q = v.to_vec();
-        if self.swap && q.len() == 2 {
-            q.swap(0, 1);
-        }
-        for (c, &f) in q.iter_mut().zip(&self.flip) {
-            if f {
-                *c = -*c;
+                *c = mirror(*c);
             }
         }
         q
