@@ -48,7 +48,6 @@ use crate::dense_splitting::Split;
 use crate::eigenbasis::Basis;
 use crate::error::{Error, Result};
 use crate::galerkin;
-use crate::packed::dot;
 use crate::riccati::{MAX_TAPE_ENTRIES, MIN_STEPS_PER_INTERVAL};
 use crate::scenario::Scenario;
 
@@ -252,6 +251,27 @@ fn kron_sum_rows<const N: usize>(x: &[f64], fx: &[f64], fy: &[f64], out: &mut [f
             orow.copy_from_slice(&acc);
         }
     }
+}
+
+/// The dot product of two slices of equal length, in four interleaved partial sums (the rows of
+/// the general-A_N sweeps are N = n² long: the four sums run side by side instead of one
+/// chain of N additions).
+#[inline]
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut s = [0.0f64; 4];
+    let (ac, bc) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = ac
+        .remainder()
+        .iter()
+        .zip(bc.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in ac.zip(bc) {
+        for k in 0..4 {
+            s[k] += x[k] * y[k];
+        }
+    }
+    (s[0] + s[1]) + (s[2] + s[3]) + tail
 }
 
 /// acc += a·x (N values), for the fixed-size kernels.

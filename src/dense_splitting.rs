@@ -43,7 +43,7 @@ use std::sync::OnceLock;
 
 use nalgebra::DMatrix;
 
-use crate::dense::{axpy, fixed_size};
+use crate::dense::{axpy, dot, fixed_size};
 use crate::galerkin;
 use crate::scenario::Scenario;
 
@@ -77,26 +77,6 @@ fn to_vec(m: &DMatrix<f64>) -> Vec<f64> {
 
 fn expm(a: &[f64], n: usize, t: f64) -> DMatrix<f64> {
     (DMatrix::from_row_slice(n, n, a) * t).exp()
-}
-
-/// The dot product of two slices of equal length, in four interleaved partial sums (rows here
-/// are N = n² long: the four sums run side by side instead of one chain of N additions).
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut s = [0.0f64; 4];
-    let (ac, bc) = (a.chunks_exact(4), b.chunks_exact(4));
-    let tail: f64 = ac
-        .remainder()
-        .iter()
-        .zip(bc.remainder())
-        .map(|(x, y)| x * y)
-        .sum();
-    for (x, y) in ac.zip(bc) {
-        for k in 0..4 {
-            s[k] += x[k] * y[k];
-        }
-    }
-    (s[0] + s[1]) + (s[2] + s[3]) + tail
 }
 
 /// The row-major product of two n×n matrices.
