@@ -266,7 +266,8 @@ impl MultistartRun {
         };
         let orbits = symmetry::orbits(s, &symmetries, &starts);
         let runs: Vec<usize> = (0..starts.len()).filter(|&j| orbits[j].is_none()).collect();
-        let index: Vec<usize> = if symmetries.is_empty() || runs.len() < stride {
+        let by_orbits = !symmetries.is_empty() && runs.len() >= stride;
+        let index: Vec<usize> = if !by_orbits {
             (first..starts.len()).step_by(stride).collect()
         } else {
             let mine: Vec<usize> = runs.iter().copied().skip(first).step_by(stride).collect();
@@ -278,7 +279,7 @@ impl MultistartRun {
         let image = index
             .iter()
             .map(|&j| {
-                let (r, sym) = orbits[j].clone()?;
+                let (r, sym) = orbits[j].clone().filter(|_| by_orbits)?;
                 let local = index.iter().position(|&k| k == r)?;
                 Some((local, sym))
             })
