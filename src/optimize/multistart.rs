@@ -578,10 +578,14 @@ mod tests {
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
-    /// Two actuators on a short horizon: quick, and several distinct minima.
+    /// Two actuators on a short horizon: quick, and several distinct minima. Wide footprints
+    /// keep the RK4 step few (the paper's w = 1/200 asks for 10× the work): a multistart takes
+    /// 0.1 s natively, so that the browser's test runner, whose driver gives up on a page that
+    /// has been busy for 20 s, holds on a loaded machine.
     fn small() -> Scenario {
         Scenario::from_json(
-            r#"{"intervals": 8, "modes": 6, "actuators": [{"start": 0.3}, {"start": 0.6}]}"#,
+            r#"{"intervals": 8, "modes": 6, "actuators": [{"start": 0.3, "half_width": 0.1},
+                {"start": 0.6, "half_width": 0.1}]}"#,
         )
         .unwrap()
     }
