@@ -79,30 +79,6 @@ fn expm(a: &[f64], n: usize, t: f64) -> DMatrix<f64> {
     (DMatrix::from_row_slice(n, n, a) * t).exp()
 }
 
-/// The row-major product of two n×n matrices.
-fn product(a: &[f64], b: &[f64], n: usize) -> Vec<f64> {
-    let mut o = vec![0.0; n * n];
-    for r in 0..n {
-        for k in 0..n {
-            let v = a[r * n + k];
-            for (ov, &bv) in o[r * n..(r + 1) * n].iter_mut().zip(&b[k * n..(k + 1) * n]) {
-                *ov += v * bv;
-            }
-        }
-    }
-    o
-}
-
-fn transpose(a: &[f64], n: usize) -> Vec<f64> {
-    let mut o = vec![0.0; n * n];
-    for r in 0..n {
-        for c in 0..n {
-            o[c * n + r] = a[r * n + c];
-        }
-    }
-    o
-}
-
 /// `out` = E_xᵀ X_r E_y for each row r of `x` (X_r its n×n matrix, row-major): the Kronecker
 /// kernel of [`Exp::right_mul`] with n fixed at compile time, so that each output row is summed
 /// in registers (n ≤ [`crate::scenario::MAX_MODES_2D`]). The sums run in the same order as the
@@ -131,28 +107,36 @@ fn kron_rows<const N: usize>(x: &[f64], fx: &[f64], fy: &[f64], out: &mut [f64])
 }
 
 impl Exp {
+    /// E dense, from its matrix.
+    fn dense(e: &DMatrix<f64>) -> Exp {
+        Exp::Dense {
+            e: to_vec(e),
+            et: to_vec(&e.transpose()),
+        }
+    }
+
+    /// E = E_x ⊗ E_y, from its n×n factors.
+    fn kron(ex: &DMatrix<f64>, ey: &DMatrix<f64>) -> Exp {
+        Exp::Kron {
+            n: ex.nrows(),
+            ex: to_vec(ex),
+            ey: to_vec(ey),
+            ext: to_vec(&ex.transpose()),
+            eyt: to_vec(&ey.transpose()),
+        }
+    }
+
     /// E² (E = exp(A_N t) gives exp(A_N 2t)); in 2D (E_x ⊗ E_y)² = E_x² ⊗ E_y².
     fn squared(&self) -> Exp {
+        let square = |e: &[f64]| {
+            let n = (e.len() as f64).sqrt().round() as usize;
+            let m = DMatrix::from_row_slice(n, n, e);
+            &m * &m
+        };
         match self {
             Exp::Diagonal(e) => Exp::Diagonal(e.iter().map(|v| v * v).collect()),
-            Exp::Dense { e, .. } => {
-                let nn = (e.len() as f64).sqrt().round() as usize;
-                let e2 = product(e, e, nn);
-                Exp::Dense {
-                    et: transpose(&e2, nn),
-                    e: e2,
-                }
-            }
-            Exp::Kron { n, ex, ey, .. } => {
-                let (ex2, ey2) = (product(ex, ex, *n), product(ey, ey, *n));
-                Exp::Kron {
-                    n: *n,
-                    ext: transpose(&ex2, *n),
-                    eyt: transpose(&ey2, *n),
-                    ex: ex2,
-                    ey: ey2,
-                }
-            }
+            Exp::Dense { e, .. } => Exp::dense(&square(e)),
+            Exp::Kron { ex, ey, .. } => Exp::kron(&square(ex), &square(ey)),
         }
     }
 
@@ -215,6 +199,14 @@ impl Exp {
                     }
                 }
             }
+        }
+    }
+
+    /// out = Eᵀ X E + W: the linear flow (E, W) from symmetric X; `tmp` N×N scratch.
+    fn flow(&self, w: &[f64], x: &[f64], nn: usize, tmp: &mut [f64], out: &mut [f64]) {
+        self.conjugate(x, nn, false, tmp, out);
+        for (o, wv) in out.iter_mut().zip(w) {
+            *o += wv;
         }
     }
 
@@ -309,29 +301,9 @@ pub(crate) fn exponentials(s: &Scenario, t: f64) -> (Exp, Vec<f64>) {
         }
     }
     let e = if s.dimension == 2 {
-        let (ex, ey) = (to_vec(&expm(&ax, n, t)), to_vec(&expm(&ay, n, t)));
-        let tr = |a: &[f64]| {
-            let mut o = vec![0.0; n * n];
-            for r in 0..n {
-                for c in 0..n {
-                    o[c * n + r] = a[r * n + c];
-                }
-            }
-            o
-        };
-        Exp::Kron {
-            n,
-            ext: tr(&ex),
-            eyt: tr(&ey),
-            ex,
-            ey,
-        }
+        Exp::kron(&expm(&ax, n, t), &expm(&ay, n, t))
     } else {
-        let em = expm(&ax, nn, t);
-        Exp::Dense {
-            e: to_vec(&em),
-            et: to_vec(&em.transpose()),
-        }
+        Exp::dense(&expm(&ax, nn, t))
     };
     (e, w)
 }
@@ -355,6 +327,8 @@ pub(crate) struct Split {
     /// E² and EᵀWE + W: the linear flow over a whole step.
     exp2: Exp,
     w2: Vec<f64>,
+    /// X of the last step, Eᵀ (q_f I) E + W: it does not depend on B.
+    x_last: Vec<f64>,
     qf: f64,
     r: Vec<f64>,
     /// S_0.
@@ -379,10 +353,13 @@ impl Split {
         let exp2 = exp.squared();
         let mut tmp = vec![0.0; n * n];
         let mut w2 = vec![0.0; n * n];
-        exp.conjugate(&w, n, false, &mut tmp, &mut w2);
-        for (a, b) in w2.iter_mut().zip(&w) {
-            *a += b;
+        exp.flow(&w, &w, n, &mut tmp, &mut w2);
+        let mut terminal = vec![0.0; n * n];
+        for a in 0..n {
+            terminal[a * n + a] = s.terminal_weight;
         }
+        let mut x_last = vec![0.0; n * n];
+        exp.flow(&w, &terminal, n, &mut tmp, &mut x_last);
         Split {
             n,
             m,
@@ -393,6 +370,7 @@ impl Split {
             w,
             exp2,
             w2,
+            x_last,
             qf: s.terminal_weight,
             r: s.actuators.iter().map(|a| a.control_weight).collect(),
             s0: vec![0.0; n * n],
@@ -417,10 +395,7 @@ impl Split {
             let mut s = vec![0.0; (self.steps + 1) * nn];
             let mut tmp = vec![0.0; nn];
             for (sj, zj) in s.chunks_exact_mut(nn).zip(self.z.chunks_exact(nn)) {
-                self.exp.conjugate(zj, self.n, false, &mut tmp, sj);
-                for (sv, wv) in sj.iter_mut().zip(&self.w) {
-                    *sv += wv;
-                }
+                self.exp.flow(&self.w, zj, self.n, &mut tmp, sj);
             }
             for a in 0..self.n {
                 s[self.steps * nn + a * self.n + a] = self.qf;
@@ -434,23 +409,16 @@ impl Split {
         let (n, m) = (self.n, self.m);
         let (nn, nm) = (n * n, n * m);
         self.s = OnceLock::new();
-        let mut last = vec![0.0; nn];
-        for a in 0..n {
-            last[a * n + a] = self.qf;
-        }
         for j in (0..self.steps).rev() {
             let node = self.stride * (2 * j + 1);
             let b = &b_all[node * nm..(node + 1) * nm];
             let x = &mut self.x[j * nn..(j + 1) * nn];
-            // X_j = Eᵀ S_{j+1} E + W, from S_M = q_f I or, merged, E₂ᵀ Z_{j+1} E₂ + W₂.
-            let (from, exp, w) = if j + 1 == self.steps {
-                (&last[..], &self.exp, &self.w)
+            // X_j = Eᵀ S_{j+1} E + W: from S_M = q_f I precomputed, else, merged, E₂ᵀ Z_{j+1} E₂ + W₂.
+            if j + 1 == self.steps {
+                x.copy_from_slice(&self.x_last);
             } else {
-                (&self.z[(j + 1) * nn..(j + 2) * nn], &self.exp2, &self.w2)
-            };
-            exp.conjugate(from, n, false, &mut self.tmp, x);
-            for (xv, wv) in x.iter_mut().zip(w) {
-                *xv += wv;
+                let z = &self.z[(j + 1) * nn..(j + 2) * nn];
+                self.exp2.flow(&self.w2, z, n, &mut self.tmp, x);
             }
             if !x[0].is_finite() {
                 return false;
@@ -494,10 +462,7 @@ impl Split {
         }
         // S_0 = Eᵀ Z_0 E + W
         self.exp
-            .conjugate(&self.z[..nn], n, false, &mut self.tmp, &mut self.s0);
-        for (sv, wv) in self.s0.iter_mut().zip(&self.w) {
-            *sv += wv;
-        }
+            .flow(&self.w, &self.z[..nn], n, &mut self.tmp, &mut self.s0);
         self.s0.iter().all(|v| v.is_finite())
     }
 

@@ -55,8 +55,9 @@ impl TimeScheme {
     /// axis flipped: 2 guidances in 1D, 4 in 2D, so that mirror images of a scenario get the
     /// same steps), the largest of them: RK4's at its bound, the splitting's at 2 steps,
     /// carried to n steps as (2/n)⁴. The splitting takes the fewest even steps whose error is
-    /// at most RK4's, if that is fewer than RK4's (a splitting step costs about what an RK4
-    /// step does: two exponentials and a rank-m update against four stages).
+    /// at most RK4's, if that is fewer than RK4's (a splitting step, one conjugation by exp(A_N h)
+    /// and a rank-m update, and half of one more for the extrapolation's sweep at 2h, costs less
+    /// than an RK4 step's four stages).
     pub fn for_scenario(s: &Scenario) -> (TimeScheme, usize) {
         if !s.is_extended() {
             let scheme = Scheme::for_scenario(s);

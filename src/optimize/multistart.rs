@@ -355,12 +355,12 @@ impl MultistartRun {
         )
     }
 
-    /// The solution of the current start, the image of an earlier one's under `sym`.
-    fn image_of(&self, r: usize, sym: &Symmetry) -> Result<Solution> {
+    /// The solution of the current start, the image of an earlier one's under `sym` (evaluated
+    /// on the prototype objective, which only ever lends out copies of its settings).
+    fn image_of(&mut self, r: usize, sym: &Symmetry) -> Result<Solution> {
+        let g = sym.guidance(&self.scenario, &self.solutions[r].flat_guidance());
+        let mut sol = describe(&self.scenario, &mut self.proto, &g)?;
         let of = &self.solutions[r];
-        let g = sym.guidance(&self.scenario, &of.flat_guidance());
-        let mut objective = self.proto.clone();
-        let mut sol = describe(&self.scenario, &mut objective, &g)?;
         // The objective is invariant: the evaluated cost agrees with `of`'s to round-off,
         // and taking `of`'s keeps a pair of images tied, the start run first.
         sol.cost = of.cost.clone();
