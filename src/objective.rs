@@ -150,6 +150,14 @@ pub struct Evaluation {
     pub top_vector: Vec<f64>,
 }
 
+/// The smoothing a 2D AP run starts on, times λ_max(S_N(0)) at its start
+/// ([`Objective::smoothed_for_start`]). At 10⁻¹ the first phase sees a smoother landscape
+/// than at 10⁻² and ends nearer the crossing the continuation then follows: on the 2D preset
+/// (n = 8, K = 50, v = (0.3, 0)) the best start takes 33 evaluations instead of 86 to its end,
+/// and 3 of the 13 documented starts that ended at a cost 0.97 (x constant, x sine) or
+/// 0.564 (y sine 2) reach the best minimum, 0.5606, instead.
+pub const FIRST_SMOOTHING: f64 = 1e-1;
+
 /// A reusable evaluator of one scenario's objective; holds every buffer it needs.
 #[derive(Debug, Clone)]
 pub struct Objective {
@@ -326,13 +334,13 @@ impl Objective {
     }
 
     /// The objective a 2D AP run starts on: smoothed from its first iteration, with
-    /// μ = 10⁻² λ_max(S_N(0)) at the start `p` (the top eigenvalues cross as a rule in 2D, so
+    /// μ = [`FIRST_SMOOTHING`] λ_max(S_N(0)) at the start `p` (the top eigenvalues cross as a rule in 2D, so
     /// the smoothing continuation is the main path there; [`crate::optimize::run::finish`]
     /// continues it to μ = 0). Unchanged otherwise (1D, P1, or a smoothing already set).
     pub fn smoothed_for_start(mut self, p: &[f64]) -> Result<Objective> {
         if self.dimension == 2 && self.criterion == Criterion::WorstCase && self.smoothing == 0.0 {
             let top = self.evaluate(p)?.lambda_max;
-            self.smoothing = 1e-2 * top.abs();
+            self.smoothing = FIRST_SMOOTHING * top.abs();
         }
         Ok(self)
     }

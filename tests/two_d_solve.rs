@@ -6,6 +6,7 @@
 
 #![cfg(not(target_arch = "wasm32"))]
 
+use diffusion_guidance::objective::FIRST_SMOOTHING;
 use diffusion_guidance::optimize::{compare, default_starts, solve_from, Options};
 use diffusion_guidance::simulate::simulate;
 use diffusion_guidance::stationary::{best_placement, parked_at_start};
@@ -160,7 +161,7 @@ fn a_2d_ap_run_is_smoothed_from_its_first_iteration_and_1d_and_p1_runs_are_not()
     let obj = Objective::new(&s, Criterion::WorstCase).unwrap();
     let top = obj.clone().evaluate(&p).unwrap().lambda_max;
     let smoothed = obj.smoothed_for_start(&p).unwrap();
-    assert!((smoothed.smoothing - 1e-2 * top).abs() <= 1e-15 * top);
+    assert!((smoothed.smoothing - FIRST_SMOOTHING * top).abs() <= 1e-15 * top);
     let z0 = vec![1.0; s.n_modes()];
     let p1 = Objective::new(&s, Criterion::Known(z0)).unwrap();
     assert_eq!(p1.smoothed_for_start(&p).unwrap().smoothing, 0.0);

@@ -13,14 +13,15 @@
 //! symmetry), so [`solve`] runs from every start of [`default_starts`] and reports the best
 //! and the distinct minima. λ_max is not differentiable where the two largest eigenvalues of
 //! S_N(0) cross; when a run ends with a relative eigen-gap below [`GAP_TOLERANCE`], it is
-//! continued on the smoothed maximum f_μ of [`crate::spectrum`] with μ = 10⁻², 10⁻³, 10⁻⁴
-//! times λ_max, then polished on the exact λ_max; the better of the two end points (by the
-//! exact cost) is kept.
+//! continued on the smoothed maximum f_μ of [`crate::spectrum`] with μ = 10⁻², 10⁻³, …, 10⁻⁶
+//! times λ_max, then polished on the exact λ_max, each phase starting from the linear
+//! prediction of the minimiser in μ with the curvature pairs of the phase before
+//! ([`run::Continuation`]); the better of the two end points (by the exact cost) is kept.
 //!
 //! In 2D the continuation is the main path of every AP run (the two largest eigenvalues cross
 //! at the optimum as a rule): the run is smoothed from its first iteration, with
-//! μ = 10⁻² λ_max at its start ([`crate::objective::Objective::smoothed_for_start`]), then
-//! continued to 10⁻³, 10⁻⁴ and 0 as above. (On a 2D scenario with flow, n = 3, K = 4, plain
+//! μ = 10⁻¹ λ_max at its start ([`crate::objective::FIRST_SMOOTHING`],
+//! [`crate::objective::Objective::smoothed_for_start`]), then continued as above. (On a 2D scenario with flow, n = 3, K = 4, plain
 //! L-BFGS first and the continuation after it reached 0.7638; smoothing from the start 0.7581,
 //! in fewer iterations.) A 2D or advection AP solution reports the top eigenspace's
 //! multiplicity and the smallest subgradient over it ([`eigenspace`]).
