@@ -12,7 +12,8 @@
 //! motion and mobility cost), [`riccati`] (the backward sweep; [`dense`] the sweep and its
 //! adjoint for advection and the 2D square; [`splitting`] its stiff-case
 //! scheme, [`packed`] the symmetric storage), [`adjoint`] (its reverse sweep), [`spectrum`] (λ_max and its smoothing), [`objective`] (AP and P1 costs and
-//! gradients), [`optimize`] (L-BFGS runs and the multistart), [`stationary`] (parked
+//! gradients), [`symmetry`] (the maps of the domain and the team that leave a scenario
+//! unchanged), [`optimize`] (L-BFGS runs and the multistart), [`stationary`] (parked
 //! actuators), [`simulate`] (the closed loop), [`wasm`] (the browser binding).
 
 pub mod accuracy;
@@ -38,6 +39,7 @@ pub mod simulate;
 pub mod spectrum;
 pub mod splitting;
 pub mod stationary;
+pub mod symmetry;
 pub mod wasm;
 
 pub use error::{Error, Result};

@@ -42,6 +42,33 @@ pub enum TimeScheme {
 }
 
 impl TimeScheme {
+    /// The guidances the error estimate of [`TimeScheme::for_scenario`] sweeps: the moving
+    /// reference guidance of [`riccati::reference_guidances`] with the sign of each axis
+    /// flipped (2 in 1D, 4 in 2D), less those that a symmetry of the scenario
+    /// ([`crate::symmetry::of`]) maps an earlier one onto, whose λ_max is the earlier one's
+    /// (on the 2D preset, the mirror in y leaves 2 of the 4).
+    pub fn reference_images(s: &Scenario) -> Vec<Vec<f64>> {
+        let [_, moving] = riccati::reference_guidances(s);
+        let d = s.dimension;
+        let symmetries = crate::symmetry::of(s, &Criterion::WorstCase);
+        let mut images: Vec<Vec<f64>> = Vec::with_capacity(1 << d);
+        for flips in 0..1usize << d {
+            let mut p = moving.clone();
+            for (j, v) in p.iter_mut().enumerate() {
+                if flips >> (j % d) & 1 == 1 {
+                    *v = -*v;
+                }
+            }
+            let known = images
+                .iter()
+                .any(|q| symmetries.iter().any(|sym| sym.guidance(s, q) == p));
+            if !known {
+                images.push(p);
+            }
+        }
+        images
+    }
+
     /// The scheme and its steps per interval for `s`.
     ///
     /// The paper's model: [`Scheme::for_scenario`] with [`riccati::steps_per_interval`].
@@ -52,8 +79,9 @@ impl TimeScheme {
     /// Both errors are estimated by step halving (both schemes are fourth order, so the error
     /// at n is 16/15 of the change from n to 2n) of λ_max(S_N(0)) under the moving reference
     /// guidance of [`riccati::reference_guidances`] and its mirror images (the sign of each
-    /// axis flipped: 2 guidances in 1D, 4 in 2D, so that mirror images of a scenario get the
-    /// same steps), the largest of them: RK4's at its bound, the splitting's at 2 steps,
+    /// axis flipped, so that mirror images of a scenario get the same steps; those of them a
+    /// symmetry of the scenario maps onto each other once: [`TimeScheme::reference_images`]),
+    /// the largest of them: RK4's at its bound, the splitting's at 2 steps,
     /// carried to n steps as (2/n)⁴. The splitting takes the fewest even steps whose error is
     /// at most RK4's, if that is fewer than RK4's (a splitting step, one conjugation by exp(A_N h)
     /// and a rank-m update, and half of one more for the extrapolation's sweep at 2h, costs less
@@ -73,19 +101,7 @@ impl TimeScheme {
         if rk4 <= riccati::MIN_STEPS_PER_INTERVAL || !dense::fits(s, 2 * rk4) {
             return rk4_scheme;
         }
-        let [_, moving] = riccati::reference_guidances(s);
-        let d = s.dimension;
-        let images: Vec<Vec<f64>> = (0..1usize << d)
-            .map(|flips| {
-                let mut p = moving.clone();
-                for (j, v) in p.iter_mut().enumerate() {
-                    if flips >> (j % d) & 1 == 1 {
-                        *v = -*v;
-                    }
-                }
-                p
-            })
-            .collect();
+        let images = TimeScheme::reference_images(s);
         // The largest step-halving error over the images, or None if a sweep fails.
         let error = |scheme: TimeScheme, n_sub: usize| -> Option<f64> {
             let mut coarse =

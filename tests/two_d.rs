@@ -436,3 +436,39 @@ fn the_splitting_converges_to_the_dense_rk4_reference_and_its_gradient_is_exact(
         );
     }
 }
+
+/// The time scheme's error estimate skips a reference guidance that a symmetry of the scenario
+/// maps an earlier one onto: each skipped guidance has the λ_max of one that is swept (so the
+/// largest error over them is the same), and a scenario without that symmetry sweeps all four.
+#[test]
+fn the_time_schemes_estimate_skips_only_images_with_the_same_lambda_max() {
+    let json = |start_y: f64| {
+        format!(
+            r#"{{"dimension": 2, "modes": 4, "intervals": 6, "advection": [0.3, 0],
+                "actuators": [{{"start": [0.3, {start_y}], "half_width": 0.1}},
+                              {{"start": [0.7, 0.5], "half_width": 0.1}}]}}"#
+        )
+    };
+    let mirrored = Scenario::from_json(&json(0.5)).unwrap();
+    let broken = Scenario::from_json(&json(0.45)).unwrap();
+    let all = TimeScheme::reference_images(&broken);
+    assert_eq!(all.len(), 4, "no symmetry: every flip of the axes");
+    let kept = TimeScheme::reference_images(&mirrored);
+    assert_eq!(kept.len(), 2, "the mirror in y pairs the flips of p_y");
+    let mut obj = Objective::new(&mirrored, Criterion::WorstCase).unwrap();
+    let lambda = |obj: &mut Objective, p: &[f64]| obj.evaluate(p).unwrap().lambda_max;
+    let swept: Vec<f64> = kept.iter().map(|p| lambda(&mut obj, p)).collect();
+    let [_, moving] = diffusion_guidance::riccati::reference_guidances(&mirrored);
+    for flips in 0..4usize {
+        let p: Vec<f64> = moving
+            .iter()
+            .enumerate()
+            .map(|(j, v)| if flips >> (j % 2) & 1 == 1 { -v } else { *v })
+            .collect();
+        let l = lambda(&mut obj, &p);
+        assert!(
+            swept.iter().any(|s| (s - l).abs() <= 1e-12 * l.abs()),
+            "flips {flips}: λ_max {l} is none of the swept {swept:?}"
+        );
+    }
+}
