@@ -174,6 +174,10 @@ pub struct Evaluation {
 /// 0.564 (y sine 2) reach the best minimum, 0.5606, instead.
 pub const FIRST_SMOOTHING: f64 = 1e-1;
 
+/// Steps per guidance interval of the coarse objective of the early smoothing phases
+/// ([`Objective::coarse`]).
+pub const COARSE_STEPS: usize = 2;
+
 /// A reusable evaluator of one scenario's objective; holds every buffer it needs.
 #[derive(Debug, Clone)]
 pub struct Objective {
@@ -347,6 +351,26 @@ impl Objective {
                 self.motion.set_start(i * self.dimension + c, x);
             }
         }
+    }
+
+    /// The coarse objective the early smoothing phases of a 2D AP run take
+    /// ([`crate::optimize::run::Continuation`]): the splitting at [`COARSE_STEPS`] steps per
+    /// interval, with this objective's smoothing; `None` unless this one is a 2D AP objective
+    /// on the splitting at more steps than that. The early phases only have to bring a run
+    /// near the crossing that the later phases resolve, at a smoothing (10⁻¹ to 10⁻³ λ_max)
+    /// far above the coarse step's error in λ_max (about (6/2)⁴ times the chosen step's on
+    /// the 2D preset, ~3e-6 relative), and a coarse sweep costs a third of the fine one's.
+    pub fn coarse(&self, s: &Scenario) -> Result<Option<Objective>> {
+        let splitting = self
+            .dense
+            .as_ref()
+            .is_some_and(|d| d.is_splitting() && d.steps_per_interval() > COARSE_STEPS);
+        if !(splitting && self.dimension == 2 && self.criterion == Criterion::WorstCase) {
+            return Ok(None);
+        }
+        let mut coarse = Objective::with_dense_splitting(s, self.criterion.clone(), COARSE_STEPS)?;
+        coarse.smoothing = self.smoothing;
+        Ok(Some(coarse))
     }
 
     /// The objective a 2D AP run starts on: smoothed from its first iteration, with

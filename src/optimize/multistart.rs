@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::run::{describe, Continuation, Curvature, Finishing, Run};
+use super::run::{describe, first_objective, Continuation, Curvature, Finishing, Run};
 use super::symmetry::{self, Symmetry};
 use super::{Options, Solution, Start};
 use crate::error::{Error, Result};
@@ -194,24 +194,25 @@ impl Trail {
     }
 }
 
-/// The start being run: its L-BFGS run, then (where needed) its smoothing continuation, with
-/// the curvature pairs of the run.
+/// The start being run: its L-BFGS run (and whether it is on the prototype's coarse
+/// objective, [`first_objective`]), then (where needed) its smoothing continuation, with the
+/// curvature pairs of the run.
 enum Running {
-    Main(Box<Run>),
+    Main(Box<Run>, bool),
     Continuing(Box<Continuation>, Box<Curvature>),
 }
 
 impl Running {
     fn progress(&self) -> super::Progress {
         match self {
-            Running::Main(run) => run.progress(),
+            Running::Main(run, _) => run.progress(),
             Running::Continuing(c, _) => c.progress(),
         }
     }
 
     fn guidance(&self) -> &[f64] {
         match self {
-            Running::Main(run) => run.guidance(),
+            Running::Main(run, _) => run.guidance(),
             Running::Continuing(c, _) => c.guidance(),
         }
     }
@@ -405,18 +406,17 @@ impl MultistartRun {
         }
         match &mut self.run {
             None => {
-                self.run = Some(Running::Main(Box::new(
-                    match (&self.followed, self.current) {
-                        (Some(trail), 0) => self.following_run(trail)?,
-                        _ => {
-                            let start = &self.starts[self.current].guidance;
-                            let objective = self.proto.clone().smoothed_for_start(start)?;
-                            Run::new(objective, start, self.options)?
-                        }
-                    },
-                )));
+                self.run = Some(match (&self.followed, self.current) {
+                    (Some(trail), 0) => Running::Main(Box::new(self.following_run(trail)?), false),
+                    _ => {
+                        let start = &self.starts[self.current].guidance;
+                        let (objective, coarse) =
+                            first_objective(&self.scenario, &self.proto, start)?;
+                        Running::Main(Box::new(Run::new(objective, start, self.options)?), coarse)
+                    }
+                });
             }
-            Some(Running::Main(run)) => {
+            Some(Running::Main(run, _)) => {
                 run.step()?;
             }
             Some(Running::Continuing(c, _)) => {
@@ -429,12 +429,13 @@ impl MultistartRun {
                 return self.record(sol, *curvature);
             }
         }
-        if let Some(Running::Main(run)) = self
+        if let Some(Running::Main(run, coarse)) = self
             .run
-            .take_if(|r| matches!(r, Running::Main(run) if run.is_done()))
+            .take_if(|r| matches!(r, Running::Main(run, _) if run.is_done()))
         {
             let curvature = run.curvature();
-            match Continuation::start(&self.scenario, *run, self.options)? {
+            let fine = coarse.then(|| self.proto.clone());
+            match Continuation::start(&self.scenario, *run, fine, self.options)? {
                 Finishing::Done(sol) => return self.record(*sol, curvature),
                 Finishing::Continue(c) => {
                     self.run = Some(Running::Continuing(c, Box::new(curvature)))

@@ -310,19 +310,29 @@ pub fn solve_from(
     start: &[f64],
     options: Options,
 ) -> Result<Solution> {
-    let objective = Objective::new(s, criterion)?.smoothed_for_start(start)?;
-    solve_from_objective(s, objective, start, options)
+    let objective = Objective::new(s, criterion)?;
+    let (first, coarse) = first_objective(s, &objective, start)?;
+    let mut run = Run::new(first, start, options)?;
+    run.run_to_end()?;
+    match Continuation::start(s, run, coarse.then_some(objective), options)? {
+        Finishing::Done(solution) => Ok(*solution),
+        Finishing::Continue(c) => c.run_to_end(),
+    }
 }
 
-fn solve_from_objective(
+/// The objective a run from `start` takes first, and whether it is the coarse objective of
+/// `objective` ([`Objective::coarse`]), which the run's [`Continuation`] then leaves for
+/// `objective`: that where it has one, else a copy of `objective`, smoothed for the start
+/// ([`Objective::smoothed_for_start`]).
+pub fn first_objective(
     s: &Scenario,
-    objective: Objective,
+    objective: &Objective,
     start: &[f64],
-    options: Options,
-) -> Result<Solution> {
-    let mut run = Run::new(objective, start, options)?;
-    run.run_to_end()?;
-    finish(s, run, options)
+) -> Result<(Objective, bool)> {
+    match objective.coarse(s)? {
+        Some(coarse) => Ok((coarse.smoothed_for_start(start)?, true)),
+        None => Ok((objective.clone().smoothed_for_start(start)?, false)),
+    }
 }
 
 /// The smoothing levels of the continuation, times λ_max at the end of the first phase.
@@ -337,6 +347,13 @@ fn solve_from_objective(
 /// 10⁻³, 10⁻⁴ and 0 without prediction or carried curvature took 60–90, and the end costs
 /// agree to 4e-9 relative.)
 const CONTINUATION: [f64; 6] = [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 0.0];
+
+/// The first phase of [`CONTINUATION`] on the objective itself when the run and the phases
+/// before this one were on its coarse objective ([`Objective::coarse`]; the run's smoothing
+/// is 10⁻¹ λ_max, the two phases before this one 10⁻² and 10⁻³). On the 2D preset from its
+/// best start: 100 coarse and 22 fine evaluations instead of 120 fine ones, about half the
+/// time, to the same minimum.
+const FINE_FROM: usize = 2;
 
 /// The start of the phase at smoothing `mu` from the end points `before` (at `mu_before`)
 /// and `last` (at `mu_last`) of the two phases before it: p(μ) extrapolated linearly.
@@ -362,6 +379,9 @@ pub struct Continuation {
     run: Option<Run>,
     /// The end point of the phase before the running one (none while the first runs).
     before: Option<Vec<f64>>,
+    /// The objective the phases from [`FINE_FROM`] on take, while the earlier ones run on
+    /// its coarse objective.
+    fine: Option<Objective>,
     /// Iterations and evaluations of the phases before the running one.
     iterations: usize,
     evaluations: usize,
@@ -379,10 +399,18 @@ impl Continuation {
     /// Describes a stopped run; for AP, starts the continuation on the smoothed λ_max when
     /// the relative eigen-gap is below [`GAP_TOLERANCE`](super::GAP_TOLERANCE), and always in
     /// 2D (see the module documentation). Its first phase's run is set up (one evaluation).
-    pub fn start(s: &Scenario, run: Run, options: Options) -> Result<Finishing> {
+    /// `fine` is the objective to finish on when the run was on its coarse objective
+    /// ([`Objective::coarse`]; the run's end is described on `fine`, and the phases before
+    /// [`FINE_FROM`] stay on the coarse one), else `None`.
+    pub fn start(
+        s: &Scenario,
+        run: Run,
+        mut fine: Option<Objective>,
+        options: Options,
+    ) -> Result<Finishing> {
         let memory = run.curvature();
         let (mut objective, p, iterations, evaluations, termination) = run.into_parts();
-        let mut first = describe(s, &mut objective, &p)?;
+        let mut first = describe(s, fine.as_mut().unwrap_or(&mut objective), &p)?;
         first.iterations = iterations;
         first.evaluations = evaluations;
         first.termination = termination.unwrap_or(Termination::MaxIterations);
@@ -400,6 +428,7 @@ impl Continuation {
             phase: 0,
             run: Some(run),
             before: None,
+            fine,
             iterations,
             evaluations,
         })))
@@ -453,6 +482,11 @@ impl Continuation {
                 None => p.clone(),
             };
             self.before = Some(p);
+            if self.phase == FINE_FROM {
+                if let Some(fine) = self.fine.take() {
+                    objective = fine;
+                }
+            }
             objective.smoothing = mu * scale;
             self.run = Some(Run::with_memory(
                 objective,
@@ -489,7 +523,7 @@ impl Continuation {
 /// the relative eigen-gap is below [`GAP_TOLERANCE`](super::GAP_TOLERANCE) (see the module
 /// documentation), running the [`Continuation`] to its end.
 pub fn finish(s: &Scenario, run: Run, options: Options) -> Result<Solution> {
-    match Continuation::start(s, run, options)? {
+    match Continuation::start(s, run, None, options)? {
         Finishing::Done(solution) => Ok(*solution),
         Finishing::Continue(c) => c.run_to_end(),
     }
