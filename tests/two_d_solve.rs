@@ -170,3 +170,48 @@ fn a_2d_ap_run_is_smoothed_from_its_first_iteration_and_1d_and_p1_runs_are_not()
     let o = Objective::new(&one, Criterion::WorstCase).unwrap();
     assert_eq!(o.smoothed_for_start(&q).unwrap().smoothing, 0.0);
 }
+
+/// A 2D AP objective on the splitting at more than 2 steps has a coarse objective at 2 steps
+/// (none in 1D, for P1, or on RK4), and a run that takes its early phases there reports the
+/// cost of its guidance on the objective itself, which that guidance's evaluation confirms.
+#[test]
+fn a_2d_run_starts_on_the_coarse_objective_and_reports_the_fine_cost() {
+    use diffusion_guidance::objective::{TimeScheme, COARSE_STEPS};
+    let s = two_d("");
+    let (scheme, n_sub) = TimeScheme::for_scenario(&s);
+    assert_eq!(scheme, TimeScheme::DenseSplitting);
+    assert!(n_sub > COARSE_STEPS, "{n_sub} steps");
+    let fine = Objective::new(&s, Criterion::WorstCase).unwrap();
+    let coarse = fine.coarse(&s).unwrap().expect("a coarse objective");
+    let p = default_starts(&s)[3].guidance.clone();
+    let (jf, jc) = (
+        fine.clone().evaluate(&p).unwrap().total,
+        coarse.clone().evaluate(&p).unwrap().total,
+    );
+    assert!(jf != jc && (jf - jc).abs() < 1e-3 * jf, "{jf} vs {jc}");
+    let z0 = vec![1.0; s.n_modes()];
+    let known = Objective::new(&s, Criterion::Known(z0)).unwrap();
+    assert!(known.coarse(&s).unwrap().is_none(), "P1");
+    let rk4 = Objective::with_time_scheme(
+        &s,
+        Criterion::WorstCase,
+        TimeScheme::Dense(diffusion_guidance::dense::Path::for_scenario(&s)),
+        n_sub,
+    )
+    .unwrap();
+    assert!(rk4.coarse(&s).unwrap().is_none(), "RK4");
+    let one = Scenario::default();
+    let o = Objective::new(&one, Criterion::WorstCase).unwrap();
+    assert!(o.coarse(&one).unwrap().is_none(), "1D");
+    let sol = solve_from(&s, Criterion::WorstCase, &p, Options::default()).unwrap();
+    let g = sol.flat_guidance();
+    let mut check = fine.clone();
+    let ev = check.evaluate(&g).unwrap();
+    assert!(
+        (ev.total - sol.cost.total).abs() <= 1e-13 * ev.total,
+        "reported {} against {} on the objective itself",
+        sol.cost.total,
+        ev.total
+    );
+    assert!(ev.total < jf, "the run descends: {} from {jf}", ev.total);
+}
