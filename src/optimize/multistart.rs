@@ -335,10 +335,11 @@ impl MultistartRun {
     }
 
     /// The first run of a share that follows a trail: from the lower-cost of the last optimum
-    /// and its secant prediction, with the trail's curvature pairs.
-    fn following_run(&self, trail: &Trail) -> Result<Run> {
+    /// and its secant prediction, with the trail's curvature pairs, on the objective a run
+    /// takes first ([`first_objective`]); returns whether that is the coarse one.
+    fn following_run(&self, trail: &Trail) -> Result<(Run, bool)> {
         let mut start = trail.guidance.clone();
-        let mut objective = self.proto.clone().smoothed_for_start(&start)?;
+        let (mut objective, coarse) = first_objective(&self.scenario, &self.proto, &start)?;
         if let Some(before) = trail.previous.as_ref().filter(|b| b.len() == start.len()) {
             let predicted: Vec<f64> = start.iter().zip(before).map(|(a, b)| 2.0 * a - b).collect();
             if predicted.iter().all(|v| v.is_finite()) {
@@ -348,12 +349,13 @@ impl MultistartRun {
                 }
             }
         }
-        Run::with_memory(
+        let run = Run::with_memory(
             objective,
             &start,
             self.options,
             Some(trail.curvature.clone()),
-        )
+        )?;
+        Ok((run, coarse))
     }
 
     /// The solution of the current start, the image of an earlier one's under `sym` (evaluated
@@ -407,7 +409,10 @@ impl MultistartRun {
         match &mut self.run {
             None => {
                 self.run = Some(match (&self.followed, self.current) {
-                    (Some(trail), 0) => Running::Main(Box::new(self.following_run(trail)?), false),
+                    (Some(trail), 0) => {
+                        let (run, coarse) = self.following_run(trail)?;
+                        Running::Main(Box::new(run), coarse)
+                    }
                     _ => {
                         let start = &self.starts[self.current].guidance;
                         let (objective, coarse) =
