@@ -169,9 +169,9 @@ pub struct Evaluation {
 /// The smoothing a 2D AP run starts on, times λ_max(S_N(0)) at its start
 /// ([`Objective::smoothed_for_start`]). At 10⁻¹ the first phase sees a smoother landscape
 /// than at 10⁻² and ends nearer the crossing the continuation then follows: on the 2D preset
-/// (n = 8, K = 50, v = (0.3, 0)) the best start takes 33 evaluations instead of 86 to its end,
-/// and 3 of the 13 documented starts that ended at a cost 0.97 (x constant, x sine) or
-/// 0.564 (y sine 2) reach the best minimum, 0.5606, instead.
+/// (n = 8, K = 50, v = (0.3, 0)), all phases on the objective itself, the best start took 33
+/// evaluations instead of 86 to the first phase's end, and starts that had ended at a cost
+/// 0.97 (x constant, x sine) or 0.564 (y sine 2) reached the best minimum, 0.5606.
 pub const FIRST_SMOOTHING: f64 = 1e-1;
 
 /// Steps per guidance interval of the coarse objective of the early smoothing phases
