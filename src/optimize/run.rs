@@ -401,7 +401,7 @@ impl Continuation {
     /// 2D (see the module documentation). Its first phase's run is set up (one evaluation).
     /// `fine` is the objective to finish on when the run was on its coarse objective
     /// ([`Objective::coarse`]; the run's end is described on `fine`, and the phases before
-    /// [`FINE_FROM`] stay on the coarse one), else `None`.
+    /// the one at 10⁻⁴ λ_max stay on the coarse one), else `None`.
     pub fn start(
         s: &Scenario,
         run: Run,
