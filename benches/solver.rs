@@ -6,10 +6,13 @@
 //! eigenbasis path and the sine-basis one (`mild_flow`). Run with
 //! `cargo bench --bench solver`; figures in docs/performance.md.
 
+#[path = "../examples/common/preset_2d.rs"]
+mod preset;
 use criterion::{black_box, criterion_group, criterion_main, Criterion as Bench};
 use diffusion_guidance::optimize::{default_starts, solve, solve_from, Options};
 use diffusion_guidance::riccati::{self, Scheme};
 use diffusion_guidance::{Criterion, Objective, Scenario};
+use preset::preset_2d;
 
 fn paper() -> Scenario {
     Scenario {
@@ -142,12 +145,7 @@ fn limits(c: &mut Bench) {
 /// and the same on the dense reference path.
 fn two_d(c: &mut Bench) {
     use diffusion_guidance::dense::{self, Path};
-    let s = diffusion_guidance::validate(
-        r#"{"dimension": 2, "modes": 8, "intervals": 50, "advection": [0.3, 0],
-            "actuators": [{"start": [0.3, 0.5], "half_width": 0.1},
-                          {"start": [0.7, 0.5], "half_width": 0.1}]}"#,
-    )
-    .expect("the 2D preset is valid");
+    let s = preset_2d();
     let p = default_starts(&s)[1].guidance.clone();
     let n_sub = dense::steps_per_interval(&s);
     let mut group = c.benchmark_group("two_d_n8_k50_m2");

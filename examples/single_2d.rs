@@ -5,16 +5,14 @@
 //! `cargo run --release --example single_2d [LABEL ...]` (all 13 documented starts by
 //! default); quoted in docs/performance.md.
 
+#[path = "common/preset_2d.rs"]
+mod preset;
 use diffusion_guidance::optimize::{criterion_for, default_starts, solve_from, Options};
+use preset::preset_2d;
 use std::time::Instant;
 
 fn main() {
-    let s = diffusion_guidance::validate(
-        r#"{"dimension": 2, "modes": 8, "intervals": 50, "advection": [0.3, 0],
-            "actuators": [{"start": [0.3, 0.5], "half_width": 0.1},
-                          {"start": [0.7, 0.5], "half_width": 0.1}]}"#,
-    )
-    .expect("the 2D preset is valid");
+    let s = preset_2d();
     let which: Vec<String> = std::env::args().skip(1).collect();
     let ap = criterion_for(&s, false).expect("AP");
     for start in default_starts(&s) {

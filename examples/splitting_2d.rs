@@ -6,17 +6,15 @@
 //!
 //! `cargo run --release --example splitting_2d`; quoted in docs/performance.md.
 
+#[path = "common/preset_2d.rs"]
+mod preset;
 use diffusion_guidance::dense::{self, Path};
 use diffusion_guidance::{Criterion, Objective};
+use preset::preset_2d;
 use std::time::Instant;
 
 fn main() {
-    let s = diffusion_guidance::validate(
-        r#"{"dimension": 2, "modes": 8, "intervals": 50, "advection": [0.3, 0],
-            "actuators": [{"start": [0.3, 0.5], "half_width": 0.1},
-                          {"start": [0.7, 0.5], "half_width": 0.1}]}"#,
-    )
-    .expect("the preset is valid");
+    let s = preset_2d();
     let (k, width, d) = (s.intervals, s.width(), s.dimension);
     let rk4 = dense::steps_per_interval(&s);
     let w = 4.0 * std::f64::consts::PI / s.horizon;

@@ -6,20 +6,18 @@
 //!
 //! `cargo run --release --example time_scheme`; quoted in docs/performance.md.
 
+#[path = "common/preset_2d.rs"]
+mod preset;
 use diffusion_guidance::dense::{self, Path};
 use diffusion_guidance::objective::TimeScheme;
 use diffusion_guidance::riccati::reference_guidances;
 use diffusion_guidance::{Criterion, Objective};
+use preset::PRESET_2D;
 use std::time::Instant;
 
 fn main() {
     for (label, json) in [
-        (
-            "2D preset, n = 8, K = 50, v = (0.3, 0)",
-            r#"{"dimension": 2, "modes": 8, "intervals": 50, "advection": [0.3, 0],
-                "actuators": [{"start": [0.3, 0.5], "half_width": 0.1},
-                              {"start": [0.7, 0.5], "half_width": 0.1}]}"#,
-        ),
+        ("2D preset, n = 8, K = 50, v = (0.3, 0)", PRESET_2D),
         (
             "still water, n = 3, K = 10 (defaults)",
             r#"{"dimension": 2, "modes": 3, "intervals": 10}"#,
