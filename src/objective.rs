@@ -353,6 +353,11 @@ impl Objective {
         }
     }
 
+    /// Whether a run on this objective is smoothed from its first iteration: 2D AP.
+    fn smoothed_from_start(&self) -> bool {
+        self.dimension == 2 && self.criterion == Criterion::WorstCase
+    }
+
     /// The coarse objective the early smoothing phases of a 2D AP run take
     /// ([`crate::optimize::run::Continuation`]): the splitting at [`COARSE_STEPS`] steps per
     /// interval, with this objective's smoothing; `None` unless this one is a 2D AP objective
@@ -365,7 +370,7 @@ impl Objective {
             .dense
             .as_ref()
             .is_some_and(|d| d.is_splitting() && d.steps_per_interval() > COARSE_STEPS);
-        if !(splitting && self.dimension == 2 && self.criterion == Criterion::WorstCase) {
+        if !(splitting && self.smoothed_from_start()) {
             return Ok(None);
         }
         let mut coarse = Objective::with_dense_splitting(s, self.criterion.clone(), COARSE_STEPS)?;
@@ -378,7 +383,7 @@ impl Objective {
     /// the smoothing continuation is the main path there; [`crate::optimize::run::finish`]
     /// continues it to μ = 0). Unchanged otherwise (1D, P1, or a smoothing already set).
     pub fn smoothed_for_start(mut self, p: &[f64]) -> Result<Objective> {
-        if self.dimension == 2 && self.criterion == Criterion::WorstCase && self.smoothing == 0.0 {
+        if self.smoothed_from_start() && self.smoothing == 0.0 {
             let top = self.evaluate(p)?.lambda_max;
             self.smoothing = FIRST_SMOOTHING * top.abs();
         }

@@ -314,10 +314,7 @@ pub fn solve_from(
     let (first, coarse) = first_objective(s, &objective, start)?;
     let mut run = Run::new(first, start, options)?;
     run.run_to_end()?;
-    match Continuation::start(s, run, coarse.then_some(objective), options)? {
-        Finishing::Done(solution) => Ok(*solution),
-        Finishing::Continue(c) => c.run_to_end(),
-    }
+    finish(s, run, coarse.then_some(objective), options)
 }
 
 /// The objective a run from `start` takes first, and whether it is the coarse objective of
@@ -343,9 +340,9 @@ pub fn first_objective(
 /// The smoothed minimiser p(μ) is smooth in μ with p(μ) = p* + μ d + O(μ²) at a nondegenerate
 /// crossing, so the prediction's error falls as μ² and the small-μ phases, where the smoothed
 /// objective is stiffest, take a few iterations instead of tens. (On the 2D preset, n = 8,
-/// K = 50, v = (0.3, 0), from its best start: the phases after 10⁻³ take 23 evaluations where
-/// 10⁻³, 10⁻⁴ and 0 without prediction or carried curvature took 60–90, and the end costs
-/// agree to 4e-9 relative.)
+/// K = 50, v = (0.3, 0), from its best start: the phases from 10⁻⁴ to 0 take 23 evaluations,
+/// where 10⁻⁴ and 0 took 65 without prediction or carried curvature, and the end cost is
+/// 6e-9 relative lower.)
 const CONTINUATION: [f64; 6] = [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 0.0];
 
 /// The first phase of [`CONTINUATION`] on the objective itself when the run and the phases
@@ -521,9 +518,15 @@ impl Continuation {
 
 /// Turns a stopped run into a [`Solution`]; for AP, continues it on the smoothed λ_max when
 /// the relative eigen-gap is below [`GAP_TOLERANCE`](super::GAP_TOLERANCE) (see the module
-/// documentation), running the [`Continuation`] to its end.
-pub fn finish(s: &Scenario, run: Run, options: Options) -> Result<Solution> {
-    match Continuation::start(s, run, None, options)? {
+/// documentation), running the [`Continuation`] to its end; `fine` as in
+/// [`Continuation::start`].
+pub fn finish(
+    s: &Scenario,
+    run: Run,
+    fine: Option<Objective>,
+    options: Options,
+) -> Result<Solution> {
+    match Continuation::start(s, run, fine, options)? {
         Finishing::Done(solution) => Ok(*solution),
         Finishing::Continue(c) => c.run_to_end(),
     }
