@@ -196,14 +196,16 @@ mod tests {
         let s = Scenario::from_json(r#"{"modes": 6, "intervals": 10}"#).unwrap();
         let g: Vec<f64> = (0..10).map(|k| 0.3 * (k as f64 * 0.7).sin()).collect();
         let e = error_estimate(&s, &Criterion::WorstCase, &g).unwrap();
+        // the default scheme (the splitting) at its own step, and refined
+        let scheme = riccati::Scheme::for_scenario(&s);
         let at = |sc: &Scenario, n| {
-            Objective::with_steps_per_interval(sc, Criterion::WorstCase, n)
+            Objective::with_scheme(sc, Criterion::WorstCase, scheme, n)
                 .unwrap()
                 .evaluate(&g)
                 .unwrap()
                 .total
         };
-        let n = riccati::rk4_steps_per_interval(&s);
+        let n = riccati::steps_per_interval(&s, scheme);
         assert_eq!(e.cost, at(&s, n));
         assert!((e.time - (at(&s, 2 * n) - e.cost).abs() * 16.0 / 15.0).abs() <= 1e-15);
         // the time error is a good estimate of the error against a much finer step
@@ -217,7 +219,7 @@ mod tests {
         let mut s12 = s.clone();
         s12.modes = 12;
         assert_eq!(e.refined_modes, 12);
-        let n12 = riccati::rk4_steps_per_interval(&s12);
+        let n12 = riccati::steps_per_interval(&s12, scheme);
         assert!((e.modes.unwrap() - (at(&s12, n12) - e.cost).abs()).abs() <= 1e-15);
     }
 

@@ -39,6 +39,35 @@ pub struct AdjointWork {
     w: Vec<f64>,
     w_next: Vec<f64>,
     row: Vec<f64>,
+    /// The splitting's factored L₀ = Σ_k σ_k u_k u_kᵀ (`u[k·N..]`), and a copy that a
+    /// reverse sweep runs on.
+    u: Vec<f64>,
+    u_run: Vec<f64>,
+    sigma: Vec<f64>,
+}
+
+/// Eigenvalues of L₀ below this fraction of its largest in magnitude are dropped from its
+/// factored form (their share of the gradient is at the rounding level).
+const FACTOR_DROP: f64 = 1e-15;
+
+/// Factors a symmetric row-major `l0` as Σ_k σ_k u_k u_kᵀ over its eigenpairs, dropping those
+/// below [`FACTOR_DROP`]; `false` (and nothing written) if more than `max_rank` remain.
+fn factor(n: usize, l0: &[f64], max_rank: usize, u: &mut Vec<f64>, sigma: &mut Vec<f64>) -> bool {
+    let eig = nalgebra::SymmetricEigen::new(nalgebra::DMatrix::from_row_slice(n, n, l0));
+    let top = eig.eigenvalues.iter().fold(0.0f64, |t, v| t.max(v.abs()));
+    let keep: Vec<usize> = (0..n)
+        .filter(|&k| eig.eigenvalues[k].abs() > FACTOR_DROP * top)
+        .collect();
+    if keep.len() > max_rank {
+        return false;
+    }
+    u.clear();
+    sigma.clear();
+    for &k in &keep {
+        u.extend(eig.eigenvectors.column(k).iter());
+        sigma.push(eig.eigenvalues[k]);
+    }
+    true
 }
 
 impl AdjointWork {
@@ -54,6 +83,9 @@ impl AdjointWork {
             w: vec![0.0; n * m],
             w_next: vec![0.0; n * m],
             row: vec![0.0; n],
+            u: Vec::with_capacity(n * n),
+            u_run: Vec::with_capacity(n * n),
+            sigma: Vec::with_capacity(n),
         }
     }
 }
@@ -80,8 +112,25 @@ impl Tape {
             Scheme::Splitting => {
                 let n = self.n;
                 let np = packed::len(n);
-                packed::pack(n, l0, &mut work.l);
                 let (b, db) = (&self.b[..], &self.db[..]);
+                // A factored reverse costs O(N m (m + r)) a step against O(N² m): it wins
+                // while the rank r is below about N/2 (λ_max: r = 1; P1: r = 1).
+                if factor(n, l0, n / 2, &mut work.u, &mut work.sigma) {
+                    for (weight, sweep) in [(4.0 / 3.0, 0), (-1.0 / 3.0, 1)] {
+                        work.u_run.clone_from(&work.u);
+                        let sigma: Vec<f64> = work.sigma.iter().map(|s| weight * s).collect();
+                        self.strang[sweep].reverse_factored(
+                            n,
+                            b,
+                            db,
+                            &mut work.u_run,
+                            &sigma,
+                            g_nodes,
+                        );
+                    }
+                    return;
+                }
+                packed::pack(n, l0, &mut work.l);
                 // S_0 = (4 S_h − S_2h)/3
                 for (weight, sweep) in [(4.0 / 3.0, 0), (-1.0 / 3.0, 1)] {
                     for (o, &v) in work.kb[..np].iter_mut().zip(&work.l[..np]) {
@@ -104,6 +153,7 @@ impl Tape {
             w,
             w_next,
             row,
+            ..
         } = work;
         let steps = self.steps;
         // k̄4 and W4 of step 0.

@@ -47,8 +47,6 @@ pub const MAX_STIFF_STEP: f64 = 2.4;
 /// Relative error of S_N(0)'s largest eigenvalue that [`steps_per_interval`] aims at for
 /// [`Scheme::Splitting`] (half the 1e-8 that the high-N benchmark is held to).
 pub const SPLITTING_TOLERANCE: f64 = 5e-9;
-/// Fewest modes for which [`Scheme::for_scenario`] picks the splitting.
-pub const SPLITTING_MIN_MODES: usize = 32;
 /// Most splitting steps per interval that [`steps_per_interval`] tries.
 const MAX_SPLITTING_STEPS: usize = 256;
 
@@ -63,15 +61,14 @@ pub enum Scheme {
 }
 
 impl Scheme {
-    /// RK4 below [`SPLITTING_MIN_MODES`] modes or while its stability bound leaves the step at
-    /// the accuracy floor (so the paper example and every small scenario keep RK4's digits),
-    /// the splitting from there on, where RK4's step is set by the stiffness a(Nπ)².
-    pub fn for_scenario(s: &Scenario) -> Scheme {
-        if s.modes < SPLITTING_MIN_MODES || rk4_steps_per_interval(s) <= MIN_STEPS_PER_INTERVAL {
-            Scheme::Rk4
-        } else {
-            Scheme::Splitting
-        }
+    /// The splitting, for every scenario of the paper's model. At its own step it is more
+    /// accurate than RK4 at RK4's (the paper example: 1.3e-9 against 2.9e-9 relative in the
+    /// cost), and cheaper: a step is one pass over S against RK4's four, its adjoint is
+    /// factored ([`Strang::reverse_factored`]), and its step is not bound by stability.
+    /// RK4 stays selectable ([`Tape::with_scheme`]) as the baseline the benchmarks time it
+    /// against.
+    pub fn for_scenario(_s: &Scenario) -> Scheme {
+        Scheme::Splitting
     }
 }
 
@@ -276,11 +273,13 @@ pub struct Tape {
     pub(crate) db: Vec<f64>,
     /// Whether the last [`Tape::set_positions`] filled `db` (and so the sweep records Z).
     pub(crate) derivative: bool,
-    /// S_j at t_j = j·h, j = 0..=M, packed.
+    /// RK4: S_j at t_j = j·h, j = 0..=M, row-major (the splitting's sweeps do not record
+    /// theirs; [`Tape::s_at`] makes them on demand).
     pub(crate) sp: Vec<f64>,
     /// S_N(0), row-major (for the splitting, the extrapolated value).
     s0: Vec<f64>,
-    /// The S_j of `sp` unpacked, made on the first [`Tape::s_at`] after a sweep.
+    /// Splitting: the S_j of the step-h sweep, row-major, made on the first [`Tape::s_at`]
+    /// after a sweep.
     full: OnceLock<Vec<f64>>,
     /// RK4: Y = X B of the four stages of step j, `y[(4j + st)·nm]`.
     pub(crate) y: Vec<f64>,
@@ -318,10 +317,10 @@ impl Tape {
         };
         let steps = n_sub * s.intervals;
         let nodes = 2 * steps + 1;
-        let np = packed::len(n);
         // RK4 keeps full rows (N = 14 rows are short: whole rows vectorise better than
         // triangle rows), the splitting packed triangles.
-        let per_step = if scheme == Scheme::Rk4 { n * n } else { np };
+        // RK4's adjoint reads S_j; the splitting's does not (its S_j are made on demand).
+        let per_step = if scheme == Scheme::Rk4 { n * n } else { 0 };
         let h = s.horizon / steps as f64;
         let lam = galerkin::eigenvalues(n, s.diffusivity);
         let rinv: Vec<f64> = s.actuators.iter().map(|a| 1.0 / a.control_weight).collect();
@@ -388,9 +387,23 @@ impl Tape {
         if self.scheme == Scheme::Rk4 {
             return &self.sp[j * n2..(j + 1) * n2];
         }
+        // The optimiser's sweeps do not record S_j; the first call after a sweep runs the step-h
+        // sweep again, on a copy, with its trajectory (the same arithmetic, so the same S_j).
         let full = self.full.get_or_init(|| {
+            let mut sp = vec![0.0; (self.steps + 1) * np];
+            let mut fine = self.strang[0].clone();
+            fine.sweep(
+                n,
+                self.qf,
+                &self.rinv,
+                &self.b,
+                &self.db,
+                false,
+                Some(&mut sp),
+            )
+            .expect("the sweep succeeded once");
             let mut f = vec![0.0; (self.steps + 1) * n2];
-            for (dst, src) in f.chunks_exact_mut(n2).zip(self.sp.chunks_exact(np)) {
+            for (dst, src) in f.chunks_exact_mut(n2).zip(sp.chunks_exact(np)) {
                 packed::unpack(n, src, dst);
             }
             f
@@ -449,7 +462,7 @@ impl Tape {
                 };
                 let (b, db) = (&self.b[..], &self.db[..]);
                 let d = self.derivative;
-                fine.sweep(self.n, self.qf, &self.rinv, b, db, d, Some(&mut self.sp))?;
+                fine.sweep(self.n, self.qf, &self.rinv, b, db, d, None)?;
                 coarse.sweep(self.n, self.qf, &self.rinv, b, db, d, None)?;
                 let (f, c) = (fine.s_end(), coarse.s_end());
                 let ex = &mut self.xs[0];
@@ -772,20 +785,42 @@ mod tests {
             }],
             ..Scenario::default()
         };
-        let mut tape = Tape::new(&s);
-        let xi = vec![0.4; 2 * tape.steps() + 1];
-        tape.set_positions(&xi, false);
-        tape.sweep().unwrap();
-        let b = tape.b_at(0)[0];
-        let g = b * b / 0.2;
-        let lam = tape.lam[0];
-        for j in [0, tape.steps() / 2, tape.steps()] {
-            let tau = s.horizon - j as f64 * tape.step_size();
-            let exact = scalar_closed_form(lam, 2.0, g, 0.3, tau);
-            let got = tape.s_at(j)[0];
+        // RK4 along the sweep; both schemes at t = 0 (the splitting's S_j in between are its
+        // second-order step-h sweep, S_N(0) the fourth-order extrapolation).
+        let rk4 = Tape::with_steps_per_interval(&s, rk4_steps_per_interval(&s));
+        for mut tape in [rk4, Tape::new(&s)] {
+            let xi = vec![0.4; 2 * tape.steps() + 1];
+            tape.set_positions(&xi, false);
+            tape.sweep().unwrap();
+            let b = tape.b_at(0)[0];
+            let g = b * b / 0.2;
+            let lam = tape.lam[0];
+            let along = if tape.scheme() == Scheme::Rk4 {
+                vec![0, tape.steps() / 2, tape.steps()]
+            } else {
+                vec![]
+            };
+            for j in along {
+                let tau = s.horizon - j as f64 * tape.step_size();
+                let exact = scalar_closed_form(lam, 2.0, g, 0.3, tau);
+                let got = tape.s_at(j)[0];
+                assert!(
+                    (got - exact).abs() < 1e-10 * exact,
+                    "j={j}: {got} vs {exact}"
+                );
+            }
+            let exact = scalar_closed_form(lam, 2.0, g, 0.3, s.horizon);
+            let got = tape.s0()[0];
+            let scheme = tape.scheme();
+            // the splitting's step is chosen for SPLITTING_TOLERANCE
+            let tol = if scheme == Scheme::Rk4 {
+                1e-10
+            } else {
+                SPLITTING_TOLERANCE
+            };
             assert!(
-                (got - exact).abs() < 1e-10 * exact,
-                "j={j}: {got} vs {exact}"
+                (got - exact).abs() < tol * exact,
+                "{scheme:?} S(0): {got} vs {exact}"
             );
         }
     }

@@ -33,7 +33,8 @@ pub struct Simulation {
     pub positions: Vec<Vec<f64>>,
     /// The accumulated cost J of the closed loop.
     pub cost: f64,
-    /// Z0ᵀ S_N(0) Z0, which J must equal.
+    /// Z0ᵀ S_N(0) Z0 under the solver's own time scheme, which J must equal (to the closed
+    /// loop's discretisation error).
     pub predicted_cost: f64,
     /// The x grid of `field`.
     pub grid: Vec<f64>,
@@ -82,13 +83,17 @@ pub fn simulate(
             format!("a whole number in [2, {MAX_GRID_POINTS}]"),
         ));
     }
+    // Z0ᵀ S_N(0) Z0 as the solver computes it (its scheme and step).
+    let predicted_cost = Objective::new(s, Criterion::Known(z0.to_vec()))?
+        .evaluate(guidance)?
+        .pde;
     // RK4's tape: the closed loop below is RK4 on the same steps, and needs its stable step.
     let mut objective = Objective::with_steps_per_interval(
         s,
         Criterion::Known(z0.to_vec()),
         crate::riccati::rk4_steps_per_interval(s),
     )?;
-    let predicted_cost = objective.evaluate(guidance)?.pde;
+    objective.evaluate(guidance)?;
     let tape = objective.tape();
     let (steps, h) = (tape.steps(), tape.step_size());
     let n2 = n * n;

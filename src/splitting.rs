@@ -49,11 +49,19 @@ pub struct Strang {
     /// Node of step j's midpoint is `stride·j + stride/2` (nodes are at half the finest step).
     stride: usize,
     m: usize,
-    /// e^{(λ_a+λ_c)h/2} and e^{(λ_a+λ_c)h}, packed.
+    /// e^{(λ_a+λ_c)h/2} and e^{(λ_a+λ_c)h}, packed (for the reverse sweep), and the first
+    /// as a whole N×N matrix (for the forward one).
     e: Vec<f64>,
     e2: Vec<f64>,
+    ef: Vec<f64>,
+    /// E² = E∘E as a whole matrix, and D₂ = E∘D + D (the diagonal of two half-step sources).
+    e2f: Vec<f64>,
+    d2: Vec<f64>,
     /// q (e^{λ_a h} − 1)/(2λ_a): the source term of L_{h/2}.
     d: Vec<f64>,
+    /// e^{λ_a h/2} and e^{λ_a h}: E∘X = D X D, for the factored reverse sweep.
+    dh: Vec<f64>,
+    df: Vec<f64>,
     /// Y = P B and Z = P B' of step j, `y[j·nm]`; M⁻¹ of step j, `minv[j·m²]`.
     y: Vec<f64>,
     z: Vec<f64>,
@@ -61,6 +69,7 @@ pub struct Strang {
     p: Vec<f64>,
     s_end: Vec<f64>,
     row: Vec<f64>,
+    srow: Vec<f64>,
     ym: Vec<f64>,
     c: Vec<f64>,
     f: Vec<f64>,
@@ -68,6 +77,9 @@ pub struct Strang {
     w_next: Vec<f64>,
     mm: Vec<f64>,
     mm2: Vec<f64>,
+    /// Factored reverse: u_k·(Y M⁻¹)_l and Y_l·u_k, r·m each.
+    ak: Vec<f64>,
+    ytu: Vec<f64>,
 }
 
 /// (eˣ − 1)/x, accurate near 0.
@@ -92,8 +104,18 @@ impl Strang {
                 e2.push((h * l).exp());
             }
         }
+        let mut ef = vec![0.0; n * n];
+        for a in 0..n {
+            for c in 0..n {
+                ef[a * n + c] = (0.5 * h * (lam[a] + lam[c])).exp();
+            }
+        }
+        let e2f = ef.iter().map(|e| e * e).collect();
         // ∫_0^{h/2} q e^{2λ s} ds
-        let d = lam.iter().map(|&l| q * 0.5 * h * phi1(l * h)).collect();
+        let d: Vec<f64> = lam.iter().map(|&l| q * 0.5 * h * phi1(l * h)).collect();
+        let d2 = (0..n).map(|a| ef[a * n + a] * d[a] + d[a]).collect();
+        let dh = lam.iter().map(|&l| (0.5 * h * l).exp()).collect();
+        let df = lam.iter().map(|&l| (h * l).exp()).collect();
         let nm = n * m;
         Strang {
             steps,
@@ -102,13 +124,19 @@ impl Strang {
             m,
             e,
             e2,
+            ef,
+            e2f,
             d,
+            d2,
+            dh,
+            df,
             y: vec![0.0; steps * nm],
             z: vec![0.0; steps * nm],
             minv: vec![0.0; steps * m * m],
-            p: vec![0.0; np],
+            p: vec![0.0; n * n],
             s_end: vec![0.0; np],
             row: vec![0.0; n],
+            srow: vec![0.0; n],
             ym: vec![0.0; nm],
             c: vec![0.0; nm],
             f: vec![0.0; nm],
@@ -116,6 +144,8 @@ impl Strang {
             w_next: vec![0.0; nm],
             mm: vec![0.0; m * m],
             mm2: vec![0.0; m * m],
+            ak: Vec::new(),
+            ytu: Vec::new(),
         }
     }
 
@@ -126,6 +156,12 @@ impl Strang {
 
     /// The sweep from S(t_f) = q_f I, with B (and B' if `derivative`) at the nodes;
     /// `trajectory`, if given, receives S_j packed for j = 0..=steps.
+    ///
+    /// The step works on whole rows of P (N×N, both halves): at N = 14 rows of 14 vectorise
+    /// where the triangle's rows of 14 … 1 do not, as in RK4's stage pass. Row a of
+    /// U = P − (Y M⁻¹) Yᵀ, of S_j = E∘U + D and of the next P = E∘S_j + D depends on row a of
+    /// P alone, so each row is finished, and its entries of the next Y = P B and Z = P B'
+    /// taken as dot products, in one pass.
     #[allow(clippy::too_many_arguments)]
     pub fn sweep(
         &mut self,
@@ -140,14 +176,17 @@ impl Strang {
         let (m, h, steps) = (self.m, self.h, self.steps);
         let (nm, np) = (n * m, packed::len(n));
         let Strang {
-            e,
+            ef,
+            e2f,
             d,
+            d2,
             y,
             z,
             minv,
             p,
             s_end,
             row,
+            srow,
             ym,
             mm,
             mm2,
@@ -156,8 +195,7 @@ impl Strang {
         // P = L_{h/2}(q_f I) for the last step, and its products.
         p.fill(0.0);
         for (a, &da) in d.iter().enumerate() {
-            let o = packed::row_start(n, a);
-            p[o] = e[o] * qf + da;
+            p[a * n + a] = ef[a * n + a] * qf + da;
         }
         if let Some(tr) = trajectory.as_deref_mut() {
             let last = &mut tr[steps * np..];
@@ -169,18 +207,19 @@ impl Strang {
         let node_last = self.stride * (steps - 1) + self.stride / 2;
         {
             let bn = &b[node_last * nm..(node_last + 1) * nm];
+            let dbn = &db[node_last * nm..(node_last + 1) * nm];
             let yl = &mut y[(steps - 1) * nm..steps * nm];
-            for i in 0..m {
-                packed::sym_times(n, p, &bn[i * n..(i + 1) * n], &mut yl[i * n..(i + 1) * n]);
-            }
             let zl = &mut z[(steps - 1) * nm..steps * nm];
-            if derivative {
-                let dbn = &db[node_last * nm..(node_last + 1) * nm];
+            for a in 0..n {
+                let pr = &p[a * n..(a + 1) * n];
                 for i in 0..m {
-                    packed::sym_times(n, p, &dbn[i * n..(i + 1) * n], &mut zl[i * n..(i + 1) * n]);
+                    yl[i * n + a] = packed::dot(pr, &bn[i * n..(i + 1) * n]);
+                    zl[i * n + a] = if derivative {
+                        packed::dot(pr, &dbn[i * n..(i + 1) * n])
+                    } else {
+                        0.0
+                    };
                 }
-            } else {
-                zl.fill(0.0);
             }
         }
         for j in (0..steps).rev() {
@@ -212,11 +251,7 @@ impl Strang {
                 }
             }
             let (y_next, z_next) = if j > 0 {
-                let yn = &mut y_lo[(j - 1) * nm..];
-                let zn = &mut z_lo[(j - 1) * nm..];
-                yn.fill(0.0);
-                zn.fill(0.0);
-                (yn, zn)
+                (&mut y_lo[(j - 1) * nm..], &mut z_lo[(j - 1) * nm..])
             } else {
                 (&mut [][..], &mut [][..])
             };
@@ -226,52 +261,65 @@ impl Strang {
                 0
             };
             let b_next = &b[node_next * nm..(node_next + 1) * nm];
-            let db_next = if derivative {
-                Some(&db[node_next * nm..(node_next + 1) * nm])
-            } else {
-                None
-            };
+            let db_next = &db[node_next * nm..(node_next + 1) * nm];
+            // Row a of U = P − (Y M⁻¹) Yᵀ, then S_j = E∘U + D where it is wanted (the end, or
+            // a recorded trajectory) and the next P = E²∘U + D₂ (D₂ = E∘D + D); the next
+            // Y = P B and Z = P B' are accumulated a row at a time as Σ_a P_a B_ai (P is
+            // symmetric), which vectorises where dot products of 14 would not.
+            y_next.fill(0.0);
+            z_next.fill(0.0);
             let mut trace = 0.0;
-            let mut o = 0;
             for a in 0..n {
-                let len = n - a;
-                let pr = &mut p[o..o + len];
-                let er = &e[o..o + len];
-                let sr = &mut row[..len];
-                // U = P − (Y M⁻¹) Yᵀ, S_j = E∘U + D.
-                sr.copy_from_slice(pr);
-                for k in 0..m {
+                let pr = &mut p[a * n..(a + 1) * n];
+                let ur = &mut row[..n];
+                let t = ym[a];
+                for ((u, &pc), &yc) in ur.iter_mut().zip(pr.iter()).zip(&yj[..n]) {
+                    *u = pc - t * yc;
+                }
+                for k in 1..m {
                     let t = ym[k * n + a];
-                    for (s, &yc) in sr.iter_mut().zip(&yj[k * n + a..(k + 1) * n]) {
-                        *s -= t * yc;
+                    for (u, &yc) in ur.iter_mut().zip(&yj[k * n..(k + 1) * n]) {
+                        *u -= t * yc;
                     }
                 }
-                for (s, &ec) in sr.iter_mut().zip(er) {
-                    *s *= ec;
-                }
-                sr[0] += d[a];
-                trace += sr[0];
-                if let Some(tr) = trajectory.as_deref_mut() {
-                    tr[j * np + o..j * np + o + len].copy_from_slice(sr);
+                if j == 0 || trajectory.is_some() {
+                    let o = packed::row_start(n, a);
+                    let er = &ef[a * n + a..(a + 1) * n];
+                    let sr = &mut srow[..n - a];
+                    for ((s, &u), &ec) in sr.iter_mut().zip(&ur[a..]).zip(er) {
+                        *s = ec * u;
+                    }
+                    sr[0] += d[a];
+                    if let Some(tr) = trajectory.as_deref_mut() {
+                        tr[j * np + o..j * np + o + n - a].copy_from_slice(sr);
+                    }
+                    if j == 0 {
+                        s_end[o..o + n - a].copy_from_slice(sr);
+                    }
                 }
                 if j == 0 {
-                    s_end[o..o + len].copy_from_slice(sr);
-                } else {
-                    // The next step's P = E∘S_j + D, and its products.
-                    for ((pc, &s), &ec) in pr.iter_mut().zip(sr.iter()).zip(er) {
-                        *pc = ec * s;
+                    continue;
+                }
+                for ((pc, &u), &ec) in pr.iter_mut().zip(ur.iter()).zip(&e2f[a * n..(a + 1) * n]) {
+                    *pc = ec * u;
+                }
+                pr[a] += d2[a];
+                trace += pr[a];
+                for i in 0..m {
+                    let ba = b_next[i * n + a];
+                    for (yc, &pc) in y_next[i * n..(i + 1) * n].iter_mut().zip(pr.iter()) {
+                        *yc += ba * pc;
                     }
-                    pr[0] += d[a];
-                    for i in 0..m {
-                        let bi = &b_next[i * n..(i + 1) * n];
-                        packed::add_row_times(a, pr, bi, &mut y_next[i * n..(i + 1) * n]);
-                        if let Some(dbn) = db_next {
-                            let dbi = &dbn[i * n..(i + 1) * n];
-                            packed::add_row_times(a, pr, dbi, &mut z_next[i * n..(i + 1) * n]);
+                    if derivative {
+                        let da = db_next[i * n + a];
+                        for (zc, &pc) in z_next[i * n..(i + 1) * n].iter_mut().zip(pr.iter()) {
+                            *zc += da * pc;
                         }
                     }
                 }
-                o += len;
+            }
+            if j == 0 {
+                trace = s_end.iter().sum();
             }
             if !trace.is_finite() {
                 return Err(Error::NonFinite {
@@ -395,6 +443,116 @@ impl Strang {
                 o += len;
             }
             std::mem::swap(w, w_next);
+        }
+    }
+
+    /// The reverse sweep of [`Strang::reverse`] for a factored S̄ = Σ_k σ_k u_k u_kᵀ
+    /// (`u[k·N..]`, overwritten): the same derivative, at O(N m (m + r)) a step instead of
+    /// O(N² m). Each map of the reverse step is a congruence, so the rank r never grows:
+    /// Ū = E∘S̄ = D S̄ D (D = e^{Λh/2}) and P̄ = Tᵀ Ū T map each u_k to D u_k and to
+    /// Tᵀ u = u − C (Yᵀ u), and with a_kl = u_k·(Y M⁻¹)_l the gradient above is
+    ///
+    /// ```text
+    /// ∂φ/∂ξ_i = −2 Σ_k σ_k a_ki (u_k·Z_i − Σ_l a_kl (Y_l·B'_i))
+    /// ```
+    #[allow(clippy::too_many_arguments)]
+    pub fn reverse_factored(
+        &mut self,
+        n: usize,
+        b: &[f64],
+        db: &[f64],
+        u: &mut [f64],
+        sigma: &[f64],
+        g_nodes: &mut [f64],
+    ) {
+        let (m, steps, stride) = (self.m, self.steps, self.stride);
+        let nm = n * m;
+        let r = sigma.len();
+        let Strang {
+            dh,
+            df,
+            y,
+            z,
+            minv,
+            c,
+            f,
+            mm,
+            ak: a,
+            ytu,
+            ..
+        } = self;
+        a.resize(r * m, 0.0);
+        ytu.resize(r * m, 0.0);
+        for uk in u.chunks_exact_mut(n) {
+            for (v, &d) in uk.iter_mut().zip(dh.iter()) {
+                *v *= d;
+            }
+        }
+        for j in 0..steps {
+            let node = stride * j + stride / 2;
+            let bj = &b[node * nm..(node + 1) * nm];
+            let dbj = &db[node * nm..(node + 1) * nm];
+            let yj = &y[j * nm..(j + 1) * nm];
+            let zj = &z[j * nm..(j + 1) * nm];
+            let mi = &minv[j * m * m..(j + 1) * m * m];
+            // C = B M⁻¹ and F = Y M⁻¹.
+            c.fill(0.0);
+            f.fill(0.0);
+            for k in 0..m {
+                for i in 0..m {
+                    let v = mi[i * m + k];
+                    let ck = k * n..(k + 1) * n;
+                    for ((cc, fc), (&bv, &yv)) in c[ck.clone()]
+                        .iter_mut()
+                        .zip(&mut f[ck])
+                        .zip(bj[i * n..(i + 1) * n].iter().zip(&yj[i * n..(i + 1) * n]))
+                    {
+                        *cc += v * bv;
+                        *fc += v * yv;
+                    }
+                }
+            }
+            for (k, uk) in u.chunks_exact(n).enumerate() {
+                for l in 0..m {
+                    a[k * m + l] = packed::dot(uk, &f[l * n..(l + 1) * n]);
+                    ytu[k * m + l] = packed::dot(uk, &yj[l * n..(l + 1) * n]);
+                }
+            }
+            for i in 0..m {
+                let dbi = &dbj[i * n..(i + 1) * n];
+                if dbi.iter().all(|&v| v == 0.0) {
+                    continue;
+                }
+                // Y_l·B'_i into mm[l].
+                for l in 0..m {
+                    mm[l] = packed::dot(&yj[l * n..(l + 1) * n], dbi);
+                }
+                let zi = &zj[i * n..(i + 1) * n];
+                let mut g = 0.0;
+                for (k, uk) in u.chunks_exact(n).enumerate() {
+                    let mut t = packed::dot(uk, zi);
+                    for l in 0..m {
+                        t -= a[k * m + l] * mm[l];
+                    }
+                    g += sigma[k] * a[k * m + i] * t;
+                }
+                g_nodes[node * m + i] -= 2.0 * g;
+            }
+            // u_k ← D² (u_k − C Yᵀ u_k) (the D² of this step's S̄_{j+1} and the next Ū).
+            let last = j + 1 == steps;
+            for (k, uk) in u.chunks_exact_mut(n).enumerate() {
+                for i in 0..m {
+                    let t = ytu[k * m + i];
+                    for (v, &cc) in uk.iter_mut().zip(&c[i * n..(i + 1) * n]) {
+                        *v -= t * cc;
+                    }
+                }
+                if !last {
+                    for (v, &d) in uk.iter_mut().zip(df.iter()) {
+                        *v *= d;
+                    }
+                }
+            }
         }
     }
 }

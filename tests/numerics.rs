@@ -383,9 +383,11 @@ fn p1_gradient_at_the_worst_case_initial_condition_is_the_ap_gradient() {
 /// The AP optimum of the paper example at ξ0 = 0.5 (README, `dg solve`), the best of the
 /// multistart. Tolerance 1e-9 relative: the optimiser stops when the cost changes by less
 /// than 1e-10 relative, and the nine starts' end points spread over 1e-8 (the best of them
-/// agrees with this value to 2e-11).
-const V_AP_1: f64 = 0.5871611267;
-const V_AP_10: f64 = 3.6410863175;
+/// agrees with this value to 2e-11). These are the splitting's values (the default time
+/// scheme); RK4 at its 5 steps per interval, the baseline, gives 0.5871611267 and
+/// 3.6410863175, its larger time error (2.9e-9 relative against 1.3e-9 at a_IC² = 1).
+const V_AP_1: f64 = 0.5871611258;
+const V_AP_10: f64 = 3.6410863908;
 /// P1 at AP's worst-case initial condition a_IC·v, a_IC² = 1 (README, `dg compare`).
 /// Tolerance 5e-5 relative: V(P1) depends to first order on AP's end point through v
 /// (README, the sweep), and AP's minimum is flat — its starts end 1e-3 apart in ξ(t) at costs

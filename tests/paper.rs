@@ -5,6 +5,7 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use diffusion_guidance::optimize::{self, default_starts, solve, solve_from, Options};
+use diffusion_guidance::riccati;
 use diffusion_guidance::simulate::simulate;
 use diffusion_guidance::stationary::{best_placement, parked_at_start};
 use diffusion_guidance::{Criterion, Objective, Scenario};
@@ -147,8 +148,14 @@ fn cost_converges_in_time_step_and_modes() {
         .unwrap()
         .best;
     let p = ap.flat_guidance();
-    let default_sub = diffusion_guidance::riccati::rk4_steps_per_interval(&s);
-    println!("time-step study (N = 14, K = 100, AP optimum at xi0 = 0.5, a_IC^2 = 10):");
+    // the default scheme (the splitting) at its own step, halved and refined
+    let scheme = riccati::Scheme::for_scenario(&s);
+    let default_sub = riccati::steps_per_interval(&s, scheme);
+    let at =
+        |n_sub: usize| Objective::with_scheme(&s, Criterion::WorstCase, scheme, n_sub).unwrap();
+    println!(
+        "time-step study (N = 14, K = 100, AP optimum at xi0 = 0.5, a_IC^2 = 10, {scheme:?}):"
+    );
     let mut prev: Option<f64> = None;
     let mut changes = Vec::new();
     for n_sub in [
@@ -158,8 +165,7 @@ fn cost_converges_in_time_step_and_modes() {
         4 * default_sub,
         8 * default_sub,
     ] {
-        let mut o = Objective::with_steps_per_interval(&s, Criterion::WorstCase, n_sub).unwrap();
-        let c = o.evaluate(&p).unwrap().total;
+        let c = at(n_sub).evaluate(&p).unwrap().total;
         let change = prev.map(|q| (c - q).abs() / c);
         println!(
             "  steps/interval {n_sub:3}  cost {c:.15}  change vs half {}",
@@ -210,9 +216,7 @@ fn cost_converges_in_time_step_and_modes() {
     // the time error 16/15 of the change at twice the steps, the mode error the change at
     // 2N = 28 modes of the N = 14 guidance, within 10 % of the re-optimised change.
     let e = diffusion_guidance::accuracy::error_estimate(&s, &Criterion::WorstCase, &p).unwrap();
-    let mut o =
-        Objective::with_steps_per_interval(&s, Criterion::WorstCase, 2 * default_sub).unwrap();
-    let halved = (o.evaluate(&p).unwrap().total - e.cost).abs();
+    let halved = (at(2 * default_sub).evaluate(&p).unwrap().total - e.cost).abs();
     println!(
         "error estimate: cost {:.10}, time ±{:.2e}, modes ±{:.2e} (N → {})",
         e.cost,
