@@ -12,6 +12,8 @@
 
 use std::f64::consts::{PI, SQRT_2};
 
+use crate::scenario::MAX_MODES;
+
 /// Eigenvalues λ_n = −a (nπ)² of A_N, n = 1..N.
 pub fn eigenvalues(modes: usize, diffusivity: f64) -> Vec<f64> {
     (1..=modes)
@@ -21,6 +23,17 @@ pub fn eigenvalues(modes: usize, diffusivity: f64) -> Vec<f64> {
         })
         .collect()
 }
+
+/// 1/(nπ) for n = 1..=[`MAX_MODES`], so that [`input_column`] multiplies where it would divide.
+const INV_MODE_PI: [f64; MAX_MODES] = {
+    let mut t = [0.0; MAX_MODES];
+    let mut i = 0;
+    while i < MAX_MODES {
+        t[i] = 1.0 / ((i + 1) as f64 * PI);
+        i += 1;
+    }
+    t
+};
 
 /// Fills `col[n-1] = b ⟨φ_n, K(ξ)⟩` and, if given, `dcol[n-1] = d/dξ` of it.
 ///
@@ -40,6 +53,7 @@ pub fn input_column(
     col: &mut [f64],
     dcol: Option<&mut [f64]>,
 ) {
+    debug_assert!(col.len() <= MAX_MODES);
     let l = (xi - half_width).clamp(0.0, 1.0);
     let r = (xi + half_width).clamp(0.0, 1.0);
     let scale = gain * SQRT_2 / (2.0 * half_width);
@@ -48,8 +62,8 @@ pub fn input_column(
     let (mut sl, mut cl, mut sr, mut cr) = (sl1, cl1, sr1, cr1);
     match dcol {
         None => {
-            for (i, c) in col.iter_mut().enumerate() {
-                *c = scale * (cl - cr) / ((i + 1) as f64 * PI);
+            for (c, &inv) in col.iter_mut().zip(&INV_MODE_PI) {
+                *c = scale * (cl - cr) * inv;
                 (sl, cl) = (sl * cl1 + cl * sl1, cl * cl1 - sl * sl1);
                 (sr, cr) = (sr * cr1 + cr * sr1, cr * cr1 - sr * sr1);
             }
@@ -65,8 +79,8 @@ pub fn input_column(
             } else {
                 0.0
             };
-            for (i, (c, d)) in col.iter_mut().zip(dcol.iter_mut()).enumerate() {
-                *c = scale * (cl - cr) / ((i + 1) as f64 * PI);
+            for ((c, d), &inv) in col.iter_mut().zip(dcol.iter_mut()).zip(&INV_MODE_PI) {
+                *c = scale * (cl - cr) * inv;
                 *d = scale * (sr * dr - sl * dl);
                 (sl, cl) = (sl * cl1 + cl * sl1, cl * cl1 - sl * sl1);
                 (sr, cr) = (sr * cr1 + cr * sr1, cr * cr1 - sr * sr1);

@@ -416,17 +416,30 @@ impl Tape {
         &self.s0
     }
 
-    /// B at node j (t = j·h/2), the m columns one after the other.
+    /// B at node j (t = j·h/2), the m columns one after the other, at a node the scheme uses
+    /// ([`Tape::uses_node`]; others are not filled).
     pub fn b_at(&self, node: usize) -> &[f64] {
+        debug_assert!(self.uses_node(node), "node {node} is not filled");
         let nm = self.n * self.m;
         &self.b[node * nm..(node + 1) * nm]
     }
 
-    /// Fills B (and dB/dξ if `derivative`) at every node from the positions `xi_nodes[j·m + i]`.
+    /// Whether the sweep reads B at node j: RK4 at every node (step ends and midpoints), the
+    /// splitting at the midpoints of its two sweeps' steps only (odd nodes, and nodes 4k + 2),
+    /// 3 of every 4.
+    pub fn uses_node(&self, node: usize) -> bool {
+        self.scheme == Scheme::Rk4 || node % 2 == 1 || node % 4 == 2
+    }
+
+    /// Fills B (and dB/dξ if `derivative`) at every node the scheme uses from the positions
+    /// `xi_nodes[j·m + i]`.
     pub fn set_positions(&mut self, xi_nodes: &[f64], derivative: bool) {
         let (n, m) = (self.n, self.m);
         self.derivative = derivative;
         for j in 0..2 * self.steps + 1 {
+            if !self.uses_node(j) {
+                continue;
+            }
             for i in 0..m {
                 let o = (j * m + i) * n;
                 let col = &mut self.b[o..o + n];
@@ -792,7 +805,7 @@ mod tests {
             let xi = vec![0.4; 2 * tape.steps() + 1];
             tape.set_positions(&xi, false);
             tape.sweep().unwrap();
-            let b = tape.b_at(0)[0];
+            let b = tape.b_at(1)[0];
             let g = b * b / 0.2;
             let lam = tape.lam[0];
             let along = if tape.scheme() == Scheme::Rk4 {

@@ -269,8 +269,68 @@ impl Strang {
             y_next.fill(0.0);
             z_next.fill(0.0);
             let mut trace = 0.0;
+            let record = j == 0 || trajectory.is_some();
             for a in 0..n {
                 let pr = &mut p[a * n..(a + 1) * n];
+                let e2r = &e2f[a * n..(a + 1) * n];
+                if !record {
+                    // Nothing to record: U's rank-one terms but the last in place, then the
+                    // last, E², and the first actuator's products in one loop (the whole row
+                    // when m = 1, as in the paper's example), then the other products.
+                    for k in 0..m - 1 {
+                        let t = ym[k * n + a];
+                        for (pc, &yc) in pr.iter_mut().zip(&yj[k * n..(k + 1) * n]) {
+                            *pc -= t * yc;
+                        }
+                    }
+                    let last = m - 1;
+                    let t = ym[last * n + a];
+                    let yl = &yj[last * n..(last + 1) * n];
+                    let (ba, da) = (b_next[a], db_next[a]);
+                    let (yn, zn) = (&mut y_next[..n], &mut z_next[..n]);
+                    if derivative {
+                        for ((((pc, &yc), &ec), ync), znc) in pr
+                            .iter_mut()
+                            .zip(yl)
+                            .zip(e2r)
+                            .zip(yn.iter_mut())
+                            .zip(zn.iter_mut())
+                        {
+                            let v = ec * (*pc - t * yc);
+                            *pc = v;
+                            *ync += ba * v;
+                            *znc += da * v;
+                        }
+                    } else {
+                        for (((pc, &yc), &ec), ync) in
+                            pr.iter_mut().zip(yl).zip(e2r).zip(yn.iter_mut())
+                        {
+                            let v = ec * (*pc - t * yc);
+                            *pc = v;
+                            *ync += ba * v;
+                        }
+                    }
+                    // the diagonal's source, and its share of the products
+                    pr[a] += d2[a];
+                    trace += pr[a];
+                    yn[a] += ba * d2[a];
+                    if derivative {
+                        zn[a] += da * d2[a];
+                    }
+                    for i in 1..m {
+                        let ba = b_next[i * n + a];
+                        for (yc, &pc) in y_next[i * n..(i + 1) * n].iter_mut().zip(pr.iter()) {
+                            *yc += ba * pc;
+                        }
+                        if derivative {
+                            let da = db_next[i * n + a];
+                            for (zc, &pc) in z_next[i * n..(i + 1) * n].iter_mut().zip(pr.iter()) {
+                                *zc += da * pc;
+                            }
+                        }
+                    }
+                    continue;
+                }
                 let ur = &mut row[..n];
                 let t = ym[a];
                 for ((u, &pc), &yc) in ur.iter_mut().zip(pr.iter()).zip(&yj[..n]) {
@@ -282,7 +342,7 @@ impl Strang {
                         *u -= t * yc;
                     }
                 }
-                if j == 0 || trajectory.is_some() {
+                if record {
                     let o = packed::row_start(n, a);
                     let er = &ef[a * n + a..(a + 1) * n];
                     let sr = &mut srow[..n - a];
@@ -300,7 +360,7 @@ impl Strang {
                 if j == 0 {
                     continue;
                 }
-                for ((pc, &u), &ec) in pr.iter_mut().zip(ur.iter()).zip(&e2f[a * n..(a + 1) * n]) {
+                for ((pc, &u), &ec) in pr.iter_mut().zip(ur.iter()).zip(e2r) {
                     *pc = ec * u;
                 }
                 pr[a] += d2[a];

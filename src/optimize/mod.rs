@@ -64,8 +64,12 @@ pub const GAP_TOLERANCE: f64 = 1e-4;
 /// 10⁻⁵); [`Options::paper`] keeps the paper's 10⁻⁶.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Options {
-    /// The paper's rule: stop when |f_{k+1} − f_k| ≤ cost_tolerance·(1 + |f_k|).
+    /// The paper's rule: stop when |f_{k+1} − f_k| ≤ cost_tolerance·(1 + |f_k|)...
     pub cost_tolerance: f64,
+    /// ... in this many iterations in a row (the paper: 1). Near a crossing of λ₁ and λ₂ a
+    /// line search can return a tiny step along a badly scaled direction while the cost is
+    /// still 10⁻⁸ above the minimum; the next step then moves again.
+    pub cost_iterations: usize,
     /// Stop when ‖∇f‖ ≤ gradient_tolerance.
     pub gradient_tolerance: f64,
     /// Iteration cap.
@@ -82,6 +86,7 @@ impl Default for Options {
     fn default() -> Self {
         Options {
             cost_tolerance: 1e-10,
+            cost_iterations: 2,
             gradient_tolerance: 1e-9,
             max_iterations: 1000,
             memory: 20,
@@ -95,6 +100,7 @@ impl Options {
     pub fn paper() -> Options {
         Options {
             cost_tolerance: 1e-6,
+            cost_iterations: 1,
             ..Options::default()
         }
     }

@@ -81,6 +81,8 @@ pub struct Run {
     state: Option<LState>,
     options: Options,
     iteration: usize,
+    /// Iterations in a row whose cost change met the tolerance.
+    small_changes: usize,
     current: Vec<f64>,
     cost: f64,
     gradient_norm: f64,
@@ -141,6 +143,7 @@ impl Run {
             state: Some(state),
             options,
             iteration: 0,
+            small_changes: 0,
             current: start.to_vec(),
             cost,
             gradient_norm,
@@ -221,9 +224,14 @@ impl Run {
             .unwrap_or_default();
         self.gradient_norm = state.get_gradient().map(|g| g.norm()).unwrap_or(f64::NAN);
         self.cost = new_cost;
+        self.small_changes = if change <= tol {
+            self.small_changes + 1
+        } else {
+            0
+        };
         self.termination = if self.gradient_norm <= self.options.gradient_tolerance {
             Some(Termination::Gradient)
-        } else if change <= tol {
+        } else if self.small_changes >= self.options.cost_iterations.max(1) {
             Some(Termination::CostChange)
         } else if self.iteration >= self.options.max_iterations {
             Some(Termination::MaxIterations)
