@@ -8,7 +8,10 @@
 //       results shown during it, each against a native cold multistart at its ξ0,
 // and the same scenario solved by the native CLI when target/release/diffusion-guidance exists.
 //
-//   node tests/e2e/bench.mjs [SCENARIO_JSON] [--repeat N]     (default '{}', 5 repeats)
+//   node tests/e2e/bench.mjs [SCENARIO_JSON] [--repeat N] [--root DIR]
+//
+// (default '{}', 5 repeats; DIR is another checkout: its www/, with www/pkg built, is served
+// and its target/release/diffusion-guidance timed, to measure a baseline side by side)
 //
 // "solve" is the page's own measure: from sending the solve to the workers to the merged
 // result. "edit → shown" adds the validation before it and the closed-loop simulation after
@@ -21,10 +24,13 @@ import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
 import { startServer } from '../../scripts/serve.mjs';
 
-const ROOT = fileURLToPath(new URL('../../', import.meta.url));
 const args = process.argv.slice(2);
 const repeatAt = args.indexOf('--repeat');
 const REPEAT = repeatAt >= 0 ? Number(args.splice(repeatAt, 2)[1]) : 5;
+const rootAt = args.indexOf('--root');
+const ROOT = rootAt >= 0
+  ? `${args.splice(rootAt, 2)[1].replace(/\/$/, '')}/`
+  : fileURLToPath(new URL('../../', import.meta.url));
 const SCENARIO = args[0] ?? '{}';
 const TIMEOUT = 300_000;
 
@@ -39,7 +45,8 @@ const ms = (s) => `${(s * 1000).toFixed(0)} ms`;
 const line = (name, xs) =>
   console.log(`${name.padEnd(44)} median ${ms(median(xs)).padStart(8)}   min ${ms(Math.min(...xs)).padStart(8)}   max ${ms(Math.max(...xs)).padStart(8)}   (n = ${xs.length})`);
 
-const { server, url } = await startServer({ port: 0 });
+const { server, url } = await startServer({ port: 0, root: `${ROOT}www` });
+console.log(`serving ${ROOT}www`);
 const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true, args: ['--no-sandbox', '--disable-gpu'] });
 
 async function open(workers) {

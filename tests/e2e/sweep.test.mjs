@@ -52,15 +52,19 @@ async function waitForSweepEnd(page) {
   });
 }
 
-// ξ0 = 0.1 and 0.3, where V(P1) is well conditioned (the page and the CLI agree to 1e-8 there),
-// and the centre, ξ0 = 0.5. From 0.35 to 0.7 AP's minimum is flat (starts end within 1e-10 of
-// each other at slightly different guidances) and its worst-case z₀, the top eigenvector of
-// S_N(0) at a relative eigen-gap near 5e-3, moves by ~1e-5 with the last bits in which wasm and
-// native arithmetic differ (their sin and exp); V(P1), solved at that z₀, then differs by up to
-// 1.3e-5 relative (docs/explorer.md). So V(AP) and the parked cost are held to 1e-6 everywhere,
-// V(P1) to 1e-6 outside that band and to 1e-4 inside it.
+// ξ0 = 0.1 and 0.3, where V(P1) is well conditioned at a_IC² = 1 (the page and the CLI agree to
+// 1e-8 there), and the centre, ξ0 = 0.5. From 0.35 to 0.7 AP's minimum is flat (starts end within
+// 1e-10 of each other at slightly different guidances) and its worst-case z₀, the top
+// eigenvector of S_N(0) at a relative eigen-gap near 5e-3, moves by ~1e-5 with the last bits in
+// which wasm and native arithmetic differ (their sin and exp); V(P1), solved at that z₀, then
+// differs by up to 1.3e-5 relative (docs/explorer.md). At a_IC² = 10 ξ0 = 0.3 is flat in the same
+// sense: the nine starts' AP ends agree to 2e-10 in V(AP), and V(P1) at their z₀ spreads over
+// 3.0e-6 relative (3.4213131 – 3.4213233; 3e-5 with RK4; `cargo run --release --example
+// p1_spread`), so which start ranks first, and V(P1) with it, is decided by the last bits. So
+// V(AP) and the parked cost are held to 1e-6 everywhere, V(P1) to 1e-6 outside those points and
+// to 1e-4 at them.
 const GRID = { from: '0.1', to: '0.5', step: '0.2', aic2: '1, 10' };
-const FLAT_AP = (xi0) => xi0 >= 0.35 && xi0 <= 0.7;
+const FLAT_AP = (xi0, aic2) => (xi0 >= 0.35 && xi0 <= 0.7) || (aic2 >= 10 && xi0 >= 0.25 && xi0 <= 0.7);
 
 test('the sweep over a small grid matches the native CLI within 1e-6 relative (V(P1) at a flat AP minimum within 1e-4)', async (t) => {
   const native = await nativeSweep('0.1:0.5:0.2', '1,10');
@@ -84,7 +88,7 @@ test('the sweep over a small grid matches the native CLI within 1e-6 relative (V
       assert.deepEqual([row.xi0, row.aic2], [cli.xi0, cli.aic2], `row ${i}: the CLI's order (a_IC² outer, ξ0 inner)`);
       for (const key of ['v_ap', 'v_p1', 'v_stationary']) {
         const rel = Math.abs(row[key] - cli[key]) / Math.abs(cli[key]);
-        const tolerance = key === 'v_p1' && FLAT_AP(row.xi0) ? 1e-4 : 1e-6;
+        const tolerance = key === 'v_p1' && FLAT_AP(row.xi0, row.aic2) ? 1e-4 : 1e-6;
         t.diagnostic(`ξ0 = ${row.xi0}, a_IC² = ${row.aic2}: ${key} ${row[key]} vs native ${cli[key]} (${rel.toExponential(1)}; tolerance ${tolerance})`);
         assert.ok(rel <= tolerance, `ξ0 = ${row.xi0}, a_IC² = ${row.aic2}: ${key} ${row[key]} vs native ${cli[key]}`);
       }
