@@ -113,7 +113,12 @@ pub fn error_estimate(
                 )
             })
         } else {
-            Objective::new(&fine, refined(criterion, &fine))
+            // The paper's model: the same scheme at the same steps per interval (the time
+            // error is estimated above and is far below the mode error; choosing the refined
+            // scenario's own step would sweep it eight more times).
+            crate::objective::check_size(&fine).and_then(|()| {
+                Objective::with_time_scheme(&fine, refined(criterion, &fine), scheme, n_sub)
+            })
         };
         match refined_objective {
             Ok(mut o) => Some((o.evaluate(guidance)?.total - cost).abs()),
@@ -219,8 +224,8 @@ mod tests {
         let mut s12 = s.clone();
         s12.modes = 12;
         assert_eq!(e.refined_modes, 12);
-        let n12 = riccati::steps_per_interval(&s12, scheme);
-        assert!((e.modes.unwrap() - (at(&s12, n12) - e.cost).abs()).abs() <= 1e-15);
+        // at the same steps per interval
+        assert!((e.modes.unwrap() - (at(&s12, n) - e.cost).abs()).abs() <= 1e-15);
     }
 
     #[test]

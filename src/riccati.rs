@@ -81,50 +81,78 @@ impl Scheme {
 /// the first n whose λ_max(S_N(0)) differs from the one at 2n by at most
 /// [`SPLITTING_TOLERANCE`] relative, for both (the extrapolated scheme is fourth order, so that
 /// difference is 15/16 of the error at n).
+///
+/// The estimate is a pure function of the scenario, and one solve asks it several times for
+/// the same scenario (the objective, the closed loop, the parked cost, the error estimate), so
+/// each thread remembers the last few answers ([`ESTIMATES_REMEMBERED`]).
 pub fn steps_per_interval(s: &Scenario, scheme: Scheme) -> usize {
     match scheme {
         Scheme::Rk4 => rk4_steps_per_interval(s),
         Scheme::Splitting => {
-            let references = reference_guidances(s);
-            let top = |n_sub: usize| -> Option<[f64; 2]> {
-                let mut tape = Tape::with_scheme(s, Scheme::Splitting, n_sub);
-                let motion = crate::motion::Motion::with_steps_per_interval(s, n_sub);
-                let mut bounds = vec![0.0; (s.intervals + 1) * s.m()];
-                let mut nodes = vec![0.0; motion.node_count() * s.m()];
-                let mut out = [0.0; 2];
-                for (r, p) in references.iter().enumerate() {
-                    motion.boundaries(p, &mut bounds);
-                    motion.nodes(p, &bounds, &mut nodes);
-                    tape.set_positions(&nodes, false);
-                    tape.sweep().ok()?;
-                    out[r] = crate::spectrum::Spectrum::new(tape.s0(), s.modes)
-                        .ok()?
-                        .max();
-                }
-                Some(out)
-            };
-            let differ = |a: [f64; 2], b: [f64; 2]| {
-                a.iter()
-                    .zip(&b)
-                    .fold(0.0f64, |d, (x, y)| d.max((x - y).abs() / y.abs()))
-            };
-            let mut n_sub = 2;
-            let Some(mut coarse) = top(n_sub) else {
-                return n_sub;
-            };
-            while n_sub < MAX_SPLITTING_STEPS {
-                let Some(fine) = top(2 * n_sub) else {
-                    return n_sub;
-                };
-                if differ(coarse, fine) <= SPLITTING_TOLERANCE {
-                    return n_sub;
-                }
-                n_sub *= 2;
-                coarse = fine;
+            thread_local! {
+                static ESTIMATES: std::cell::RefCell<Vec<(Scenario, usize)>> =
+                    const { std::cell::RefCell::new(Vec::new()) };
             }
-            n_sub
+            if let Some(n) =
+                ESTIMATES.with_borrow(|m| m.iter().find(|(k, _)| k == s).map(|&(_, n)| n))
+            {
+                return n;
+            }
+            let n = splitting_steps_per_interval(s);
+            ESTIMATES.with_borrow_mut(|m| {
+                if m.len() == ESTIMATES_REMEMBERED {
+                    m.remove(0);
+                }
+                m.push((s.clone(), n));
+            });
+            n
         }
     }
+}
+
+/// How many splitting step estimates [`steps_per_interval`] remembers per thread.
+pub const ESTIMATES_REMEMBERED: usize = 4;
+
+/// The step-halving estimate of [`steps_per_interval`] for the splitting.
+fn splitting_steps_per_interval(s: &Scenario) -> usize {
+    let references = reference_guidances(s);
+    let top = |n_sub: usize| -> Option<[f64; 2]> {
+        let mut tape = Tape::with_scheme(s, Scheme::Splitting, n_sub);
+        let motion = crate::motion::Motion::with_steps_per_interval(s, n_sub);
+        let mut bounds = vec![0.0; (s.intervals + 1) * s.m()];
+        let mut nodes = vec![0.0; motion.node_count() * s.m()];
+        let mut out = [0.0; 2];
+        for (r, p) in references.iter().enumerate() {
+            motion.boundaries(p, &mut bounds);
+            motion.nodes(p, &bounds, &mut nodes);
+            tape.set_positions(&nodes, false);
+            tape.sweep().ok()?;
+            out[r] = crate::spectrum::Spectrum::new(tape.s0(), s.modes)
+                .ok()?
+                .max();
+        }
+        Some(out)
+    };
+    let differ = |a: [f64; 2], b: [f64; 2]| {
+        a.iter()
+            .zip(&b)
+            .fold(0.0f64, |d, (x, y)| d.max((x - y).abs() / y.abs()))
+    };
+    let mut n_sub = 2;
+    let Some(mut coarse) = top(n_sub) else {
+        return n_sub;
+    };
+    while n_sub < MAX_SPLITTING_STEPS {
+        let Some(fine) = top(2 * n_sub) else {
+            return n_sub;
+        };
+        if differ(coarse, fine) <= SPLITTING_TOLERANCE {
+            return n_sub;
+        }
+        n_sub *= 2;
+        coarse = fine;
+    }
+    n_sub
 }
 
 /// The two reference guidances of a splitting's step estimate (K × m·d values, row k, actuator

@@ -198,8 +198,12 @@ fn cost_converges_in_time_step_and_modes() {
     for modes in [14, 20, 28] {
         let sn = Scenario { modes, ..s.clone() };
         let sol = solve_from(&sn, Criterion::WorstCase, &p, Options::default()).unwrap();
-        let mut o = Objective::new(&sn, Criterion::WorstCase).unwrap();
-        let fixed = o.evaluate(&p).unwrap().total;
+        // at the N = 14 steps per interval, as the error estimate evaluates it
+        let fixed = Objective::with_scheme(&sn, Criterion::WorstCase, scheme, default_sub)
+            .unwrap()
+            .evaluate(&p)
+            .unwrap()
+            .total;
         println!(
             "  N = {modes:2}  cost at N=14 guidance {fixed:.10}  re-optimised {:.10}",
             sol.cost.total

@@ -1,0 +1,31 @@
+//! What a warm re-solve pays besides its L-BFGS iterations, on the paper example: choosing the
+//! time step (`Objective::new`), and the error estimate that every result carries.
+//! `cargo run --release --example warm_parts`.
+use diffusion_guidance::accuracy::error_estimate;
+use diffusion_guidance::optimize::default_starts;
+use diffusion_guidance::{Criterion, Objective, Scenario};
+use std::time::Instant;
+
+fn main() {
+    let s = Scenario::default();
+    let g = default_starts(&s)[1].guidance.clone();
+    for _ in 0..3 {
+        let t = Instant::now();
+        let mut o = Objective::new(&s, Criterion::WorstCase).unwrap();
+        let t_new = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        o.evaluate(&g).unwrap();
+        let t_eval = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let e = error_estimate(&s, &Criterion::WorstCase, &g).unwrap();
+        let t_err = t.elapsed().as_secs_f64();
+        println!(
+            "Objective::new {:.2} ms, one cost {:.2} ms, error_estimate {:.2} ms (time ±{:.1e}, modes ±{:.1e})",
+            t_new * 1e3,
+            t_eval * 1e3,
+            t_err * 1e3,
+            e.time,
+            e.modes.unwrap_or(f64::NAN)
+        );
+    }
+}
