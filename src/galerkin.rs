@@ -89,6 +89,71 @@ pub fn input_column(
     }
 }
 
+/// One actuator's input columns, with the factors that do not depend on its position
+/// precomputed: inside the domain (0 < ξ − w, ξ + w < 1) the difference of cosines of
+/// [`input_column`] is a product,
+///
+/// ```text
+/// b ⟨φ_n, K(ξ)⟩ = f_n sin(nπξ)/(nπ),   d/dξ = f_n cos(nπξ),   f_n = b √2 sin(nπw)/w,
+/// ```
+///
+/// so a column takes one sin_cos and one rotation a mode instead of two of each. A footprint
+/// over the boundary takes [`input_column`].
+#[derive(Debug, Clone)]
+pub struct Footprint {
+    gain: f64,
+    half_width: f64,
+    /// f_n and f_n/(nπ), n = 1..N.
+    f: Vec<f64>,
+    f_over: Vec<f64>,
+}
+
+impl Footprint {
+    /// The factors of an actuator of gain b and half width w, for N modes.
+    pub fn new(gain: f64, half_width: f64, modes: usize) -> Footprint {
+        let f: Vec<f64> = (1..=modes)
+            .map(|n| gain * SQRT_2 * (n as f64 * PI * half_width).sin() / half_width)
+            .collect();
+        let f_over = f.iter().zip(&INV_MODE_PI).map(|(f, inv)| f * inv).collect();
+        Footprint {
+            gain,
+            half_width,
+            f,
+            f_over,
+        }
+    }
+
+    /// [`input_column`] at ξ.
+    pub fn column(&self, xi: f64, col: &mut [f64], dcol: Option<&mut [f64]>) {
+        let w = self.half_width;
+        if !(xi - w > 0.0 && xi + w < 1.0) {
+            return input_column(self.gain, w, xi, col, dcol);
+        }
+        let (s1, c1) = (PI * xi).sin_cos();
+        let (mut sn, mut cn) = (s1, c1);
+        match dcol {
+            None => {
+                for (c, &fo) in col.iter_mut().zip(&self.f_over) {
+                    *c = fo * sn;
+                    (sn, cn) = (sn * c1 + cn * s1, cn * c1 - sn * s1);
+                }
+            }
+            Some(dcol) => {
+                for (((c, d), &fo), &f) in col
+                    .iter_mut()
+                    .zip(dcol.iter_mut())
+                    .zip(&self.f_over)
+                    .zip(&self.f)
+                {
+                    *c = fo * sn;
+                    *d = f * cn;
+                    (sn, cn) = (sn * c1 + cn * s1, cn * c1 - sn * s1);
+                }
+            }
+        }
+    }
+}
+
 /// The advection matrix C_mj = (φ_m, φ_j') = 2mj(1 − (−1)^(m+j))/(m² − j²) for m ≠ j, 0 on
 /// the diagonal (n×n row-major; skew-symmetric).
 pub fn advection_matrix(n: usize) -> Vec<f64> {
@@ -266,6 +331,39 @@ mod tests {
     // In the browser build the same tests run under wasm-bindgen-test (see lib.rs).
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    #[test]
+    fn a_footprint_gives_the_input_column_inside_and_over_the_boundary() {
+        let (gain, w, n) = (1.7, 0.05, 40);
+        let fp = Footprint::new(gain, w, n);
+        // inside, just inside, over either boundary, outside
+        for xi in [0.5, 0.137, 0.0501, 0.9499, 0.03, 0.98, -0.2, 1.2] {
+            let (mut c, mut d, mut c0, mut d0) =
+                (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+            fp.column(xi, &mut c, Some(&mut d));
+            input_column(gain, w, xi, &mut c0, Some(&mut d0));
+            let scale = c0.iter().chain(&d0).fold(1e-300f64, |m, v| m.max(v.abs()));
+            for k in 0..n {
+                assert!(
+                    (c[k] - c0[k]).abs() <= 1e-13 * scale,
+                    "ξ = {xi}, mode {}: {} vs {}",
+                    k + 1,
+                    c[k],
+                    c0[k]
+                );
+                assert!(
+                    (d[k] - d0[k]).abs() <= 1e-13 * scale,
+                    "ξ = {xi}, mode {} d/dξ: {} vs {}",
+                    k + 1,
+                    d[k],
+                    d0[k]
+                );
+            }
+            let mut c1 = vec![0.0; n];
+            fp.column(xi, &mut c1, None);
+            assert_eq!(c1, c);
+        }
+    }
 
     /// Reference ⟨φ_n, K(ξ)⟩ by composite Simpson quadrature on the clipped footprint.
     fn quadrature(n: usize, w: f64, xi: f64) -> f64 {

@@ -293,8 +293,8 @@ pub struct Tape {
     pub(crate) q: f64,
     pub(crate) qf: f64,
     pub(crate) rinv: Vec<f64>,
-    gains: Vec<f64>,
-    widths: Vec<f64>,
+    /// Each actuator's input columns ([`galerkin::Footprint`]).
+    footprints: Vec<galerkin::Footprint>,
     /// B at node j (t = j·h/2), column i: `b[j·nm + i·n + a]`.
     pub(crate) b: Vec<f64>,
     /// dB/dξ_i at node j, same layout (filled only when derivatives are requested).
@@ -371,8 +371,11 @@ impl Tape {
             q: s.state_weight,
             qf: s.terminal_weight,
             rinv,
-            gains: s.actuators.iter().map(|a| a.gain).collect(),
-            widths: s.actuators.iter().map(|a| a.half_width).collect(),
+            footprints: s
+                .actuators
+                .iter()
+                .map(|a| galerkin::Footprint::new(a.gain, a.half_width, n))
+                .collect(),
             b: vec![0.0; nodes * n * m],
             db: vec![0.0; nodes * n * m],
             derivative: false,
@@ -476,13 +479,7 @@ impl Tape {
                 } else {
                     None
                 };
-                galerkin::input_column(
-                    self.gains[i],
-                    self.widths[i],
-                    xi_nodes[j * m + i],
-                    col,
-                    dcol,
-                );
+                self.footprints[i].column(xi_nodes[j * m + i], col, dcol);
             }
         }
     }
