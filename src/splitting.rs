@@ -238,18 +238,7 @@ impl Strang {
             let mi = &mut minv[j * m * m..(j + 1) * m * m];
             invert_spd(m, mm, mm2, mi);
             // Y M⁻¹ (N×m), column k = Σ_i Y_i (M⁻¹)_ik.
-            ym.fill(0.0);
-            for k in 0..m {
-                for i in 0..m {
-                    let c = mi[i * m + k];
-                    for (o, &v) in ym[k * n..(k + 1) * n]
-                        .iter_mut()
-                        .zip(&yj[i * n..(i + 1) * n])
-                    {
-                        *o += c * v;
-                    }
-                }
-            }
+            times_minv(n, m, mi, yj, ym);
             let (y_next, z_next) = if j > 0 {
                 (&mut y_lo[(j - 1) * nm..], &mut z_lo[(j - 1) * nm..])
             } else {
@@ -317,18 +306,8 @@ impl Strang {
                     if derivative {
                         zn[a] += da * d2[a];
                     }
-                    for i in 1..m {
-                        let ba = b_next[i * n + a];
-                        for (yc, &pc) in y_next[i * n..(i + 1) * n].iter_mut().zip(pr.iter()) {
-                            *yc += ba * pc;
-                        }
-                        if derivative {
-                            let da = db_next[i * n + a];
-                            for (zc, &pc) in z_next[i * n..(i + 1) * n].iter_mut().zip(pr.iter()) {
-                                *zc += da * pc;
-                            }
-                        }
-                    }
+                    let next = (b_next, db_next, derivative);
+                    add_row_products(a, pr, 1..m, next, y_next, z_next);
                     continue;
                 }
                 let ur = &mut row[..n];
@@ -365,18 +344,7 @@ impl Strang {
                 }
                 pr[a] += d2[a];
                 trace += pr[a];
-                for i in 0..m {
-                    let ba = b_next[i * n + a];
-                    for (yc, &pc) in y_next[i * n..(i + 1) * n].iter_mut().zip(pr.iter()) {
-                        *yc += ba * pc;
-                    }
-                    if derivative {
-                        let da = db_next[i * n + a];
-                        for (zc, &pc) in z_next[i * n..(i + 1) * n].iter_mut().zip(pr.iter()) {
-                            *zc += da * pc;
-                        }
-                    }
-                }
+                add_row_products(a, pr, 0..m, (b_next, db_next, derivative), y_next, z_next);
             }
             if j == 0 {
                 trace = s_end.iter().sum();
@@ -420,27 +388,12 @@ impl Strang {
             packed::sym_times(n, ub, &y[i * n..(i + 1) * n], &mut w[i * n..(i + 1) * n]);
         }
         for j in 0..steps {
-            let node = stride * j + stride / 2;
-            let bj = &b[node * nm..(node + 1) * nm];
-            let dbj = &db[node * nm..(node + 1) * nm];
-            let yj = &y[j * nm..(j + 1) * nm];
-            let zj = &z[j * nm..(j + 1) * nm];
-            let mi = &minv[j * m * m..(j + 1) * m * m];
+            let rec = recorded(j, stride, n, m, b, db, y, z, minv);
+            let (node, bj, dbj, yj, zj, mi) = (rec.node, rec.b, rec.db, rec.y, rec.z, rec.minv);
             // C = B M⁻¹, W M⁻¹ (into ym), Y M⁻¹ (into f, for now).
-            c.fill(0.0);
-            ym.fill(0.0);
-            f.fill(0.0);
-            for k in 0..m {
-                for i in 0..m {
-                    let v = mi[i * m + k];
-                    let ck = k * n..(k + 1) * n;
-                    for a in 0..n {
-                        c[ck.start + a] += v * bj[i * n + a];
-                        ym[ck.start + a] += v * w[i * n + a];
-                        f[ck.start + a] += v * yj[i * n + a];
-                    }
-                }
-            }
+            times_minv(n, m, mi, bj, c);
+            times_minv(n, m, mi, w, ym);
+            times_minv(n, m, mi, yj, f);
             // ∂φ/∂ξ_i = −2 (Z_i − (Y M⁻¹)(Yᵀ B'_i))·(W M⁻¹)_i
             for i in 0..m {
                 let dbi = &dbj[i * n..(i + 1) * n];
@@ -526,7 +479,6 @@ impl Strang {
         g_nodes: &mut [f64],
     ) {
         let (m, steps, stride) = (self.m, self.steps, self.stride);
-        let nm = n * m;
         let r = sigma.len();
         let Strang {
             dh,
@@ -549,29 +501,11 @@ impl Strang {
             }
         }
         for j in 0..steps {
-            let node = stride * j + stride / 2;
-            let bj = &b[node * nm..(node + 1) * nm];
-            let dbj = &db[node * nm..(node + 1) * nm];
-            let yj = &y[j * nm..(j + 1) * nm];
-            let zj = &z[j * nm..(j + 1) * nm];
-            let mi = &minv[j * m * m..(j + 1) * m * m];
+            let rec = recorded(j, stride, n, m, b, db, y, z, minv);
+            let (node, bj, dbj, yj, zj, mi) = (rec.node, rec.b, rec.db, rec.y, rec.z, rec.minv);
             // C = B M⁻¹ and F = Y M⁻¹.
-            c.fill(0.0);
-            f.fill(0.0);
-            for k in 0..m {
-                for i in 0..m {
-                    let v = mi[i * m + k];
-                    let ck = k * n..(k + 1) * n;
-                    for ((cc, fc), (&bv, &yv)) in c[ck.clone()]
-                        .iter_mut()
-                        .zip(&mut f[ck])
-                        .zip(bj[i * n..(i + 1) * n].iter().zip(&yj[i * n..(i + 1) * n]))
-                    {
-                        *cc += v * bv;
-                        *fc += v * yv;
-                    }
-                }
-            }
+            times_minv(n, m, mi, bj, c);
+            times_minv(n, m, mi, yj, f);
             for (k, uk) in u.chunks_exact(n).enumerate() {
                 for l in 0..m {
                     a[k * m + l] = packed::dot(uk, &f[l * n..(l + 1) * n]);
@@ -614,6 +548,82 @@ impl Strang {
                 }
             }
         }
+    }
+}
+
+/// Adds row a of the symmetric P (`row`, all N entries) into Y = P B and, if `next.2`, into
+/// Z = P B', for the actuators in `actuators`: Y_i += B_ai P_a (`next` = (B, B', derivative)).
+fn add_row_products(
+    a: usize,
+    row: &[f64],
+    actuators: std::ops::Range<usize>,
+    next: (&[f64], &[f64], bool),
+    y: &mut [f64],
+    z: &mut [f64],
+) {
+    let n = row.len();
+    let (b, db, derivative) = next;
+    for i in actuators {
+        let ba = b[i * n + a];
+        for (yc, &pc) in y[i * n..(i + 1) * n].iter_mut().zip(row) {
+            *yc += ba * pc;
+        }
+        if derivative {
+            let da = db[i * n + a];
+            for (zc, &pc) in z[i * n..(i + 1) * n].iter_mut().zip(row) {
+                *zc += da * pc;
+            }
+        }
+    }
+}
+
+/// out = X M⁻¹ for an N×m X (its m columns one after the other) and the m×m `minv`.
+fn times_minv(n: usize, m: usize, minv: &[f64], x: &[f64], out: &mut [f64]) {
+    out[..n * m].fill(0.0);
+    for k in 0..m {
+        for i in 0..m {
+            let v = minv[i * m + k];
+            for (o, &xa) in out[k * n..(k + 1) * n]
+                .iter_mut()
+                .zip(&x[i * n..(i + 1) * n])
+            {
+                *o += v * xa;
+            }
+        }
+    }
+}
+
+/// What a reverse step reads of forward step j: its midpoint node, B and B' there, and the
+/// tape's Y, Z and M⁻¹.
+struct Recorded<'a> {
+    node: usize,
+    b: &'a [f64],
+    db: &'a [f64],
+    y: &'a [f64],
+    z: &'a [f64],
+    minv: &'a [f64],
+}
+
+#[allow(clippy::too_many_arguments)]
+fn recorded<'a>(
+    j: usize,
+    stride: usize,
+    n: usize,
+    m: usize,
+    b: &'a [f64],
+    db: &'a [f64],
+    y: &'a [f64],
+    z: &'a [f64],
+    minv: &'a [f64],
+) -> Recorded<'a> {
+    let (node, nm) = (stride * j + stride / 2, n * m);
+    Recorded {
+        node,
+        b: &b[node * nm..(node + 1) * nm],
+        db: &db[node * nm..(node + 1) * nm],
+        y: &y[j * nm..(j + 1) * nm],
+        z: &z[j * nm..(j + 1) * nm],
+        minv: &minv[j * m * m..(j + 1) * m * m],
     }
 }
 
