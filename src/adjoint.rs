@@ -44,6 +44,7 @@ pub struct AdjointWork {
     u: Vec<f64>,
     u_run: Vec<f64>,
     sigma: Vec<f64>,
+    sigma_run: Vec<f64>,
 }
 
 /// Eigenvalues of L₀ below this fraction of its largest in magnitude are dropped from its
@@ -86,6 +87,7 @@ impl AdjointWork {
             u: Vec::with_capacity(n * n),
             u_run: Vec::with_capacity(n * n),
             sigma: Vec::with_capacity(n),
+            sigma_run: Vec::with_capacity(n),
         }
     }
 }
@@ -118,13 +120,14 @@ impl Tape {
                 if factor(n, l0, n / 2, &mut work.u, &mut work.sigma) {
                     for (weight, sweep) in [(4.0 / 3.0, 0), (-1.0 / 3.0, 1)] {
                         work.u_run.clone_from(&work.u);
-                        let sigma: Vec<f64> = work.sigma.iter().map(|s| weight * s).collect();
+                        work.sigma_run.clear();
+                        work.sigma_run.extend(work.sigma.iter().map(|s| weight * s));
                         self.strang[sweep].reverse_factored(
                             n,
                             b,
                             db,
                             &mut work.u_run,
-                            &sigma,
+                            &work.sigma_run,
                             g_nodes,
                         );
                     }

@@ -111,6 +111,7 @@ pub struct Footprint {
 impl Footprint {
     /// The factors of an actuator of gain b and half width w, for N modes.
     pub fn new(gain: f64, half_width: f64, modes: usize) -> Footprint {
+        debug_assert!(modes <= MAX_MODES);
         let f: Vec<f64> = (1..=modes)
             .map(|n| gain * SQRT_2 * (n as f64 * PI * half_width).sin() / half_width)
             .collect();

@@ -2,9 +2,11 @@
 //! row a holds the entries (a, a), (a, a+1), …, (a, N−1), and starts at
 //! off(a) = a·N − a(a−1)/2, so a matrix takes N(N+1)/2 values instead of N².
 //!
-//! The Riccati solution, its stages and their adjoints are all symmetric, so the sweeps in
-//! [`crate::riccati`] and [`crate::splitting`] work on this layout and never compute or copy
-//! the lower half. The kernels here are the two that need both halves of a row.
+//! The Riccati solution and its adjoints are symmetric: the splitting ([`crate::splitting`])
+//! records its S_j and S_N(0) in this layout, and its matrix reverse sweep (for a ∂φ/∂S_0 of
+//! high rank) works on it without computing or copying the lower half. The forward steps of
+//! both schemes work on whole rows, which vectorise better at N = 14. The kernels here are
+//! the two that need both halves of a row.
 
 /// Number of stored entries N(N+1)/2.
 pub fn len(n: usize) -> usize {

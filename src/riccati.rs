@@ -345,9 +345,8 @@ impl Tape {
         };
         let steps = n_sub * s.intervals;
         let nodes = 2 * steps + 1;
-        // RK4 keeps full rows (N = 14 rows are short: whole rows vectorise better than
-        // triangle rows), the splitting packed triangles.
-        // RK4's adjoint reads S_j; the splitting's does not (its S_j are made on demand).
+        // RK4's adjoint reads S_j (whole rows: at N = 14 they vectorise better than triangle
+        // rows); the splitting's does not (its S_j are made on demand).
         let per_step = if scheme == Scheme::Rk4 { n * n } else { 0 };
         let h = s.horizon / steps as f64;
         let lam = galerkin::eigenvalues(n, s.diffusivity);

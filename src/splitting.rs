@@ -15,8 +15,8 @@
 //! One step is S_j = L_{h/2}(Q_h(L_{h/2}(S_{j+1}))): symmetric, second order, and stable for
 //! any h (L contracts since λ < 0, Q maps S ⪰ 0 to 0 ⪯ Q_h(S) ⪯ S). Its error expands in even
 //! powers of h, so the tape combines a sweep at h with one at 2h as (4 S_h − S_2h)/3 (fourth
-//! order; [`crate::riccati::Tape`]). A step costs one pass over the upper triangle plus the
-//! rank-m product: O(N²m), against four such passes for an RK4 step.
+//! order; [`crate::riccati::Tape`]). A step costs one pass over S plus the rank-m product:
+//! O(N²m), against four such passes for an RK4 step.
 //!
 //! Where the stiffness comes from, measured on the N = 64, K = 200 benchmark scenario
 //! (defaults otherwise, zero guidance; `cargo test --release --lib stiffness_comes_from --
@@ -160,8 +160,8 @@ impl Strang {
     /// The step works on whole rows of P (N×N, both halves): at N = 14 rows of 14 vectorise
     /// where the triangle's rows of 14 … 1 do not, as in RK4's stage pass. Row a of
     /// U = P − (Y M⁻¹) Yᵀ, of S_j = E∘U + D and of the next P = E∘S_j + D depends on row a of
-    /// P alone, so each row is finished, and its entries of the next Y = P B and Z = P B'
-    /// taken as dot products, in one pass.
+    /// P alone, so each row is finished, and its share of the next Y = P B and Z = P B'
+    /// added, in one pass.
     #[allow(clippy::too_many_arguments)]
     pub fn sweep(
         &mut self,
@@ -321,20 +321,19 @@ impl Strang {
                         *u -= t * yc;
                     }
                 }
-                if record {
-                    let o = packed::row_start(n, a);
-                    let er = &ef[a * n + a..(a + 1) * n];
-                    let sr = &mut srow[..n - a];
-                    for ((s, &u), &ec) in sr.iter_mut().zip(&ur[a..]).zip(er) {
-                        *s = ec * u;
-                    }
-                    sr[0] += d[a];
-                    if let Some(tr) = trajectory.as_deref_mut() {
-                        tr[j * np + o..j * np + o + n - a].copy_from_slice(sr);
-                    }
-                    if j == 0 {
-                        s_end[o..o + n - a].copy_from_slice(sr);
-                    }
+                // S_j = E∘U + D, recorded (packed)
+                let o = packed::row_start(n, a);
+                let er = &ef[a * n + a..(a + 1) * n];
+                let sr = &mut srow[..n - a];
+                for ((s, &u), &ec) in sr.iter_mut().zip(&ur[a..]).zip(er) {
+                    *s = ec * u;
+                }
+                sr[0] += d[a];
+                if let Some(tr) = trajectory.as_deref_mut() {
+                    tr[j * np + o..j * np + o + n - a].copy_from_slice(sr);
+                }
+                if j == 0 {
+                    s_end[o..o + n - a].copy_from_slice(sr);
                 }
                 if j == 0 {
                     continue;
