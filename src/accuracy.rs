@@ -245,9 +245,13 @@ mod tests {
         let e = error_estimate(&s, &c, &[0.1; 6]).unwrap();
         let mut fine = s.clone();
         fine.modes = 8;
-        let direct = Objective::new(
+        // at the N-mode scenario's scheme and step, as the mode error evaluates it
+        let (scheme, n_sub) = TimeScheme::for_scenario(&s);
+        let direct = Objective::with_time_scheme(
             &fine,
             Criterion::Known(fine.initial_coefficients().unwrap()),
+            scheme,
+            n_sub,
         )
         .unwrap()
         .evaluate(&[0.1; 6])

@@ -48,7 +48,7 @@ pub const MAX_STIFF_STEP: f64 = 2.4;
 /// [`Scheme::Splitting`] (half the 1e-8 that the high-N benchmark is held to).
 pub const SPLITTING_TOLERANCE: f64 = 5e-9;
 /// Most splitting steps per interval that [`steps_per_interval`] tries.
-const MAX_SPLITTING_STEPS: usize = 256;
+pub const MAX_SPLITTING_STEPS: usize = 256;
 
 /// How the Riccati equation is integrated in time.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -61,16 +61,28 @@ pub enum Scheme {
 }
 
 impl Scheme {
-    /// The splitting, for every scenario of the paper's model. At its own step it is more
-    /// accurate than RK4 at RK4's (the paper example: 1.3e-9 against 2.9e-9 relative in the
-    /// cost), and cheaper: a step is one pass over S against RK4's four, its adjoint is
-    /// factored ([`Strang::reverse_factored`]), and its step is not bound by stability.
-    /// RK4 stays selectable ([`Tape::with_scheme`]) as the baseline the benchmarks time it
-    /// against.
-    pub fn for_scenario(_s: &Scenario) -> Scheme {
-        Scheme::Splitting
+    /// The splitting where its step estimate ([`steps_per_interval`]) asks at most
+    /// [`SPLITTING_STEP_RATIO`] times RK4's steps per interval, RK4 otherwise. At its own step
+    /// the splitting is the more accurate (the paper example, 8 steps against RK4's 5: 1.3e-9
+    /// against 2.9e-9 relative in the cost) and a step costs about a quarter of RK4's (one pass
+    /// over S against four, and a factored adjoint, [`Strang::reverse_factored`]). With few
+    /// long intervals it asks far more steps than RK4's stability bound (K = 8, N = 6: 256
+    /// against 19), and RK4 is the cheaper. RK4 stays selectable ([`Tape::with_scheme`]) as
+    /// the baseline the benchmarks time it against.
+    pub fn for_scenario(s: &Scenario) -> Scheme {
+        if default_splitting_steps(s).is_some() {
+            Scheme::Splitting
+        } else {
+            Scheme::Rk4
+        }
     }
 }
+
+/// [`Scheme::for_scenario`] takes the splitting while its steps per interval are at most this
+/// many times RK4's: per step per interval the paper example's cost and gradient takes
+/// 0.064 ms with the splitting (0.51 ms at 8) and 0.43 ms with RK4 (2.1 ms at 5)
+/// (`cargo run --release --example sweep_time`).
+pub const SPLITTING_STEP_RATIO: usize = 4;
 
 /// Steps per guidance interval for `scheme` on scenario `s`.
 ///
@@ -82,39 +94,47 @@ impl Scheme {
 /// [`SPLITTING_TOLERANCE`] relative, for both (the extrapolated scheme is fourth order, so that
 /// difference is 15/16 of the error at n).
 ///
-/// The estimate is a pure function of the scenario, and one solve asks it several times for
-/// the same scenario (the objective, the closed loop, the parked cost, the error estimate), so
-/// each thread remembers the last few answers ([`ESTIMATES_REMEMBERED`]).
+/// For the default choice ([`Scheme::for_scenario`]) the estimate stops at
+/// [`SPLITTING_STEP_RATIO`] times RK4's steps; it is a pure function of the scenario, and one
+/// solve asks it several times for the same scenario (the objective, the closed loop, the
+/// parked cost, the error estimate), so each thread remembers the last few answers
+/// ([`ESTIMATES_REMEMBERED`]). Asked for the splitting where the default is RK4, it runs on up
+/// to [`MAX_SPLITTING_STEPS`].
 pub fn steps_per_interval(s: &Scenario, scheme: Scheme) -> usize {
     match scheme {
         Scheme::Rk4 => rk4_steps_per_interval(s),
-        Scheme::Splitting => {
-            thread_local! {
-                static ESTIMATES: std::cell::RefCell<Vec<(Scenario, usize)>> =
-                    const { std::cell::RefCell::new(Vec::new()) };
-            }
-            if let Some(n) =
-                ESTIMATES.with_borrow(|m| m.iter().find(|(k, _)| k == s).map(|&(_, n)| n))
-            {
-                return n;
-            }
-            let n = splitting_steps_per_interval(s);
-            ESTIMATES.with_borrow_mut(|m| {
-                if m.len() == ESTIMATES_REMEMBERED {
-                    m.remove(0);
-                }
-                m.push((s.clone(), n));
-            });
-            n
-        }
+        Scheme::Splitting => default_splitting_steps(s).unwrap_or_else(|| {
+            splitting_estimate(s, MAX_SPLITTING_STEPS).unwrap_or(MAX_SPLITTING_STEPS)
+        }),
     }
 }
 
-/// How many splitting step estimates [`steps_per_interval`] remembers per thread.
+/// How many default step choices [`steps_per_interval`] remembers per thread.
 pub const ESTIMATES_REMEMBERED: usize = 4;
 
-/// The step-halving estimate of [`steps_per_interval`] for the splitting.
-fn splitting_steps_per_interval(s: &Scenario) -> usize {
+/// The splitting's steps per interval if they are at most [`SPLITTING_STEP_RATIO`] times
+/// RK4's, remembered per thread.
+fn default_splitting_steps(s: &Scenario) -> Option<usize> {
+    thread_local! {
+        static ESTIMATES: std::cell::RefCell<Vec<(Scenario, Option<usize>)>> =
+            const { std::cell::RefCell::new(Vec::new()) };
+    }
+    if let Some(n) = ESTIMATES.with_borrow(|m| m.iter().find(|(k, _)| k == s).map(|&(_, n)| n)) {
+        return n;
+    }
+    let n = splitting_estimate(s, SPLITTING_STEP_RATIO * rk4_steps_per_interval(s));
+    ESTIMATES.with_borrow_mut(|m| {
+        if m.len() == ESTIMATES_REMEMBERED {
+            m.remove(0);
+        }
+        m.push((s.clone(), n));
+    });
+    n
+}
+
+/// The step-halving estimate of [`steps_per_interval`] for the splitting: the first n ≤
+/// `limit` that meets [`SPLITTING_TOLERANCE`], or `None` (also if a sweep fails).
+fn splitting_estimate(s: &Scenario, limit: usize) -> Option<usize> {
     let references = reference_guidances(s);
     let top = |n_sub: usize| -> Option<[f64; 2]> {
         let mut tape = Tape::with_scheme(s, Scheme::Splitting, n_sub);
@@ -139,20 +159,16 @@ fn splitting_steps_per_interval(s: &Scenario) -> usize {
             .fold(0.0f64, |d, (x, y)| d.max((x - y).abs() / y.abs()))
     };
     let mut n_sub = 2;
-    let Some(mut coarse) = top(n_sub) else {
-        return n_sub;
-    };
-    while n_sub < MAX_SPLITTING_STEPS {
-        let Some(fine) = top(2 * n_sub) else {
-            return n_sub;
-        };
+    let mut coarse = top(n_sub)?;
+    while n_sub <= limit && n_sub < MAX_SPLITTING_STEPS {
+        let fine = top(2 * n_sub)?;
         if differ(coarse, fine) <= SPLITTING_TOLERANCE {
-            return n_sub;
+            return Some(n_sub);
         }
         n_sub *= 2;
         coarse = fine;
     }
-    n_sub
+    None
 }
 
 /// The two reference guidances of a splitting's step estimate (K × m·d values, row k, actuator
