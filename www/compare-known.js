@@ -88,6 +88,8 @@ export function knownVersusUnknown(app) {
   return {
     update(r, ap) {
       const p1Shown = r.best.problem !== 'AP';
+      // The result the note and the panel were last brought up to (the tests wait for it).
+      section.dataset.shown = String(r.seq);
       ui.body.hidden = !ap;
       ui.note.hidden = !p1Shown;
       if (p1Shown) {

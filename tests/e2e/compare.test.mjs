@@ -28,6 +28,11 @@ async function native(args, stdin) {
 const value = async (page, id) => Number(await page.getAttribute(`#${id}`, 'data-value'));
 const seqShown = (page) => page.getAttribute('#cost-total', 'data-seq');
 
+/** Waits until panel `id` has taken up the result shown (its note is written for it). */
+async function panelShown(page, id, seq) {
+  await page.waitForFunction(([panel, want]) => document.getElementById(panel).dataset.shown === want, [id, seq], { timeout: SOLVE_TIMEOUT });
+}
+
 /** Waits until panel `id` is done for the result shown (its data-seq names the result it used). */
 async function panelDone(page, id, seq) {
   await page.waitForFunction(
@@ -103,7 +108,7 @@ test('known versus unknown: P1 at the worst case gives the native compare\'s and
 
     // A P1 result of the same scenario keeps the comparison and says what it shows.
     assert.match(await page.textContent('#problem'), /^P1/);
-    await nextFrames(page);
+    await panelShown(page, 'compare-known', await seqShown(page));
     assert.equal(await page.isVisible('#known-body'), true);
     assert.match(await page.textContent('#known-note'), /^The shown result is P1 for its given z₀ \(V = [\d.]+\)\. Here: the AP solution of the same scenario/);
     assert.equal(await value(page, 'known-v-p1'), vP1);
