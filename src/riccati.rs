@@ -87,24 +87,26 @@ pub const SPLITTING_STEP_RATIO: usize = 4;
 /// Steps per guidance interval for `scheme` on scenario `s`.
 ///
 /// RK4: [`rk4_steps_per_interval`] (the stability bound). Splitting: set by accuracy, a
-/// step-halving estimate made once per scenario, so the objective stays one smooth function
-/// of the guidance. The estimate sweeps the scenario under two reference guidances (none, and
-/// a sine that moves each actuator by ±0.25) at n = 2, 4, 8, … steps per interval and takes
+/// step-halving estimate made once per model, so the objective stays one smooth function of
+/// the guidance and of the starts. The estimate sweeps [`estimate_scenario`] (the actuators
+/// started evenly spread) under two reference guidances (none, and a sine that moves each
+/// actuator by ±0.25) at n = 2, 4, 8, … steps per interval and takes
 /// the first n whose λ_max(S_N(0)) differs from the one at 2n by at most
 /// [`SPLITTING_TOLERANCE`] relative, for both (the extrapolated scheme is fourth order, so that
 /// difference is 15/16 of the error at n).
 ///
 /// For the default choice ([`Scheme::for_scenario`]) the estimate stops at
-/// [`SPLITTING_STEP_RATIO`] times RK4's steps; it is a pure function of the scenario, and one
-/// solve asks it several times for the same scenario (the objective, the closed loop, the
-/// parked cost, the error estimate), so each thread remembers the last few answers
+/// [`SPLITTING_STEP_RATIO`] times RK4's steps; it is a pure function of the model, and one
+/// solve asks it several times (the objective, the closed loop, the parked cost, the error
+/// estimate), as does each re-solve of a drag, so each thread remembers the last few answers
 /// ([`ESTIMATES_REMEMBERED`]). Asked for the splitting where the default is RK4, it runs on up
 /// to [`MAX_SPLITTING_STEPS`].
 pub fn steps_per_interval(s: &Scenario, scheme: Scheme) -> usize {
     match scheme {
         Scheme::Rk4 => rk4_steps_per_interval(s),
         Scheme::Splitting => default_splitting_steps(s).unwrap_or_else(|| {
-            splitting_estimate(s, MAX_SPLITTING_STEPS).unwrap_or(MAX_SPLITTING_STEPS)
+            splitting_estimate(&estimate_scenario(s), MAX_SPLITTING_STEPS)
+                .unwrap_or(MAX_SPLITTING_STEPS)
         }),
     }
 }
@@ -119,17 +121,40 @@ fn default_splitting_steps(s: &Scenario) -> Option<usize> {
         static ESTIMATES: std::cell::RefCell<Vec<(Scenario, Option<usize>)>> =
             const { std::cell::RefCell::new(Vec::new()) };
     }
-    if let Some(n) = ESTIMATES.with_borrow(|m| m.iter().find(|(k, _)| k == s).map(|&(_, n)| n)) {
+    let key = estimate_scenario(s);
+    if let Some(n) = ESTIMATES.with_borrow(|m| m.iter().find(|(k, _)| *k == key).map(|&(_, n)| n)) {
         return n;
     }
-    let n = splitting_estimate(s, SPLITTING_STEP_RATIO * rk4_steps_per_interval(s));
+    let n = splitting_estimate(&key, SPLITTING_STEP_RATIO * rk4_steps_per_interval(&key));
     ESTIMATES.with_borrow_mut(|m| {
         if m.len() == ESTIMATES_REMEMBERED {
             m.remove(0);
         }
-        m.push((s.clone(), n));
+        m.push((key, n));
     });
     n
+}
+
+/// The scenario the splitting's step estimate sweeps: `s` with its actuators started evenly
+/// spread, actuator i of m at (i + 1)/(m + 1) (the paper example's 0.5 for one), and what the
+/// Riccati sweep never reads (the mobility weights and targets, the initial condition) set to
+/// their defaults. The step is then a property of the model, not of where the actuators
+/// start or what moving them costs: one estimate serves a whole drag of a start, or a scrubbed
+/// weight, and the objective is one smooth function of the starts (a step count that changed
+/// along a drag would move the cost by its time error, about 10⁻⁹, in a jump).
+pub fn estimate_scenario(s: &Scenario) -> Scenario {
+    let mut key = s.clone();
+    let m = key.actuators.len();
+    let mobility = crate::scenario::Actuator::default();
+    for (i, a) in key.actuators.iter_mut().enumerate() {
+        a.start = (i + 1) as f64 / (m + 1) as f64;
+        a.guidance_weight = mobility.guidance_weight;
+        a.position_weight = mobility.position_weight;
+        a.terminal_position_weight = mobility.terminal_position_weight;
+        a.target = mobility.target;
+    }
+    key.initial_condition = None;
+    key
 }
 
 /// The step-halving estimate of [`steps_per_interval`] for the splitting: the first n ≤
@@ -926,6 +951,46 @@ mod tests {
             assert!(e.contains(want), "{text}: {e}");
             assert!(crate::objective::Objective::new(&s, crate::Criterion::WorstCase).is_err());
         }
+    }
+
+    /// The splitting's step is a property of the model: the same wherever the actuators start
+    /// and whatever moving them costs (it is the estimate at the evenly spread starts). Swept
+    /// at each start instead, the paper example's estimate is 16 for ξ0 in 0.3–0.6 but 8 at
+    /// 0.5 and outside that band, so a drag's cost jumped by its time error where it changed.
+    #[test]
+    fn the_splitting_step_does_not_depend_on_the_starts_or_the_mobility_cost() {
+        let at = |starts: &[f64], weight: f64| {
+            let mut s = Scenario::default();
+            let one = s.actuators[0].clone();
+            s.actuators = starts
+                .iter()
+                .map(|&start| Actuator {
+                    start,
+                    guidance_weight: weight,
+                    position_weight: weight,
+                    ..one.clone()
+                })
+                .collect();
+            assert_eq!(Scheme::for_scenario(&s), Scheme::Splitting);
+            steps_per_interval(&s, Scheme::Splitting)
+        };
+        let one = at(&[0.5], 1.0);
+        assert_eq!(one, 8, "the paper example's step");
+        for xi in [0.05, 0.3, 0.45, 0.51, 0.6, 0.95] {
+            for weight in [0.0, 1.0, 10.0] {
+                assert_eq!(at(&[xi], weight), one, "ξ0 = {xi}, weights {weight}");
+            }
+        }
+        let two = at(&[1.0 / 3.0, 2.0 / 3.0], 1.0);
+        for starts in [[0.1, 0.2], [0.3, 0.7], [0.8, 0.5]] {
+            assert_eq!(at(&starts, 0.1), two, "starts {starts:?}");
+        }
+        let mut s = Scenario::default();
+        s.actuators[0].start = 0.3;
+        assert_eq!(
+            estimate_scenario(&s),
+            estimate_scenario(&Scenario::default())
+        );
     }
 
     #[test]
