@@ -100,9 +100,6 @@ struct Chained {
     #[serde(rename = "givenProfile")]
     given_profile: Option<Vec<f64>>,
     parked: crate::stationary::Parked,
-    /// The cost's discretisation errors ([`crate::accuracy::error_estimate`]), for a result.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    estimate: Option<crate::accuracy::ErrorEstimate>,
 }
 
 /// A z0 profile: on `xs` in 1D; in 2D on the solution's 2D profile grid
@@ -116,8 +113,7 @@ fn profile(s: &Scenario, coefficients: &[f64], xs: &[f64]) -> Vec<f64> {
 }
 
 /// The closed loop under `guidance` from the criterion's z0 (the given one for P1, else
-/// `worst_case_ic`), both z0 profiles on `profile_points` x, the parked cost, and (when
-/// `estimate`) the cost's error bars.
+/// `worst_case_ic`), both z0 profiles on `profile_points` x, and the parked cost.
 fn chain(
     s: &Scenario,
     criterion: &Criterion,
@@ -125,7 +121,6 @@ fn chain(
     worst_case_ic: &[f64],
     grid_points: usize,
     profile_points: usize,
-    estimate: bool,
 ) -> Result<Chained, Error> {
     let z0 = match criterion {
         Criterion::Known(z0) => z0.as_slice(),
@@ -140,11 +135,6 @@ fn chain(
         worst_profile: profile(s, worst_case_ic, &xs),
         given_profile: s.initial_coefficients().map(|c| profile(s, &c, &xs)),
         parked: crate::stationary::parked_at_start(s, criterion.clone())?,
-        estimate: if estimate {
-            Some(crate::accuracy::error_estimate(s, criterion, guidance)?)
-        } else {
-            None
-        },
     })
 }
 
@@ -175,23 +165,25 @@ impl Solver {
         })
     }
 
-    fn chained(&self, grid_points: usize, profile_points: usize) -> Result<Chained, Error> {
-        let best = &self
+    fn best(&self) -> Result<&optimize::Solution, Error> {
+        Ok(&self
             .run
             .result()
             .ok_or_else(|| Error::Optimizer {
                 message: "the solve has not finished".into(),
             })?
-            .best;
-        let g = best.flat_guidance();
+            .best)
+    }
+
+    fn chained(&self, grid_points: usize, profile_points: usize) -> Result<Chained, Error> {
+        let best = self.best()?;
         chain(
             &self.scenario,
             &self.criterion,
-            &g,
+            &best.flat_guidance(),
             &best.worst_case_ic,
             grid_points,
             profile_points,
-            true,
         )
     }
 }
@@ -264,9 +256,8 @@ impl Solver {
     }
 
     /// The closed loop of the result's best guidance, from the scenario's z0 for P1 and from
-    /// the worst case for AP, the two z0 profiles on `profile_points` x, the parked cost and
-    /// the best cost's error bars: `{simulation, worstProfile, givenProfile, parked,
-    /// estimate: {cost, time, modes, refined_modes}}`.
+    /// the worst case for AP, the two z0 profiles on `profile_points` x and the parked cost:
+    /// `{simulation, worstProfile, givenProfile, parked}`.
     #[wasm_bindgen(js_name = closedLoop)]
     pub fn closed_loop(
         &self,
@@ -274,6 +265,23 @@ impl Solver {
         profile_points: usize,
     ) -> Result<JsValue, JsError> {
         to_js(&self.chained(grid_points, profile_points).map_err(js)?)
+    }
+
+    /// The best cost's error bars, `{cost, time, modes, refined_modes}`
+    /// ([`crate::accuracy::error_estimate`]: a sweep at half the step and one at 2N modes).
+    /// Apart from [`Solver::closed_loop`], so that a result can be shown before them (about
+    /// a third of a warm re-solve's time on the paper example) and a drag can skip them.
+    #[wasm_bindgen(js_name = errorEstimate)]
+    pub fn error_estimate(&self) -> Result<JsValue, JsError> {
+        let best = self.best().map_err(js)?;
+        to_js(
+            &crate::accuracy::error_estimate(
+                &self.scenario,
+                &self.criterion,
+                &best.flat_guidance(),
+            )
+            .map_err(js)?,
+        )
     }
 }
 
@@ -374,7 +382,7 @@ impl SweepPointStepper {
 }
 
 /// The closed loop of a scenario (JSON text) under `guidance` (K·m values), as a result's
-/// (`Solver.closedLoop`, without the error bars): from the scenario's z0 when `known_ic` and
+/// (`Solver.closedLoop`): from the scenario's z0 when `known_ic` and
 /// it has one, else from `worst_case_ic`: `{simulation, worstProfile, givenProfile, parked}`.
 #[wasm_bindgen(js_name = closedLoopOf)]
 pub fn closed_loop_of(
@@ -395,7 +403,6 @@ pub fn closed_loop_of(
             &worst_case_ic,
             grid_points,
             profile_points,
-            false,
         )
         .map_err(js)?,
     )

@@ -50,6 +50,25 @@ fn wasm_solver_steps_and_reports_progress() {
         .as_f64()
         .unwrap();
     assert!(total.is_finite() && total > 0.0);
+
+    // The error bars, asked for apart from the closed loop, are the best guidance's.
+    let get = |v: &wasm_bindgen::JsValue, k: &str| js_sys::Reflect::get(v, &k.into()).unwrap();
+    let estimate = solver.error_estimate().unwrap();
+    assert_eq!(get(&estimate, "cost").as_f64(), Some(total));
+    let s = diffusion_guidance::validate("{\"intervals\": 10, \"modes\": 6}").unwrap();
+    let guidance: Vec<f64> = js_sys::Array::from(&get(&best, "guidance"))
+        .iter()
+        .flat_map(|row| js_sys::Array::from(&row).iter().collect::<Vec<_>>())
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let direct = diffusion_guidance::accuracy::error_estimate(
+        &s,
+        &diffusion_guidance::Criterion::WorstCase,
+        &guidance,
+    )
+    .unwrap();
+    assert_eq!(get(&estimate, "time").as_f64(), Some(direct.time));
+    assert_eq!(get(&estimate, "modes").as_f64(), direct.modes);
 }
 
 #[wasm_bindgen_test]

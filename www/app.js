@@ -7,6 +7,8 @@
 //     'pending' (on)                 an edit's solve is due or being validated (body[data-pending])
 //     'scenario' (complete, knownIc) a valid edit: its complete scenario (links.js follows it)
 //     'result'  (result)             a result is shown (model.result, with its closed loop)
+//     'estimate' (result)            its error bars have come (result.estimate, or
+//                                    result.estimateError): not for a result a drag passed
 //   app.pool, app.workers           the worker pool (pool.js) and how many workers it has
 //   app.jobs                        the one queue of worker tasks (jobs.js): panels, sweep
 //   app.model, app.redraw(...names) what the views draw (views.js) and redrawing them

@@ -58,12 +58,13 @@ function closedLoopCsv(sim) {
 /**
  * The shown result as the CLI's `solve --out` writes it, by the same library function
  * (`resultJson`, src/result.rs): the best solution's fields, `scenario` (complete), `minima`
- * (briefly), `runs`, `seconds` and `error_estimate`; then `explorer`, which the CLI ignores:
- * the page's version and how it solved.
+ * (briefly), `runs`, `seconds` and `error_estimate` (null until the error bars have come,
+ * a moment after the result); then `explorer`, which the CLI ignores: the page's version and
+ * how it solved.
  */
 const resultText = (r, version) =>
   resultJson(JSON.stringify(r.scenario), { best: r.best, minima: r.minima, runs: r.runs }, r.seconds, {
-    error_estimate: r.estimate,
+    error_estimate: r.estimate ?? null,
     explorer: { version, workers: r.workers, warm_start: r.warm },
   });
 

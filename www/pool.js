@@ -1,10 +1,11 @@
 // The page's side of the worker protocol (see worker.js): a pool of solver workers.
 // A cold multistart is shared out (worker w of W runs starts w, w + W, …) and the results are
-// merged; a warm re-solve, a validation and a simulation go to one worker. A worker that
+// merged; a warm re-solve and a simulation go to one worker, and a validation is done here
+// (by a worker if this thread's module is not ready). A worker that
 // dies (an uncaught error, or a wasm trap it reports) is replaced, and whoever was waiting on
 // it is told.
 
-import init, { mergeResults } from './pkg/diffusion_guidance.js';
+import init, { mergeResults, validateScenario } from './pkg/diffusion_guidance.js';
 
 const WORKER_URL = './worker.js';
 const WASM_URL = new URL('./pkg/diffusion_guidance_bg.wasm', import.meta.url);
@@ -33,12 +34,13 @@ async function compileSolver() {
  *        workers are ready, and how many tasks they are running (a cancelled task counts
  *        until its worker has acknowledged the cancel)
  * @returns the pool: {ready, version, schema (the library's scenarioSchema(), once ready), size,
- *          validate, solve, cancel, simulate, task, busy, status (what onStatus is told)}
+ *          validate, solve, estimate, cancel, simulate, task, busy, status (what onStatus is told)}
  */
 export function createPool(size, onRestart, onStatus = () => {}) {
   let nextId = 1;
   const slots = [];
   let job = null; // the running solve: {id, parts, handlers, ...}
+  let shown = null; // the part that holds the last merged result's best (its worker keeps its Solver)
   const waiting = new Map(); // id -> {slot, resolve, reject, progress?} for requests and tasks
 
   let resolveReady;
@@ -49,8 +51,16 @@ export function createPool(size, onRestart, onStatus = () => {}) {
   });
   const compiled = compileSolver();
   compiled.catch((e) => rejectReady(new Error(`could not load the solver: ${e.message}`)));
-  // The module here only merges the workers' shares (mergeResults).
-  const ready = Promise.all([workersReady, compiled.then((module) => init({ module_or_path: module }))]).then(([version]) => version);
+  // The module here merges the workers' shares (mergeResults) and validates the editor's
+  // scenarios (validateScenario, bounded work: 0.06 ms on the paper example, where a round trip
+  // to a worker took 7–11 ms of every edit's latency).
+  let local = false; // whether this thread's module is ready (and has not trapped)
+  const ready = Promise.all([
+    workersReady,
+    compiled.then((module) => init({ module_or_path: module })).then(() => {
+      local = true;
+    }),
+  ]).then(([version]) => version);
   const pool = { ready, version: null, schema: null, size };
   pool.status = () => {
     let tasks = 0;
@@ -224,9 +234,11 @@ export function createPool(size, onRestart, onStatus = () => {}) {
       j.handlers.error?.({ message: e instanceof Error ? e.message : String(e), crashed: false });
       return;
     }
-    const { simulation, worstProfile, givenProfile, parked, estimate, followed } = j.parts[m.part].result;
+    const best = j.parts[m.part];
+    const { simulation, worstProfile, givenProfile, parked, followed } = best.result;
+    shown = best;
     const result = { best: m.best, minima: m.minima, runs: m.runs, gapSmall: m.gap_small, workers: j.parts.length, followed: Boolean(followed) };
-    j.handlers.result?.({ ...result, sim: simulation, worstProfile, givenProfile, parked, estimate }, (performance.now() - j.t0) / 1000);
+    j.handlers.result?.({ ...result, sim: simulation, worstProfile, givenProfile, parked }, (performance.now() - j.t0) / 1000);
   }
 
   function cancelParts(j) {
@@ -254,7 +266,17 @@ export function createPool(size, onRestart, onStatus = () => {}) {
    * message}.
    */
   pool.validate = async (text, knownIc = false) => {
-    const reply = await request(freeSlot(), { type: 'validate', scenario: text, knownIc });
+    let reply = null;
+    if (local) {
+      try {
+        const v = validateScenario(text, Boolean(knownIc));
+        reply = v.error ? { type: 'invalid', error: v.error } : { type: 'valid', scenario: v.scenario };
+      } catch (e) {
+        // A trap leaves this thread's module unusable: the workers validate from now on.
+        if (e instanceof WebAssembly.RuntimeError) local = false;
+      }
+    }
+    reply ??= await request(freeSlot(), { type: 'validate', scenario: text, knownIc });
     return reply.type === 'valid' ? { ok: true, scenario: reply.scenario } : { ok: false, message: reply.error.message, error: reply.error };
   };
 
@@ -270,6 +292,7 @@ export function createPool(size, onRestart, onStatus = () => {}) {
       cancelParts(job);
       job = null;
     }
+    shown = null; // the workers let go of the last solve's Solvers now
     const count = multistart ? Math.max(1, Math.min(workers, slots.length)) : 1;
     const j = { handlers, parts: [], t0: performance.now() };
     for (let w = 0; w < count; w++) {
@@ -288,6 +311,18 @@ export function createPool(size, onRestart, onStatus = () => {}) {
     }
     job = j;
     return j;
+  };
+
+  /**
+   * The error bars of the last solve's merged result (the library's {cost, time, modes,
+   * refined_modes}), from the worker that kept its best's Solver; resolves to null once
+   * another solve has started.
+   */
+  pool.estimate = async () => {
+    const part = shown;
+    if (!part || slots[part.slot.index] !== part.slot) return null;
+    const reply = await request(part.slot, { type: 'estimate', solve: part.id });
+    return reply.estimate;
   };
 
   /** Cancels the running solve; its `cancelled` handler runs once every worker has stopped. */

@@ -13,21 +13,32 @@ export function setupResult(app) {
     app.requestSolve();
   });
 
+  // The cost's error bars (src/accuracy.rs): the change at 2N modes and at half the step.
+  // data-seq: the result they belong to.
+  app.on('estimate', (r) => {
+    const error = $('cost-error');
+    const e = r.estimate;
+    if (!e) {
+      put(error, 'not estimated');
+      error.title = `The error bars could not be computed: ${r.estimateError}`;
+    } else {
+      put(error, `modes ±${e.modes === null ? '?' : sig(e.modes, 2)}, time ±${sig(e.time, 2)}`, e.modes ?? e.time);
+      error.title =
+        e.modes === null
+          ? `N = ${e.refined_modes} is the most modes: the mode error is not estimated. Time: the change when the step is halved.`
+          : `Modes: the change of this guidance's cost at ${e.refined_modes} modes (a lower bound on the error against the PDE). Time: the change when the step is halved.`;
+    }
+    error.dataset.seq = String(r.seq);
+  });
+
   app.on('result', (r) => {
     const { best } = r;
     useWorst.disabled = false;
     put($('cost-total'), sig(best.cost.total, 10), best.cost.total);
-    // The cost's error bars (src/accuracy.rs): the change at 2N modes and at half the step.
-    const e = r.estimate;
-    put(
-      $('cost-error'),
-      `modes ±${e.modes === null ? '?' : sig(e.modes, 2)}, time ±${sig(e.time, 2)}`,
-      e.modes ?? e.time,
-    );
-    $('cost-error').title =
-      e.modes === null
-        ? `N = ${e.refined_modes} is the most modes: the mode error is not estimated. Time: the change when the step is halved.`
-        : `Modes: the change of this guidance's cost at ${e.refined_modes} modes (a lower bound on the error against the PDE). Time: the change when the step is halved.`;
+    const error = $('cost-error');
+    put(error, 'estimating…');
+    error.title = 'The error bars of this cost come once it is shown (not while a drag goes on).';
+    delete error.dataset.seq;
     $('cost-total').dataset.seq = String(r.seq);
     $('cost-total').dataset.starts = r.scenario.actuators.map((a) => a.start).join(' ');
     put($('cost-pde'), sig(best.cost.pde, 10), best.cost.pde);

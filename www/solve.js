@@ -254,8 +254,27 @@ export function setupSolve(app) {
         ? `warm start from the previous optimum${merged.followed ? ', with its curvature' : ''}`
         : `${merged.runs.length} starts on ${merged.workers} worker${merged.workers === 1 ? '' : 's'}`;
       setProgress(`Done in ${duration(seconds)} (${how}, ${all} iterations).`, 'done');
-      if (followUp) requestSolve(); // the drag has moved on meanwhile
+      if (followUp) requestSolve(); // the drag has moved on meanwhile: no error bars for this one
+      else estimate(model.result);
     }
+  }
+
+  // The shown result's error bars come after it (they cost about a third of a warm re-solve):
+  // put in the result ('estimate'), unless another result is shown by then. A failed
+  // estimate is told as its message (estimateError).
+  function estimate(r) {
+    app.pool.estimate().then(
+      (e) => {
+        if (model.result !== r || e == null) return;
+        r.estimate = e;
+        app.emit('estimate', r);
+      },
+      (err) => {
+        if (model.result !== r) return;
+        r.estimateError = err.message;
+        app.emit('estimate', r);
+      },
+    );
   }
 
   function cancelSolve() {

@@ -7,6 +7,9 @@
 //      {type: 'solve', id, scenario, knownIc, multistart, warmStart?, first?, stride?}
 //      {type: 'cancel', id}
 //      {type: 'simulate', id, scenario, knownIc, guidance, worstCaseIc, gridPoints, profilePoints}
+//      {type: 'estimate', id, solve}               the error bars of solve `solve`'s best: the
+//                                                   last solve's Solver is kept for them until
+//                                                   the next solve starts
 //      Tasks, which run beside a solve (all are sliced, so they share the worker with it and
 //      stop between two slices when cancelled):
 //      {type: 'optimize', id, scenario, knownIc, multistart, warmStart?}   one whole solve
@@ -23,8 +26,12 @@
 //                                               numbered in the whole multistart
 //      {type: 'result', id, result, simulation, worstProfile, givenProfile, parked, seconds}
 //                                               this share's result and the closed loop of its
-//                                               best (the Solver keeps its scenario)
+//                                               best (the Solver keeps its scenario); its error
+//                                               bars are asked for apart ('estimate')
 //      {type: 'cancelled', id}
+//      {type: 'estimated', id, estimate}         estimate: the library's {cost, time, modes,
+//                                               refined_modes}, or null when `solve` is no
+//                                               longer the last solve
 //      {type: 'simulated', id, simulation, worstProfile, givenProfile, parked, seconds}
 //      {type: 'task-progress', id, phase, finished, starts}   at most one per 100 ms (for
 //                                               placement: phase 'placement', evaluations,
@@ -69,6 +76,13 @@ function fail(id, e) {
 
 let current = null; // {id, cancelled}
 let trail = null; // what the last solve's optimum offers a re-solve from it (Solver.trail)
+// The last finished solve, {id, solver}: its error bars are asked for apart from its result
+// ('estimate'), once the page has shown it and no other solve is due (not during a drag).
+let finished = null;
+function dropFinished() {
+  finished?.solver.free();
+  finished = null;
+}
 
 // The page compiles the wasm once and sends the module (pool.js): one compile and one
 // tier-up to optimised code for all workers, not one per worker, while the page opens.
@@ -100,6 +114,7 @@ async function solve({ id, scenario, knownIc = false, multistart = true, warmSta
   const job = { id, cancelled: false };
   if (current) current.cancelled = true; // a new solve replaces the running one
   current = job;
+  dropFinished();
   const t0 = performance.now();
   let solver;
   try {
@@ -134,11 +149,21 @@ async function solve({ id, scenario, knownIc = false, multistart = true, warmSta
     trail = solver.trail() ?? null;
     const loop = solver.closedLoop(...closedLoopPoints(scenario));
     postMessage({ type: 'result', id, result, ...loop, followed, seconds: (performance.now() - t0) / 1000 });
+    finished = { id, solver };
+    solver = null;
   } catch (e) {
     fail(id, e);
   } finally {
     solver?.free();
     if (current === job) current = null;
+  }
+}
+
+function estimate({ id, solve: of }) {
+  try {
+    postMessage({ type: 'estimated', id, estimate: finished?.id === of ? finished.solver.errorEstimate() : null });
+  } catch (e) {
+    fail(id, e);
   }
 }
 
@@ -269,6 +294,9 @@ self.onmessage = async ({ data }) => {
       break;
     case 'simulate':
       runSimulation(data);
+      break;
+    case 'estimate':
+      estimate(data);
       break;
     default:
       postMessage({ type: 'error', id: data?.id ?? null, message: `unknown message type ${data?.type}`, fatal: false });

@@ -106,7 +106,7 @@ export const shownSeq = async (page) => Number((await page.getAttribute('#cost-t
 // The page's state and progress line, read at once; `settled` when no solve is running or due
 // (an edit is pending until its debounced solve has started: data-state is the last solve's).
 // With `until`, returns them only once they show: 'settled', or 'result' (settled and done,
-// with a result newer than `after` shown); null until then.
+// with a result newer than `after` shown, and its error bars); null until then.
 function pageNow({ until = null, after = -1 } = {}) {
   const b = document.body;
   const now = {
@@ -114,9 +114,11 @@ function pageNow({ until = null, after = -1 } = {}) {
     pending: b.hasAttribute('data-pending'),
     settled: !b.hasAttribute('data-pending') && !['loading', 'ready', 'solving'].includes(b.dataset.state),
     seq: Number(document.getElementById('cost-total').dataset.seq ?? -1),
+    // the shown result's error bars have come (they follow it)
+    estimated: document.getElementById('cost-error').dataset.seq === document.getElementById('cost-total').dataset.seq,
     progress: document.getElementById('progress').textContent,
   };
-  const shown = { settled: now.settled, result: now.settled && now.state === 'done' && now.seq > after }[until] ?? true;
+  const shown = { settled: now.settled, result: now.settled && now.state === 'done' && now.seq > after && now.estimated }[until] ?? true;
   return shown ? now : null;
 }
 
@@ -138,8 +140,9 @@ export async function waitForState(page, wanted, timeout = SOLVE_TIMEOUT) {
 }
 
 /**
- * Waits until a result newer than `after` (a shownSeq) is shown, no solve is running or due,
- * and the page is done: the result of an edit made after `after` was read. Returns pageNow().
+ * Waits until a result newer than `after` (a shownSeq) is shown with its error bars, no solve
+ * is running or due, and the page is done: the result of an edit made after `after` was read.
+ * Returns pageNow().
  */
 export function waitForResult(page, after, timeout = SOLVE_TIMEOUT) {
   return waitForPage(page, { until: 'result', after }, timeout, `waiting for a result after #${after}`);

@@ -47,6 +47,14 @@ test('the default page solves the paper example to the native cost within 1e-9 r
 
     const text = await page.textContent('#cost-total');
     assert.equal(significantDigits(text), 10, `#cost-total ${text} has ten significant digits`);
+    // The error bars (they follow the result) are the CLI's error_estimate of the same optimum.
+    const bars = await page.textContent('#cost-error');
+    const [, modes, time] = bars.match(/^modes ±([\d.e+-]+), time ±([\d.e+-]+)$/) ?? [];
+    const want = native.error_estimate;
+    t.diagnostic(`error bars "${bars}"; the CLI's modes ${want.modes}, time ${want.time}`);
+    assert.ok(Math.abs(Number(modes) - want.modes) <= 0.05 * want.modes, `modes ${bars} vs ${want.modes}`);
+    assert.ok(Math.abs(Number(time) - want.time) <= 0.05 * want.time, `time ${bars} vs ${want.time}`);
+    assert.equal(await page.getAttribute('#cost-error', 'data-seq'), String(await shownSeq(page)));
     const pde = Number(await page.getAttribute('#cost-pde', 'data-value'));
     const mobility = Number(await page.getAttribute('#cost-mobility', 'data-value'));
     assert.ok(Math.abs(pde + mobility - wasm) <= 1e-12 * wasm, `pde ${pde} + mobility ${mobility} != total ${wasm}`);
