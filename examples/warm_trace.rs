@@ -1,7 +1,8 @@
 //! A drag of the paper example's ξ0 by 0.01 a step, re-solved as the page does (warm start,
 //! following the trail): each re-solve's cost at every L-BFGS iteration, its evaluations, and
-//! its end cost against a cold single start from the same documented start.
-//! `cargo run --release --example warm_trace`.
+//! its end cost. `cargo run --release --example warm_trace [alternate]`: ξ0 = 0.51, 0.52, …,
+//! or with `alternate` 0.51, 0.50, 0.51, … (as `tests/e2e/bench.mjs` (c) did before it stepped
+//! on).
 use diffusion_guidance::optimize::{
     criterion_for, default_starts, starts_with_warm, MultistartRun, Options,
 };
@@ -22,9 +23,11 @@ fn main() {
     .unwrap();
     cold.run_to_end().unwrap();
     let mut trail = cold.trail().unwrap();
+    let alternate = std::env::args().any(|a| a == "alternate");
     for k in 1..=6 {
         let mut s = base.clone();
-        s.actuators[0].start = 0.5 + 0.01 * k as f64;
+        let step = if alternate { (k % 2) as f64 } else { k as f64 };
+        s.actuators[0].start = 0.5 + 0.01 * step;
         let t = Instant::now();
         let mut warm = MultistartRun::new(
             &s,

@@ -175,23 +175,124 @@ pub struct StepReport<'a> {
 /// and the L-BFGS curvature pairs of the run that found the best.
 ///
 /// A re-solve from a trail starts at the lower-cost of two points, the last optimum p_k and
-/// the secant prediction 2p_k − p_{k−1} (one cost evaluation each; successive edits of a drag
-/// move the optimum by similar steps), with the last run's curvature pairs as its initial
-/// Hessian model: its first step is then the quasi-Newton correction −H⁻¹∇J of the optimum
-/// to the edit. On the paper example, ξ0 stepped by 0.01, this takes the warm re-solve from
-/// about 43 to about 26 evaluations (`tests::following_a_drag_takes_fewer_evaluations`).
+/// the prediction of the optimum for the edited scenario from the trail's last few optima
+/// (one cost evaluation each), with the last run's curvature pairs as its initial Hessian
+/// model: its first step is then the quasi-Newton correction −H⁻¹∇J of the optimum to the
+/// edit.
+///
+/// The prediction: while the edits move the scenario's numbers θ ([`parameters`]) along one
+/// line (the same field dragged or scrubbed), the optima p_k, p_{k−1}, p_{k−2} at θ_k, θ_{k−1},
+/// θ_{k−2} are extrapolated to the new θ by the polynomial through them in the position
+/// along that line ([`TRAIL_HISTORY`] earlier optima: quadratic). Steps of any size are
+/// followed, and a step back lands on the optimum found there. On the paper example, ξ0
+/// stepped by 0.01, the quadratic's start is 1.5e-6 above the new optimum where the secant
+/// 2p_k − p_{k−1}'s was 1.2e-3 and p_k's 2e-2 (relative); stepped back and forth, a re-solve
+/// takes 3 evaluations (`cargo run --release --example warm_trace [alternate]`,
+/// `tests::following_a_drag_takes_fewer_evaluations`).
 #[derive(Clone)]
 pub struct Trail {
     guidance: Vec<f64>,
-    previous: Option<Vec<f64>>,
+    /// θ of the scenario `guidance` is the optimum of.
+    at: Vec<f64>,
+    /// Earlier optima of the drag and their θ, the newest first, at most [`TRAIL_HISTORY`].
+    history: Vec<(Vec<f64>, Vec<f64>)>,
     curvature: Curvature,
 }
 
+/// How many optima before a trail's own it keeps for the prediction ([`Trail`]).
+pub const TRAIL_HISTORY: usize = 2;
+
+/// The largest step, in units of the span of the optima it extrapolates from, that
+/// [`Trail`]'s prediction takes (beyond it the re-solve starts at p_k).
+pub const MAX_EXTRAPOLATION: f64 = 4.0;
+
+/// The numbers of a scenario as its file writes them, in one fixed order (θ of [`Trail`]).
+pub fn parameters(s: &Scenario) -> Vec<f64> {
+    fn walk(v: &serde_json::Value, out: &mut Vec<f64>) {
+        match v {
+            serde_json::Value::Number(n) => out.extend(n.as_f64()),
+            serde_json::Value::Array(a) => a.iter().for_each(|x| walk(x, out)),
+            serde_json::Value::Object(o) => o.values().for_each(|x| walk(x, out)),
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    if let Ok(v) = serde_json::to_value(s) {
+        walk(&v, &mut out);
+    }
+    out
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// a − b, if they have one length (scenarios of one shape).
+fn sub(a: &[f64], b: &[f64]) -> Option<Vec<f64>> {
+    (a.len() == b.len()).then(|| a.iter().zip(b).map(|(x, y)| x - y).collect())
+}
+
 impl Trail {
+    /// The prediction of [`Trail`] for a scenario with numbers `theta` ([`predict`]).
+    fn predict(&self, theta: &[f64]) -> Option<Vec<f64>> {
+        predict(&self.guidance, &self.at, &self.history, theta)
+    }
+
     /// The best guidance of the solve it was taken from (K·m values).
     pub fn guidance(&self) -> &[f64] {
         &self.guidance
     }
+}
+
+/// The optimum at numbers `theta` predicted from the optimum `guidance` at `at` and the
+/// earlier ones of `history` (newest first), as [`Trail`] says; `None` when no earlier optimum
+/// lies on the line of this edit, or the edit is too long for them.
+fn predict(
+    guidance: &[f64],
+    at: &[f64],
+    history: &[(Vec<f64>, Vec<f64>)],
+    theta: &[f64],
+) -> Option<Vec<f64>> {
+    let d = sub(theta, at)?;
+    let dd = dot(&d, &d);
+    if dd == 0.0 {
+        return None;
+    }
+    // Positions along the edit: p_k at 0, the new scenario at 1.
+    let mut points: Vec<(f64, &[f64])> = vec![(0.0, guidance)];
+    for (g, at_j) in history {
+        let Some(u) = sub(at_j, at).filter(|_| g.len() == guidance.len()) else {
+            break;
+        };
+        let (uu, ud) = (dot(&u, &u), dot(&u, &d));
+        // not on the line of this edit (|cos| < 0.999): neither are the ones before
+        if uu == 0.0 || ud * ud < 0.998 * uu * dd {
+            break;
+        }
+        let s = ud / dd;
+        // the same place again (back and forth): the newer optimum stands for it
+        if points.iter().all(|(t, _)| (t - s).abs() > 1e-9) {
+            points.push((s, g));
+        }
+    }
+    let span = points.iter().map(|(s, _)| s.abs()).fold(0.0, f64::max);
+    if points.len() < 2 || span * MAX_EXTRAPOLATION < 1.0 {
+        return None;
+    }
+    // Lagrange's polynomial through the points, at 1.
+    let mut out = vec![0.0; guidance.len()];
+    for (j, (sj, pj)) in points.iter().enumerate() {
+        let w: f64 = points
+            .iter()
+            .enumerate()
+            .filter(|&(i, _)| i != j)
+            .map(|(_, (si, _))| (1.0 - si) / (sj - si))
+            .product();
+        for (o, v) in out.iter_mut().zip(pj.iter()) {
+            *o += w * v;
+        }
+    }
+    out.iter().all(|v| v.is_finite()).then_some(out)
 }
 
 /// The start being run: its L-BFGS run (and whether it is on the prototype's coarse
@@ -327,9 +428,16 @@ impl MultistartRun {
     pub fn trail(&self) -> Option<Trail> {
         let best = &self.result.as_ref()?.best;
         let (_, curvature) = self.best_curvature.as_ref()?;
+        let history = self.followed.as_ref().map_or_else(Vec::new, |t| {
+            std::iter::once((t.guidance.clone(), t.at.clone()))
+                .chain(t.history.iter().cloned())
+                .take(TRAIL_HISTORY)
+                .collect()
+        });
         Some(Trail {
             guidance: best.flat_guidance(),
-            previous: self.followed.as_ref().map(|t| t.guidance.clone()),
+            at: parameters(&self.scenario),
+            history,
             curvature: curvature.clone(),
         })
     }
@@ -340,13 +448,10 @@ impl MultistartRun {
     fn following_run(&self, trail: &Trail) -> Result<(Run, bool)> {
         let mut start = trail.guidance.clone();
         let (mut objective, coarse) = first_objective(&self.scenario, &self.proto, &start)?;
-        if let Some(before) = trail.previous.as_ref().filter(|b| b.len() == start.len()) {
-            let predicted: Vec<f64> = start.iter().zip(before).map(|(a, b)| 2.0 * a - b).collect();
-            if predicted.iter().all(|v| v.is_finite()) {
-                let here = objective.evaluate(&start)?.objective;
-                if objective.evaluate(&predicted)?.objective < here {
-                    start = predicted;
-                }
+        if let Some(predicted) = trail.predict(&parameters(&self.scenario)) {
+            let here = objective.evaluate(&start)?.objective;
+            if objective.evaluate(&predicted)?.objective < here {
+                start = predicted;
             }
         }
         let run = Run::with_memory(
@@ -753,13 +858,46 @@ mod tests {
             trail = followed.trail();
             followed_guidance = trail.as_ref().unwrap().guidance().to_vec();
         }
+        // (99 against 227 when written: the quadratic prediction from the third re-solve on)
         assert!(
-            4 * followed_evaluations < 3 * plain_evaluations,
+            2 * followed_evaluations < plain_evaluations,
             "followed {followed_evaluations} vs plain {plain_evaluations} evaluations"
         );
         // A trail is not followed from another guidance.
         let mut other = warm(&base, &vec![0.0; plain_guidance.len()]);
         assert!(!other.follow(trail.unwrap()));
+    }
+
+    /// The prediction is the polynomial through the trail's optima along the edit: exact for
+    /// an optimum quadratic in the edited number, steps of any size; a step back lands on the
+    /// optimum found there; an edit of another field, or one too long, predicts nothing.
+    #[test]
+    fn a_trail_predicts_the_optimum_along_the_edit() {
+        // θ = (ξ0, w): the drag moves ξ0; p(ξ0) = (ξ0², 1 − ξ0, 3).
+        let p = |x: f64| vec![x * x, 1.0 - x, 3.0];
+        let at = |x: f64| vec![x, 2.0];
+        let history = vec![(p(0.47), at(0.47)), (p(0.44), at(0.44))];
+        let got = predict(&p(0.5), &at(0.5), &history, &at(0.52)).unwrap();
+        for (g, w) in got.iter().zip(p(0.52)) {
+            assert!((g - w).abs() < 1e-12, "{got:?} vs {:?}", p(0.52));
+        }
+        // back to 0.47: p(0.47) itself (the points at 0.5 and 0.47 span the step)
+        let back = predict(&p(0.5), &at(0.5), &history, &at(0.47)).unwrap();
+        assert!(back.iter().zip(p(0.47)).all(|(g, w)| (g - w).abs() < 1e-12));
+        // another field edited: no earlier optimum on that line
+        assert_eq!(predict(&p(0.5), &at(0.5), &history, &[0.5, 2.5]), None);
+        // a step more than MAX_EXTRAPOLATION times the span of the optima (0.06)
+        assert_eq!(predict(&p(0.5), &at(0.5), &history, &at(0.75)), None);
+        assert!(predict(&p(0.5), &at(0.5), &history, &at(0.7)).is_some());
+        // a history whose older point is off the line: linear from the two on it
+        let bent = vec![(p(0.47), at(0.47)), (p(0.44), vec![0.44, 2.1])];
+        let lin = predict(&p(0.5), &at(0.5), &bent, &at(0.52)).unwrap();
+        let want: Vec<f64> = p(0.5)
+            .iter()
+            .zip(p(0.47))
+            .map(|(a, b)| a + (a - b) * 2.0 / 3.0)
+            .collect();
+        assert!(lin.iter().zip(&want).all(|(g, w)| (g - w).abs() < 1e-12));
     }
 
     /// The paper's actuator (ξ0 = 0.5, its own mirror image) on a short horizon.
