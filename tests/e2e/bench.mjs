@@ -1,7 +1,7 @@
 // Times the explorer in headless Chromium (a script, not a test):
 //   (a) a cold multistart on one worker,
 //   (b) the same multistart shared over the pool (navigator.hardwareConcurrency workers, at most 4),
-//   (c) a warm re-solve after moving actuators[0].start by 0.01 (Enter, so no debounce),
+//   (c) a warm re-solve after moving actuators[0].start on by 0.01 (Enter, so no debounce),
 //   (d) opening the page: from the navigation's start to the first result on screen (a fresh
 //       page each time, the pool of navigator.hardwareConcurrency workers),
 //   (e) a scripted drag of actuator 1's start from 0.1 to 0.9 over one second on the map: the
@@ -134,15 +134,21 @@ for (let k = 0; k < REPEAT; k++) {
   await page.close();
 }
 
-const warm = { solve: [], shown: [] };
+// (c) ξ0 += 0.01, REPEAT + 2 times: the first two edits after a cold solve have fewer optima
+// to predict the next from (multistart::Trail) and are told apart.
+const warm = { solve: [], shown: [], first: [] };
 const start = Number(await pool.inputValue('#f-actuators-0-start'));
-for (let k = 0; k < REPEAT; k++) {
+for (let k = 0; k < REPEAT + 2; k++) {
   const before = await seq(pool);
-  const xi = k % 2 === 0 ? start + 0.01 : start;
+  const xi = start + 0.01 * (k + 1);
   await pool.fill('#f-actuators-0-start', String(Number(xi.toFixed(3))));
   await pool.press('#f-actuators-0-start', 'Enter');
   const r = await waitForResult(pool, before);
   if (r.mode !== 'warm') throw new Error(`expected a warm re-solve, got ${r.mode}`);
+  if (k < 2) {
+    warm.first.push(r.shown);
+    continue;
+  }
   warm.solve.push(r.solve);
   warm.shown.push(r.shown);
 }
@@ -193,8 +199,9 @@ console.log(`browser: Chromium headless, navigator.hardwareConcurrency = ${cores
 line('(a) cold multistart, 1 worker: solve', a.times);
 line(`(b) cold multistart, ${poolSize} workers: solve`, b.times);
 line('    main thread busy meanwhile', b.busy);
-line('(c) warm re-solve after Δξ0 = 0.01: solve', warm.solve);
+line('(c) warm re-solve after ξ0 += 0.01: solve', warm.solve);
 line('    warm re-solve: edit → shown', warm.shown);
+console.log(`    the first two edits after the cold solve: edit → shown ${warm.first.map(ms).join(', ')}`);
 line('(d) opening the page: first result on screen', first);
 line('    the page\'s modules run (DOMContentLoaded)', phases.loaded);
 line('    the workers ready', phases.ready);
