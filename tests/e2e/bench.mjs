@@ -4,7 +4,8 @@
 //   (c) a warm re-solve after moving actuators[0].start on by 0.01 (Enter, so no debounce),
 //   (d) opening the page: from the navigation's start to the first result on screen (a fresh
 //       page each time, the pool of navigator.hardwareConcurrency workers),
-//   (e) a scripted drag of actuator 1's start from 0.1 to 0.9 over one second on the map: the
+//   (e) a scripted drag of actuator 1's start from 0.1 to 0.9 over one second on the map (a
+//       pointer move each animation frame): the
 //       results shown during it, each against a native cold multistart at its ξ0,
 // and the same scenario solved by the native CLI when target/release/diffusion-guidance exists.
 //
@@ -176,17 +177,30 @@ await pool.evaluate(() => {
 });
 const from = await at(0.1);
 const to = await at(0.9);
-await pool.mouse.move(from.x, from.y);
-await pool.mouse.down();
-const dragStart = await pool.evaluate(() => performance.now());
-for (;;) {
-  const now = await pool.evaluate(() => performance.now());
-  const f = Math.min(1, (now - dragStart) / 1000);
-  await pool.mouse.move(from.x, from.y + (to.y - from.y) * f);
-  if (f >= 1) break;
-}
-const dragEnd = await pool.evaluate(() => performance.now());
-await pool.mouse.up();
+// The pointer is moved from inside the page, once an animation frame, as a mouse reports
+// (60–125 moves a second): Playwright's mouse.move reached the page about 20 times a second
+// here (each move a round trip, while a worker takes a core), which capped the results.
+const { dragStart, dragEnd, moves } = await pool.evaluate(async ([a, b]) => {
+  const map = document.getElementById('map');
+  const event = (type, p, buttons = 1) =>
+    map.dispatchEvent(new PointerEvent(type, { bubbles: true, cancelable: true, pointerId: 1, pointerType: 'mouse', isPrimary: true, clientX: p.x, clientY: p.y, button: 0, buttons }));
+  event('pointerdown', a);
+  const t0 = performance.now();
+  let count = 0;
+  await new Promise((resolve) => {
+    const frame = () => {
+      const f = Math.min(1, (performance.now() - t0) / 1000);
+      event('pointermove', { x: a.x, y: a.y + (b.y - a.y) * f });
+      count += 1;
+      if (f >= 1) resolve();
+      else requestAnimationFrame(frame);
+    };
+    requestAnimationFrame(frame);
+  });
+  const t1 = performance.now();
+  event('pointerup', b, 0);
+  return { dragStart: t0, dragEnd: t1, moves: count };
+}, [from, to]);
 await pool.waitForFunction(() => document.body.dataset.state === 'done' && !document.body.hasAttribute('data-pending'), null, { timeout: TIMEOUT });
 const shown = await pool.evaluate(() => window.__shown);
 const during = shown.filter((r) => r.t >= dragStart && r.t <= dragEnd);
@@ -207,7 +221,7 @@ line('    the page\'s modules run (DOMContentLoaded)', phases.loaded);
 line('    the workers ready', phases.ready);
 line('    the first solve sent', phases.sent);
 line('    that solve (sent → merged result)', phases.solve);
-console.log(`(e) drag of ξ0 from 0.1 to 0.9 over ${ms((dragEnd - dragStart) / 1000)}: ${during.length} results shown during it (${(during.length / ((dragEnd - dragStart) / 1000)).toFixed(1)} per second), ${shown.length} in all`);
+console.log(`(e) drag of ξ0 from 0.1 to 0.9 over ${ms((dragEnd - dragStart) / 1000)} (${moves} pointer moves): ${during.length} results shown during it (${(during.length / ((dragEnd - dragStart) / 1000)).toFixed(1)} per second), ${shown.length} in all`);
 console.log(`cost (a) ${a.cost}, (b) ${b.cost}`);
 
 const cli = `${ROOT}target/release/diffusion-guidance`;
