@@ -62,7 +62,11 @@ const seq = (page) => page.evaluate(() => Number(document.getElementById('cost-t
 
 async function waitForResult(page, after) {
   await page.waitForFunction(
-    (n) => Number(document.getElementById('cost-total').dataset.seq ?? 0) > n && document.body.dataset.state === 'done',
+    // and the error bars, which follow the result (so that the next solve is timed alone)
+    (n) =>
+      Number(document.getElementById('cost-total').dataset.seq ?? 0) > n &&
+      document.body.dataset.state === 'done' &&
+      document.getElementById('cost-error').textContent !== 'estimating…',
     after,
     { timeout: TIMEOUT },
   );
