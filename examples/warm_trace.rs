@@ -1,6 +1,7 @@
 //! A drag of the paper example's ξ0 by 0.01 a step, re-solved as the page does (warm start,
 //! following the trail): each re-solve's cost at every L-BFGS iteration, its evaluations, and
-//! its end cost. `cargo run --release --example warm_trace [alternate]`: ξ0 = 0.51, 0.52, …,
+//! its end cost. `cargo run --release --example warm_trace [alternate]`: ξ0 = 0.51, 0.52, …
+//! (`STEP=0.05`: 0.55, 0.6, …),
 //! or with `alternate` 0.51, 0.50, 0.51, … (as `tests/e2e/bench.mjs` (c) did before it stepped
 //! on).
 use diffusion_guidance::optimize::{
@@ -27,7 +28,8 @@ fn main() {
     for k in 1..=6 {
         let mut s = base.clone();
         let step = if alternate { (k % 2) as f64 } else { k as f64 };
-        s.actuators[0].start = 0.5 + 0.01 * step;
+        let size: f64 = std::env::var("STEP").map_or(0.01, |v| v.parse().unwrap());
+        s.actuators[0].start = 0.5 + size * step;
         let t = Instant::now();
         let mut warm = MultistartRun::new(
             &s,

@@ -206,6 +206,33 @@ pub const TRAIL_HISTORY: usize = 2;
 /// [`Trail`]'s prediction takes (beyond it the re-solve starts at p_k).
 pub const MAX_EXTRAPOLATION: f64 = 4.0;
 
+/// Steps per interval of [`coarse_in_time`]'s objective: the splitting's own over this.
+pub const COARSE_TIME_FACTOR: usize = 4;
+
+/// The cost tolerance of a followed re-solve's coarse phase (its stopping rule's, relative):
+/// about the coarse objective's own time error, which the fine phase then removes.
+pub const COARSE_TOLERANCE: f64 = 1e-8;
+
+/// The objective a followed re-solve of the paper's model starts on: the splitting at
+/// 1/[`COARSE_TIME_FACTOR`] of its steps per interval (at least 2), when `objective` is the
+/// splitting (the default where its step is within bounds, [`crate::riccati::Scheme`]).
+/// Its evaluations cost about a quarter, and its optimum is within its time error (about
+/// 10⁻⁷ relative at 2 steps on the paper example) of the fine one's, where the fine phase
+/// takes over with its curvature pairs. A drag's large steps (ξ0 by 0.05, where a re-solve
+/// takes 50 – 300 evaluations) then take 2.5 – 4 times less time; a small step about as long.
+/// `None` for 2D and advection, RK4, and splittings of fewer than 8 steps.
+pub fn coarse_in_time(s: &Scenario, objective: &Objective) -> Result<Option<Objective>> {
+    let (scheme, n_sub) = crate::objective::TimeScheme::for_scenario(s);
+    let splitting = crate::objective::TimeScheme::Paper(crate::riccati::Scheme::Splitting);
+    if s.is_extended() || scheme != splitting || n_sub < 2 * COARSE_TIME_FACTOR {
+        return Ok(None);
+    }
+    let coarse = n_sub / COARSE_TIME_FACTOR;
+    let mut o = Objective::with_time_scheme(s, objective.criterion().clone(), scheme, coarse)?;
+    o.smoothing = objective.smoothing;
+    Ok(Some(o))
+}
+
 /// The numbers of a scenario as its file writes them, in one fixed order (θ of [`Trail`]).
 pub fn parameters(s: &Scenario) -> Vec<f64> {
     fn walk(v: &serde_json::Value, out: &mut Vec<f64>) {
@@ -299,6 +326,9 @@ fn predict(
 /// objective, [`first_objective`]), then (where needed) its smoothing continuation, with the
 /// curvature pairs of the run.
 enum Running {
+    /// A followed re-solve's first phase, on the objective coarse in time
+    /// ([`coarse_in_time`]); then `Main` on the objective itself.
+    Coarse(Box<Run>),
     Main(Box<Run>, bool),
     Continuing(Box<Continuation>, Box<Curvature>),
 }
@@ -306,14 +336,14 @@ enum Running {
 impl Running {
     fn progress(&self) -> super::Progress {
         match self {
-            Running::Main(run, _) => run.progress(),
+            Running::Coarse(run) | Running::Main(run, _) => run.progress(),
             Running::Continuing(c, _) => c.progress(),
         }
     }
 
     fn guidance(&self) -> &[f64] {
         match self {
-            Running::Main(run, _) => run.guidance(),
+            Running::Coarse(run) | Running::Main(run, _) => run.guidance(),
             Running::Continuing(c, _) => c.guidance(),
         }
     }
@@ -340,6 +370,9 @@ pub struct MultistartRun {
     followed: Option<Trail>,
     /// The curvature pairs of the lowest-cost finished run, and its cost.
     best_curvature: Option<(f64, Curvature)>,
+    /// Iterations and evaluations of a followed re-solve's coarse phase (the first start's),
+    /// counted in its solution ([`MultistartRun::coarse_phase`]).
+    coarse_counts: (usize, usize),
 }
 
 impl MultistartRun {
@@ -406,6 +439,7 @@ impl MultistartRun {
             result: None,
             followed: None,
             best_curvature: None,
+            coarse_counts: (0, 0),
         })
     }
 
@@ -421,6 +455,12 @@ impl MultistartRun {
             self.followed = Some(trail);
         }
         fits
+    }
+
+    /// The iterations and evaluations of a followed re-solve's phase on the objective coarse
+    /// in time ([`coarse_in_time`]), which its solution's counts include; (0, 0) otherwise.
+    pub fn coarse_phase(&self) -> (usize, usize) {
+        self.coarse_counts
     }
 
     /// The trail of a finished share (its best, and the curvature that found it), for the
@@ -443,24 +483,46 @@ impl MultistartRun {
     }
 
     /// The first run of a share that follows a trail: from the lower-cost of the last optimum
-    /// and its secant prediction, with the trail's curvature pairs, on the objective a run
-    /// takes first ([`first_objective`]); returns whether that is the coarse one.
-    fn following_run(&self, trail: &Trail) -> Result<(Run, bool)> {
+    /// and the trail's prediction, with the trail's curvature pairs; on the objective coarse in
+    /// time where the scenario has one ([`coarse_in_time`]), else on the objective a run takes
+    /// first ([`first_objective`]).
+    fn following_run(&self, trail: &Trail) -> Result<Running> {
         let mut start = trail.guidance.clone();
-        let (mut objective, coarse) = first_objective(&self.scenario, &self.proto, &start)?;
+        let coarse = coarse_in_time(&self.scenario, &self.proto)?;
+        let (mut objective, smoothed) = match coarse {
+            Some(c) => (c, None),
+            None => {
+                let (o, c) = first_objective(&self.scenario, &self.proto, &start)?;
+                (o, Some(c))
+            }
+        };
         if let Some(predicted) = trail.predict(&parameters(&self.scenario)) {
             let here = objective.evaluate(&start)?.objective;
             if objective.evaluate(&predicted)?.objective < here {
                 start = predicted;
             }
         }
-        let run = Run::with_memory(
-            objective,
-            &start,
-            self.options,
-            Some(trail.curvature.clone()),
-        )?;
-        Ok((run, coarse))
+        let curvature = Some(trail.curvature.clone());
+        Ok(match smoothed {
+            None => {
+                let options = Options {
+                    cost_tolerance: COARSE_TOLERANCE,
+                    ..self.options
+                };
+                Running::Coarse(Box::new(Run::with_memory(
+                    objective, &start, options, curvature,
+                )?))
+            }
+            Some(coarse) => Running::Main(
+                Box::new(Run::with_memory(
+                    objective,
+                    &start,
+                    self.options,
+                    curvature,
+                )?),
+                coarse,
+            ),
+        })
     }
 
     /// The solution of the current start, the image of an earlier one's under `sym` (evaluated
@@ -514,10 +576,7 @@ impl MultistartRun {
         match &mut self.run {
             None => {
                 self.run = Some(match (&self.followed, self.current) {
-                    (Some(trail), 0) => {
-                        let (run, coarse) = self.following_run(trail)?;
-                        Running::Main(Box::new(run), coarse)
-                    }
+                    (Some(trail), 0) => self.following_run(trail)?,
                     _ => {
                         let start = &self.starts[self.current].guidance;
                         let (objective, coarse) =
@@ -525,6 +584,22 @@ impl MultistartRun {
                         Running::Main(Box::new(Run::new(objective, start, self.options)?), coarse)
                     }
                 });
+            }
+            Some(Running::Coarse(run)) => {
+                if !run.is_done() {
+                    run.step()?;
+                    return Ok(false);
+                }
+                let p = run.progress();
+                self.coarse_counts = (p.iteration, p.evaluations);
+                let fine = Run::with_memory(
+                    self.proto.clone(),
+                    run.guidance(),
+                    self.options,
+                    Some(run.curvature()),
+                )?;
+                self.run = Some(Running::Main(Box::new(fine), false));
+                return Ok(false);
             }
             Some(Running::Main(run, _)) => {
                 run.step()?;
@@ -556,7 +631,11 @@ impl MultistartRun {
     }
 
     /// Records a start's solution, keeping the curvature pairs of the lowest-cost run.
-    fn record(&mut self, sol: Solution, curvature: Curvature) -> Result<bool> {
+    fn record(&mut self, mut sol: Solution, curvature: Curvature) -> Result<bool> {
+        if self.current == 0 {
+            sol.iterations += self.coarse_counts.0;
+            sol.evaluations += self.coarse_counts.1;
+        }
         if self
             .best_curvature
             .as_ref()
@@ -591,7 +670,13 @@ impl MultistartRun {
                 (
                     self.current,
                     self.starts[self.current].label.as_str(),
-                    p.iteration,
+                    // counted on from a followed re-solve's coarse phase
+                    p.iteration
+                        + if self.current == 0 {
+                            self.coarse_counts.0
+                        } else {
+                            0
+                        },
                     p.cost,
                 )
             }
@@ -853,12 +938,16 @@ mod tests {
                 b.best.cost.total
             );
             plain_evaluations += a.best.evaluations;
-            followed_evaluations += b.best.evaluations;
+            // the work of the followed re-solve in fine evaluations: its coarse phase's cost
+            // COARSE_TIME_FACTOR times less each
+            let (_, coarse) = followed.coarse_phase();
+            followed_evaluations += b.best.evaluations - coarse + coarse / COARSE_TIME_FACTOR;
             plain_guidance = a.best.flat_guidance();
             trail = followed.trail();
             followed_guidance = trail.as_ref().unwrap().guidance().to_vec();
         }
-        // (99 against 227 when written: the quadratic prediction from the third re-solve on)
+        // (58 against 227 when written; 99 without the coarse phase, and the quadratic
+        // prediction from the third re-solve on)
         assert!(
             2 * followed_evaluations < plain_evaluations,
             "followed {followed_evaluations} vs plain {plain_evaluations} evaluations"
@@ -898,6 +987,37 @@ mod tests {
             .map(|(a, b)| a + (a - b) * 2.0 / 3.0)
             .collect();
         assert!(lin.iter().zip(&want).all(|(g, w)| (g - w).abs() < 1e-12));
+    }
+
+    /// A followed re-solve starts on the splitting at a quarter of its steps, where the
+    /// objective is the splitting: not for RK4 (few long intervals) nor for 2D.
+    #[test]
+    fn the_coarse_phase_is_the_splitting_at_a_quarter_of_the_steps() {
+        let paper = Scenario::default();
+        let objective = Objective::new(&paper, Criterion::WorstCase).unwrap();
+        let coarse = coarse_in_time(&paper, &objective).unwrap().unwrap();
+        let (_, n_sub) = crate::objective::TimeScheme::for_scenario(&paper);
+        assert_eq!(n_sub, 8);
+        let g = default_starts(&paper)[1].guidance.clone();
+        let (mut fine, mut coarse) = (objective, coarse);
+        let (f, c) = (fine.evaluate(&g).unwrap(), coarse.evaluate(&g).unwrap());
+        let mut two = Objective::with_time_scheme(
+            &paper,
+            Criterion::WorstCase,
+            crate::objective::TimeScheme::for_scenario(&paper).0,
+            2,
+        )
+        .unwrap();
+        assert_eq!(c.objective, two.evaluate(&g).unwrap().objective, "2 steps");
+        let rel = (c.objective - f.objective).abs() / f.objective;
+        assert!(rel > 0.0 && rel < 1e-5, "its time error {rel}");
+        for few in [
+            mirrored(),
+            Scenario::from_json(r#"{"dimension": 2, "modes": 4, "intervals": 10}"#).unwrap(),
+        ] {
+            let o = Objective::new(&few, Criterion::WorstCase).unwrap();
+            assert!(coarse_in_time(&few, &o).unwrap().is_none());
+        }
     }
 
     /// The paper's actuator (ξ0 = 0.5, its own mirror image) on a short horizon.
