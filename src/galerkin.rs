@@ -153,6 +153,47 @@ impl Footprint {
             }
         }
     }
+
+    /// [`Footprint::column`] at L positions at once: column k is `col[at[k]..at[k] + N]` (and
+    /// the same range of `dcol`). The angle-addition recurrence is a chain of dependent
+    /// multiplications; L independent chains side by side keep the multiplier busy, with the
+    /// same arithmetic in each, so the columns are bit for bit those of [`Footprint::column`].
+    pub fn columns<const L: usize>(
+        &self,
+        xi: [f64; L],
+        col: &mut [f64],
+        mut dcol: Option<&mut [f64]>,
+        at: [usize; L],
+    ) {
+        let (w, n) = (self.half_width, self.f.len());
+        if !xi.iter().all(|&x| x - w > 0.0 && x + w < 1.0) {
+            for k in 0..L {
+                let range = at[k]..at[k] + n;
+                let d = dcol.as_deref_mut().map(|d| &mut d[range.clone()]);
+                self.column(xi[k], &mut col[range], d);
+            }
+            return;
+        }
+        let (mut s1, mut c1) = ([0.0; L], [0.0; L]);
+        for k in 0..L {
+            (s1[k], c1[k]) = (PI * xi[k]).sin_cos();
+        }
+        let (mut sn, mut cn) = (s1, c1);
+        for a in 0..n {
+            let (fo, f) = (self.f_over[a], self.f[a]);
+            for k in 0..L {
+                col[at[k] + a] = fo * sn[k];
+            }
+            if let Some(d) = dcol.as_deref_mut() {
+                for k in 0..L {
+                    d[at[k] + a] = f * cn[k];
+                }
+            }
+            for k in 0..L {
+                (sn[k], cn[k]) = (sn[k] * c1[k] + cn[k] * s1[k], cn[k] * c1[k] - sn[k] * s1[k]);
+            }
+        }
+    }
 }
 
 /// The advection matrix C_mj = (φ_m, φ_j') = 2mj(1 − (−1)^(m+j))/(m² − j²) for m ≠ j, 0 on
@@ -332,6 +373,28 @@ mod tests {
     // In the browser build the same tests run under wasm-bindgen-test (see lib.rs).
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    #[test]
+    fn columns_side_by_side_are_bit_for_bit_the_single_columns() {
+        let (n, w) = (14, 0.05);
+        let fp = Footprint::new(1.3, w, n);
+        // all inside, and one over the boundary (the batch falls back to one at a time)
+        for xi in [[0.5, 0.137, 0.0501, 0.9499], [0.3, 0.03, 0.7, 0.61]] {
+            let at = [3 * n, 0, 5 * n, n];
+            let (mut b, mut db) = (vec![f64::NAN; 6 * n], vec![f64::NAN; 6 * n]);
+            fp.columns(xi, &mut b, Some(&mut db), at);
+            let mut cost_only = vec![f64::NAN; 6 * n];
+            fp.columns(xi, &mut cost_only, None, at);
+            for (k, &x) in xi.iter().enumerate() {
+                let (mut c, mut d) = (vec![0.0; n], vec![0.0; n]);
+                fp.column(x, &mut c, Some(&mut d));
+                let r = at[k]..at[k] + n;
+                assert_eq!(b[r.clone()], c[..], "column at ξ = {x}");
+                assert_eq!(db[r.clone()], d[..], "derivative at ξ = {x}");
+                assert_eq!(cost_only[r], c[..], "cost-only column at ξ = {x}");
+            }
+        }
+    }
 
     #[test]
     fn a_footprint_gives_the_input_column_inside_and_over_the_boundary() {

@@ -499,27 +499,36 @@ impl Tape {
     /// splitting at the midpoints of its two sweeps' steps only (odd nodes, and nodes 4k + 2),
     /// 3 of every 4.
     pub fn uses_node(&self, node: usize) -> bool {
-        self.scheme == Scheme::Rk4 || node % 2 == 1 || node % 4 == 2
+        node_used(self.scheme, node)
     }
 
     /// Fills B (and dB/dξ if `derivative`) at every node the scheme uses from the positions
     /// `xi_nodes[j·m + i]`.
     pub fn set_positions(&mut self, xi_nodes: &[f64], derivative: bool) {
+        /// Columns made side by side ([`galerkin::Footprint::columns`]).
+        const LANES: usize = 4;
         let (n, m) = (self.n, self.m);
         self.derivative = derivative;
-        for j in 0..2 * self.steps + 1 {
-            if !self.uses_node(j) {
-                continue;
+        let scheme = self.scheme;
+        let nodes = (0..2 * self.steps + 1).filter(|&j| node_used(scheme, j));
+        let (b, db) = (&mut self.b[..], &mut self.db[..]);
+        for (i, footprint) in self.footprints.iter().enumerate() {
+            let mut batch = [0; LANES];
+            let mut len = 0;
+            for j in nodes.clone() {
+                batch[len] = j;
+                len += 1;
+                if len == LANES {
+                    let xi = batch.map(|j| xi_nodes[j * m + i]);
+                    let at = batch.map(|j| (j * m + i) * n);
+                    footprint.columns(xi, b, derivative.then_some(&mut *db), at);
+                    len = 0;
+                }
             }
-            for i in 0..m {
+            for &j in &batch[..len] {
                 let o = (j * m + i) * n;
-                let col = &mut self.b[o..o + n];
-                let dcol = if derivative {
-                    Some(&mut self.db[o..o + n])
-                } else {
-                    None
-                };
-                self.footprints[i].column(xi_nodes[j * m + i], col, dcol);
+                let dcol = derivative.then(|| &mut db[o..o + n]);
+                footprint.column(xi_nodes[j * m + i], &mut b[o..o + n], dcol);
             }
         }
     }
@@ -689,6 +698,11 @@ impl Tape {
         }
         Ok(())
     }
+}
+
+/// [`Tape::uses_node`] for a scheme.
+fn node_used(scheme: Scheme, node: usize) -> bool {
+    scheme == Scheme::Rk4 || node % 2 == 1 || node % 4 == 2
 }
 
 /// What an RK4 stage pass writes besides its share of S_j.

@@ -256,7 +256,9 @@ impl Strang {
             // Y = P B and Z = P B' are accumulated a row at a time as Σ_a P_a B_ai (P is
             // symmetric), which vectorises where dot products of 14 would not.
             y_next.fill(0.0);
-            z_next.fill(0.0);
+            if derivative {
+                z_next.fill(0.0);
+            }
             let mut trace = 0.0;
             let record = j == 0 || trajectory.is_some();
             for a in 0..n {
@@ -299,15 +301,15 @@ impl Strang {
                             *ync += ba * v;
                         }
                     }
-                    // the diagonal's source, and its share of the products
+                    // the diagonal's source (its share of the first products is added after
+                    // the last row: a lone store into Y here would stall the next row's loads
+                    // of the same pair of entries)
                     pr[a] += d2[a];
                     trace += pr[a];
-                    yn[a] += ba * d2[a];
-                    if derivative {
-                        zn[a] += da * d2[a];
+                    if m > 1 {
+                        let next = (b_next, db_next, derivative);
+                        add_row_products(a, pr, 1..m, next, y_next, z_next);
                     }
-                    let next = (b_next, db_next, derivative);
-                    add_row_products(a, pr, 1..m, next, y_next, z_next);
                     continue;
                 }
                 let ur = &mut row[..n];
@@ -344,6 +346,17 @@ impl Strang {
                 pr[a] += d2[a];
                 trace += pr[a];
                 add_row_products(a, pr, 0..m, (b_next, db_next, derivative), y_next, z_next);
+            }
+            if !record {
+                for ((yc, &bc), &dc) in y_next[..n].iter_mut().zip(&b_next[..n]).zip(d2.iter()) {
+                    *yc += bc * dc;
+                }
+                if derivative {
+                    let zn = z_next[..n].iter_mut().zip(&db_next[..n]);
+                    for ((zc, &bc), &dc) in zn.zip(d2.iter()) {
+                        *zc += bc * dc;
+                    }
+                }
             }
             if j == 0 {
                 trace = s_end.iter().sum();
@@ -578,6 +591,13 @@ fn add_row_products(
 
 /// out = X M⁻¹ for an N×m X (its m columns one after the other) and the m×m `minv`.
 fn times_minv(n: usize, m: usize, minv: &[f64], x: &[f64], out: &mut [f64]) {
+    if m == 1 {
+        let v = minv[0];
+        for (o, &xa) in out[..n].iter_mut().zip(&x[..n]) {
+            *o = v * xa;
+        }
+        return;
+    }
     out[..n * m].fill(0.0);
     for k in 0..m {
         for i in 0..m {
