@@ -328,14 +328,52 @@ pub fn project_grid(rows: &[Vec<f64>], n: usize) -> Vec<f64> {
 
 /// The field z(x) = Σ_n c_n φ_n(x) at the points `xs`.
 pub fn field(coefficients: &[f64], xs: &[f64]) -> Vec<f64> {
-    xs.iter()
-        .map(|&x| {
+    field_on(coefficients, &SineTable::new(coefficients.len(), xs))
+}
+
+/// sin(kπx), k = 1..=N, at each x of a grid (`values[j·N + k − 1]`), by the angle-addition
+/// recurrence of [`field`]: made once for a grid, it turns each later field on it into a
+/// matrix-vector product ([`field_on`]), bit for bit [`field`].
+#[derive(Debug, Clone)]
+pub struct SineTable {
+    modes: usize,
+    points: usize,
+    values: Vec<f64>,
+}
+
+impl SineTable {
+    /// The table of N modes on `xs`.
+    pub fn new(modes: usize, xs: &[f64]) -> SineTable {
+        let mut values = Vec::with_capacity(modes * xs.len());
+        for &x in xs {
             let (s1, c1) = (PI * x).sin_cos();
             let (mut s, mut c) = (s1, c1);
-            let mut z = 0.0;
-            for &a in coefficients {
-                z += a * s;
+            for _ in 0..modes {
+                values.push(s);
                 (s, c) = (s * c1 + c * s1, c * c1 - s * s1);
+            }
+        }
+        SineTable {
+            modes,
+            points: xs.len(),
+            values,
+        }
+    }
+}
+
+/// [`field`] on the grid of `table`, for N = the table's modes coefficients.
+pub fn field_on(coefficients: &[f64], table: &SineTable) -> Vec<f64> {
+    debug_assert_eq!(coefficients.len(), table.modes);
+    if table.modes == 0 {
+        return vec![0.0; table.points];
+    }
+    table
+        .values
+        .chunks_exact(table.modes)
+        .map(|row| {
+            let mut z = 0.0;
+            for (&a, &s) in coefficients.iter().zip(row) {
+                z += a * s;
             }
             SQRT_2 * z
         })

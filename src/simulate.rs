@@ -164,6 +164,7 @@ pub fn simulate(
         field: Vec::with_capacity(s.intervals + 1),
         field_2d: Vec::new(),
     };
+    let table = galerkin::SineTable::new(n, &out.grid);
     let (mut k1, mut k2, mut k3, mut k4) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let mut zt = vec![0.0; n];
     let mut u = vec![0.0; m];
@@ -171,7 +172,14 @@ pub fn simulate(
     let mut sz = vec![0.0; n];
     let record = |j: usize, z: &[f64], u: &[f64], out: &mut Simulation| {
         let position = &nodes[2 * j * m..(2 * j + 1) * m];
-        out.record(s, j as f64 * h, z, u, position, j % n_sub == 0);
+        out.record(
+            s,
+            j as f64 * h,
+            z,
+            u,
+            position,
+            (j % n_sub == 0).then_some(&table),
+        );
     };
     for j in 0..steps {
         let (s0, s1) = (tape.s_at(j), tape.s_at(j + 1));
@@ -306,9 +314,18 @@ pub fn simulate_dense(
         field: Vec::new(),
         field_2d: Vec::new(),
     };
+    // 1D: the sines of the field's grid (2D draws its own, per axis)
+    let table = galerkin::SineTable::new(if s.dimension == 2 { 0 } else { n }, &out.grid);
     let record = |j: usize, z: &[f64], u: &[f64], out: &mut Simulation| {
         let position = &nodes[2 * j * w..(2 * j + 1) * w];
-        out.record(s, j as f64 * h, z, u, position, j % n_sub == 0);
+        out.record(
+            s,
+            j as f64 * h,
+            z,
+            u,
+            position,
+            (j % n_sub == 0).then_some(&table),
+        );
     };
     let mut z = z0.to_vec();
     let mut cost = 0.0;
@@ -357,8 +374,8 @@ pub fn simulate_dense(
 }
 
 impl Simulation {
-    /// Appends the state at time `t`: ‖Z‖, Z, u, the positions, and (when `snapshot`) z on the
-    /// grid (on the grid × grid in 2D).
+    /// Appends the state at time `t`: ‖Z‖, Z, u, the positions, and (when a `snapshot` is
+    /// asked for) z on the grid, whose sines are `snapshot` (on the grid × grid in 2D).
     fn record(
         &mut self,
         s: &Scenario,
@@ -366,20 +383,20 @@ impl Simulation {
         z: &[f64],
         u: &[f64],
         position: &[f64],
-        snapshot: bool,
+        snapshot: Option<&galerkin::SineTable>,
     ) {
         self.times.push(t);
         self.norms.push(dot(z, z).sqrt());
         self.states.push(z.to_vec());
         self.controls.push(u.to_vec());
         self.positions.push(position.to_vec());
-        if snapshot {
+        if let Some(table) = snapshot {
             self.field_times.push(t);
             if s.dimension == 2 {
                 self.field_2d
                     .push(galerkin::field_2d(z, s.modes, &self.grid, &self.grid));
             } else {
-                self.field.push(galerkin::field(z, &self.grid));
+                self.field.push(galerkin::field_on(z, table));
             }
         }
     }
