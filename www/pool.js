@@ -238,7 +238,19 @@ export function createPool(size, onRestart, onStatus = () => {}) {
     const { simulation, worstProfile, givenProfile, parked, followed } = best.result;
     shown = best;
     const result = { best: m.best, minima: m.minima, runs: m.runs, gapSmall: m.gap_small, workers: j.parts.length, followed: Boolean(followed) };
-    j.handlers.result?.({ ...result, sim: simulation, worstProfile, givenProfile, parked }, (performance.now() - j.t0) / 1000);
+    const seconds = (performance.now() - j.t0) / 1000;
+    if (!j.deferLoop) {
+      j.handlers.result?.({ ...result, sim: simulation, worstProfile, givenProfile, parked }, seconds);
+      return;
+    }
+    // The closed loop on another worker, while this one can take the next re-solve.
+    j.handlers.solved?.(result);
+    const other = slots.find((s) => s !== best.slot && s.ready) ?? best.slot;
+    const { scenario, knownIc } = j.args;
+    request(other, { type: 'simulate', scenario, knownIc, guidance: m.best.guidance.flat(), worstCaseIc: m.best.worst_case_ic }).then(
+      (loop) => j.handlers.result?.({ ...result, sim: loop.simulation, worstProfile: loop.worstProfile, givenProfile: loop.givenProfile, parked: loop.parked }, seconds),
+      (e) => j.handlers.error?.({ message: e.message, crashed: false }),
+    );
   }
 
   function cancelParts(j) {
@@ -284,9 +296,12 @@ export function createPool(size, onRestart, onStatus = () => {}) {
    * Starts a solve, replacing any running one. `workers` > 1 shares a multistart.
    * handlers: progress(summary, worker, report), result(merged, seconds), cancelled(),
    * error({message, crashed}); merged = {best, minima, runs, gapSmall, workers, sim,
-   * worstProfile, givenProfile, parked}.
+   * worstProfile, givenProfile, parked}. With `deferLoop` (a single-start solve), the solving
+   * worker leaves out the closed loop: `solved(merged without those four)` comes first, and
+   * `result` once another worker has simulated the best guidance, so that the next re-solve
+   * can start meanwhile. The solve is no longer running once `solved` has come.
    */
-  pool.solve = ({ scenario, knownIc, multistart, warmStart, workers = 1 }, handlers) => {
+  pool.solve = ({ scenario, knownIc, multistart, warmStart, workers = 1, deferLoop = false }, handlers) => {
     if (job) {
       // A replaced solve reports nothing more; its workers stop at their next slice.
       cancelParts(job);
@@ -294,7 +309,7 @@ export function createPool(size, onRestart, onStatus = () => {}) {
     }
     shown = null; // the workers let go of the last solve's Solvers now
     const count = multistart ? Math.max(1, Math.min(workers, slots.length)) : 1;
-    const j = { handlers, parts: [], t0: performance.now() };
+    const j = { handlers, parts: [], t0: performance.now(), deferLoop: deferLoop && count === 1, args: { scenario, knownIc } };
     for (let w = 0; w < count; w++) {
       const part = { id: nextId++, index: w, slot: slots[w], finished: false, report: null, result: null };
       j.parts.push(part);
@@ -307,6 +322,7 @@ export function createPool(size, onRestart, onStatus = () => {}) {
         warmStart,
         first: count > 1 ? w : undefined,
         stride: count > 1 ? count : undefined,
+        loop: !j.deferLoop,
       });
     }
     job = j;

@@ -40,12 +40,13 @@ export function setupSolve(app) {
     timer = setTimeout(() => requestSolve(), DEBOUNCE_MS);
     setPending();
   }
-  // While dragging: a re-solve as soon as the last one has shown its result (so the path
-  // follows the hand as fast as results arrive, and none is replaced half-way), and one when
-  // the drag ends.
+  // While dragging: a re-solve as soon as the last one has its optimum (so the path follows
+  // the hand as fast as results arrive, and none is replaced half-way), and one when the drag
+  // ends. A warm re-solve's closed loop is simulated on another worker (pool.solve's
+  // deferLoop), so the next re-solve runs while it is, and its result is shown after it.
   let followUp = false;
   function throttle() {
-    if (current || validatingEdit) {
+    if ((current && !current.solved) || validatingEdit) {
       followUp = true;
       setPending();
     } else {
@@ -131,7 +132,8 @@ export function setupSolve(app) {
     const key = JSON.stringify([complete, knownIc]);
     app.emit('scenario', complete, knownIc);
     if (!cold && current?.key === key) return; // already being solved
-    const shown = model.result;
+    // the newest optimum: a solve whose closed loop is still being simulated, else the shown one
+    const shown = current?.solved ? current : model.result;
     if (!cold && !current && shown?.key === key) {
       setState('done');
       return;
@@ -170,8 +172,9 @@ export function setupSolve(app) {
       app.redraw('norms');
     };
     app.pool.solve(
-      { scenario: text, knownIc, multistart: !rec.warm, warmStart: warmStart ?? undefined, workers: W },
+      { scenario: text, knownIc, multistart: !rec.warm, warmStart: warmStart ?? undefined, workers: W, deferLoop: rec.warm && W > 1 },
       {
+        solved: (merged) => onSolved(rec, merged),
         progress: (summary, worker, report) => current === rec && onProgress(rec, summary, report),
         result: (merged, seconds) => onResult(rec, merged, seconds),
         cancelled: () => {
@@ -236,6 +239,14 @@ export function setupSolve(app) {
       }
       app.redraw('cost', 'norms');
     }, PROGRESS_DRAW_MS);
+  }
+
+  // A warm re-solve has its optimum; its closed loop follows (onResult). The drag's next
+  // re-solve starts from this optimum now.
+  function onSolved(rec, merged) {
+    rec.solved = true;
+    rec.best = merged.best;
+    if (current === rec && followUp) requestSolve();
   }
 
   function onResult(rec, merged, seconds) {

@@ -4,9 +4,12 @@
 // In:  {type: 'module', module}               first: the solver's WebAssembly.Module, compiled
 //                                               once by the page for itself and every worker
 //      {type: 'validate', id, scenario, knownIc}
-//      {type: 'solve', id, scenario, knownIc, multistart, warmStart?, first?, stride?}
+//      {type: 'solve', id, scenario, knownIc, multistart, warmStart?, first?, stride?, loop?}
+//                                               loop: false leaves out the closed loop (the
+//                                               page asks another worker, 'simulate')
 //      {type: 'cancel', id}
-//      {type: 'simulate', id, scenario, knownIc, guidance, worstCaseIc, gridPoints, profilePoints}
+//      {type: 'simulate', id, scenario, knownIc, guidance, worstCaseIc, gridPoints?, profilePoints?}
+//                                               (the points default to a result's)
 //      {type: 'estimate', id, solve}               the error bars of solve `solve`'s best: the
 //                                                   last solve's Solver is kept for them until
 //                                                   the next solve starts
@@ -26,8 +29,9 @@
 //                                               numbered in the whole multistart
 //      {type: 'result', id, result, simulation, worstProfile, givenProfile, parked, seconds}
 //                                               this share's result and the closed loop of its
-//                                               best (the Solver keeps its scenario); its error
-//                                               bars are asked for apart ('estimate')
+//                                               best (the Solver keeps its scenario; without
+//                                               the loop's four fields when loop is false); its
+//                                               error bars are asked for apart ('estimate')
 //      {type: 'cancelled', id}
 //      {type: 'estimated', id, estimate}         estimate: the library's {cost, time, modes,
 //                                               refined_modes}, or null when `solve` is no
@@ -110,7 +114,7 @@ function validate({ id, scenario, knownIc = false }) {
   }
 }
 
-async function solve({ id, scenario, knownIc = false, multistart = true, warmStart, first, stride }) {
+async function solve({ id, scenario, knownIc = false, multistart = true, warmStart, first, stride, loop: withLoop = true }) {
   const job = { id, cancelled: false };
   if (current) current.cancelled = true; // a new solve replaces the running one
   current = job;
@@ -147,7 +151,7 @@ async function solve({ id, scenario, knownIc = false, multistart = true, warmSta
     const result = solver.result();
     trail?.free();
     trail = solver.trail() ?? null;
-    const loop = solver.closedLoop(...closedLoopPoints(scenario));
+    const loop = withLoop ? solver.closedLoop(...closedLoopPoints(scenario)) : {};
     postMessage({ type: 'result', id, result, ...loop, followed, seconds: (performance.now() - t0) / 1000 });
     finished = { id, solver };
     solver = null;
@@ -180,9 +184,10 @@ function closedLoopPoints(text) {
 }
 
 // The library's closed loop of a guidance, as a result's (Solver.closedLoop): one parse.
-function runSimulation({ id, scenario, knownIc, guidance, worstCaseIc, gridPoints = 101, profilePoints = 201 }) {
+function runSimulation({ id, scenario, knownIc, guidance, worstCaseIc, gridPoints, profilePoints }) {
   const t0 = performance.now();
   try {
+    [gridPoints, profilePoints] = [gridPoints, profilePoints].map((p, k) => p ?? closedLoopPoints(scenario)[k]);
     const loop = closedLoopOf(scenario, Boolean(knownIc), Float64Array.from(guidance), Float64Array.from(worstCaseIc), gridPoints, profilePoints);
     postMessage({ type: 'simulated', id, ...loop, seconds: (performance.now() - t0) / 1000 });
   } catch (e) {
