@@ -340,7 +340,8 @@ export function diverging(s) {
     if (v <= b) {
       const [a, ca] = STOPS[i - 1];
       const f = (v - a) / (b - a);
-      return [0, 1, 2].map((k) => Math.round(ca[k] + f * (cb[k] - ca[k])));
+      // (the heatmap calls this for every cell: no closure or array per channel)
+      return [Math.round(ca[0] + f * (cb[0] - ca[0])), Math.round(ca[1] + f * (cb[1] - ca[1])), Math.round(ca[2] + f * (cb[2] - ca[2]))];
     }
   }
   return STOPS.at(-1)[1];
@@ -348,13 +349,18 @@ export function diverging(s) {
 
 /** A vertical colour bar for values in [lo, hi] with ticks and a label. */
 export function colourBar(ctx, rect, theme, lo, hi, label) {
-  const steps = Math.max(2, Math.round(rect.h));
-  for (let i = 0; i < steps; i++) {
-    const v = hi - ((i + 0.5) / steps) * (hi - lo);
-    const [r, g, b] = diverging(v / Math.max(Math.abs(lo), Math.abs(hi)));
-    ctx.fillStyle = `rgb(${r},${g},${b})`;
-    ctx.fillRect(rect.x, rect.y + (i * rect.h) / steps, rect.w, rect.h / steps + 0.5);
+  // The map is linear in the value between its stops, and the value linear down the bar: one
+  // gradient through the bar's ends and the places where the value passes a stop draws it
+  // (where a fill per pixel row took a fifth of the page's script time during a drag).
+  const m = Math.max(Math.abs(lo), Math.abs(hi));
+  const along = [0, 1, ...STOPS.map(([b]) => (hi - b * m) / (hi - lo))].filter((t) => t >= 0 && t <= 1).sort((a, b) => a - b);
+  const gradient = ctx.createLinearGradient(0, rect.y, 0, rect.y + rect.h);
+  for (const t of along) {
+    const [r, g, b] = diverging((hi - t * (hi - lo)) / m);
+    gradient.addColorStop(t, `rgb(${r},${g},${b})`);
   }
+  ctx.fillStyle = gradient;
+  ctx.fillRect(rect.x, rect.y, rect.w, rect.h);
   ctx.strokeStyle = theme.muted;
   ctx.lineWidth = 1;
   ctx.strokeRect(Math.round(rect.x) + 0.5, Math.round(rect.y) + 0.5, Math.round(rect.w), Math.round(rect.h));

@@ -5,6 +5,9 @@
 import { $ } from './format.js';
 import { LinkError, PRESETS, decodeLink, diffFromDefaults, encodeLink, hasEmbedFlag, hasPresentFlag, oversize, presetIndex, sizeMessage, withFlags } from './scenario.js';
 
+// How long a drag's link waits for its last edit before it is written anyway.
+const FOLLOW_QUIET_MS = 300;
+
 /** Returns {openLink(fallback), setPresent(on)}: see below. */
 export function setupLinks(app) {
   const ui = { preset: $('preset'), caption: $('preset-caption'), openFull: $('open-full'), json: $('scenario-json'), jsonError: $('json-error') };
@@ -65,13 +68,25 @@ export function setupLinks(app) {
     const url = `${base}${hashShown ? `#${hashShown}` : ''}`;
     if (url !== `${base}${location.hash}`) history.replaceState(null, '', url);
   }
+  // While a start is dragged (up to 20 re-solves a second), the link and the JSON box wait
+  // for the drag's last edit, or FOLLOW_QUIET_MS without one (a cancelled pointer):
+  // compressing the link took a sixth of the page's script time during a drag.
+  let followTimer = 0;
   app.on('scenario', (complete, knownIc) => {
+    clearTimeout(followTimer);
+    if (app.following) {
+      followTimer = setTimeout(() => showScenario(complete, knownIc), FOLLOW_QUIET_MS);
+      return;
+    }
+    showScenario(complete, knownIc);
+  });
+  function showScenario(complete, knownIc) {
     const diff = diffFromDefaults(complete);
     if (document.activeElement !== ui.json) ui.json.value = JSON.stringify(diff, null, 1);
     showPreset(presetIndex(diff, knownIc));
     shown = { diff, knownIc };
     writeLink();
-  });
+  }
   app.on('lesson', (i) => {
     lesson = i;
     writeLink();

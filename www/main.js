@@ -112,6 +112,7 @@ const dragHooks = {
     app.redraw('map', 'norms');
   },
   move(i, xi, final) {
+    app.following = !final; // links.js leaves the link and the JSON box until the drag ends
     app.editor.setStart(i, xi);
     model.starts = app.editor.starts();
     app.redraw('map', 'norms');

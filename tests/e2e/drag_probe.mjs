@@ -1,0 +1,86 @@
+// Where a drag's time goes in the page (a script, not a test): the scripted drag of bench.mjs
+// (e), then for each re-solve the page's own marks — 'solve-sent' → 'result-shown' (validation
+// done to the result on screen), and 'result-shown' → the next 'solve-sent' (the main thread
+// between two re-solves) — with the main thread's long tasks (over 50 ms) meanwhile.
+//
+//   node tests/e2e/drag_probe.mjs [--root DIR]
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+import { startServer } from '../../scripts/serve.mjs';
+
+const args = process.argv.slice(2);
+const rootAt = args.indexOf('--root');
+const ROOT = rootAt >= 0 ? `${args[rootAt + 1].replace(/\/$/, '')}/` : fileURLToPath(new URL('../../', import.meta.url));
+const { server, url } = await startServer({ port: 0, root: `${ROOT}www` });
+const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true, args: ['--no-sandbox', '--disable-gpu'] });
+const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
+const settled = () => page.waitForFunction(() => document.body.dataset.state === 'done' && !document.body.hasAttribute('data-pending') && document.getElementById('cost-error')?.dataset.seq === document.getElementById('cost-total')?.dataset.seq, null, { timeout: 300_000 });
+await page.goto(url);
+await settled();
+await page.fill('#f-actuators-0-start', '0.1');
+await page.press('#f-actuators-0-start', 'Enter');
+await page.waitForFunction(() => Number(document.getElementById('f-actuators-0-start').value) === 0.1);
+await settled();
+await page.locator('#map').scrollIntoViewIfNeeded();
+const box = await page.locator('#map').boundingBox();
+const [hx, hy, hh] = (await page.getAttribute('#map', 'data-handles')).split(',').map(Number);
+const at = (xi) => ({ x: box.x + hx, y: box.y + hy + (1 - xi) * hh });
+// --profile: the main thread's own time by function during the drag (CDP's sampling profiler)
+const cdp = args.includes('--profile') ? await page.context().newCDPSession(page) : null;
+if (cdp) {
+  await cdp.send('Profiler.enable');
+  await cdp.send('Profiler.setSamplingInterval', { interval: 200 });
+  await cdp.send('Profiler.start');
+}
+const out = await page.evaluate(async ([a, b]) => {
+  const long = [];
+  new PerformanceObserver((l) => long.push(...l.getEntries().map((e) => [e.startTime, e.duration]))).observe({ type: 'longtask' });
+  performance.clearMarks();
+  const map = document.getElementById('map');
+  const event = (type, p, buttons = 1) =>
+    map.dispatchEvent(new PointerEvent(type, { bubbles: true, cancelable: true, pointerId: 1, pointerType: 'mouse', isPrimary: true, clientX: p.x, clientY: p.y, button: 0, buttons }));
+  event('pointerdown', a);
+  const t0 = performance.now();
+  let frames = 0;
+  await new Promise((resolve) => {
+    const frame = () => {
+      const f = Math.min(1, (performance.now() - t0) / 1000);
+      event('pointermove', { x: a.x, y: a.y + (b.y - a.y) * f });
+      frames += 1;
+      if (f >= 1) resolve();
+      else requestAnimationFrame(frame);
+    };
+    requestAnimationFrame(frame);
+  });
+  event('pointerup', b, 0);
+  const t1 = performance.now();
+  const marks = (name) => performance.getEntriesByName(name).map((e) => e.startTime).filter((t) => t >= t0 && t <= t1);
+  return { t0, t1, frames, sent: marks('solve-sent'), shown: marks('result-shown'), long };
+}, [at(0.1), at(0.9)]);
+const profile = cdp ? (await cdp.send('Profiler.stop')).profile : null;
+await settled();
+await browser.close();
+server.close();
+const { t0, t1, frames, sent, shown, long } = out;
+console.log(`${shown.length} results in ${(t1 - t0).toFixed(0)} ms, ${frames} frames`);
+const rows = [];
+for (const s of sent) {
+  const r = shown.find((t) => t > s);
+  const next = r == null ? undefined : sent.find((t) => t > r);
+  rows.push([s - t0, r == null ? NaN : r - s, next == null ? NaN : next - r]);
+}
+for (const [at, solve, gap] of rows) console.log(`sent at ${at.toFixed(0).padStart(5)} ms: sent → shown ${solve.toFixed(1).padStart(6)} ms, shown → next sent ${gap.toFixed(1).padStart(6)} ms`);
+console.log(`long tasks: ${long.map(([s, d]) => `${(s - t0).toFixed(0)}+${d.toFixed(0)}`).join(', ') || 'none'}`);
+if (profile) {
+  const byId = new Map(profile.nodes.map((n) => [n.id, n]));
+  const self = new Map();
+  profile.samples.forEach((id, i) => {
+    const f = byId.get(id).callFrame;
+    const key = `${f.functionName || '(anonymous)'} ${f.url.split('/').pop()}:${f.lineNumber + 1}`;
+    self.set(key, (self.get(key) ?? 0) + profile.timeDeltas[i] / 1000);
+  });
+  const total = [...self.values()].reduce((a, b) => a + b, 0);
+  const busy = [...self].filter(([k]) => !k.startsWith('(idle)') && !k.startsWith('(program)')).reduce((a, [, v]) => a + v, 0);
+  console.log(`main thread: ${busy.toFixed(0)} ms of ${total.toFixed(0)} ms in script (idle and (program) left out)`);
+  for (const [k, v] of [...self].sort((a, b) => b[1] - a[1]).slice(0, 15)) console.log(`  ${v.toFixed(1).padStart(7)} ms  ${k}`);
+}
