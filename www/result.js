@@ -60,6 +60,7 @@ export function setupResult(app) {
     const { sim } = r;
     const err = Math.abs(sim.cost - sim.predicted_cost) / Math.max(1e-300, Math.abs(sim.predicted_cost));
     put($('closed-loop'), `${sig(sim.cost, 8)} (${sig(err, 2)} relative)`, err);
+    $('closed-loop').dataset.predicted = String(sim.predicted_cost); // z₀ᵀ S_N(0) z₀ of the guidance simulated: for tests
     gapWarning.hidden = !r.gapSmall; // the library's optimize::GAP_TOLERANCE, as its smoothing
     gapWarning.textContent = r.gapSmall
       ? `The eigen-gap is small (${sig(rel, 2)} of λmax): the two largest eigenvalues of S_N(0) nearly cross, so λmax is barely differentiable here and the worst-case z₀ may switch between two shapes under a small edit.`

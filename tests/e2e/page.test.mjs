@@ -422,6 +422,10 @@ test('while a start is dragged, each result is shown before the pointer is let g
       // From the second on, the worker re-solves from its own last optimum: it follows it
       // (the first may follow the cold multistart's other worker, whose curvature it lacks).
       if (k > 0) assert.equal(await page.getAttribute('#solve-time', 'data-followed'), 'true', `ξ0 = ${xi}`);
+      // The closed loop shown (simulated on the other worker while the next re-solve may run)
+      // is this result's: its z₀ᵀ S_N(0) z₀ is the result's PDE cost.
+      const [pde, predicted] = await page.evaluate(() => [Number(document.getElementById('cost-pde').dataset.value), Number(document.getElementById('closed-loop').dataset.predicted)]);
+      assert.ok(Math.abs(predicted - pde) <= 1e-9 * pde, `ξ0 = ${xi}: closed loop for z₀ᵀSz₀ = ${predicted}, result's PDE cost ${pde}`);
       seq = await shownSeq(page);
     }
     await page.mouse.up();
