@@ -42,8 +42,10 @@ export function setupSolve(app) {
   }
   // While dragging: a re-solve as soon as the last one has its optimum (so the path follows
   // the hand as fast as results arrive, and none is replaced half-way), and one when the drag
-  // ends. A warm re-solve's closed loop is simulated on another worker (pool.solve's
-  // deferLoop), so the next re-solve runs while it is, and its result is shown after it.
+  // ends. During the drag a warm re-solve's closed loop is simulated on another worker
+  // (pool.solve's deferLoop), so the next re-solve runs while it is, and its result is shown
+  // after it. A single edit keeps the loop on the solving worker: the hand-over cost a
+  // round trip and a colder worker (10 – 25 ms against 6 – 8 ms for the loop).
   let followUp = false;
   function throttle() {
     if ((current && !current.solved) || validatingEdit) {
@@ -172,7 +174,7 @@ export function setupSolve(app) {
       app.redraw('norms');
     };
     app.pool.solve(
-      { scenario: text, knownIc, multistart: !rec.warm, warmStart: warmStart ?? undefined, workers: W, deferLoop: rec.warm && W > 1 },
+      { scenario: text, knownIc, multistart: !rec.warm, warmStart: warmStart ?? undefined, workers: W, deferLoop: rec.warm && W > 1 && Boolean(app.following) },
       {
         solved: (merged) => onSolved(rec, merged),
         progress: (summary, worker, report) => current === rec && onProgress(rec, summary, report),
