@@ -24,6 +24,7 @@ import { cpus, loadavg } from 'node:os';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
 import { startServer } from '../../scripts/serve.mjs';
+import { scriptedDrag } from './scripted_drag.mjs';
 
 const args = process.argv.slice(2);
 const repeatAt = args.indexOf('--repeat');
@@ -181,30 +182,7 @@ await pool.evaluate(() => {
 });
 const from = await at(0.1);
 const to = await at(0.9);
-// The pointer is moved from inside the page, once an animation frame, as a mouse reports
-// (60–125 moves a second): Playwright's mouse.move reached the page about 20 times a second
-// here (each move a round trip, while a worker takes a core), which capped the results.
-const { dragStart, dragEnd, moves } = await pool.evaluate(async ([a, b]) => {
-  const map = document.getElementById('map');
-  const event = (type, p, buttons = 1) =>
-    map.dispatchEvent(new PointerEvent(type, { bubbles: true, cancelable: true, pointerId: 1, pointerType: 'mouse', isPrimary: true, clientX: p.x, clientY: p.y, button: 0, buttons }));
-  event('pointerdown', a);
-  const t0 = performance.now();
-  let count = 0;
-  await new Promise((resolve) => {
-    const frame = () => {
-      const f = Math.min(1, (performance.now() - t0) / 1000);
-      event('pointermove', { x: a.x, y: a.y + (b.y - a.y) * f });
-      count += 1;
-      if (f >= 1) resolve();
-      else requestAnimationFrame(frame);
-    };
-    requestAnimationFrame(frame);
-  });
-  const t1 = performance.now();
-  event('pointerup', b, 0);
-  return { dragStart: t0, dragEnd: t1, moves: count };
-}, [from, to]);
+const { dragStart, dragEnd, moves } = await pool.evaluate(scriptedDrag, [from, to]);
 await pool.waitForFunction(() => document.body.dataset.state === 'done' && !document.body.hasAttribute('data-pending'), null, { timeout: TIMEOUT });
 const shown = await pool.evaluate(() => window.__shown);
 const during = shown.filter((r) => r.t >= dragStart && r.t <= dragEnd);

@@ -7,6 +7,7 @@
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
 import { startServer } from '../../scripts/serve.mjs';
+import { scriptedDrag } from './scripted_drag.mjs';
 
 const args = process.argv.slice(2);
 const rootAt = args.indexOf('--root');
@@ -32,36 +33,21 @@ if (cdp) {
   await cdp.send('Profiler.setSamplingInterval', { interval: 200 });
   await cdp.send('Profiler.start');
 }
-const out = await page.evaluate(async ([a, b]) => {
-  const long = [];
-  new PerformanceObserver((l) => long.push(...l.getEntries().map((e) => [e.startTime, e.duration]))).observe({ type: 'longtask' });
+await page.evaluate(() => {
+  window.__long = [];
+  new PerformanceObserver((l) => window.__long.push(...l.getEntries().map((e) => [e.startTime, e.duration]))).observe({ type: 'longtask' });
   performance.clearMarks();
-  const map = document.getElementById('map');
-  const event = (type, p, buttons = 1) =>
-    map.dispatchEvent(new PointerEvent(type, { bubbles: true, cancelable: true, pointerId: 1, pointerType: 'mouse', isPrimary: true, clientX: p.x, clientY: p.y, button: 0, buttons }));
-  event('pointerdown', a);
-  const t0 = performance.now();
-  let frames = 0;
-  await new Promise((resolve) => {
-    const frame = () => {
-      const f = Math.min(1, (performance.now() - t0) / 1000);
-      event('pointermove', { x: a.x, y: a.y + (b.y - a.y) * f });
-      frames += 1;
-      if (f >= 1) resolve();
-      else requestAnimationFrame(frame);
-    };
-    requestAnimationFrame(frame);
-  });
-  event('pointerup', b, 0);
-  const t1 = performance.now();
+});
+const { dragStart: t0, dragEnd: t1, moves: frames } = await page.evaluate(scriptedDrag, [at(0.1), at(0.9)]);
+const out = await page.evaluate(([t0, t1]) => {
   const marks = (name) => performance.getEntriesByName(name).map((e) => e.startTime).filter((t) => t >= t0 && t <= t1);
-  return { t0, t1, frames, sent: marks('solve-sent'), shown: marks('result-shown'), long };
-}, [at(0.1), at(0.9)]);
+  return { sent: marks('solve-sent'), shown: marks('result-shown'), long: window.__long };
+}, [t0, t1]);
 const profile = cdp ? (await cdp.send('Profiler.stop')).profile : null;
 await settled();
 await browser.close();
 server.close();
-const { t0, t1, frames, sent, shown, long } = out;
+const { sent, shown, long } = out;
 console.log(`${shown.length} results in ${(t1 - t0).toFixed(0)} ms, ${frames} frames`);
 const rows = [];
 for (const s of sent) {
