@@ -1,9 +1,12 @@
 // Where a drag's time goes in the page (a script, not a test): the scripted drag of bench.mjs
 // (e), then for each re-solve the page's own marks — 'solve-sent' → 'result-shown' (validation
 // done to the result on screen), and 'result-shown' → the next 'solve-sent' (the main thread
-// between two re-solves) — with the main thread's long tasks (over 50 ms) meanwhile.
+// between two re-solves) — with the main thread's long tasks (over 50 ms) meanwhile. During a
+// drag the next re-solve is sent when the last one is solved, before its closed loop is shown,
+// so "shown → next sent" is then negative or missing. --profile adds the main thread's script
+// time by function, --trace its trace events (Commit, Paint, Layout, the messages received).
 //
-//   node tests/e2e/drag_probe.mjs [--root DIR]
+//   node tests/e2e/drag_probe.mjs [--root DIR] [--profile] [--trace]
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
 import { startServer } from '../../scripts/serve.mjs';
@@ -28,6 +31,9 @@ const [hx, hy, hh] = (await page.getAttribute('#map', 'data-handles')).split(','
 const at = (xi) => ({ x: box.x + hx, y: box.y + hy + (1 - xi) * hh });
 // --profile: the main thread's own time by function during the drag (CDP's sampling profiler)
 const cdp = args.includes('--profile') ? await page.context().newCDPSession(page) : null;
+// --trace: the renderer main thread's own time by trace event during the drag
+const tracing = args.includes('--trace');
+if (tracing) await browser.startTracing(page, { categories: ['devtools.timeline', 'disabled-by-default-devtools.timeline'] });
 if (cdp) {
   await cdp.send('Profiler.enable');
   await cdp.send('Profiler.setSamplingInterval', { interval: 200 });
@@ -44,6 +50,7 @@ const out = await page.evaluate(([t0, t1]) => {
   return { sent: marks('solve-sent'), shown: marks('result-shown'), long: window.__long };
 }, [t0, t1]);
 const profile = cdp ? (await cdp.send('Profiler.stop')).profile : null;
+const trace = tracing ? JSON.parse((await browser.stopTracing()).toString()) : null;
 await settled();
 await browser.close();
 server.close();
@@ -69,4 +76,16 @@ if (profile) {
   const busy = [...self].filter(([k]) => !k.startsWith('(idle)') && !k.startsWith('(program)')).reduce((a, [, v]) => a + v, 0);
   console.log(`main thread: ${busy.toFixed(0)} ms of ${total.toFixed(0)} ms in script (idle and (program) left out)`);
   for (const [k, v] of [...self].sort((a, b) => b[1] - a[1]).slice(0, 15)) console.log(`  ${v.toFixed(1).padStart(7)} ms  ${k}`);
+}
+if (trace) {
+  const events = trace.traceEvents ?? trace;
+  const main = events.find((e) => e.name === 'thread_name' && e.args?.name === 'CrRendererMain');
+  const own = new Map();
+  // complete events ('X') on the main thread, by name; nested ones are counted in their own right too
+  for (const e of events) {
+    if (e.ph !== 'X' || e.pid !== main?.pid || e.tid !== main?.tid) continue;
+    own.set(e.name, (own.get(e.name) ?? 0) + e.dur / 1000);
+  }
+  console.log('renderer main thread, trace events (inclusive ms):');
+  for (const [k, v] of [...own].sort((a, b) => b[1] - a[1]).slice(0, 18)) console.log(`  ${v.toFixed(1).padStart(7)} ms  ${k}`);
 }
