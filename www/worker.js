@@ -187,8 +187,8 @@ function closedLoopPoints(text) {
 function runSimulation({ id, scenario, knownIc, guidance, worstCaseIc, gridPoints, profilePoints }) {
   const t0 = performance.now();
   try {
-    [gridPoints, profilePoints] = [gridPoints, profilePoints].map((p, k) => p ?? closedLoopPoints(scenario)[k]);
-    const loop = closedLoopOf(scenario, Boolean(knownIc), Float64Array.from(guidance), Float64Array.from(worstCaseIc), gridPoints, profilePoints);
+    const [grid, profile] = closedLoopPoints(scenario);
+    const loop = closedLoopOf(scenario, Boolean(knownIc), Float64Array.from(guidance), Float64Array.from(worstCaseIc), gridPoints ?? grid, profilePoints ?? profile);
     postMessage({ type: 'simulated', id, ...loop, seconds: (performance.now() - t0) / 1000 });
   } catch (e) {
     fail(id, e);
