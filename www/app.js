@@ -13,6 +13,7 @@
 //   app.jobs                        the one queue of worker tasks (jobs.js): panels, sweep
 //   app.model, app.redraw(...names) what the views draw (views.js) and redrawing them
 //   app.editor                      the form (editor.js)
+//   app.following                   a start is being dragged (main.js): its edits are not final
 //   app.formatKnown                 resolves once the library's format is known (knowFormat())
 //   app.scenarioText()              the editor's scenario JSON as it is (may be invalid)
 //   app.loadScenario(text, knownIc, {cold, errorAt}), app.requestSolve({cold}),
@@ -30,6 +31,7 @@ export function createApp({ workers }) {
   $('banner-close').addEventListener('click', () => app.banner.hide());
   const app = {
     workers,
+    following: false,
     formatKnown: new Promise((resolve) => (knowFormat = resolve)),
     knowFormat: () => knowFormat(),
     on(type, fn) {

@@ -82,7 +82,9 @@ export function attachStartDragging(view, hooks) {
 
   const end = (event) => {
     if (!drag || event.pointerId !== drag.pointerId) return;
-    if (drag.kind === 'start' && event.type === 'pointerup') hooks.move(drag.index, xiAt(local(event).py), true);
+    // A cancelled pointer (the browser took the gesture) ends the drag where it had got to: the
+    // last edit is final, so the result and the link follow it.
+    if (drag.kind === 'start') hooks.move(drag.index, event.type === 'pointerup' ? xiAt(local(event).py) : hooks.starts()[drag.index], true);
     drag = null;
     delete canvas.dataset.dragging;
   };
@@ -167,7 +169,7 @@ export function attachSquareDragging(view, hooks) {
   });
   const end = (event) => {
     if (!drag || event.pointerId !== drag.pointerId) return;
-    if (event.type === 'pointerup') hooks.move(drag.index, at(local(event)), true);
+    hooks.move(drag.index, event.type === 'pointerup' ? at(local(event)) : hooks.starts()[drag.index], true); // (as above)
     drag = null;
     delete canvas.dataset.dragging;
   };

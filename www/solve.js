@@ -174,7 +174,7 @@ export function setupSolve(app) {
       app.redraw('norms');
     };
     app.pool.solve(
-      { scenario: text, knownIc, multistart: !rec.warm, warmStart: warmStart ?? undefined, workers: W, deferLoop: rec.warm && W > 1 && Boolean(app.following) },
+      { scenario: text, knownIc, multistart: !rec.warm, warmStart: warmStart ?? undefined, workers: W, deferLoop: rec.warm && W > 1 && app.following },
       {
         solved: (merged) => onSolved(rec, merged),
         progress: (summary, worker, report) => current === rec && onProgress(rec, summary, report),

@@ -375,6 +375,27 @@ test('dragging a start on the map (mouse or touch) and the arrow keys move it an
     await waitForResult(page, before);
     assert.notEqual(await total(page), cost, 'the result is for the start moved by touch');
 
+    // A touch the browser cancels half-way ends the drag where it had got to: that edit is
+    // final, so its result (with error bars) and the JSON box follow it.
+    before = await shownSeq(page);
+    const half = await at('norms', 0.6);
+    await page.evaluate(
+      ([a, b]) => {
+        const canvas = document.getElementById('norms');
+        const fire = (type, p) =>
+          canvas.dispatchEvent(new PointerEvent(type, { pointerId: 8, pointerType: 'touch', isPrimary: true, button: 0, buttons: 1, clientX: p.x, clientY: p.y, bubbles: true }));
+        fire('pointerdown', a);
+        for (let k = 1; k <= 5; k++) fire('pointermove', { x: a.x, y: a.y + ((b.y - a.y) * k) / 5 });
+        fire('pointercancel', b);
+      },
+      [end, half],
+    );
+    const cancelledAt = Number(await page.inputValue('#f-actuators-0-start'));
+    assert.ok(Math.abs(cancelledAt - 0.6) <= 0.006, `start ${cancelledAt}`);
+    await waitForResult(page, before);
+    assert.ok(Math.abs(Number(await page.getAttribute('#cost-total', 'data-starts')) - cancelledAt) < 1e-9, 'the result is for where the drag stopped');
+    assert.equal(JSON.parse(await page.inputValue('#scenario-json')).actuators[0].start, cancelledAt);
+
     before = await shownSeq(page);
     cost = await total(page);
     const xi = Number(await page.inputValue('#f-actuators-0-start'));
