@@ -107,43 +107,110 @@ fn same_but_positions(a: &Actuator, b: &Actuator) -> bool {
 
 /// The symmetry with this swap and these mirrors, if it is one of the scenario's.
 fn check(s: &Scenario, swap: bool, flip: [bool; 2]) -> Option<Symmetry> {
+    check_between(s, s, swap, flip, POSITION_TOLERANCE).map(|(sym, _)| sym)
+}
+
+/// The map with this swap and these mirrors, if it is a symmetry of the model (flow, drift,
+/// position cost) that takes scenario `a` onto one that differs from `b` at most in the
+/// actuators' starts, each by at most `reach`: with the largest such difference. Actuator i
+/// of `a` goes to the nearest free actuator of `b` that it matches.
+fn check_between(
+    a: &Scenario,
+    b: &Scenario,
+    swap: bool,
+    flip: [bool; 2],
+    reach: f64,
+) -> Option<(Symmetry, f64)> {
     let mut sym = Symmetry {
         swap,
         flip,
         to: Vec::new(),
     };
-    let velocity: Vec<f64> = if s.dimension == 2 {
-        vec![s.advection, s.advection_y]
+    let velocity: Vec<f64> = if a.dimension == 2 {
+        vec![a.advection, a.advection_y]
     } else {
-        vec![s.advection]
+        vec![a.advection]
     };
-    if sym.vector(&velocity) != velocity {
+    if sym.vector(&velocity) != velocity || a.m() != b.m() {
+        return None;
+    }
+    // every field but the actuators the same (the flow too, mapped to itself above)
+    let mut rest = a.clone();
+    rest.actuators.clone_from(&b.actuators);
+    rest.actuators_y.clone_from(&b.actuators_y);
+    if rest != *b {
         return None;
     }
     let mirrors = flip.iter().any(|&f| f);
     if mirrors
-        && s.actuators
+        && a.actuators
             .iter()
-            .any(|a| a.drift != 0.0 || a.position_weight != 0.0)
+            .any(|x| x.drift != 0.0 || x.position_weight != 0.0)
     {
         return None;
     }
-    let mut taken = vec![false; s.m()];
-    for i in 0..s.m() {
-        let (start, target) = start_and_target(s, i);
+    let mut taken = vec![false; b.m()];
+    let mut furthest = 0.0_f64;
+    for i in 0..a.m() {
+        let (start, target) = start_and_target(a, i);
         let (start, target) = (sym.point(&start), sym.point(&target));
-        let j = (0..s.m()).find(|&j| {
-            let (sj, tj) = start_and_target(s, j);
-            let a = &s.actuators[i];
-            !taken[j]
-                && same_but_positions(a, &s.actuators[j])
-                && close(&start, &sj)
-                && (a.terminal_position_weight == 0.0 || close(&target, &tj))
-        })?;
+        let distance = |j: usize| {
+            let (sj, _) = start_and_target(b, j);
+            start
+                .iter()
+                .zip(&sj)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max)
+        };
+        let x = &a.actuators[i];
+        let j = (0..b.m())
+            .filter(|&j| {
+                let (_, tj) = start_and_target(b, j);
+                !taken[j]
+                    && same_but_positions(x, &b.actuators[j])
+                    && distance(j) <= reach
+                    && (x.terminal_position_weight == 0.0 || close(&target, &tj))
+            })
+            .min_by(|&j, &k| distance(j).total_cmp(&distance(k)))?;
+        furthest = furthest.max(distance(j));
         taken[j] = true;
         sym.to.push(j);
     }
-    Some(sym)
+    Some((sym, furthest))
+}
+
+/// The maps a symmetry of the domain may be: in 1D the mirror; in 2D the seven maps of the
+/// square other than the identity, as (swap, mirrors).
+fn candidate_maps(dimension: usize) -> Vec<(bool, [bool; 2])> {
+    if dimension == 2 {
+        (1..8)
+            .map(|k| (k & 4 != 0, [k & 1 != 0, k & 2 != 0]))
+            .collect()
+    } else {
+        vec![(false, [true, false])]
+    }
+}
+
+/// A symmetry of the model that takes scenario `a` to within `reach` of scenario `b`: onto a
+/// scenario that differs from `b` only in the actuators' starts, each by at most `reach`
+/// (the identity of the domain excluded). Under it the AP optimum of `a` is mapped to the
+/// optimum of that scenario, so a re-solve of `b` can start from the image of `a`'s (a drag
+/// past the middle of the paper's example starts from the mirror image of the optimum it
+/// passed on the other side). The nearest one, with how far it lands (the largest start
+/// difference); `None` for P1 or when no map lands within `reach`.
+pub fn nearly_between(
+    a: &Scenario,
+    b: &Scenario,
+    criterion: &Criterion,
+    reach: f64,
+) -> Option<(Symmetry, f64)> {
+    if !matches!(criterion, Criterion::WorstCase) || a.dimension != b.dimension {
+        return None;
+    }
+    candidate_maps(a.dimension)
+        .into_iter()
+        .filter_map(|(swap, flip)| check_between(a, b, swap, flip, reach))
+        .min_by(|x, y| x.1.total_cmp(&y.1))
 }
 
 /// The symmetries of the scenario for this criterion (none for P1), identity excluded.
@@ -151,14 +218,7 @@ pub fn of(s: &Scenario, criterion: &Criterion) -> Vec<Symmetry> {
     if !matches!(criterion, Criterion::WorstCase) {
         return Vec::new();
     }
-    let candidates: Vec<(bool, [bool; 2])> = if s.dimension == 2 {
-        (1..8)
-            .map(|k| (k & 4 != 0, [k & 1 != 0, k & 2 != 0]))
-            .collect()
-    } else {
-        vec![(false, [true, false])]
-    };
-    candidates
+    candidate_maps(s.dimension)
         .into_iter()
         .filter_map(|(swap, flip)| check(s, swap, flip))
         .collect()
@@ -176,6 +236,62 @@ mod tests {
 
     fn count(json: &str) -> usize {
         of(&scenario(json), &Criterion::WorstCase).len()
+    }
+
+    #[test]
+    fn a_scenario_is_mapped_near_another_that_differs_in_the_starts() {
+        let at = |json: &str| scenario(json);
+        let wc = Criterion::WorstCase;
+        let (sym, d) = nearly_between(
+            &at(r#"{"actuators": [{"start": 0.46}]}"#),
+            &at(r#"{"actuators": [{"start": 0.541}]}"#),
+            &wc,
+            0.05,
+        )
+        .expect("the mirror");
+        assert_eq!((sym.flip, sym.to.as_slice()), ([true, false], &[0][..]));
+        assert!((d - 0.001).abs() < 1e-12, "{d}");
+        let near = |a: &str, b: &str, c: &Criterion| nearly_between(&at(a), &at(b), c, 0.05);
+        // too far, another field, P1, a drift
+        assert!(near(
+            r#"{"actuators": [{"start": 0.46}]}"#,
+            r#"{"actuators": [{"start": 0.6}]}"#,
+            &wc
+        )
+        .is_none());
+        assert!(near(
+            r#"{"actuators": [{"start": 0.46}]}"#,
+            r#"{"diffusivity": 0.02, "actuators": [{"start": 0.54}]}"#,
+            &wc
+        )
+        .is_none());
+        assert!(near(
+            r#"{"actuators": [{"start": 0.46}]}"#,
+            r#"{"actuators": [{"start": 0.54}]}"#,
+            &Criterion::Known(vec![1.0; 14])
+        )
+        .is_none());
+        assert!(near(
+            r#"{"actuators": [{"start": 0.46, "drift": -0.1}]}"#,
+            r#"{"actuators": [{"start": 0.54, "drift": -0.1}]}"#,
+            &wc
+        )
+        .is_none());
+        // a team: 0.2 ↦ 0.8 lands on the second actuator, 0.7 ↦ 0.3 on the first
+        let (team, d) = near(
+            r#"{"actuators": [{"start": 0.2}, {"start": 0.7}]}"#,
+            r#"{"actuators": [{"start": 0.31}, {"start": 0.79}]}"#,
+            &wc,
+        )
+        .expect("the mirror of the team");
+        assert_eq!(team.to, [1, 0]);
+        assert!((d - 0.01).abs() < 1e-12, "{d}");
+        // a scenario is its own mirror image exactly when the symmetry of `of` is one
+        let s = Scenario::default();
+        assert_eq!(
+            nearly_between(&s, &s, &wc, POSITION_TOLERANCE).map(|(m, _)| m),
+            of(&s, &wc).first().cloned()
+        );
     }
 
     #[test]

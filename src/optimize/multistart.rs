@@ -197,10 +197,22 @@ pub struct Trail {
     /// Earlier optima of the drag and their θ, the newest first, at most [`TRAIL_HISTORY`].
     history: Vec<(Vec<f64>, Vec<f64>)>,
     curvature: Curvature,
+    /// The drag's optima before this one with their scenarios, the newest first, at most
+    /// [`TRAIL_ARCHIVE`]: a re-solve also tries the image of the one that a symmetry of the
+    /// model takes nearest its scenario ([`Trail::image_start`]).
+    archive: Vec<(Scenario, Vec<f64>)>,
 }
 
 /// How many optima before a trail's own it keeps for the prediction ([`Trail`]).
 pub const TRAIL_HISTORY: usize = 2;
+
+/// How many earlier optima of a drag a [`Trail`] keeps for their images.
+pub const TRAIL_ARCHIVE: usize = 64;
+
+/// How far (in the actuators' starts) the image of an earlier optimum's scenario may land
+/// from the scenario re-solved for the image to be tried as its start ([`Trail`]): about
+/// the length of a fast drag's step.
+pub const IMAGE_REACH: f64 = 0.05;
 
 /// The largest step, in units of the span of the optima it extrapolates from, that
 /// [`Trail`]'s prediction takes (beyond it the re-solve starts at p_k).
@@ -269,6 +281,21 @@ impl Trail {
     /// The best guidance of the solve it was taken from (K·m values).
     pub fn guidance(&self) -> &[f64] {
         &self.guidance
+    }
+
+    /// The image of the archived optimum whose scenario a symmetry of the model takes
+    /// nearest `s` (within [`IMAGE_REACH`]; [`crate::symmetry::nearly_between`]).
+    fn image_start(&self, s: &Scenario, criterion: &Criterion) -> Option<Vec<f64>> {
+        let (sym, g, _) = self
+            .archive
+            .iter()
+            .filter(|(a, g)| g.len() == self.guidance.len() && a.intervals == s.intervals)
+            .filter_map(|(a, g)| {
+                let (sym, d) = crate::symmetry::nearly_between(a, s, criterion, IMAGE_REACH)?;
+                Some((sym, g, d))
+            })
+            .min_by(|x, y| x.2.total_cmp(&y.2))?;
+        Some(sym.guidance(s, g))
     }
 }
 
@@ -475,11 +502,17 @@ impl MultistartRun {
                 .take(TRAIL_HISTORY)
                 .collect()
         });
+        let guidance = best.flat_guidance();
+        let archive = std::iter::once((self.scenario.clone(), guidance.clone()))
+            .chain(self.followed.iter().flat_map(|t| t.archive.iter().cloned()))
+            .take(TRAIL_ARCHIVE)
+            .collect();
         Some(Trail {
-            guidance: best.flat_guidance(),
+            guidance,
             at: parameters(&self.scenario),
             history,
             curvature: curvature.clone(),
+            archive,
         })
     }
 
@@ -497,10 +530,18 @@ impl MultistartRun {
                 (o, Some(c))
             }
         };
-        if let Some(predicted) = trail.predict(&parameters(&self.scenario)) {
-            let here = objective.evaluate(&start)?.objective;
-            if objective.evaluate(&predicted)?.objective < here {
-                start = predicted;
+        let others: Vec<Vec<f64>> = trail
+            .predict(&parameters(&self.scenario))
+            .into_iter()
+            .chain(trail.image_start(&self.scenario, self.proto.criterion()))
+            .collect();
+        if !others.is_empty() {
+            let mut lowest = objective.evaluate(&start)?.objective;
+            for p in others {
+                let cost = objective.evaluate(&p)?.objective;
+                if cost < lowest {
+                    (start, lowest) = (p, cost);
+                }
             }
         }
         let curvature = Some(trail.curvature.clone());
@@ -956,6 +997,77 @@ mod tests {
         // A trail is not followed from another guidance.
         let mut other = warm(&base, &vec![0.0; plain_guidance.len()]);
         assert!(!other.follow(trail.unwrap()));
+    }
+
+    /// Past the middle of the paper's example, the mirror x ↦ 1 − x takes the scenario at ξ0
+    /// onto the one at 1 − ξ0, which the drag passed: the re-solve starts from the mirror image
+    /// of the optimum found there, the global one, where following its own minimum led it to
+    /// another (5 % higher when written).
+    #[test]
+    fn a_drag_past_the_middle_starts_from_the_mirror_image_of_the_optimum_it_passed() {
+        let at = |xi: f64| {
+            let mut s = Scenario::default();
+            s.actuators[0].start = xi;
+            s
+        };
+        let criterion = crate::optimize::criterion_for(&at(0.38), false).unwrap();
+        let run = |s: &Scenario, starts: Vec<Start>, first: usize, stride: usize| {
+            MultistartRun::new(
+                s,
+                criterion.clone(),
+                starts,
+                first,
+                stride,
+                Options::default(),
+            )
+            .unwrap()
+        };
+        let resolve = |s: &Scenario, trail: Trail| {
+            let mut r = run(
+                s,
+                starts_with_warm(s, Some(trail.guidance().to_vec()), false),
+                0,
+                1,
+            );
+            assert!(r.follow(trail));
+            r.run_to_end().unwrap();
+            r
+        };
+        // A drag by 0.04 from the global optimum at 0.38 ("constant +" of the documented set).
+        let mut cold = run(&at(0.38), default_starts(&at(0.38)), 1, 9);
+        cold.run_to_end().unwrap();
+        let mut trail = cold.trail().unwrap();
+        let mut passed = f64::NAN;
+        for xi in [0.42, 0.46, 0.5] {
+            let r = resolve(&at(xi), trail);
+            if xi == 0.46 {
+                passed = r.result().unwrap().best.cost.total;
+            }
+            trail = r.trail().unwrap();
+        }
+        assert_eq!(trail.archive.len(), 4, "the optima from 0.38 to 0.5");
+        let without = Trail {
+            archive: Vec::new(),
+            ..trail.clone()
+        };
+        let image = resolve(&at(0.54), trail);
+        let best = &image.result().unwrap().best;
+        assert!(
+            (best.cost.total - passed).abs() < 1e-9 * passed,
+            "V(0.54) = V(0.46) by the mirror: {} vs {passed}",
+            best.cost.total
+        );
+        assert!(best.evaluations <= 12, "{} evaluations", best.evaluations);
+        let followed = resolve(&at(0.54), without)
+            .result()
+            .unwrap()
+            .best
+            .cost
+            .total;
+        assert!(
+            followed > 1.01 * passed,
+            "without the image the re-solve keeps to its own minimum: {followed} vs {passed}"
+        );
     }
 
     /// The prediction is the polynomial through the trail's optima along the edit: exact for
