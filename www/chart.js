@@ -437,6 +437,35 @@ export function heatmap(rows, max) {
   return off;
 }
 
+// Per target canvas, the last image drawDetailed scaled for it: {image, w, h, copy}.
+const scaledCopies = new WeakMap();
+
+/**
+ * Draws `image` (a `heatmap`) stretched over `rect`, smoothed at high quality. The scaling is
+ * done once into a copy at the rect's device pixels, kept while the image and the size stay
+ * the same: a drag redraws its view every frame over the same field, and the scaled draw
+ * took 10 ms of raster a frame (`imageSmoothingQuality = 'high'`, 806 px wide), the
+ * copy's 1:1 draw a tenth of it.
+ */
+export function drawDetailed(ctx, image, rect) {
+  const t = ctx.getTransform();
+  const w = Math.max(1, Math.round(rect.w * t.a));
+  const h = Math.max(1, Math.round(rect.h * t.d));
+  let c = scaledCopies.get(ctx.canvas);
+  if (!c || c.image !== image || c.w !== w || c.h !== h) {
+    const copy = c?.copy ?? document.createElement('canvas');
+    copy.width = w;
+    copy.height = h;
+    const g = copy.getContext('2d');
+    g.imageSmoothingEnabled = true;
+    g.imageSmoothingQuality = 'high';
+    g.drawImage(image, 0, 0, w, h);
+    c = { image, w, h, copy };
+    scaledCopies.set(ctx.canvas, c);
+  }
+  ctx.drawImage(c.copy, rect.x, rect.y, rect.w, rect.h);
+}
+
 export function polyline(ctx, xs, ys, x, y) {
   ctx.beginPath();
   for (let i = 0; i < xs.length; i++) {

@@ -25,6 +25,9 @@ function symbol(spec) {
   return span;
 }
 
+// How soon the start field shows where a drag has moved the start (see setStart).
+export const FOLLOW_FIELD_MS = 100;
+
 const idFor = (path) => `f-${path.replace(/[^a-z0-9_]+/gi, '-').replace(/-$/, '')}`;
 
 /**
@@ -34,6 +37,20 @@ const idFor = (path) => `f-${path.replace(/[^a-z0-9_]+/gi, '-').replace(/-$/, ''
  */
 export function createEditor(root, { onChange, onSelect }) {
   let draft = null;
+  // Starts set by a drag that their fields do not show yet (selector -> text), written by
+  // showStarts: a field rewritten at every move of a drag cost the page a layout and a
+  // repaint a frame (about a third of the main thread's time during a drag).
+  const unshown = new Map();
+  let showTimer = 0;
+  function showStarts() {
+    clearTimeout(showTimer);
+    showTimer = 0;
+    for (const [selector, text] of unshown) {
+      const node = root.querySelector(selector);
+      if (node) node.value = text;
+    }
+    unshown.clear();
+  }
   const topBox = root.querySelector('#top-fields');
   const list = root.querySelector('#actuator-list');
   const addButton = root.querySelector('#add-actuator');
@@ -210,22 +227,28 @@ export function createEditor(root, { onChange, onSelect }) {
       return draft.actuators.map((a) => (two ? [num(a.start[0]), num(a.start[1])] : num(a.start[0])));
     },
     setDraft(next) {
+      unshown.clear(); // the fields are rendered from the new draft
       draft = structuredClone(next);
       renderTop();
       renderActuators();
       renderIc();
       editor.clearErrors();
     },
-    /** Sets actuator i's start (a drag on a canvas, a key press): a number, or [x, y] in 2D. */
-    setStart(i, value) {
+    /**
+     * Sets actuator i's start (a drag on a canvas, a key press): a number, or [x, y] in 2D.
+     * The draft has it at once; with `following` (a drag's move, more to come) its field
+     * shows it within FOLLOW_FIELD_MS, otherwise at once.
+     */
+    setStart(i, value, { following = false } = {}) {
       const round = (v) => String(Number(v.toFixed(3)));
       const texts = Array.isArray(value) ? value.map(round) : [round(value)];
       const id = idFor(`actuators[${i}].start`);
       texts.forEach((text, axis) => {
         draft.actuators[i].start[axis] = text;
-        const node = root.querySelector(`#${id}${axis === 1 ? '-y' : ''}`);
-        if (node) node.value = text;
+        unshown.set(`#${id}${axis === 1 ? '-y' : ''}`, text);
       });
+      if (!following) showStarts();
+      else if (!showTimer) showTimer = setTimeout(showStarts, FOLLOW_FIELD_MS);
     },
     setInitialCondition(kind, values) {
       draft.ic = { kind, text: values.map((v) => String(v)).join(', ') };

@@ -113,7 +113,7 @@ const dragHooks = {
   },
   move(i, xi, final) {
     app.following = !final; // links.js leaves the link and the JSON box until the drag ends
-    app.editor.setStart(i, xi);
+    app.editor.setStart(i, xi, { following: !final });
     model.starts = app.editor.starts();
     app.redraw('map', 'norms');
     if (final) app.requestSolve();

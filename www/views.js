@@ -16,6 +16,7 @@ import {
   clipTo,
   colourBar,
   createCanvasView,
+  drawDetailed,
   extent,
   heatmap,
   legend,
@@ -142,11 +143,7 @@ export function createMapView(canvas, model) {
     const sim = r?.sim;
     if (sim) {
       const { image: img, max } = image(sim);
-      ctx.save();
-      ctx.imageSmoothingEnabled = true;
-      ctx.imageSmoothingQuality = 'high';
-      ctx.drawImage(img, rect.x, rect.y, rect.w, rect.h);
-      ctx.restore();
+      drawDetailed(ctx, img, rect);
       colourBar(ctx, { x: rect.x + rect.w + 14, y: rect.y + 14, w: 12, h: rect.h - 14 }, theme, -max, max, 'z');
     }
     axes(ctx, rect, theme, {

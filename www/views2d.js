@@ -9,7 +9,7 @@
 //
 // A guidance row and a trajectory row hold m·2 numbers, actuator-major (x₁, y₁, x₂, y₂, …).
 
-import { ACTUATOR_COLOURS, axes, clipTo, colourBar, heatmap, legend, message, polyline, scale, ticks, track, zeroLine } from './chart.js';
+import { ACTUATOR_COLOURS, axes, clipTo, colourBar, drawDetailed, heatmap, legend, message, polyline, scale, ticks, track, zeroLine } from './chart.js';
 
 const colour = (i) => ACTUATOR_COLOURS[i % ACTUATOR_COLOURS.length];
 const SUB = '₀₁₂₃₄₅₆₇₈₉';
@@ -92,11 +92,7 @@ export function profileRows(profile) {
  * ±max labelled `label` on the right.
  */
 export function squareMap(ctx, rect, theme, image, max, label) {
-  ctx.save();
-  ctx.imageSmoothingEnabled = true;
-  ctx.imageSmoothingQuality = 'high';
-  ctx.drawImage(image, rect.x, rect.y, rect.w, rect.h);
-  ctx.restore();
+  drawDetailed(ctx, image, rect);
   colourBar(ctx, { x: rect.x + rect.w + 14, y: rect.y + 14, w: 12, h: rect.h - 14 }, theme, -max, max, label);
 }
 

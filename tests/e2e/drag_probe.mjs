@@ -4,9 +4,13 @@
 // between two re-solves) — with the main thread's long tasks (over 50 ms) meanwhile. During a
 // drag the next re-solve is sent when the last one is solved, before its closed loop is shown,
 // so "shown → next sent" is then negative or missing. --profile adds the main thread's script
-// time by function, --trace its trace events (Commit, Paint, Layout, the messages received).
+// time by function, --trace its trace events (Commit, Paint, Layout, the messages received),
+// --cpu the CPU time of Chromium's threads during the drag by thread name (from /proc: the
+// renderer's main thread is "chromium", the workers "DedicatedWorker"; 10 ms ticks).
 //
-//   node tests/e2e/drag_probe.mjs [--root DIR] [--profile] [--trace]
+//   node tests/e2e/drag_probe.mjs [--root DIR] [--profile] [--trace] [--cpu]
+import { execSync } from 'node:child_process';
+import { readdirSync, readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
 import { startServer } from '../../scripts/serve.mjs';
@@ -15,6 +19,27 @@ import { scriptedDrag } from './scripted_drag.mjs';
 const args = process.argv.slice(2);
 const rootAt = args.indexOf('--root');
 const ROOT = rootAt >= 0 ? `${args[rootAt + 1].replace(/\/$/, '')}/` : fileURLToPath(new URL('../../', import.meta.url));
+// CPU ms by process type and thread name over all of Chromium's processes.
+function cpuByThread() {
+  const out = new Map();
+  const pids = execSync('pgrep -f chromium').toString().trim().split('\n');
+  for (const pid of pids) {
+    try {
+      const type = readFileSync(`/proc/${pid}/cmdline`).toString().match(/--type=([a-z-]+)/)?.[1] ?? 'browser';
+      for (const tid of readdirSync(`/proc/${pid}/task`)) {
+        const stat = readFileSync(`/proc/${pid}/task/${tid}/stat`).toString();
+        const name = stat.slice(stat.indexOf('(') + 1, stat.lastIndexOf(')')).replace(/[0-9]+$/, '');
+        const fields = stat.slice(stat.lastIndexOf(')') + 2).split(' ');
+        const key = `${type}:${name}`;
+        out.set(key, (out.get(key) ?? 0) + (Number(fields[11]) + Number(fields[12])) * 10);
+      }
+    } catch {
+      // the process or thread ended meanwhile
+    }
+  }
+  return out;
+}
+
 const { server, url } = await startServer({ port: 0, root: `${ROOT}www` });
 const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true, args: ['--no-sandbox', '--disable-gpu'] });
 const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
@@ -44,7 +69,9 @@ await page.evaluate(() => {
   new PerformanceObserver((l) => window.__long.push(...l.getEntries().map((e) => [e.startTime, e.duration]))).observe({ type: 'longtask' });
   performance.clearMarks();
 });
+const cpu0 = args.includes('--cpu') ? cpuByThread() : null;
 const { dragStart: t0, dragEnd: t1, moves: frames } = await page.evaluate(scriptedDrag, [at(0.1), at(0.9)]);
+const cpu1 = cpu0 ? cpuByThread() : null;
 const out = await page.evaluate(([t0, t1]) => {
   const marks = (name) => performance.getEntriesByName(name).map((e) => e.startTime).filter((t) => t >= t0 && t <= t1);
   return { sent: marks('solve-sent'), shown: marks('result-shown'), long: window.__long };
@@ -56,6 +83,10 @@ await browser.close();
 server.close();
 const { sent, shown, long } = out;
 console.log(`${shown.length} results in ${(t1 - t0).toFixed(0)} ms, ${frames} frames`);
+if (cpu1) {
+  const used = [...cpu1].map(([k, v]) => [k, v - (cpu0.get(k) ?? 0)]).filter(([, v]) => v > 0);
+  console.log(`CPU ms by thread: ${used.sort((a, b) => b[1] - a[1]).map(([k, v]) => `${k} ${v}`).join(', ')}`);
+}
 const rows = [];
 for (const s of sent) {
   const r = shown.find((t) => t > s);

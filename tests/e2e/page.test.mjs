@@ -439,6 +439,8 @@ test('while a start is dragged, each result is shown before the pointer is let g
       await page.mouse.move(p.x, p.y);
       // The button is still down: the result for this position arrives during the drag.
       await shownFor(xi, seq);
+      // The start's field follows the drag as well (rewritten at most every 100 ms meanwhile).
+      await page.waitForFunction((xi) => Math.abs(Number(document.getElementById('f-actuators-0-start').value) - xi) <= 0.006, xi, { timeout: SOLVE_TIMEOUT });
       assert.equal(await page.getAttribute('#solve-time', 'data-mode'), 'warm');
       // From the second on, the worker re-solves from its own last optimum: it follows it
       // (the first may follow the cold multistart's other worker, whose curvature it lacks).
