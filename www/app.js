@@ -24,6 +24,14 @@
 
 import { $ } from './format.js';
 
+/**
+ * While a start is dragged (app.following), what a result or an edit brings besides the
+ * result itself — the link and the JSON box (links.js), the cost's error bars (solve.js) —
+ * waits until this long has passed without a newer one: a drag's re-solves come up to 20 a
+ * second, and a held pointer still gets them.
+ */
+export const FOLLOW_QUIET_MS = 300;
+
 export function createApp({ workers }) {
   const listeners = new Map();
   let knowFormat;

@@ -18,9 +18,11 @@ export function duration(seconds) {
 
 /** Shows `text` in `el` and keeps `value` (a number) in its data-value, for tests and tools. */
 export function put(el, text, value) {
-  el.textContent = text;
+  // Unchanged text is left alone: a write lays the page out again even when it is the same
+  // (a drag shows up to 20 results a second).
+  if (el.textContent !== text) el.textContent = text;
   if (value === undefined) delete el.dataset.value;
-  else el.dataset.value = String(value);
+  else if (el.dataset.value !== String(value)) el.dataset.value = String(value);
 }
 
 /** A table row: each cell text, or [text, value] (put); `head`: the first cell heads the row. */
@@ -37,6 +39,7 @@ export function row(cells, head = false) {
 
 /** A status line: its text, and its `kind` (done, error, …) as a class beside `base`. */
 export function status(el, text, kind = '', base = 'progress') {
-  el.textContent = text;
-  el.className = `${base} ${kind ?? ''}`.trim();
+  if (el.textContent !== text) el.textContent = text;
+  const className = `${base} ${kind ?? ''}`.trim();
+  if (el.className !== className) el.className = className;
 }

@@ -2,11 +2,9 @@
 // box and the preset select: they follow every valid edit ('scenario'). Opening a link (its
 // scenario, its flags) and refusing one the page cannot use, with the banner saying why.
 
+import { FOLLOW_QUIET_MS } from './app.js';
 import { $ } from './format.js';
 import { LinkError, PRESETS, decodeLink, diffFromDefaults, encodeLink, hasEmbedFlag, hasPresentFlag, oversize, presetIndex, sizeMessage, withFlags } from './scenario.js';
-
-// How long a drag's link waits for its last edit before it is written anyway.
-const FOLLOW_QUIET_MS = 300;
 
 /** Returns {openLink(fallback), setPresent(on)}: see below. */
 export function setupLinks(app) {

@@ -5,6 +5,7 @@
 // an edit whose solve has not started yet (debounced, or being validated; 'pending'):
 // data-state is still the previous solve's until then.
 
+import { FOLLOW_QUIET_MS } from './app.js';
 import { $, duration, sig, status } from './format.js';
 import { draftFromScenario, scenarioFromDraft } from './scenario.js';
 
@@ -151,6 +152,7 @@ export function setupSolve(app) {
   }
 
   function startSolve({ key, scenario, text, knownIc, warmStart, t0 }) {
+    clearTimeout(estimateTimer);
     const rec = { seq: ++solveSeq, key, scenario, text, knownIc, warm: Boolean(warmStart), t0, count: 0 };
     const W = app.workers;
     current = rec;
@@ -268,8 +270,19 @@ export function setupSolve(app) {
         : `${merged.runs.length} starts on ${merged.workers} worker${merged.workers === 1 ? '' : 's'}`;
       setProgress(`Done in ${duration(seconds)} (${how}, ${all} iterations).`, 'done');
       if (followUp) requestSolve(); // the drag has moved on meanwhile: no error bars for this one
+      else if (app.following) estimateWhenStill(model.result);
       else estimate(model.result);
     }
+  }
+
+  // During a drag a result's error bars wait FOLLOW_QUIET_MS for a newer solve: otherwise the
+  // drag's next re-solve would wait for them on the solving worker.
+  let estimateTimer = 0;
+  function estimateWhenStill(r) {
+    clearTimeout(estimateTimer);
+    estimateTimer = setTimeout(() => {
+      if (!current && model.result === r) estimate(r);
+    }, FOLLOW_QUIET_MS);
   }
 
   // The shown result's error bars come after it (they cost about a third of a warm re-solve):

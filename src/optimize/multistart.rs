@@ -174,11 +174,12 @@ pub struct StepReport<'a> {
 /// solve's best guidance, the guidance that solve itself followed (when it was a re-solve),
 /// and the L-BFGS curvature pairs of the run that found the best.
 ///
-/// A re-solve from a trail starts at the lower-cost of two points, the last optimum p_k and
-/// the prediction of the optimum for the edited scenario from the trail's last few optima
-/// (one cost evaluation each), with the last run's curvature pairs as its initial Hessian
-/// model: its first step is then the quasi-Newton correction −H⁻¹∇J of the optimum to the
-/// edit.
+/// A re-solve from a trail starts at the lowest-cost of up to three points (one cost
+/// evaluation each): the last optimum p_k; the prediction of the optimum for the edited
+/// scenario from the trail's last few optima; and the image of an earlier optimum of the drag
+/// under a symmetry of the model that takes its scenario near the edited one (below). Its
+/// initial Hessian model is the last run's curvature pairs: its first step is then the
+/// quasi-Newton correction −H⁻¹∇J of the optimum to the edit.
 ///
 /// The prediction: while the edits move the scenario's numbers θ ([`parameters`]) along one
 /// line (the same field dragged or scrubbed), the optima p_k, p_{k−1}, p_{k−2} at θ_k, θ_{k−1},
@@ -189,6 +190,16 @@ pub struct StepReport<'a> {
 /// 2p_k − p_{k−1}'s was 1.2e-3 and p_k's 2e-2 (relative); stepped back and forth, a re-solve
 /// takes 3 evaluations (`cargo run --release --example warm_trace [alternate]`,
 /// `tests::following_a_drag_takes_fewer_evaluations`).
+///
+/// The images: the mirror x ↦ 1 − x takes the paper's example at ξ0 onto the one at 1 − ξ0,
+/// and an AP optimum onto an optimum ([`crate::symmetry`]). A drag that crosses the middle has
+/// passed near the mirror image of where it is, and the image of the optimum found there is a
+/// start as close as the last optimum, and on the image of the branch it followed (the global
+/// minimum, where the drag's own minimum is another beyond the middle, 5 – 15 % higher, until
+/// it folds). The trail keeps the drag's last [`TRAIL_ARCHIVE`] optima for this. Dragged from
+/// 0.1 to 0.9 by 0.04, the re-solves take 147 fine evaluations against 307 without the
+/// images, and each past the middle 6 – 7 (`cargo run --release --example drag_path`,
+/// `tests::a_drag_past_the_middle_starts_from_the_mirror_image_of_the_optimum_it_passed`).
 #[derive(Clone)]
 pub struct Trail {
     guidance: Vec<f64>,

@@ -451,6 +451,9 @@ test('while a start is dragged, each result is shown before the pointer is let g
       assert.ok(Math.abs(predicted - pde) <= 1e-9 * pde, `ξ0 = ${xi}: closed loop for z₀ᵀSz₀ = ${predicted}, result's PDE cost ${pde}`);
       seq = await shownSeq(page);
     }
+    // A pointer held still gets the error bars of the result it holds (once no newer re-solve
+    // has come for a moment).
+    await page.waitForFunction(() => document.getElementById('cost-error').dataset.seq === document.getElementById('cost-total').dataset.seq, null, { timeout: SOLVE_TIMEOUT });
     await page.mouse.up();
     await page.waitForFunction(() => document.body.dataset.state === 'done' && !document.body.hasAttribute('data-pending'), null, { timeout: SOLVE_TIMEOUT });
     assert.ok(Math.abs(Number(await page.inputValue('#f-actuators-0-start')) - 0.35) <= 0.006);
