@@ -5,6 +5,8 @@
 //! multistart's cost at that ξ0 (`NOCOLD=1` leaves it out). Last, the work of all the
 //! re-solves in fine evaluations (a coarse one counted as 1/COARSE_TIME_FACTOR).
 //!
+//! `XS="0.105 0.125 …"` re-solves at those positions instead (a drag the page logged).
+//!
 //!   cargo run --release --example drag_path        (STEP=0.023 NOCOLD=1 …)
 use diffusion_guidance::optimize::multistart::COARSE_TIME_FACTOR;
 use diffusion_guidance::optimize::{
@@ -29,9 +31,19 @@ fn main() {
     let criterion = criterion_for(&base, false).unwrap();
     let mut trail = cold(&base).trail().unwrap();
     let (mut work, mut total) = (0.0, 0.0);
+    // XS="0.105 0.125 …": those positions instead of the steps
+    let listed: Option<Vec<f64>> = std::env::var("XS")
+        .ok()
+        .map(|v| v.split_whitespace().map(|x| x.parse().unwrap()).collect());
     let mut k = 1;
     loop {
-        let xi = 0.1 + step * k as f64;
+        let xi = match &listed {
+            Some(xs) => match xs.get(k - 1) {
+                Some(&x) => x,
+                None => break,
+            },
+            None => 0.1 + step * k as f64,
+        };
         if xi > 0.9 + 1e-9 {
             break;
         }
@@ -59,8 +71,19 @@ fn main() {
             String::new()
         };
         println!(
-            "ξ0 {xi:.3}: {ms:5.1} ms, {:3} evaluations ({coarse:3} coarse), cost {:.10}{against}",
-            best.evaluations, best.cost.total
+            "ξ0 {xi:.3}: {ms:5.1} ms, {:3} evaluations ({coarse:3} coarse), cost {:.10}{against}{}",
+            best.evaluations,
+            best.cost.total,
+            if std::env::var("WHY").is_ok() {
+                format!(
+                    " [{:?}, smoothed {}, gap {:.1e}]",
+                    best.termination,
+                    best.smoothed,
+                    best.eigen_gap / best.lambda_max
+                )
+            } else {
+                String::new()
+            }
         );
         trail = warm.trail().unwrap();
     }
