@@ -180,6 +180,23 @@ export async function solved(page) {
   await waitForState(page, 'done');
 }
 
+/**
+ * A finger on canvas `id`: pressed at `from`, moved there to `to` in five steps, then lifted
+ * (`end` 'pointerup') or taken by the browser ('pointercancel') at `to`; page coordinates.
+ */
+export const touchDrag = (page, id, pointerId, from, to, end = 'pointerup') =>
+  page.evaluate(
+    ([id, pointerId, a, b, end]) => {
+      const canvas = document.getElementById(id);
+      const fire = (type, p) =>
+        canvas.dispatchEvent(new PointerEvent(type, { pointerId, pointerType: 'touch', isPrimary: true, button: 0, buttons: 1, clientX: p.x, clientY: p.y, bubbles: true }));
+      fire('pointerdown', a);
+      for (let k = 1; k <= 5; k++) fire('pointermove', { x: a.x + ((b.x - a.x) * k) / 5, y: a.y + ((b.y - a.y) * k) / 5 });
+      fire(end, b);
+    },
+    [id, pointerId, from, to, end],
+  );
+
 export const nextFrames = (page) => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
 
 /**

@@ -12,7 +12,7 @@ import assert from 'node:assert/strict';
 import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { ARTIFACTS, SOLVE_TIMEOUT, ink, nextFrames, openPage, runCli, shownSeq, solved, state, total, useBrowser, waitForResult, waitForState, waitForWorkers } from './harness.mjs';
+import { ARTIFACTS, SOLVE_TIMEOUT, ink, nextFrames, openPage, runCli, shownSeq, solved, state, total, touchDrag, useBrowser, waitForResult, waitForState, waitForWorkers } from './harness.mjs';
 
 const { url } = useBrowser();
 
@@ -360,17 +360,7 @@ test('dragging a start on the map (mouse or touch) and the arrow keys move it an
     cost = await total(page);
     const start = await at('norms', Number(await page.inputValue('#f-actuators-0-start')));
     const end = await at('norms', 0.7);
-    await page.evaluate(
-      ([a, b]) => {
-        const canvas = document.getElementById('norms');
-        const fire = (type, p) =>
-          canvas.dispatchEvent(new PointerEvent(type, { pointerId: 7, pointerType: 'touch', isPrimary: true, button: 0, buttons: 1, clientX: p.x, clientY: p.y, bubbles: true }));
-        fire('pointerdown', a);
-        for (let k = 1; k <= 5; k++) fire('pointermove', { x: a.x, y: a.y + ((b.y - a.y) * k) / 5 });
-        fire('pointerup', b);
-      },
-      [start, end],
-    );
+    await touchDrag(page, 'norms', 7, start, end);
     assert.ok(Math.abs(Number(await page.inputValue('#f-actuators-0-start')) - 0.7) <= 0.006);
     await waitForResult(page, before);
     assert.notEqual(await total(page), cost, 'the result is for the start moved by touch');
@@ -379,17 +369,7 @@ test('dragging a start on the map (mouse or touch) and the arrow keys move it an
     // final, so its result (with error bars) and the JSON box follow it.
     before = await shownSeq(page);
     const half = await at('norms', 0.6);
-    await page.evaluate(
-      ([a, b]) => {
-        const canvas = document.getElementById('norms');
-        const fire = (type, p) =>
-          canvas.dispatchEvent(new PointerEvent(type, { pointerId: 8, pointerType: 'touch', isPrimary: true, button: 0, buttons: 1, clientX: p.x, clientY: p.y, bubbles: true }));
-        fire('pointerdown', a);
-        for (let k = 1; k <= 5; k++) fire('pointermove', { x: a.x, y: a.y + ((b.y - a.y) * k) / 5 });
-        fire('pointercancel', b);
-      },
-      [end, half],
-    );
+    await touchDrag(page, 'norms', 8, end, half, 'pointercancel');
     const cancelledAt = Number(await page.inputValue('#f-actuators-0-start'));
     assert.ok(Math.abs(cancelledAt - 0.6) <= 0.006, `start ${cancelledAt}`);
     await waitForResult(page, before);
@@ -494,6 +474,18 @@ test('a worker that traps or dies is restarted, and the scenario and the last re
     // A wasm trap inside a warm re-solve, caught and reported by the worker: make the first
     // call into the solve path trap. Every solver worker is primed, since the order of
     // page.workers() need not be the pool's order; the ones that do not trap are restored below.
+    // The background work for the result shown (its error bars, then the comparison panels'
+    // tasks) has ended first: a task trapping instead would have its worker replaced by an
+    // unprimed one before the re-solve.
+    await page.waitForFunction(
+      () => {
+        const seq = document.getElementById('cost-total').dataset.seq;
+        const done = (id) => document.getElementById(id).dataset.state === 'done' && document.getElementById(id).dataset.seq === seq;
+        return document.getElementById('cost-error').dataset.seq === seq && done('compare-known') && done('compare-stationary') && document.getElementById('status').dataset.tasks === '0';
+      },
+      null,
+      { timeout: SOLVE_TIMEOUT },
+    );
     await workersSettled();
     for (const w of solvers()) {
       await w.evaluate(() => {

@@ -11,7 +11,7 @@ import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { deflateRawSync } from 'node:zlib';
-import { ARTIFACTS, ink, nextFrames, openPage, runCli, shownSeq, solved, total, useBrowser, waitForResult, waitForState } from './harness.mjs';
+import { ARTIFACTS, ink, nextFrames, openPage, runCli, shownSeq, solved, total, touchDrag, useBrowser, waitForResult, waitForState } from './harness.mjs';
 import { decodeLink, encodeLink, useSchema } from '../../www/scenario.js';
 
 useBrowser();
@@ -193,17 +193,7 @@ test('dragging a start in the square (mouse and touch) re-solves warm', async ()
   cost = await total(page);
   const a = await at(0.6, 0.4);
   const b = await at(0.2, 0.2);
-  await page.evaluate(
-    ([p, q]) => {
-      const canvas = document.getElementById('map');
-      const fire = (type, c) =>
-        canvas.dispatchEvent(new PointerEvent(type, { pointerId: 9, pointerType: 'touch', isPrimary: true, button: 0, buttons: 1, clientX: c.x, clientY: c.y, bubbles: true }));
-      fire('pointerdown', p);
-      for (let k = 1; k <= 5; k++) fire('pointermove', { x: p.x + ((q.x - p.x) * k) / 5, y: p.y + ((q.y - p.y) * k) / 5 });
-      fire('pointerup', q);
-    },
-    [a, b],
-  );
+  await touchDrag(page, 'map', 9, a, b);
   assert.ok(Math.abs(Number(await page.inputValue('#f-actuators-0-start')) - 0.2) <= 0.006);
   assert.ok(Math.abs(Number(await page.inputValue('#f-actuators-0-start-y')) - 0.2) <= 0.006);
   await waitForResult(page, before, TWO_D_TIMEOUT);
