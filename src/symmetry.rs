@@ -240,18 +240,18 @@ mod tests {
 
     #[test]
     fn a_scenario_is_mapped_near_another_that_differs_in_the_starts() {
-        let at = |json: &str| scenario(json);
         let wc = Criterion::WorstCase;
         let (sym, d) = nearly_between(
-            &at(r#"{"actuators": [{"start": 0.46}]}"#),
-            &at(r#"{"actuators": [{"start": 0.541}]}"#),
+            &scenario(r#"{"actuators": [{"start": 0.46}]}"#),
+            &scenario(r#"{"actuators": [{"start": 0.541}]}"#),
             &wc,
             0.05,
         )
         .expect("the mirror");
         assert_eq!((sym.flip, sym.to.as_slice()), ([true, false], &[0][..]));
         assert!((d - 0.001).abs() < 1e-12, "{d}");
-        let near = |a: &str, b: &str, c: &Criterion| nearly_between(&at(a), &at(b), c, 0.05);
+        let near =
+            |a: &str, b: &str, c: &Criterion| nearly_between(&scenario(a), &scenario(b), c, 0.05);
         // too far, another field, P1, a drift
         assert!(near(
             r#"{"actuators": [{"start": 0.46}]}"#,

@@ -295,12 +295,12 @@ impl Trail {
     }
 
     /// The image of the archived optimum whose scenario a symmetry of the model takes
-    /// nearest `s` (within [`IMAGE_REACH`]; [`crate::symmetry::nearly_between`]).
+    /// nearest `s` (within [`IMAGE_REACH`]; [`crate::symmetry::nearly_between`], which asks
+    /// every field but the starts to agree, so K, m and the guidance's length).
     fn image_start(&self, s: &Scenario, criterion: &Criterion) -> Option<Vec<f64>> {
         let (sym, g, _) = self
             .archive
             .iter()
-            .filter(|(a, g)| g.len() == self.guidance.len() && a.intervals == s.intervals)
             .filter_map(|(a, g)| {
                 let (sym, d) = crate::symmetry::nearly_between(a, s, criterion, IMAGE_REACH)?;
                 Some((sym, g, d))
