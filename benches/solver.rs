@@ -10,7 +10,8 @@
 mod preset;
 use criterion::{black_box, criterion_group, criterion_main, Criterion as Bench};
 use diffusion_guidance::optimize::{default_starts, solve, solve_from, Options};
-use diffusion_guidance::riccati::{self, Scheme};
+use diffusion_guidance::sweep::paper::Scheme;
+use diffusion_guidance::sweep::plan;
 use diffusion_guidance::{Criterion, Objective, Scenario};
 use preset::preset_2d;
 
@@ -23,7 +24,7 @@ fn paper() -> Scenario {
 
 /// The objective with `scheme` at that scheme's own step count.
 fn with_scheme(s: &Scenario, scheme: Scheme) -> Objective {
-    let n_sub = riccati::steps_per_interval(s, scheme);
+    let n_sub = plan::steps_per_interval(s, scheme);
     Objective::with_scheme(s, Criterion::WorstCase, scheme, n_sub).unwrap()
 }
 
@@ -105,7 +106,7 @@ fn limits(c: &mut Bench) {
     };
     let cases: [(&str, Scenario); 2] = [
         // N = 64: RK4's stability bound asks for 14 steps per interval (2800 steps); the
-        // splitting's step is set by accuracy (riccati::steps_per_interval).
+        // splitting's step is set by accuracy (plan::steps_per_interval).
         (
             "modes64_k200_m1",
             Scenario {
@@ -144,10 +145,10 @@ fn limits(c: &mut Bench) {
 /// the Kronecker RK4 path (its stability bound sets the step count, `dense::steps_per_interval`),
 /// and the same on the dense reference path.
 fn two_d(c: &mut Bench) {
-    use diffusion_guidance::dense::{self, Path};
+    use diffusion_guidance::sweep::dense::Path;
     let s = preset_2d();
     let p = default_starts(&s)[1].guidance.clone();
-    let n_sub = dense::steps_per_interval(&s);
+    let n_sub = diffusion_guidance::sweep::plan::rk4_steps_per_interval(&s);
     let mut group = c.benchmark_group("two_d_n8_k50_m2");
     group.sample_size(10);
     // Today's default (objective::TimeScheme: the splitting at its chosen steps) beside RK4
@@ -180,7 +181,7 @@ fn two_d(c: &mut Bench) {
 /// eigenbasis: the eigenbasis path against the sine-basis one, 1D N = 32 (dense there) and
 /// the 2D n = 8, K = 50, m = 2 layout (Kronecker there).
 fn mild_flow(c: &mut Bench) {
-    use diffusion_guidance::dense::{self, Path};
+    use diffusion_guidance::sweep::dense::Path;
     let cases = [
         (
             "1d_n32_k50",
@@ -201,7 +202,7 @@ fn mild_flow(c: &mut Bench) {
     for (case, json, sine) in cases {
         let s = diffusion_guidance::validate(json).expect("valid");
         let p = default_starts(&s)[1].guidance.clone();
-        let n_sub = dense::steps_per_interval(&s);
+        let n_sub = diffusion_guidance::sweep::plan::rk4_steps_per_interval(&s);
         for (label, path) in [("eigenbasis", Path::Eigenbasis), ("sine_basis", sine)] {
             let mut obj = Objective::with_path(&s, Criterion::WorstCase, path, n_sub).unwrap();
             let mut g = vec![0.0; obj.dim()];

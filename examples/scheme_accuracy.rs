@@ -5,7 +5,7 @@
 //! `cargo run --release --example scheme_accuracy`; quoted in docs/performance.md.
 
 use diffusion_guidance::optimize::{criterion_for, solve, Options};
-use diffusion_guidance::riccati::{self, Scheme};
+use diffusion_guidance::sweep::paper::Scheme;
 use diffusion_guidance::{Objective, Scenario};
 use std::time::Instant;
 
@@ -27,7 +27,7 @@ fn main() {
         let reference = cost(Scheme::Rk4, 80);
         println!("a_IC² = {ic}: optimum cost {:.13}, reference (RK4, 80 steps per interval) {reference:.13}", best.cost.total);
         for scheme in [Scheme::Rk4, Scheme::Splitting] {
-            let d = riccati::steps_per_interval(&s, scheme);
+            let d = diffusion_guidance::sweep::plan::steps_per_interval(&s, scheme);
             for n_sub in [d, 2 * d] {
                 let c = cost(scheme, n_sub);
                 let mut o = Objective::with_scheme(&s, ap.clone(), scheme, n_sub).expect("valid");

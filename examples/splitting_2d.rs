@@ -8,7 +8,6 @@
 
 #[path = "common/preset_2d.rs"]
 mod preset;
-use diffusion_guidance::dense::{self, Path};
 use diffusion_guidance::{Criterion, Objective};
 use preset::preset_2d;
 use std::time::Instant;
@@ -16,7 +15,7 @@ use std::time::Instant;
 fn main() {
     let s = preset_2d();
     let (k, width, d) = (s.intervals, s.width(), s.dimension);
-    let rk4 = dense::steps_per_interval(&s);
+    let rk4 = diffusion_guidance::sweep::plan::rk4_steps_per_interval(&s);
     let w = 4.0 * std::f64::consts::PI / s.horizon;
     let timed = |o: &mut Objective, p: &[f64]| {
         let mut g = vec![0.0; p.len()];
@@ -38,7 +37,7 @@ fn main() {
             }
         }
         let top = |mut o: Objective| o.evaluate(&p).expect("evaluates").lambda_max;
-        let path = Path::for_scenario(&s);
+        let path = diffusion_guidance::sweep::plan::dense_path(&s);
         let reference = top(Objective::with_path(&s, Criterion::WorstCase, path, 4 * rk4).unwrap());
         let mut line = format!("amplitude {amplitude}: relative error of λ_max at n =");
         for n_sub in [2, 4, 8, 16] {

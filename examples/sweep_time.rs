@@ -3,7 +3,7 @@
 //! than a mean on a shared machine. `cargo run --release --example sweep_time`; `SCHEME=Rk4`
 //! or `SCHEME=Splitting` times one of them only.
 use diffusion_guidance::optimize::default_starts;
-use diffusion_guidance::riccati::{self, Scheme};
+use diffusion_guidance::sweep::paper::Scheme;
 use diffusion_guidance::{Criterion, Objective, Scenario};
 use std::time::Instant;
 
@@ -30,7 +30,7 @@ fn main() {
         if only.as_deref().is_some_and(|o| o != format!("{scheme:?}")) {
             continue;
         }
-        let n_sub = riccati::steps_per_interval(&s, scheme);
+        let n_sub = diffusion_guidance::sweep::plan::steps_per_interval(&s, scheme);
         let mut obj = Objective::with_scheme(&s, Criterion::WorstCase, scheme, n_sub).unwrap();
         let mut grad = vec![0.0; obj.dim()];
         let cost = fastest(|| {

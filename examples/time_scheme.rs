@@ -1,5 +1,5 @@
 //! The time scheme `Objective::new` picks for a few 2D and flow scenarios
-//! ([`diffusion_guidance::objective::TimeScheme::for_scenario`]), what choosing it took, and
+//! ([`diffusion_guidance::sweep::plan::TimeScheme::for_scenario`]), what choosing it took, and
 //! its error against RK4 at four times its stability-bound step (λ_max under the moving
 //! reference guidance) next to the error of RK4 at its bound, and one cost and gradient with
 //! each.
@@ -8,9 +8,8 @@
 
 #[path = "common/preset_2d.rs"]
 mod preset;
-use diffusion_guidance::dense::{self, Path};
-use diffusion_guidance::objective::TimeScheme;
-use diffusion_guidance::riccati::reference_guidances;
+use diffusion_guidance::sweep::plan::reference_guidances;
+use diffusion_guidance::sweep::plan::TimeScheme;
 use diffusion_guidance::{Criterion, Objective};
 use preset::PRESET_2D;
 use std::time::Instant;
@@ -36,8 +35,8 @@ fn main() {
         let t = Instant::now();
         let (scheme, n_sub) = TimeScheme::for_scenario(&s);
         let chosen_in = t.elapsed().as_secs_f64() * 1e3;
-        let rk4 = dense::steps_per_interval(&s);
-        let rk4_scheme = TimeScheme::Dense(Path::for_scenario(&s));
+        let rk4 = diffusion_guidance::sweep::plan::rk4_steps_per_interval(&s);
+        let rk4_scheme = TimeScheme::Dense(diffusion_guidance::sweep::plan::dense_path(&s));
         let [_, moving] = reference_guidances(&s);
         let objective = |scheme: TimeScheme, n: usize| {
             Objective::with_time_scheme(&s, Criterion::WorstCase, scheme, n).expect("valid")

@@ -2,10 +2,10 @@
 //! time step (`Objective::new`), the error estimate that every result carries, and the closed
 //! loop and parked cost that the page draws with it (`simulate` at the page's 101 x points,
 //! `parked_at_start`). `cargo run --release --example warm_parts`.
-use diffusion_guidance::accuracy::error_estimate;
+use diffusion_guidance::analysis::accuracy::error_estimate;
+use diffusion_guidance::analysis::simulate::simulate;
+use diffusion_guidance::analysis::stationary::parked_at_start;
 use diffusion_guidance::optimize::default_starts;
-use diffusion_guidance::simulate::simulate;
-use diffusion_guidance::stationary::parked_at_start;
 use diffusion_guidance::{Criterion, Objective, Scenario};
 use std::time::Instant;
 

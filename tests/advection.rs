@@ -5,7 +5,7 @@
 
 #![cfg(not(target_arch = "wasm32"))]
 
-use diffusion_guidance::dense::Path;
+use diffusion_guidance::sweep::dense::Path;
 use diffusion_guidance::{Actuator, Criterion, Objective, Scenario};
 
 #[path = "common/fd.rs"]
@@ -75,14 +75,21 @@ fn advection_gradient_matches_central_differences_on_random_scenarios() {
         let mut p1 = Objective::new(&s, Criterion::Known(z0)).unwrap();
         // 1D with flow: RK4 in the eigenbasis where it is real and well conditioned, else
         // dense, or the splitting (on the dense kernel) where it needs fewer steps.
-        use diffusion_guidance::objective::TimeScheme;
+        use diffusion_guidance::sweep::plan::TimeScheme;
         let (want, splitting) = match TimeScheme::for_scenario(&s).0 {
             TimeScheme::Dense(path) => (path, false),
             _ => (Path::Dense, true),
         };
-        let tape = p1.dense_tape().unwrap();
-        assert_eq!((tape.path(), tape.is_splitting()), (want, splitting));
-        if diffusion_guidance::eigenbasis::Basis::for_scenario(&s).is_none() {
+        let tape = p1.sweep();
+        assert_eq!(
+            tape.scheme(),
+            if splitting {
+                TimeScheme::DenseSplitting
+            } else {
+                TimeScheme::Dense(want)
+            }
+        );
+        if diffusion_guidance::model::eigenbasis::Basis::for_scenario(&s).is_none() {
             assert_eq!(want, Path::Dense);
         }
         let (err, gmax) = fd_mismatch(&mut p1, &p);

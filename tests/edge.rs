@@ -2,9 +2,9 @@
 
 #![cfg(not(target_arch = "wasm32"))]
 
+use diffusion_guidance::analysis::simulate::simulate;
+use diffusion_guidance::analysis::stationary::best_placement;
 use diffusion_guidance::optimize::{default_starts, solve, Options};
-use diffusion_guidance::simulate::simulate;
-use diffusion_guidance::stationary::best_placement;
 use diffusion_guidance::{Actuator, Criterion, Scenario};
 
 fn quick() -> Options {

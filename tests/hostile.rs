@@ -17,10 +17,10 @@
 
 use std::cell::Cell;
 
+use diffusion_guidance::analysis::simulate::simulate;
+use diffusion_guidance::analysis::stationary::parked_at_start;
+use diffusion_guidance::format::scenario::{actuator_keys, top_keys};
 use diffusion_guidance::optimize::{Options, Run};
-use diffusion_guidance::scenario::{actuator_keys, top_keys};
-use diffusion_guidance::simulate::simulate;
-use diffusion_guidance::stationary::parked_at_start;
 use diffusion_guidance::{Actuator, Criterion, Error, Objective, Scenario};
 use proptest::prelude::*;
 use proptest::test_runner::{RngSeed, TestCaseError, TestRunner};
@@ -174,7 +174,9 @@ fn every_entry_point_is_finite_or_an_error_that_fits() {
         };
         // Keep each case to a fraction of a second: the largest valid sweeps are measured in
         // the docs, not here.
-        if s.modes * s.modes * diffusion_guidance::riccati::rk4_time_steps(&s) * s.m() > 3_000_000 {
+        if s.modes * s.modes * diffusion_guidance::sweep::plan::rk4_time_steps(&s) * s.m()
+            > 3_000_000
+        {
             too_big.set(too_big.get() + 1);
             return Ok(());
         }

@@ -7,10 +7,10 @@
 
 use std::cell::Cell;
 
+use diffusion_guidance::analysis::simulate::simulate;
+use diffusion_guidance::analysis::stationary::parked_at_start;
+use diffusion_guidance::format::scenario::{actuator_keys, top_keys};
 use diffusion_guidance::optimize::{Options, Run};
-use diffusion_guidance::scenario::{actuator_keys, top_keys};
-use diffusion_guidance::simulate::simulate;
-use diffusion_guidance::stationary::parked_at_start;
 use diffusion_guidance::{Criterion, Error, Objective};
 use proptest::prelude::*;
 use proptest::test_runner::{RngSeed, TestCaseError, TestRunner};
@@ -133,7 +133,9 @@ fn every_2d_and_advection_entry_point_is_finite_or_an_error_that_fits() {
             }
         };
         let n = s.n_modes();
-        if n * n * diffusion_guidance::dense::steps_per_interval(&s) * s.intervals > 2_000_000 {
+        if n * n * diffusion_guidance::sweep::plan::rk4_steps_per_interval(&s) * s.intervals
+            > 2_000_000
+        {
             too_big.set(too_big.get() + 1);
             return Ok(());
         }

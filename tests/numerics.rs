@@ -12,9 +12,10 @@
 
 use std::f64::consts::{PI, SQRT_2};
 
-use diffusion_guidance::galerkin::{eigenvalues, field, input_column};
-use diffusion_guidance::optimize::{compare, default_starts, solve, Options, Problem};
-use diffusion_guidance::simulate::simulate;
+use diffusion_guidance::analysis::compare;
+use diffusion_guidance::analysis::simulate::simulate;
+use diffusion_guidance::model::galerkin::{eigenvalues, field, input_column};
+use diffusion_guidance::optimize::{default_starts, solve, Options, Problem};
 use diffusion_guidance::{Actuator, Criterion, Objective, Scenario};
 
 // In the browser the same functions are registered with wasm-bindgen-test's runner.

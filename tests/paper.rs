@@ -4,10 +4,11 @@
 
 #![cfg(not(target_arch = "wasm32"))]
 
+use diffusion_guidance::analysis;
+use diffusion_guidance::analysis::simulate::simulate;
+use diffusion_guidance::analysis::stationary::{best_placement, parked_at_start};
 use diffusion_guidance::optimize::{self, default_starts, solve, solve_from, Options};
-use diffusion_guidance::riccati;
-use diffusion_guidance::simulate::simulate;
-use diffusion_guidance::stationary::{best_placement, parked_at_start};
+use diffusion_guidance::sweep::plan::TimeScheme;
 use diffusion_guidance::{Criterion, Objective, Scenario};
 
 #[path = "common/paper.rs"]
@@ -53,7 +54,7 @@ fn p1_from_its_own_starts_costs_no_more_than_the_worst_case() {
     for aic2 in [1.0, 10.0] {
         for xi0 in [0.2, 0.35, 0.5] {
             let s = paper(xi0, aic2);
-            let (ap, p1) = optimize::compare(&s, Options::default()).unwrap();
+            let (ap, p1) = analysis::compare(&s, Options::default()).unwrap();
             let (ap, p1) = (ap.best, p1.best);
             let z0 = ap.worst_case_ic.clone();
             // a_IC v has norm a_IC, and Z0ᵀ S(0) Z0 at AP's guidance equals V(AP)'s PDE part.
@@ -149,8 +150,9 @@ fn cost_converges_in_time_step_and_modes() {
         .best;
     let p = ap.flat_guidance();
     // the default scheme (the splitting) at its own step, halved and refined
-    let scheme = riccati::Scheme::for_scenario(&s);
-    let default_sub = riccati::steps_per_interval(&s, scheme);
+    let (TimeScheme::Paper(scheme), default_sub) = TimeScheme::for_scenario(&s) else {
+        panic!("the paper model's plan");
+    };
     let at =
         |n_sub: usize| Objective::with_scheme(&s, Criterion::WorstCase, scheme, n_sub).unwrap();
     println!(
@@ -219,7 +221,8 @@ fn cost_converges_in_time_step_and_modes() {
     // The error bars every result carries (src/accuracy.rs) are this study's refinements:
     // the time error 16/15 of the change at twice the steps, the mode error the change at
     // 2N = 28 modes of the N = 14 guidance, within 10 % of the re-optimised change.
-    let e = diffusion_guidance::accuracy::error_estimate(&s, &Criterion::WorstCase, &p).unwrap();
+    let e = diffusion_guidance::analysis::accuracy::error_estimate(&s, &Criterion::WorstCase, &p)
+        .unwrap();
     let halved = (at(2 * default_sub).evaluate(&p).unwrap().total - e.cost).abs();
     println!(
         "error estimate: cost {:.10}, time ±{:.2e}, modes ±{:.2e} (N → {})",

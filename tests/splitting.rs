@@ -5,7 +5,7 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use diffusion_guidance::optimize::default_starts;
-use diffusion_guidance::riccati::{self, Scheme};
+use diffusion_guidance::sweep::paper::Scheme;
 use diffusion_guidance::{Actuator, Criterion, Objective, Scenario};
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
@@ -15,7 +15,7 @@ mod fd;
 use fd::{fd_mismatch, test_guidance as guidance};
 
 fn splitting(s: &Scenario, c: Criterion) -> Objective {
-    let n_sub = riccati::steps_per_interval(s, Scheme::Splitting);
+    let n_sub = diffusion_guidance::sweep::plan::steps_per_interval(s, Scheme::Splitting);
     Objective::with_scheme(s, c, Scheme::Splitting, n_sub).unwrap()
 }
 
@@ -120,15 +120,18 @@ fn high_mode_cost_matches_a_fine_step_reference() {
     };
     let p = default_starts(&s)[1].guidance.clone();
     let mut obj = Objective::new(&s, Criterion::WorstCase).unwrap();
-    assert_eq!(obj.tape().scheme(), Scheme::Splitting);
+    assert_eq!(
+        obj.sweep().scheme(),
+        diffusion_guidance::sweep::TimeScheme::Paper(Scheme::Splitting)
+    );
     let v = obj.evaluate(&p).unwrap().total;
-    let fine = 2 * diffusion_guidance::riccati::rk4_steps_per_interval(&s);
+    let fine = 2 * diffusion_guidance::sweep::plan::rk4_steps_per_interval(&s);
     let mut reference = Objective::with_steps_per_interval(&s, Criterion::WorstCase, fine).unwrap();
     let r = reference.evaluate(&p).unwrap().total;
     let rel = (v - r).abs() / r;
     println!(
         "splitting, {} steps/interval: {v:.12}; RK4, {fine} steps/interval: {r:.12}; rel {rel:.2e}",
-        obj.tape().steps_per_interval()
+        obj.sweep().steps_per_interval()
     );
     assert!(rel <= 1e-8, "{v} vs {r}: {rel:e}");
 }

@@ -6,9 +6,9 @@
 
 #![cfg(not(target_arch = "wasm32"))]
 
-use diffusion_guidance::dense::Path;
-use diffusion_guidance::eigenbasis::Basis;
-use diffusion_guidance::objective::TimeScheme;
+use diffusion_guidance::model::eigenbasis::Basis;
+use diffusion_guidance::sweep::dense::Path;
+use diffusion_guidance::sweep::plan::TimeScheme;
 use diffusion_guidance::{Criterion, Objective, Scenario};
 use serde_json::json;
 
@@ -101,8 +101,15 @@ fn two_d_gradient_matches_central_differences_with_and_without_flow() {
             .map(|i| (i as f64 * 0.7 + case as f64).sin())
             .collect();
         let mut p1 = Objective::new(&s, Criterion::Known(z0)).unwrap();
-        let tape = p1.dense_tape().unwrap();
-        assert_eq!((tape.path(), tape.is_splitting()), (want, splitting));
+        let tape = p1.sweep();
+        assert_eq!(
+            tape.scheme(),
+            if splitting {
+                TimeScheme::DenseSplitting
+            } else {
+                TimeScheme::Dense(want)
+            }
+        );
         let (err, gmax) = fd_mismatch(&mut p1, &p);
         assert!(
             err <= 1e-6 * gmax.max(1e-3),
@@ -139,7 +146,7 @@ fn the_fast_kernels_agree_with_the_dense_reference_to_1e_10() {
         let s = random_scenario(&mut rng, case % 2 == 0);
         let n_sub = 7;
         let p = test_guidance(s.intervals * s.width(), case);
-        let fast_path = Path::for_scenario(&s);
+        let fast_path = diffusion_guidance::sweep::plan::dense_path(&s);
         let mut fast = Objective::with_path(&s, Criterion::WorstCase, fast_path, n_sub).unwrap();
         let mut dense = Objective::with_path(&s, Criterion::WorstCase, Path::Dense, n_sub).unwrap();
         fast.smoothing = 0.01;
@@ -213,8 +220,12 @@ fn the_eigenbasis_path_agrees_with_the_dense_reference_and_with_central_differen
     let mut rng = Lcg(0x2d_0003);
     for case in 0..8 {
         let s = mild_flow(&mut rng, 1 + case % 2);
-        assert_eq!(Path::for_scenario(&s), Path::Eigenbasis, "case {case}");
-        let n_sub = diffusion_guidance::dense::steps_per_interval(&s);
+        assert_eq!(
+            diffusion_guidance::sweep::plan::dense_path(&s),
+            Path::Eigenbasis,
+            "case {case}"
+        );
+        let n_sub = diffusion_guidance::sweep::plan::rk4_steps_per_interval(&s);
         let p = test_guidance(s.intervals * s.width(), case as u64);
         let mut fast =
             Objective::with_path(&s, Criterion::WorstCase, Path::Eigenbasis, n_sub).unwrap();
@@ -249,7 +260,7 @@ fn the_eigenbasis_path_agrees_with_the_dense_reference_and_with_central_differen
             "case {case} P1: {err:e} vs {gmax:e}"
         );
         // The closed loop reads S_j back in the sine basis.
-        let (fast_s, dense_s) = (fast.dense_tape().unwrap(), dense.dense_tape().unwrap());
+        let (fast_s, dense_s) = (fast.sweep(), dense.sweep());
         let j = fast_s.steps() / 2;
         for (x, y) in fast_s.s_at(j).iter().zip(dense_s.s_at(j)) {
             assert!((x - y).abs() <= 1e-10 * smax, "case {case}: S_j {x} vs {y}");
@@ -405,7 +416,10 @@ fn the_splitting_converges_to_the_dense_rk4_reference_and_its_gradient_is_exact(
         for n_sub in [64, 128, 256, 512] {
             let mut split =
                 Objective::with_dense_splitting(&s, Criterion::WorstCase, n_sub).unwrap();
-            assert!(split.dense_tape().unwrap().is_splitting());
+            assert!(
+                split.time_scheme().0
+                    == diffusion_guidance::sweep::plan::TimeScheme::DenseSplitting
+            );
             split.evaluate(&p).unwrap();
             errors.push(
                 reference
@@ -458,7 +472,7 @@ fn the_time_schemes_estimate_skips_only_images_with_the_same_lambda_max() {
     let mut obj = Objective::new(&mirrored, Criterion::WorstCase).unwrap();
     let lambda = |obj: &mut Objective, p: &[f64]| obj.evaluate(p).unwrap().lambda_max;
     let swept: Vec<f64> = kept.iter().map(|p| lambda(&mut obj, p)).collect();
-    let [_, moving] = diffusion_guidance::riccati::reference_guidances(&mirrored);
+    let [_, moving] = diffusion_guidance::sweep::plan::reference_guidances(&mirrored);
     for flips in 0..4usize {
         let p: Vec<f64> = moving
             .iter()

@@ -6,10 +6,11 @@
 
 #![cfg(not(target_arch = "wasm32"))]
 
+use diffusion_guidance::analysis::compare;
+use diffusion_guidance::analysis::simulate::simulate;
+use diffusion_guidance::analysis::stationary::{best_placement, parked_at_start};
 use diffusion_guidance::objective::FIRST_SMOOTHING;
-use diffusion_guidance::optimize::{compare, default_starts, solve_from, Options};
-use diffusion_guidance::simulate::simulate;
-use diffusion_guidance::stationary::{best_placement, parked_at_start};
+use diffusion_guidance::optimize::{default_starts, solve_from, Options};
 use diffusion_guidance::{validate, Criterion, Objective, Scenario};
 
 fn two_d(extra: &str) -> Scenario {
@@ -176,7 +177,8 @@ fn a_2d_ap_run_is_smoothed_from_its_first_iteration_and_1d_and_p1_runs_are_not()
 /// cost of its guidance on the objective itself, which that guidance's evaluation confirms.
 #[test]
 fn a_2d_run_starts_on_the_coarse_objective_and_reports_the_fine_cost() {
-    use diffusion_guidance::objective::{TimeScheme, COARSE_STEPS};
+    use diffusion_guidance::objective::COARSE_STEPS;
+    use diffusion_guidance::sweep::plan::TimeScheme;
     let s = two_d("");
     let (scheme, n_sub) = TimeScheme::for_scenario(&s);
     assert_eq!(scheme, TimeScheme::DenseSplitting);
@@ -195,7 +197,7 @@ fn a_2d_run_starts_on_the_coarse_objective_and_reports_the_fine_cost() {
     let rk4 = Objective::with_time_scheme(
         &s,
         Criterion::WorstCase,
-        TimeScheme::Dense(diffusion_guidance::dense::Path::for_scenario(&s)),
+        TimeScheme::Dense(diffusion_guidance::sweep::plan::dense_path(&s)),
         n_sub,
     )
     .unwrap();

@@ -29,7 +29,7 @@ fn validation_errors_keep_their_message_in_the_browser() {
 
 #[wasm_bindgen_test]
 fn wasm_solver_steps_and_reports_progress() {
-    use diffusion_guidance::wasm::Solver;
+    use diffusion_guidance::bindings::wasm::Solver;
     let mut solver = Solver::new(
         "{\"intervals\": 10, \"modes\": 6}",
         false,
@@ -61,7 +61,7 @@ fn wasm_solver_steps_and_reports_progress() {
         .flat_map(|row| js_sys::Array::from(&row).iter().collect::<Vec<_>>())
         .map(|x| x.as_f64().unwrap())
         .collect();
-    let direct = diffusion_guidance::accuracy::error_estimate(
+    let direct = diffusion_guidance::analysis::accuracy::error_estimate(
         &s,
         &diffusion_guidance::Criterion::WorstCase,
         &guidance,
@@ -73,8 +73,8 @@ fn wasm_solver_steps_and_reports_progress() {
 
 #[wasm_bindgen_test]
 fn placement_stepped_in_the_browser_beats_every_point_of_a_grid() {
-    use diffusion_guidance::stationary::Parking;
-    use diffusion_guidance::wasm::Placement;
+    use diffusion_guidance::analysis::stationary::Parking;
+    use diffusion_guidance::bindings::wasm::Placement;
     use diffusion_guidance::Criterion;
     let json = r#"{"intervals": 10, "modes": 6, "actuators": [{"start": 0.1}, {"start": 0.7}]}"#;
     let get = |v: &wasm_bindgen::JsValue, k: &str| js_sys::Reflect::get(v, &k.into()).unwrap();
@@ -122,8 +122,8 @@ fn placement_stepped_in_the_browser_beats_every_point_of_a_grid() {
 /// the byte (so no digit is lost on the way and the page has no serialiser of its own).
 #[wasm_bindgen_test]
 fn the_page_writes_the_cli_result_file_to_the_byte() {
+    use diffusion_guidance::bindings::wasm::{result_json, Solver};
     use diffusion_guidance::optimize::{self, Options};
-    use diffusion_guidance::wasm::{result_json, Solver};
     use diffusion_guidance::{Criterion, Scenario};
     let json = r#"{"intervals": 10, "modes": 6}"#;
     let mut solver = Solver::new(json, false, true, None, None, None).unwrap();
@@ -136,6 +136,6 @@ fn the_page_writes_the_cli_result_file_to_the_byte() {
     .unwrap();
     let s = Scenario::from_json(json).unwrap();
     let ms = optimize::solve(&s, Criterion::WorstCase, &[], Options::default()).unwrap();
-    let direct = diffusion_guidance::result::result_json(&s, &ms, 2.5, None);
+    let direct = diffusion_guidance::io::result::result_json(&s, &ms, 2.5, None);
     assert_eq!(through_js, direct);
 }

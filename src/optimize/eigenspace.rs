@@ -24,9 +24,9 @@ use serde::{Deserialize, Serialize};
 
 use super::GAP_TOLERANCE;
 use crate::error::Result;
+use crate::format::scenario::Scenario;
+use crate::linalg::spectrum::Spectrum;
 use crate::objective::{Criterion, Objective};
-use crate::scenario::Scenario;
-use crate::spectrum::Spectrum;
 
 /// The largest multiplicity examined (the eigenvalues beyond it are not counted).
 pub const MAX_MULTIPLICITY: usize = 4;

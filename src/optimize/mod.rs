@@ -13,7 +13,7 @@
 //! symmetry), so [`solve`] runs from every start of [`default_starts`] and reports the best
 //! and the distinct minima. λ_max is not differentiable where the two largest eigenvalues of
 //! S_N(0) cross; when a run ends with a relative eigen-gap below [`GAP_TOLERANCE`], it is
-//! continued on the smoothed maximum f_μ of [`crate::spectrum`] with μ = 10⁻², 10⁻³, …, 10⁻⁶
+//! continued on the smoothed maximum f_μ of [`crate::linalg::spectrum`] with μ = 10⁻², 10⁻³, …, 10⁻⁶
 //! times λ_max, then polished on the exact λ_max, each phase starting from the linear
 //! prediction of the minimiser in μ with the curvature pairs of the phase before
 //! ([`run::Continuation`]); the better of the two end points (by the exact cost) is kept.
@@ -31,22 +31,23 @@
 //! [`run`] (one L-BFGS run through argmin, and the smoothing continuation), [`starts`] (the
 //! documented start set), [`symmetry`] (the starts a symmetry of the scenario maps onto
 //! earlier ones, whose runs a multistart derives), [`multistart`] (the stepped, shardable multistart, its merge and its
-//! threads), [`compare`](mod@compare) (the paper's experiment, one sweep point).
+//! threads). The paper's experiment and one sweep point, which drive multistarts, are
+//! [`crate::analysis::compare`](mod@crate::analysis::compare).
+//!
+//! May use: [`crate::objective`] and every layer below it.
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
+use crate::format::scenario::Scenario;
 use crate::objective::Criterion;
-use crate::scenario::Scenario;
 
-pub mod compare;
 pub mod eigenspace;
 pub mod multistart;
 pub mod run;
 pub mod starts;
 pub mod symmetry;
 
-pub use compare::{compare, sweep_point, Comparison, SweepPoint};
 pub use multistart::{
     gather, merge, merge_shares, same_minimum, solve, Multistart, MultistartRun, RunSummary,
     StepReport, Trail,
@@ -250,12 +251,12 @@ pub fn profile_of(s: &Scenario, coefficients: &[f64]) -> Vec<f64> {
     let grid = |k: usize| -> Vec<f64> { (0..k).map(|j| j as f64 / (k - 1) as f64).collect() };
     if s.dimension == 2 {
         let g = grid(PROFILE_POINTS_2D);
-        crate::galerkin::field_2d(coefficients, s.modes, &g, &g)
+        crate::model::galerkin::field_2d(coefficients, s.modes, &g, &g)
             .into_iter()
             .flatten()
             .collect()
     } else {
-        crate::galerkin::field(coefficients, &grid(PROFILE_POINTS))
+        crate::model::galerkin::field(coefficients, &grid(PROFILE_POINTS))
     }
 }
 

@@ -10,8 +10,8 @@ use nalgebra::DVector;
 
 use super::{rows, Cost, Options, Problem as Which, Progress, Solution, Termination};
 use crate::error::{Error, Result};
+use crate::format::scenario::Scenario;
 use crate::objective::{Criterion, Evaluation, Objective};
-use crate::scenario::Scenario;
 
 /// The last point evaluated: guidance, evaluation, gradient.
 type Cached = (Vec<f64>, Evaluation, Vec<f64>);

@@ -2,7 +2,7 @@
 
 use std::f64::consts::PI;
 
-use crate::scenario::Scenario;
+use crate::format::scenario::Scenario;
 
 /// A named starting guidance.
 #[derive(Debug, Clone, PartialEq)]

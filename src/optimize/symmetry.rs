@@ -1,9 +1,9 @@
 //! Which starts of a multistart are images of earlier ones under the scenario's symmetries
-//! ([`crate::symmetry`]): the multistart runs one start of each orbit and derives the others'
+//! ([`crate::model::symmetry`]): the multistart runs one start of each orbit and derives the others'
 //! runs by mapping.
 
-use crate::scenario::Scenario;
-pub use crate::symmetry::{of, Symmetry};
+use crate::format::scenario::Scenario;
+pub use crate::model::symmetry::{of, Symmetry};
 
 use super::Start;
 

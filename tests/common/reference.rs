@@ -1,7 +1,7 @@
 //! Values computed identically natively and in the browser (tests/reference.rs, tests/web.rs).
 
+use diffusion_guidance::analysis::simulate::simulate;
 use diffusion_guidance::optimize::{default_starts, Options, Run};
-use diffusion_guidance::simulate::simulate;
 use diffusion_guidance::{Actuator, Criterion, Objective, Scenario};
 
 /// Named reference quantities, each a list of numbers.

@@ -17,7 +17,9 @@ pub fn check(data: &[u8]) {
     };
     // A valid scenario writes and reads back unchanged.
     assert_eq!(diffusion_guidance::validate(&s.to_json()).as_ref(), Ok(&s));
-    if s.modes * s.modes * diffusion_guidance::riccati::rk4_time_steps(&s) * s.m() > SOLVE_BUDGET {
+    if s.modes * s.modes * diffusion_guidance::sweep::plan::rk4_time_steps(&s) * s.m()
+        > SOLVE_BUDGET
+    {
         return;
     }
     let criterion = match s.initial_coefficients() {

@@ -1,13 +1,13 @@
 //! `bench`: the paper's method (fixed-step gradient descent, the gradient from K·m
-//! directional derivatives, the paper's stopping rule; [`diffusion_guidance::paper_method`])
+//! directional derivatives, the paper's stopping rule; [`diffusion_guidance::analysis::paper_method`])
 //! against ours (adjoint gradient, L-BFGS; [`optimize::solve_from`]), both from the
 //! "constant +" start of [`optimize::default_starts`], both on one thread.
 
 use std::fmt::Write as _;
 use std::time::Instant;
 
+use diffusion_guidance::analysis::paper_method;
 use diffusion_guidance::optimize::{self, Options};
-use diffusion_guidance::paper_method;
 use diffusion_guidance::Criterion;
 use serde_json::json;
 

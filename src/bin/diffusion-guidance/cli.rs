@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 
-use diffusion_guidance::grid::{Grid, DEFAULT_AIC2, DEFAULT_XI0};
+use diffusion_guidance::format::grid::{Grid, DEFAULT_AIC2, DEFAULT_XI0};
 
 /// What went wrong, and which exit status it gets.
 #[derive(Debug)]
@@ -107,7 +107,7 @@ pub struct SolveArgs {
     #[arg(long)]
     pub converged: bool,
     /// The relative mode error --converged asks for.
-    #[arg(long, value_name = "REL", default_value_t = diffusion_guidance::accuracy::MODE_TOLERANCE, value_parser = positive)]
+    #[arg(long, value_name = "REL", default_value_t = diffusion_guidance::analysis::accuracy::MODE_TOLERANCE, value_parser = positive)]
     pub mode_tolerance: f64,
     /// Run every start, also those that a symmetry of the scenario maps onto an earlier one
     /// (by default their solutions are the earlier ones' mapped): the baseline.

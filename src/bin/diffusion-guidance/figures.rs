@@ -11,9 +11,10 @@
 
 use std::time::Instant;
 
-use diffusion_guidance::galerkin;
-use diffusion_guidance::optimize::{self, Options, Solution};
-use diffusion_guidance::simulate::{simulate, Simulation};
+use diffusion_guidance::analysis;
+use diffusion_guidance::analysis::simulate::{simulate, Simulation};
+use diffusion_guidance::model::galerkin;
+use diffusion_guidance::optimize::{Options, Solution};
 
 use crate::cli::{CliError, CliResult, FiguresArgs};
 use crate::figures_2d;
@@ -376,7 +377,7 @@ pub fn run(a: &FiguresArgs) -> CliResult<()> {
     for (aic2, s) in at_points {
         let what = format!("ξ0 = {}, a_IC² = {aic2}", a.at);
         let lib = |e| CliError::library(&what, e);
-        let (ap, p1) = optimize::compare(&s, Options::default()).map_err(lib)?;
+        let (ap, p1) = analysis::compare(&s, Options::default()).map_err(lib)?;
         let z0 = ap.best.worst_case_ic.clone();
         let sim_ap = simulate(&s, &ap.best.flat_guidance(), &z0, 101).map_err(lib)?;
         let sim_p1 = simulate(&s, &p1.best.flat_guidance(), &z0, 101).map_err(lib)?;

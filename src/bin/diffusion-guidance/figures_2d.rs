@@ -15,11 +15,11 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use diffusion_guidance::galerkin;
-use diffusion_guidance::grid::{Grid, DEFAULT_AIC2, DEFAULT_XI0};
+use diffusion_guidance::analysis::simulate::{simulate, Simulation};
+use diffusion_guidance::format::grid::{Grid, DEFAULT_AIC2, DEFAULT_XI0};
+use diffusion_guidance::io::result::result_json;
+use diffusion_guidance::model::galerkin;
 use diffusion_guidance::optimize::{self, Options, Solution};
-use diffusion_guidance::result::result_json;
-use diffusion_guidance::simulate::{simulate, Simulation};
 use diffusion_guidance::Scenario;
 
 use crate::cli::{CliError, CliResult, FiguresArgs, DEFAULT_AT};

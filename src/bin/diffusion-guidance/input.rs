@@ -66,7 +66,7 @@ fn io_reason(e: &std::io::Error) -> String {
 impl Input {
     /// The scenario in this input: the object itself, or the scenario of a result (written
     /// by `solve`, `compare`, `simulate` or the page), by the library's one rule
-    /// ([`diffusion_guidance::result::read_input`]).
+    /// ([`diffusion_guidance::io::result::read_input`]).
     pub fn scenario(&self) -> CliResult<Scenario> {
         diffusion_guidance::validate_value(&self.value)
             .map_err(|e| CliError::library(&self.name, e))

@@ -77,7 +77,7 @@ fn run() -> ExitCode {
         Command::Figures(a) => crate::figures::run(&a),
         Command::Bench(a) => crate::bench::run(&a),
         Command::Schema => {
-            let schema = diffusion_guidance::schema::schema();
+            let schema = diffusion_guidance::format::schema::schema();
             println!(
                 "{}",
                 serde_json::to_string_pretty(&schema).expect("the schema serialises")

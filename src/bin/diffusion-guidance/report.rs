@@ -3,9 +3,10 @@
 use std::fmt::Write as _;
 use std::time::Instant;
 
-use diffusion_guidance::accuracy::{self, ErrorEstimate};
+use diffusion_guidance::analysis;
+use diffusion_guidance::analysis::accuracy::{self, ErrorEstimate};
+use diffusion_guidance::io::result::result_value;
 use diffusion_guidance::optimize::{self, Multistart, Options};
-use diffusion_guidance::result::result_value;
 use diffusion_guidance::Scenario;
 use serde_json::{json, Value};
 
@@ -67,7 +68,7 @@ pub fn describe_scenario(name: &str, s: &Scenario) -> String {
     )
 }
 
-pub use diffusion_guidance::grid::round9;
+pub use diffusion_guidance::format::grid::round9;
 
 /// The readable summary of one multistart.
 pub fn summary(title: &str, ms: &Multistart, seconds: Option<f64>) -> String {
@@ -207,7 +208,7 @@ pub fn solve(a: &SolveArgs) -> CliResult<()> {
     let to_stdout = a.out.as_deref().is_some_and(|p| p.as_os_str() == "-");
     if let Some(out) = &a.out {
         let extra = json!({ "error_estimate": estimate });
-        let json = diffusion_guidance::result::result_json(&s, &ms, seconds, Some(extra));
+        let json = diffusion_guidance::io::result::result_json(&s, &ms, seconds, Some(extra));
         input::write_output(out, &json)?;
         if !to_stdout {
             text += &format!("  wrote       {}\n", out.display());
@@ -229,7 +230,7 @@ pub fn compare(a: &CompareArgs) -> CliResult<()> {
     }
     let t0 = Instant::now();
     let (ap, p1) =
-        optimize::compare(&s, Options::default()).map_err(|e| CliError::library(&name, e))?;
+        analysis::compare(&s, Options::default()).map_err(|e| CliError::library(&name, e))?;
     let seconds = t0.elapsed().as_secs_f64();
     let gap = ap.best.cost.total - p1.best.cost.total;
     let relative = gap / ap.best.cost.total.abs();

@@ -5,8 +5,8 @@
 
 use std::fmt::Write as _;
 
-use diffusion_guidance::galerkin;
-use diffusion_guidance::simulate::{self as closed_loop, Simulation, MAX_GRID_POINTS};
+use diffusion_guidance::analysis::simulate::{self as closed_loop, Simulation, MAX_GRID_POINTS};
+use diffusion_guidance::model::galerkin;
 use diffusion_guidance::Scenario;
 use serde_json::{json, Value};
 

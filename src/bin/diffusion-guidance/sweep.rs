@@ -1,7 +1,7 @@
 //! `sweep`: V(AP), V(P1) and the parked cost against ξ0 and a_IC² (the data of Fig. 1).
 //!
 //! The points are shared out among one worker thread per core, each running single-threaded
-//! multistarts ([`optimize::SweepPoint`]): a multistart's own threads idle while its longest
+//! multistarts ([`analysis::SweepPoint`]): a multistart's own threads idle while its longest
 //! run finishes, so keeping every core on its own point is faster.
 
 use std::fmt::Write as _;
@@ -9,7 +9,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc;
 use std::time::Instant;
 
-use diffusion_guidance::optimize::{self, Options};
+use diffusion_guidance::analysis;
+use diffusion_guidance::optimize::Options;
 use diffusion_guidance::Scenario;
 
 use crate::cli::{CliError, CliResult, SweepArgs};
@@ -146,12 +147,12 @@ pub fn check_base(name: &str, base: &Scenario) -> CliResult<()> {
     Ok(())
 }
 
-/// One sweep point ([`optimize::sweep_point`]); `threaded`: each multistart on every core,
+/// One sweep point ([`analysis::sweep_point`]); `threaded`: each multistart on every core,
 /// else on this thread.
 fn point(x: f64, y: Option<f64>, a: f64, s: &Scenario, threaded: bool) -> CliResult<Row> {
     let t0 = Instant::now();
     let what = format!("sweep point ξ0 = {x}, a_IC² = {a}");
-    let c = optimize::sweep_point(s, Options::default(), threaded)
+    let c = analysis::sweep_point(s, Options::default(), threaded)
         .map_err(|e| CliError::library(&what, e))?;
     Ok(Row {
         xi0: x,

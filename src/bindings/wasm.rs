@@ -1,0 +1,461 @@
+//! The browser binding: a thin layer that converts types and errors. A Rust [`Error`] becomes a
+//! JS exception carrying the same message.
+//!
+//! ```js
+//! // scenario JSON, knownIc, multistart, warmStart (K·m values or undefined), first, stride
+//! const solver = new Solver(scenarioJson, false, true, undefined, 0, 1);
+//! let p;
+//! do { p = solver.step(); } while (!p.done);   // or solver.solve(); solver.trajectory() to draw
+//! const result = solver.result();              // {best, minima, runs}
+//! const loop = solver.closedLoop(101, 201);    // {simulation, worstProfile, givenProfile, parked}
+//! ```
+
+use serde::Serialize;
+use wasm_bindgen::prelude::*;
+
+use crate::analysis;
+use crate::error::Error;
+use crate::format::scenario::Scenario;
+use crate::objective::Criterion;
+use crate::optimize::{self, criterion_for, Multistart, MultistartRun, Options, Problem};
+
+fn js(e: Error) -> JsError {
+    JsError::new(&e.to_string())
+}
+
+fn to_js<T: Serialize>(v: &T) -> Result<JsValue, JsError> {
+    v.serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        .map_err(|e| JsError::new(&e.to_string()))
+}
+
+#[derive(Serialize)]
+#[serde(rename_all = "snake_case")]
+enum Validation {
+    Scenario(Scenario),
+    Error(crate::error::ErrorReport),
+}
+
+/// Validates a scenario for a problem (`known_ic`: P1, which needs its initial condition):
+/// `{"scenario": …}` complete (defaults filled in), or `{"error": {path, got, allowed,
+/// message}}` naming the field to blame. Never throws for a bad scenario.
+#[wasm_bindgen(js_name = validateScenario)]
+pub fn validate_scenario(json: &str, known_ic: bool) -> Result<JsValue, JsError> {
+    let checked = crate::validate(json)
+        .and_then(|s| criterion_for(&s, known_ic).map(|_| s))
+        .map_or_else(|e| Validation::Error(e.report()), Validation::Scenario);
+    to_js(&checked)
+}
+
+#[derive(Serialize)]
+#[serde(rename_all = "snake_case")]
+enum Read {
+    Input(crate::io::result::Input),
+    Error(crate::error::ErrorReport),
+}
+
+/// Reads a file the page imports by the library's one rule ([`crate::io::result::read_input`]):
+/// `{"input": {scenario, problem, cost, path, what}}` (the scenario complete; `problem` and
+/// `cost` null for a bare scenario), or `{"error": {path, got, allowed, message}}` with the
+/// field's path in the file. Never throws for a bad file.
+#[wasm_bindgen(js_name = readInput)]
+pub fn read_input(text: &str) -> Result<JsValue, JsError> {
+    let read = crate::io::result::read_input_text(text)
+        .map_or_else(|e| Read::Error(e.report()), Read::Input);
+    to_js(&read)
+}
+
+/// The scenario format: every numeric field's key, symbol, meaning, unit, default and allowed
+/// range, the ways of giving z₀, the size limits and the sweep's grid
+/// ([`crate::format::schema::schema`]).
+#[wasm_bindgen(js_name = scenarioSchema)]
+pub fn scenario_schema() -> Result<JsValue, JsError> {
+    to_js(&crate::format::schema::schema())
+}
+
+/// The library version.
+#[wasm_bindgen]
+pub fn version() -> String {
+    env!("CARGO_PKG_VERSION").to_string()
+}
+
+/// What a re-solve takes over from the solve before it ([`optimize::Trail`]), held by the
+/// worker between solves.
+#[wasm_bindgen]
+pub struct Trail(optimize::Trail);
+
+/// A multistart solve (one share of it) driven one L-BFGS iteration at a time
+/// ([`optimize::MultistartRun`]); it keeps its scenario, so the closed loop and the parked
+/// cost of its result need no second parse.
+#[wasm_bindgen]
+pub struct Solver {
+    scenario: Scenario,
+    criterion: Criterion,
+    run: MultistartRun,
+}
+
+#[derive(Serialize)]
+struct Chained {
+    simulation: crate::analysis::simulate::Simulation,
+    #[serde(rename = "worstProfile")]
+    worst_profile: Vec<f64>,
+    #[serde(rename = "givenProfile")]
+    given_profile: Option<Vec<f64>>,
+    parked: crate::analysis::stationary::Parked,
+}
+
+/// A z0 profile: on `xs` in 1D; in 2D on the solution's 2D profile grid
+/// ([`optimize::profile_of`]), flattened row by row.
+fn profile(s: &Scenario, coefficients: &[f64], xs: &[f64]) -> Vec<f64> {
+    if s.dimension == 2 {
+        optimize::profile_of(s, coefficients)
+    } else {
+        crate::model::galerkin::field(coefficients, xs)
+    }
+}
+
+/// The closed loop under `guidance` from the criterion's z0 (the given one for P1, else
+/// `worst_case_ic`), both z0 profiles on `profile_points` x, and the parked cost.
+fn chain(
+    s: &Scenario,
+    criterion: &Criterion,
+    guidance: &[f64],
+    worst_case_ic: &[f64],
+    grid_points: usize,
+    profile_points: usize,
+) -> Result<Chained, Error> {
+    let z0 = match criterion {
+        Criterion::Known(z0) => z0.as_slice(),
+        Criterion::WorstCase => worst_case_ic,
+    };
+    let points = profile_points.clamp(2, crate::format::scenario::MAX_SAMPLES);
+    let xs: Vec<f64> = (0..points)
+        .map(|j| j as f64 / (points - 1) as f64)
+        .collect();
+    Ok(Chained {
+        simulation: crate::analysis::simulate::simulate(s, guidance, z0, grid_points)?,
+        worst_profile: profile(s, worst_case_ic, &xs),
+        given_profile: s.initial_coefficients().map(|c| profile(s, &c, &xs)),
+        parked: crate::analysis::stationary::parked_at_start(s, criterion.clone())?,
+    })
+}
+
+impl Solver {
+    fn build(
+        json: &str,
+        known_ic: bool,
+        multistart: bool,
+        warm: Option<Vec<f64>>,
+        first: usize,
+        stride: usize,
+    ) -> Result<Solver, Error> {
+        let scenario = crate::validate(json)?;
+        let criterion = criterion_for(&scenario, known_ic)?;
+        let starts = optimize::starts_with_warm(&scenario, warm, multistart);
+        let run = MultistartRun::new(
+            &scenario,
+            criterion.clone(),
+            starts,
+            first,
+            stride,
+            Options::default(),
+        )?;
+        Ok(Solver {
+            scenario,
+            criterion,
+            run,
+        })
+    }
+
+    fn best(&self) -> Result<&optimize::Solution, Error> {
+        Ok(&self
+            .run
+            .result()
+            .ok_or_else(|| Error::Optimizer {
+                message: "the solve has not finished".into(),
+            })?
+            .best)
+    }
+
+    fn chained(&self, grid_points: usize, profile_points: usize) -> Result<Chained, Error> {
+        let best = self.best()?;
+        chain(
+            &self.scenario,
+            &self.criterion,
+            &best.flat_guidance(),
+            &best.worst_case_ic,
+            grid_points,
+            profile_points,
+        )
+    }
+}
+
+#[wasm_bindgen]
+impl Solver {
+    /// Creates a solver for a scenario (JSON text). `known_ic` solves P1 with the scenario's
+    /// `initial_condition`; `warm_start` (K·m values) is tried first; `multistart = false`
+    /// runs the warm start alone. `first` and `stride` select every stride-th start from
+    /// `first`, so several workers can share one multistart ([`optimize::starts_with_warm`]).
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        json: &str,
+        known_ic: bool,
+        multistart: bool,
+        warm_start: Option<Vec<f64>>,
+        first: Option<usize>,
+        stride: Option<usize>,
+    ) -> Result<Solver, JsError> {
+        Solver::build(
+            json,
+            known_ic,
+            multistart,
+            warm_start,
+            first.unwrap_or(0),
+            stride.unwrap_or(1),
+        )
+        .map_err(js)
+    }
+
+    /// Runs one L-BFGS iteration of the current start and reports progress, scalars only:
+    /// `{run, label, iteration, cost, best_cost, finished, starts, done}`
+    /// ([`optimize::StepReport`]); the positions are [`Solver::trajectory`].
+    pub fn step(&mut self) -> Result<JsValue, JsError> {
+        self.run.step().map_err(js)?;
+        to_js(&self.run.report())
+    }
+
+    /// The positions ξ at the K + 1 interval boundaries (rows of m values) of the start the
+    /// last report describes.
+    pub fn trajectory(&self) -> Result<JsValue, JsError> {
+        to_js(&self.run.trajectory())
+    }
+
+    /// Makes this solve's warm start follow `trail` (the [`Solver::trail`] of the solve that
+    /// found it: its curvature and the secant prediction, [`optimize::Trail`]) when the warm
+    /// start is that solve's optimum; call before the first step. Returns whether it is followed.
+    pub fn follow(&mut self, trail: &Trail) -> bool {
+        self.run.follow(trail.0.clone())
+    }
+
+    /// Once done, what the next re-solve can [`follow`](Solver::follow) (else `undefined`).
+    pub fn trail(&self) -> Option<Trail> {
+        self.run.trail().map(Trail)
+    }
+
+    /// Runs every remaining start to the end and returns the result.
+    pub fn solve(&mut self) -> Result<JsValue, JsError> {
+        self.run.run_to_end().map_err(js)?;
+        self.result()
+    }
+
+    /// The multistart result `{best, minima, runs}` once done (else `undefined`); `runs` are
+    /// `{start, cost, iterations}` in start order.
+    pub fn result(&self) -> Result<JsValue, JsError> {
+        match self.run.result() {
+            Some(r) => to_js(r),
+            None => Ok(JsValue::UNDEFINED),
+        }
+    }
+
+    /// The closed loop of the result's best guidance, from the scenario's z0 for P1 and from
+    /// the worst case for AP, the two z0 profiles on `profile_points` x and the parked cost:
+    /// `{simulation, worstProfile, givenProfile, parked}`.
+    #[wasm_bindgen(js_name = closedLoop)]
+    pub fn closed_loop(
+        &self,
+        grid_points: usize,
+        profile_points: usize,
+    ) -> Result<JsValue, JsError> {
+        to_js(&self.chained(grid_points, profile_points).map_err(js)?)
+    }
+
+    /// The best cost's error bars, `{cost, time, modes, refined_modes}`
+    /// ([`crate::analysis::accuracy::error_estimate`]: a sweep at half the step and one at 2N modes).
+    /// Apart from [`Solver::closed_loop`], so that a result can be shown before them (about
+    /// a third of a warm re-solve's time on the paper example) and a drag can skip them.
+    #[wasm_bindgen(js_name = errorEstimate)]
+    pub fn error_estimate(&self) -> Result<JsValue, JsError> {
+        let best = self.best().map_err(js)?;
+        to_js(
+            &crate::analysis::accuracy::error_estimate(
+                &self.scenario,
+                &self.criterion,
+                &best.flat_guidance(),
+            )
+            .map_err(js)?,
+        )
+    }
+}
+
+/// The result file of a multistart (`{best, minima, runs}`, as `result()` or
+/// `mergeResults` give it) for a scenario (JSON text), as `diffusion-guidance solve --out`
+/// writes it ([`crate::io::result::result_json`]), with `extra` fields (an object, or
+/// `undefined`) added at top level.
+#[wasm_bindgen(js_name = resultJson)]
+pub fn result_json(
+    scenario: &str,
+    result: JsValue,
+    seconds: f64,
+    extra: JsValue,
+) -> Result<String, JsError> {
+    let s = crate::validate(scenario).map_err(js)?;
+    let ms: Multistart =
+        serde_wasm_bindgen::from_value(result).map_err(|e| JsError::new(&e.to_string()))?;
+    let extra: Option<serde_json::Value> = if extra.is_undefined() || extra.is_null() {
+        None
+    } else {
+        Some(serde_wasm_bindgen::from_value(extra).map_err(|e| JsError::new(&e.to_string()))?)
+    };
+    Ok(crate::io::result::result_json(&s, &ms, seconds, extra))
+}
+
+/// Merges the results of the workers that shared one multistart (worker w of W ran starts
+/// w, w + W, …; [`optimize::merge_shares`]): `{best, minima, runs, part, gap_small}`, `part`
+/// being the index of the worker whose result holds the best, `gap_small` whether the best's
+/// eigen-gap is below [`optimize::GAP_TOLERANCE`] ([`optimize::Solution::gap_small`]).
+#[wasm_bindgen(js_name = mergeResults)]
+pub fn merge_results(parts: JsValue) -> Result<JsValue, JsError> {
+    let parts: Vec<Multistart> =
+        serde_wasm_bindgen::from_value(parts).map_err(|e| JsError::new(&e.to_string()))?;
+    let (merged, part) = optimize::merge_shares(parts).map_err(js)?;
+    #[derive(Serialize)]
+    struct Merged {
+        #[serde(flatten)]
+        merged: Multistart,
+        part: usize,
+        gap_small: bool,
+    }
+    let gap_small = merged.best.gap_small();
+    to_js(&Merged {
+        merged,
+        part,
+        gap_small,
+    })
+}
+
+#[derive(Serialize)]
+struct PointReport {
+    done: bool,
+    phase: Problem,
+    finished: usize,
+    starts: usize,
+    cost: Option<f64>,
+}
+
+/// One point of Fig. 1 driven one L-BFGS iteration at a time ([`analysis::SweepPoint`]): AP
+/// from the default starts, P1 at AP's worst-case z0 from those and AP's optimum, and the
+/// parked cost.
+#[wasm_bindgen(js_name = SweepPoint)]
+pub struct SweepPointStepper {
+    point: analysis::SweepPoint,
+}
+
+#[wasm_bindgen(js_class = SweepPoint)]
+impl SweepPointStepper {
+    /// Prepares the point for a scenario (JSON text).
+    #[wasm_bindgen(constructor)]
+    pub fn new(json: &str) -> Result<SweepPointStepper, JsError> {
+        let s = crate::validate(json).map_err(js)?;
+        let point = analysis::SweepPoint::new(&s, Options::default()).map_err(js)?;
+        Ok(SweepPointStepper { point })
+    }
+
+    /// One step: `{done, phase, finished, starts, cost}` (`phase` "AP" or "P1"; `cost` the
+    /// phase's best finished cost, else its running one).
+    pub fn step(&mut self) -> Result<JsValue, JsError> {
+        let done = self.point.step().map_err(js)?;
+        let report = self.point.report();
+        to_js(&PointReport {
+            done,
+            phase: self.point.problem(),
+            finished: report.as_ref().map_or(0, |r| r.finished),
+            starts: report.as_ref().map_or(0, |r| r.starts),
+            cost: report.map(|r| r.best_cost.unwrap_or(r.cost)),
+        })
+    }
+
+    /// The point once done: `{ap, p1, parked}`.
+    pub fn result(&self) -> Result<JsValue, JsError> {
+        match self.point.result() {
+            Some(r) => to_js(r),
+            None => Ok(JsValue::UNDEFINED),
+        }
+    }
+}
+
+/// The closed loop of a scenario (JSON text) under `guidance` (K·m values), as a result's
+/// (`Solver.closedLoop`): from the scenario's z0 when `known_ic` and
+/// it has one, else from `worst_case_ic`: `{simulation, worstProfile, givenProfile, parked}`.
+#[wasm_bindgen(js_name = closedLoopOf)]
+pub fn closed_loop_of(
+    json: &str,
+    known_ic: bool,
+    guidance: Vec<f64>,
+    worst_case_ic: Vec<f64>,
+    grid_points: usize,
+    profile_points: usize,
+) -> Result<JsValue, JsError> {
+    let s = crate::validate(json).map_err(js)?;
+    let criterion = criterion_for(&s, known_ic && s.initial_condition.is_some()).map_err(js)?;
+    to_js(
+        &chain(
+            &s,
+            &criterion,
+            &guidance,
+            &worst_case_ic,
+            grid_points,
+            profile_points,
+        )
+        .map_err(js)?,
+    )
+}
+
+#[derive(Serialize)]
+struct PlacementReport {
+    done: bool,
+    evaluations: usize,
+    sweep: usize,
+    actuator: usize,
+    /// Which coordinate of the actuator moves: 0 (x), 1 (y, in 2D).
+    axis: usize,
+    best_total: f64,
+}
+
+/// The best stationary placement driven one cost evaluation at a time, so that a worker can
+/// slice it and cancel it ([`crate::analysis::stationary::PlacementSearch`]).
+#[wasm_bindgen]
+pub struct Placement {
+    search: crate::analysis::stationary::PlacementSearch,
+}
+
+#[wasm_bindgen]
+impl Placement {
+    /// Starts the search for a scenario (JSON text); `known_ic` uses its initial condition.
+    #[wasm_bindgen(constructor)]
+    pub fn new(json: &str, known_ic: bool) -> Result<Placement, JsError> {
+        let s = crate::validate(json).map_err(js)?;
+        let c = criterion_for(&s, known_ic).map_err(js)?;
+        let search = crate::analysis::stationary::PlacementSearch::new(&s, c).map_err(js)?;
+        Ok(Placement { search })
+    }
+
+    /// One cost evaluation: `{done, evaluations, sweep, actuator, axis, best_total}` (`axis`
+    /// 0 for x, 1 for y: which coordinate of `actuator` the sweep moves).
+    pub fn step(&mut self) -> Result<JsValue, JsError> {
+        let done = self.search.step().map_err(js)?;
+        let (sweep, actuator, axis) = self.search.position();
+        to_js(&PlacementReport {
+            done,
+            evaluations: self.search.evaluations(),
+            sweep,
+            actuator,
+            axis,
+            best_total: self.search.best().total,
+        })
+    }
+
+    /// The best placement so far (the answer once `step` has reported done):
+    /// `{positions, total, pde, lambda_max}` (`positions`: m·d values, actuator-major).
+    pub fn result(&self) -> Result<JsValue, JsError> {
+        to_js(self.search.best())
+    }
+}
