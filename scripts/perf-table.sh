@@ -105,7 +105,7 @@ row "one cost and gradient, the same" \
     "SCHEME=Splitting cargo run --release --example sweep_time" "$l0"
 
 # --- Criterion ------------------------------------------------------------------------------
-BENCHES='^(cost|cost_and_gradient)/(splitting|rk4)$|^solve/(single_start_ap|multistart_ap)$|^two_d_n8_k50_m2/(cost|cost_and_gradient)/default$|^limits/modes64_k200_m1/splitting$'
+BENCHES='^(cost|cost_and_gradient)/(splitting|rk4)$|^solve/(single_start_ap|multistart_ap)$|^two_d_n8_k50_m2/(cost|cost_and_gradient)/default$|^limits/modes64_k200_m1/splitting$|^mild_flow/(1d_n32_k50|2d_n8_k50_m2)/cost_and_gradient/eigenbasis$'
 l0=$(load)
 echo "[perf-table] cargo bench --bench solver (a few minutes) ..." >&2
 $NICE cargo bench --quiet --bench solver -- --warm-up-time 1 --measurement-time 3 --noplot "$BENCHES" \
@@ -133,6 +133,8 @@ crit solve/multistart_ap "the AP multistart, paper example (a_IC² = 10; 9 start
 crit two_d_n8_k50_m2/cost/default "one cost, 2D preset (n = 8, N = 64, K = 50, m = 2, v = (0.3, 0)), its default (the splitting)"
 crit two_d_n8_k50_m2/cost_and_gradient/default "one cost and gradient, 2D preset"
 crit limits/modes64_k200_m1/splitting "one cost and gradient at the size limit N = 64, K = 200 (the splitting, the default there)"
+crit mild_flow/1d_n32_k50/cost_and_gradient/eigenbasis "one cost and gradient, mild flow in 1D (N = 32, K = 50, diffusivity 0.1, v = 0.5): the eigenbasis path, the default there"
+crit mild_flow/2d_n8_k50_m2/cost_and_gradient/eigenbasis "one cost and gradient, mild flow in 2D (the 2D preset at diffusivity 0.1): the eigenbasis path"
 
 # --- the command-line tool ----------------------------------------------------------------
 l0=$(load)
