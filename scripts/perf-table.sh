@@ -10,9 +10,10 @@
 # --full     also the slow rows: the 2D multistart (`solve` on the 2D preset, about 20 s a
 #            run on a quiet machine) and the paper's method (`bench`, over 3 minutes, one run)
 #
-# About 4 minutes on 2 quiet cores without --full (the build not counted). Runs under
-# `nice -n 10`. The in-browser rows (tests/e2e/bench.mjs, bench2d.mjs, drag_probe.mjs) need
-# the wasm build and Chromium and are run by hand; see docs/performance.md.
+# A few minutes on 2 cores without --full, the build not counted (2 min 46 s with --runs 1 at
+# load average 11 – 14). Runs under `nice -n 10`. The in-browser rows (tests/e2e/bench.mjs,
+# bench2d.mjs, drag_probe.mjs) need the wasm build and Chromium and are run by hand; see
+# docs/performance.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -44,12 +45,14 @@ DAY=$(date -u +%Y-%m-%d)
 echo "[perf-table] building (cargo build --release --bins --examples) ..." >&2
 $NICE cargo build --release --bins --examples --quiet
 
-load() { cut -d' ' -f1 /proc/loadavg; }
+load() { awk '{ printf "%.1f", $1 }' /proc/loadavg; }
 
 # A number of milliseconds, written with a unit and 3 significant digits.
 fmt() {
     awk -v v="$1" 'BEGIN {
-        if (v >= 1000) printf "%.3g s", v / 1000;
+        if (v >= 100000) printf "%.0f s", v / 1000;
+        else if (v >= 10000) printf "%.1f s", v / 1000;
+        else if (v >= 1000) printf "%.2f s", v / 1000;
         else if (v >= 100) printf "%.0f ms", v;
         else if (v >= 10) printf "%.1f ms", v;
         else if (v >= 1) printf "%.2f ms", v;
@@ -69,10 +72,15 @@ spread() {
     echo "$(fmt "$min") / $(fmt "$med") / $(fmt "$max") (n = $n)"
 }
 
-# row WHAT VALUE COMMAND LOAD_BEFORE
+# row WHAT VALUE COMMAND LOAD_BEFORE: the load goes into VALUE's "(n = K)", or after it.
 row() {
     local command=${3//|/\\|} # a | in a table cell, even in code, is written \|
-    printf '| %s | %s (load %s → %s) | `%s` | %s, %s |\n' "$1" "$2" "$4" "$(load)" "$command" "$COMMIT" "$DAY"
+    local loads="load $4 → $(load)" value=$2
+    case "$value" in
+        *"(n = "*) value=$(printf '%s' "$value" | sed "s/(n = \([0-9]*\))/(n = \1; $loads)/") ;;
+        *) value="$value ($loads)" ;;
+    esac
+    printf '| %s | %s | `%s` | %s, %s |\n' "$1" "$value" "$command" "$COMMIT" "$DAY"
 }
 
 # Wall time of a command in milliseconds, its output discarded (shown if it fails).
