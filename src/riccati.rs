@@ -1011,14 +1011,63 @@ mod tests {
     fn paper_example_time_step_is_set_by_accuracy_not_stability() {
         let s = Scenario::default();
         assert_eq!(rk4_steps_per_interval(&s), MIN_STEPS_PER_INTERVAL);
+    }
+
+    /// What the step bound h·ρ ≤ [`MAX_STIFF_STEP`] is for: on a scenario whose step is set by
+    /// stability (a = 1, N = 32: the fastest mode of S decays at 2a(Nπ)²), RK4 at the chosen
+    /// step is stable and accurate (S_N(0) within 1e-6 of RK4 at 4× the steps, relative to
+    /// ‖S_N(0)‖), while a step past RK4's stability limit on the negative real axis (h·2a(Nπ)²
+    /// = 3.2 > 2.785, amplification |R(−3.2)| = 1.83 a step) blows the sweep up.
+    #[test]
+    fn the_stiff_step_bound_keeps_rk4_stable_and_accurate() {
         let stiff = Scenario {
             diffusivity: 1.0,
             modes: 32,
             ..Scenario::default()
         };
-        let h = stiff.horizon / (rk4_time_steps(&stiff) as f64);
-        let (d, q) = stiffness(&stiff);
-        assert!(d > q && h * (d + q) <= MAX_STIFF_STEP + 1e-12);
+        let n_ok = rk4_steps_per_interval(&stiff);
+        assert!(
+            n_ok > MIN_STEPS_PER_INTERVAL,
+            "the step is set by stability"
+        );
+        let sweep = |n_sub: usize| -> Result<Vec<f64>> {
+            let mut tape = Tape::with_scheme(&stiff, Scheme::Rk4, n_sub);
+            let motion = crate::motion::Motion::with_steps_per_interval(&stiff, n_sub);
+            let p = vec![0.0; stiff.intervals];
+            let mut bounds = vec![0.0; stiff.intervals + 1];
+            let mut nodes = vec![0.0; motion.node_count()];
+            motion.boundaries(&p, &mut bounds);
+            motion.nodes(&p, &bounds, &mut nodes);
+            tape.set_positions(&nodes, false);
+            tape.sweep()?;
+            Ok(tape.s0().to_vec())
+        };
+        let at = sweep(n_ok).unwrap();
+        let fine = sweep(4 * n_ok).unwrap();
+        let scale = fine.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let err = at
+            .iter()
+            .zip(&fine)
+            .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+        assert!(
+            err <= 1e-6 * scale,
+            "S_N(0) {err:e} from 4× the steps (scale {scale})"
+        );
+        let (d, _) = stiffness(&stiff);
+        let interval = stiff.horizon / stiff.intervals as f64;
+        let n_bad = (interval * d / 3.2).floor() as usize;
+        assert!(n_bad < n_ok && n_bad >= MIN_STEPS_PER_INTERVAL);
+        match sweep(n_bad) {
+            Err(Error::NonFinite { .. }) => {}
+            Ok(s0) => {
+                let err = s0
+                    .iter()
+                    .zip(&fine)
+                    .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+                panic!("{n_bad} steps per interval gave S_N(0) {err:e} from the reference");
+            }
+            Err(e) => panic!("{e}"),
+        }
     }
 
     /// Where the stiffness of the N = 64, K = 200 benchmark comes from (docs in

@@ -377,34 +377,39 @@ mod tests {
         );
     }
 
+    /// The placement against an independent search: a scan of the parked cost at 2001
+    /// equally spaced positions, from an off-centre start (0.2, so the search has to move).
+    /// The paper's scenario is symmetric about 1/2, so the scan's minimiser or its mirror.
     #[test]
-    fn best_single_placement_of_the_paper_example_is_central_and_beats_off_centre() {
-        let s = Scenario::default();
+    fn the_best_single_placement_is_where_a_fine_scan_has_its_minimum() {
+        let s = team(&[0.2]);
         let best = best_placement(&s, Criterion::WorstCase).unwrap();
-        let off = parked_at_start(
-            &Scenario {
-                actuators: vec![crate::scenario::Actuator {
-                    start: 0.2,
-                    ..Default::default()
-                }],
-                ..Scenario::default()
-            },
-            Criterion::WorstCase,
-        )
-        .unwrap();
-        assert!(best.total <= off.total);
-        // Symmetry: the best placement is symmetric about 1/2 (the minimiser or its mirror).
-        let mirror = parked_at_start(
-            &Scenario {
-                actuators: vec![crate::scenario::Actuator {
-                    start: 1.0 - best.positions[0],
-                    ..Default::default()
-                }],
-                ..Scenario::default()
-            },
-            Criterion::WorstCase,
-        )
-        .unwrap();
-        assert!((mirror.total - best.total).abs() < 1e-9 * best.total);
+        let mut parking = Parking::new(&s, Criterion::WorstCase).unwrap();
+        let n = 2000;
+        let (mut x_scan, mut c_scan) = (0.0, f64::INFINITY);
+        for j in 0..=n {
+            let x = j as f64 / n as f64;
+            let c = parking.cost(&[x]).unwrap().total;
+            if c < c_scan {
+                (x_scan, c_scan) = (x, c);
+            }
+        }
+        let x = best.positions[0];
+        let off = (x - x_scan).abs().min((x - (1.0 - x_scan)).abs());
+        assert!(
+            off <= 1.0 / n as f64,
+            "search at {x} ({}), scan at {x_scan} ({c_scan})",
+            best.total
+        );
+        assert!(
+            best.total <= c_scan * (1.0 + 1e-12),
+            "search {} at {x}, scan {c_scan} at {x_scan}",
+            best.total
+        );
+        // The stated cost is the cost of parking at the stated position.
+        assert_eq!(parking.cost(&best.positions).unwrap().total, best.total);
+        // The mirror image costs the same (the symmetry the scan's comparison relies on).
+        let mirror = parking.cost(&[1.0 - x]).unwrap().total;
+        assert!((mirror - best.total).abs() < 1e-9 * best.total);
     }
 }

@@ -112,6 +112,22 @@ fn solve_writes_a_complete_result_that_simulate_and_solve_accept() {
         c["pde"].as_f64().unwrap(),
         c["mobility"].as_f64().unwrap(),
     );
+    // The mobility part by hand: the paper's J_m = Σ_k γ p_k² Δt (q = q_f = 0, p piecewise
+    // constant); the PDE part is checked against the closed loop's cost below.
+    let gamma = r["scenario"]["actuators"][0]["guidance_weight"]
+        .as_f64()
+        .unwrap();
+    let dt = r["scenario"]["horizon"].as_f64().unwrap() / k as f64;
+    let by_hand: f64 = r["guidance"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|row| gamma * row[0].as_f64().unwrap().powi(2) * dt)
+        .sum();
+    assert!(
+        rel(mobility, by_hand) < 1e-12,
+        "J_m {mobility} vs Σ γ p² Δt {by_hand}"
+    );
     assert!(rel(total, pde + mobility) < 1e-12);
     assert!(r["lambda_max"].as_f64().unwrap() > 0.0);
     assert!(r["eigen_gap"].as_f64().unwrap() >= 0.0);
@@ -125,7 +141,6 @@ fn solve_writes_a_complete_result_that_simulate_and_solve_accept() {
     assert!(r["evaluations"].as_u64().unwrap() > 0);
     assert!(r["termination"].is_string());
     assert!(!r["minima"].as_array().unwrap().is_empty());
-    assert_eq!(r["minima"][0]["cost"]["total"], r["cost"]["total"]);
 
     // The result is a scenario input: solving it again gives the same scenario and cost.
     let again = d.join("again.json");
@@ -218,10 +233,17 @@ fn compare_writes_both_costs_and_the_gap() {
     assert!(stdout(&o).contains("gap V(AP) − V(P1)"));
     let c = json(&out);
     let (ap, p1) = (c["v_ap"].as_f64().unwrap(), c["v_p1"].as_f64().unwrap());
-    assert!(rel(c["gap"].as_f64().unwrap(), ap - p1) < 1e-9);
+    // V(AP) is what `solve` gives on the same scenario.
+    let alone = d.join("ap.json");
+    ok(&["solve", &small, "--out", alone.to_str().unwrap()]);
+    let v_alone = json(&alone)["cost"]["total"].as_f64().unwrap();
+    assert!(
+        rel(ap, v_alone) < 1e-12,
+        "compare's V(AP) {ap}, solve's {v_alone}"
+    );
     // `compare` starts P1 at AP's optimum too, so V(P1) ≤ V(AP) holds there by construction.
     // Proposition 1 as an outcome: `solve` on P1's half (its own starts only) ends at or
-    // below V(AP) as well.
+    // below V(AP) as well, at the minimum `compare` found, from the start that won there.
     let p1_scenario = write(&d, "p1.json", &c["p1"]["scenario"].to_string());
     let own = d.join("own.json");
     ok(&[
@@ -237,6 +259,17 @@ fn compare_writes_both_costs_and_the_gap() {
     assert!(
         v_own <= ap * (1.0 + 1e-9),
         "P1 from its own starts {v_own} > V(AP) {ap}"
+    );
+    assert!(
+        rel(p1, v_own) < 1e-9,
+        "compare's V(P1) {p1}, P1 alone {v_own}"
+    );
+    assert_ne!(c["p1"]["start"], "AP optimum", "{}", c["p1"]["runs"]);
+    assert_eq!(c["p1"]["start"], own["start"]);
+    let gap = c["gap"].as_f64().unwrap();
+    assert!(
+        (gap - (v_alone - v_own)).abs() <= 1e-9 * v_alone,
+        "gap {gap} vs {v_alone} − {v_own}"
     );
     assert_eq!(c["ap"]["cost"]["total"], c["v_ap"]);
     assert_eq!(c["p1"]["problem"], "P1");

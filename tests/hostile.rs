@@ -134,10 +134,41 @@ fn refusal_fits(e: &Error, s: &Scenario) -> std::result::Result<(), TestCaseErro
             });
     prop_assert!(known, "the refusal names no field of the format: {e}");
     prop_assert!(!problem.is_empty() && !allowed.is_empty(), "{e:?}");
-    prop_assert_eq!(
-        e.to_string(),
-        format!("{field}: {problem}; allowed: {allowed}")
-    );
+    // Every single field of these draws is inside its documented range (the generator's
+    // bounds are the ranges), so a refusal is a bound over several fields. Check the one this
+    // test can recompute: |α|·t_f ≤ 50, which names the actuator's drift.
+    if let Some(i) = field
+        .strip_prefix("actuators[")
+        .and_then(|r| r.strip_suffix("].drift"))
+    {
+        let i: usize = i.parse().unwrap();
+        prop_assert!(
+            s.actuators[i].drift.abs() * s.horizon > 50.0,
+            "{e}: |α|·t_f = {}",
+            s.actuators[i].drift.abs() * s.horizon
+        );
+    } else {
+        prop_assert!(problem.contains("would need"), "not a bound: {e}");
+    }
+    // The named field carries the fault: with it back at its default, this refusal goes.
+    let mut v: serde_json::Value = serde_json::from_str(&s.to_json()).unwrap();
+    match field.split_once("].") {
+        Some((head, key)) => {
+            let i: usize = head.trim_start_matches("actuators[").parse().unwrap();
+            v["actuators"][i].as_object_mut().unwrap().remove(key);
+        }
+        None => {
+            v.as_object_mut().unwrap().remove(field.as_str());
+        }
+    }
+    if let Err(again) = diffusion_guidance::validate_value(&v) {
+        prop_assert_ne!(
+            again.to_string(),
+            e.to_string(),
+            "the same refusal without {}",
+            field
+        );
+    }
     Ok(())
 }
 
@@ -234,5 +265,111 @@ fn every_entry_point_is_finite_or_an_error_that_fits() {
         fraction >= 0.5,
         "only {:.0} % of the cases reached the solvers",
         100.0 * fraction
+    );
+}
+
+/// A value outside each field's documented range (docs/format.md, written here by hand, not
+/// read from the library's table), as (field, JSON value).
+const OUT_OF_RANGE_TOP: &[(&str, &str)] = &[
+    ("modes", "0"),
+    ("modes", "65"),
+    ("modes", "2.5"),
+    ("intervals", "0"),
+    ("intervals", "1001"),
+    ("diffusivity", "0"),
+    ("diffusivity", "1.5"),
+    ("horizon", "0"),
+    ("horizon", "101"),
+    ("state_weight", "-1"),
+    ("state_weight", "2e6"),
+    ("terminal_weight", "-0.5"),
+    ("ic_norm_squared", "0"),
+    ("ic_norm_squared", "2e6"),
+    ("advection", "101"),
+    ("dimension", "3"),
+];
+const OUT_OF_RANGE_ACTUATOR: &[(&str, &str)] = &[
+    ("start", "-1.5"),
+    ("start", "2.5"),
+    ("half_width", "0"),
+    ("half_width", "0.6"),
+    ("gain", "1001"),
+    ("control_weight", "0"),
+    ("control_weight", "2e6"),
+    ("drift", "-51"),
+    ("steering", "1001"),
+    ("guidance_weight", "0"),
+    ("position_weight", "-1"),
+    ("terminal_position_weight", "-1"),
+    ("target", "-0.1"),
+    ("target", "1.1"),
+    ("half_width", "\"x\""),
+    ("gain", "null"),
+];
+
+/// Hostile cases with exactly one wrong field: a scenario that validates, with one field
+/// (at the top or of one actuator) set outside its documented range. The refusal must name
+/// exactly that field, with the actuator's index, and quote the value given.
+#[test]
+fn a_scenario_with_one_wrong_field_is_refused_naming_that_field() {
+    let config = ProptestConfig {
+        cases: 400,
+        failure_persistence: None,
+        rng_seed: RngSeed::Fixed(0x0e_f1e1d),
+        ..ProptestConfig::default()
+    };
+    let (named, skipped) = (Cell::new(0), Cell::new(0));
+    let mut runner = TestRunner::new(config);
+    let cases = (
+        scenario_in(false),
+        0..OUT_OF_RANGE_TOP.len() + OUT_OF_RANGE_ACTUATOR.len(),
+        0usize..8,
+    );
+    let outcome = runner.run(&cases, |(s, which, actuator)| {
+        let text = s.to_json();
+        if diffusion_guidance::validate(&text).is_err() {
+            skipped.set(skipped.get() + 1);
+            return Ok(());
+        }
+        let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let (path, value) = if which < OUT_OF_RANGE_TOP.len() {
+            let (key, value) = OUT_OF_RANGE_TOP[which];
+            v[key] = serde_json::from_str(value).unwrap();
+            (key.to_string(), value)
+        } else {
+            let (key, value) = OUT_OF_RANGE_ACTUATOR[which - OUT_OF_RANGE_TOP.len()];
+            let i = actuator % s.m();
+            v["actuators"][i][key] = serde_json::from_str(value).unwrap();
+            (format!("actuators[{i}].{key}"), value)
+        };
+        let e = diffusion_guidance::validate_value(&v)
+            .expect_err("a field outside its range is refused");
+        let Error::InvalidField { field, problem, .. } = &e else {
+            return Err(TestCaseError::fail(format!("{path} = {value}: {e:?}")));
+        };
+        prop_assert_eq!(field, &path, "{} = {} refused as {}", path, value, e);
+        let quoted = value.trim_matches('"');
+        prop_assert!(
+            problem.contains(quoted) || (value == "null" && problem.contains("null")),
+            "{} = {}: {}",
+            path,
+            value,
+            e
+        );
+        named.set(named.get() + 1);
+        Ok(())
+    });
+    println!(
+        "{} one-wrong-field cases named their field ({} base scenarios refused before the edit)",
+        named.get(),
+        skipped.get()
+    );
+    if let Err(e) = outcome {
+        panic!("{e}");
+    }
+    assert!(
+        named.get() >= 300,
+        "only {} cases reached the check",
+        named.get()
     );
 }

@@ -73,7 +73,36 @@ fn scenario() -> impl Strategy<Value = Value> {
     })
 }
 
-fn refusal_fits(e: &Error, m: usize) -> std::result::Result<(), TestCaseError> {
+/// The fields of `v` that are wrong on their own (independently of the others): a per-axis
+/// field of the other dimension's shape, or of 3 values; `modes` over 16 in 2D. Every other
+/// drawn value is inside its documented range.
+fn wrong_fields(v: &Value) -> Vec<String> {
+    let d = v["dimension"].as_u64().unwrap();
+    let shape_ok = |x: &Value| {
+        if d == 2 {
+            x.as_array().is_some_and(|a| a.len() == 2)
+        } else {
+            x.is_number()
+        }
+    };
+    let mut wrong = Vec::new();
+    if d == 2 && v["modes"].as_u64().unwrap() > 16 {
+        wrong.push("modes".to_string());
+    }
+    if !shape_ok(&v["advection"]) {
+        wrong.push("advection".to_string());
+    }
+    for (i, a) in v["actuators"].as_array().unwrap().iter().enumerate() {
+        for key in ["start", "target"] {
+            if !shape_ok(&a[key]) {
+                wrong.push(format!("actuators[{i}].{key}"));
+            }
+        }
+    }
+    wrong
+}
+
+fn refusal_fits(e: &Error, m: usize, wrong: &[String]) -> std::result::Result<(), TestCaseError> {
     let Error::InvalidField {
         field,
         problem,
@@ -95,10 +124,29 @@ fn refusal_fits(e: &Error, m: usize) -> std::result::Result<(), TestCaseError> {
             });
     prop_assert!(known, "the refusal names no field of the format: {e}");
     prop_assert!(!problem.is_empty() && !allowed.is_empty(), "{e:?}");
-    prop_assert_eq!(
-        e.to_string(),
-        format!("{field}: {problem}; allowed: {allowed}")
-    );
+    match wrong {
+        // One wrong field: the refusal names that one.
+        [one] => prop_assert_eq!(
+            base,
+            one.as_str(),
+            "{} is the wrong field, refused as {}",
+            one,
+            e
+        ),
+        // Several: one of them.
+        [_, _, ..] => prop_assert!(
+            wrong.iter().any(|w| w == base),
+            "{:?} are wrong, refused as {}",
+            wrong,
+            e
+        ),
+        // None: a bound over several fields (the drift × horizon, the sweep's size).
+        [] => prop_assert!(
+            problem.contains("would need") || problem.contains("× horizon"),
+            "no field is wrong on its own, refused as {}",
+            e
+        ),
+    }
     Ok(())
 }
 
@@ -122,6 +170,7 @@ fn every_2d_and_advection_entry_point_is_finite_or_an_error_that_fits() {
         ..ProptestConfig::default()
     };
     let (refused, too_big, reached) = (Cell::new(0), Cell::new(0), Cell::new(0));
+    let one_wrong = Cell::new(0);
     let mut runner = TestRunner::new(config);
     let outcome = runner.run(&(scenario(), 0u64..1000), |(v, seed)| {
         let m = v["actuators"].as_array().map_or(0, Vec::len);
@@ -129,7 +178,11 @@ fn every_2d_and_advection_entry_point_is_finite_or_an_error_that_fits() {
             Ok(s) => s,
             Err(e) => {
                 refused.set(refused.get() + 1);
-                return refusal_fits(&e, m);
+                let wrong = wrong_fields(&v);
+                if wrong.len() == 1 {
+                    one_wrong.set(one_wrong.get() + 1);
+                }
+                return refusal_fits(&e, m, &wrong);
             }
         };
         let n = s.n_modes();
@@ -170,9 +223,11 @@ fn every_2d_and_advection_entry_point_is_finite_or_an_error_that_fits() {
     });
     let total = refused.get() + too_big.get() + reached.get();
     println!(
-        "{total} cases: {} reached every solver, {} refused, {} over the time budget",
+        "{total} cases: {} reached every solver, {} refused ({} with one wrong field), {} over \
+         the time budget",
         reached.get(),
         refused.get(),
+        one_wrong.get(),
         too_big.get()
     );
     if let Err(e) = outcome {
@@ -184,7 +239,8 @@ fn every_2d_and_advection_entry_point_is_finite_or_an_error_that_fits() {
         reached.get()
     );
     assert!(
-        refused.get() > 0,
-        "no case was refused: the test does not reach the checks"
+        one_wrong.get() >= 10,
+        "{} cases with one wrong field: the test does not reach its check",
+        one_wrong.get()
     );
 }

@@ -5,7 +5,11 @@
 //! - closed forms: A_N's Galerkin matrix by quadrature, the footprint integral in product form,
 //!   the free decay of the closed loop and of the Riccati solution without actuation;
 //! - the discrete-adjoint gradient against central differences on a fixed set of scenarios;
-//! - the paper example's optimum pinned (AP at a_IC² = 1 and 10, P1 at AP's worst case);
+//! - the paper example's optimum as stored values (AP at a_IC² = 1 and 10, P1 at AP's worst
+//!   case): the code's own output, kept so that a change shows; what makes them more than that
+//!   is checked beside them: the optimum's cost re-evaluated with another time scheme at a
+//!   fine step (RK4 at 8× its steps), its PDE part against the closed loop, its mobility part
+//!   by hand, and P1's minimum reached from P1's own starts;
 //! - Proposition 1 where it says something: P1 solved from its own starts ends at or below
 //!   V(AP); where P1 is started at AP's optimum, its gradient there is AP's gradient and its
 //!   end point is first-order optimal.
@@ -378,17 +382,20 @@ fn p1_gradient_at_the_worst_case_initial_condition_is_the_ap_gradient() {
     }
 }
 
-// ---------------------------------------------------------------- the paper example, pinned
+// ---------------------------------------------------------------- the paper example, stored
 
-/// The AP optimum of the paper example at ξ0 = 0.5 (README, `dg solve`), the best of the
-/// multistart. Tolerance 1e-9 relative: the optimiser stops when the cost changes by less
+/// Stored values: the AP optimum of the paper example at ξ0 = 0.5 (README, `dg solve`), the
+/// best of the multistart, as this code computed it (not an independent value; what is
+/// independent is checked beside it, see [`independent_checks_of_the_ap_optimum`]).
+/// Tolerance 1e-9 relative: the optimiser stops when the cost changes by less
 /// than 1e-10 relative, and the nine starts' end points spread over 1e-8 (the best of them
 /// agrees with this value to 2e-11). These are the splitting's values (the default time
 /// scheme); RK4 at its 5 steps per interval, the baseline, gives 0.5871611267 and
 /// 3.6410863175, its larger time error (2.9e-9 relative against 1.3e-9 at a_IC² = 1).
 const V_AP_1: f64 = 0.5871611258;
 const V_AP_10: f64 = 3.6410863908;
-/// P1 at AP's worst-case initial condition a_IC·v, a_IC² = 1 (README, `dg compare`).
+/// Stored value: P1 at AP's worst-case initial condition a_IC·v, a_IC² = 1 (README, `dg
+/// compare`), as this code computed it.
 /// Tolerance 5e-5 relative: V(P1) depends to first order on AP's end point through v
 /// (README, the sweep), and AP's minimum is flat — its starts end 1e-3 apart in ξ(t) at costs
 /// 1e-10 apart, and which one ranks first depends on the last bits of the sweep's arithmetic:
@@ -409,8 +416,8 @@ fn the_paper_example_ap_optimum_is_pinned_at_a_ic2_1() {
     let v = ms.best.cost.total;
     assert!(rel(v, V_AP_1) < 1e-9, "V(AP) = {v:.12} vs pinned {V_AP_1}");
     assert_eq!(ms.best.problem, Problem::AP);
-    // the pde and mobility parts add up, and the trajectory leaves the centre
-    assert!(rel(ms.best.cost.pde + ms.best.cost.mobility, v) < 1e-14);
+    independent_checks_of_the_ap_optimum(&paper(0.5, 1.0), &ms.best);
+    // the trajectory leaves the centre
     let end = ms.best.trajectory.last().unwrap()[0];
     assert!(
         (end - 0.5).abs() > 0.05,
@@ -432,6 +439,66 @@ fn the_paper_example_ap_optimum_is_pinned_at_a_ic2_10() {
         rel(v, V_AP_10) < 1e-9,
         "V(AP) = {v:.12} vs pinned {V_AP_10}"
     );
+    independent_checks_of_the_ap_optimum(&paper(0.5, 10.0), &ms.best);
+}
+
+/// What is not the code's own output about a stored AP optimum (the paper's 1D model, q = q_f
+/// = 0, so J_m = Σ_k γ p_k² t_f/K exactly, p piecewise constant):
+/// - its cost re-evaluated at its guidance by RK4 (not the splitting the solver uses) at 8×
+///   RK4's own step count agrees to 5e-9 relative: the splitting's time error at its default
+///   step is 1.3e-9 relative at a_IC² = 1, RK4's at 8× its steps below 1e-12;
+/// - its PDE part a_IC² λ_max is the closed-loop cost of the LQ feedback from the worst case
+///   a_IC·v (the closed loop integrates Z′ = (A − BR⁻¹BᵀS)Z, not the Riccati equation): within
+///   2e-8 relative, measured 3.5e-9 (a_IC² = 1) and 3.4e-9 (a_IC² = 10), the time errors
+///   of the closed loop and of S at the sweep's step;
+/// - its mobility part is Σ_k γ p_k² Δt, by hand from the guidance.
+fn independent_checks_of_the_ap_optimum(
+    s: &Scenario,
+    best: &diffusion_guidance::optimize::Solution,
+) {
+    use diffusion_guidance::riccati::{rk4_steps_per_interval, Scheme};
+    let p = best.flat_guidance();
+    let fine = Objective::with_scheme(
+        s,
+        Criterion::WorstCase,
+        Scheme::Rk4,
+        8 * rk4_steps_per_interval(s),
+    )
+    .unwrap()
+    .evaluate(&p)
+    .unwrap()
+    .total;
+    assert!(
+        rel(fine, best.cost.total) < 5e-9,
+        "RK4 at 8× its steps {fine:.12} vs the solver's {:.12} ({:.2e})",
+        best.cost.total,
+        rel(fine, best.cost.total)
+    );
+    let sim = simulate(s, &p, &best.worst_case_ic, 11).unwrap();
+    println!(
+        "a_IC² = {}: closed loop {:.12} vs a_IC² λ_max {:.12} ({:.2e}); RK4 ×8 {:.2e}",
+        s.ic_norm_squared,
+        sim.cost,
+        best.cost.pde,
+        rel(sim.cost, best.cost.pde),
+        rel(fine, best.cost.total)
+    );
+    assert!(
+        rel(sim.cost, best.cost.pde) < 2e-8,
+        "closed loop {} vs a_IC² λ_max {}",
+        sim.cost,
+        best.cost.pde
+    );
+    let a = &s.actuators[0];
+    assert!(a.position_weight == 0.0 && a.terminal_position_weight == 0.0);
+    let dt = s.horizon / s.intervals as f64;
+    let by_hand: f64 = p.iter().map(|v| a.guidance_weight * v * v * dt).sum();
+    assert!(
+        rel(best.cost.mobility, by_hand) < 1e-12,
+        "J_m {} vs Σ γ p² Δt {by_hand}",
+        best.cost.mobility
+    );
+    assert!(rel(best.cost.pde + best.cost.mobility, best.cost.total) < 1e-14);
 }
 
 #[test]
@@ -465,6 +532,10 @@ fn p1_at_the_worst_case_is_pinned_first_order_optimal_and_below_ap() {
     // ... and P1 solved from its own starts only, never from AP's optimum, finds the same
     // minimum and so ends below V(AP): Proposition 1 as an outcome, not by construction.
     let own = solve(&s, Criterion::Known(z0), &[], Options::default()).unwrap();
+    // Which start won: in `compare` one of P1's own (not "AP optimum", which would give
+    // V(P1) ≤ V(AP) by construction), the one that wins without AP's optimum too.
+    assert_ne!(p1.best.start, "AP optimum", "P1's runs {:?}", p1.runs);
+    assert_eq!(p1.best.start, own.best.start, "P1's runs {:?}", p1.runs);
     assert!(
         rel(own.best.cost.total, v_p1) < 1e-9,
         "P1 from its own starts {:.12}, from AP's optimum too {v_p1:.12}",

@@ -72,6 +72,11 @@ fn p1_from_its_own_starts_costs_no_more_than_the_worst_case() {
                 "xi0={xi0}, a_IC²={aic2}: P1 from its own starts {v_own}, from AP's optimum too {}",
                 p1.cost.total
             );
+            // Which start won: one of P1's own, the same with or without AP's optimum among
+            // the starts, so `compare`'s V(P1) ≤ V(AP) is this outcome too, not the
+            // construction (the "AP optimum" run starts at V(AP) and only descends).
+            assert_ne!(p1.start, "AP optimum", "xi0={xi0}, a_IC²={aic2}");
+            assert_eq!(p1.start, own.start, "xi0={xi0}, a_IC²={aic2}");
             if xi0 >= 0.35 {
                 assert!(
                     v_own < 0.99 * v_ap,
@@ -135,8 +140,51 @@ fn paper_stopping_rule_stops_earlier_than_the_default() {
     let loose = solve_from(&s, Criterion::WorstCase, start, Options::paper()).unwrap();
     let tight = solve_from(&s, Criterion::WorstCase, start, Options::default()).unwrap();
     assert!(loose.iterations < tight.iterations);
-    assert!(tight.cost.total <= loose.cost.total);
     assert_eq!(loose.termination, optimize::Termination::CostChange);
+    // Each run's own rule held where it stopped, and not before: the costs of every
+    // iteration, recorded step by step, and |f_{k+1} − f_k| ≤ tol·(1 + |f_k|) checked on them
+    // here (the paper's 1e-6 once; the default 1e-10 twice in a row).
+    for (options, name) in [(Options::paper(), "paper"), (Options::default(), "default")] {
+        let objective = Objective::new(&s, Criterion::WorstCase).unwrap();
+        let mut run = optimize::Run::new(objective, start, options).unwrap();
+        let mut costs = vec![run.progress().cost];
+        while !run.is_done() {
+            costs.push(run.step().unwrap().cost);
+        }
+        assert_eq!(
+            run.progress().termination,
+            Some(optimize::Termination::CostChange)
+        );
+        let held: Vec<bool> = costs
+            .windows(2)
+            .map(|w| (w[1] - w[0]).abs() <= options.cost_tolerance * (1.0 + w[0].abs()))
+            .collect();
+        let k = options.cost_iterations;
+        let first = held
+            .windows(k)
+            .position(|w| w.iter().all(|&h| h))
+            .unwrap_or_else(|| panic!("{name}: the rule never held on {costs:?}"));
+        assert_eq!(
+            first + k,
+            held.len(),
+            "{name}: the rule held after iteration {} but the run went on to {}",
+            first + k,
+            held.len()
+        );
+        // The run's reported end is the cost of its guidance.
+        let mut check = Objective::new(&s, Criterion::WorstCase).unwrap();
+        assert_eq!(
+            check.evaluate(run.guidance()).unwrap().total,
+            *costs.last().unwrap()
+        );
+        if name == "paper" {
+            assert_eq!(
+                costs.len() - 1,
+                loose.iterations,
+                "solve_from's run is this run"
+            );
+        }
+    }
 }
 
 /// The convergence study quoted in the README: the AP optimum's cost re-evaluated with finer

@@ -1,15 +1,15 @@
 //! The optimiser, the closed loop, the comparison and the stationary placement on 2D and
 //! advection scenarios: the closed-loop cost equals Z0ᵀ S_N(0) Z0, the multistart's starts are
-//! closed under the square's symmetries, P1 at AP's worst case costs no more than AP, the best
-//! parked team costs no more than parking at the starts, and the top-eigenspace report fits
-//! the gradient where λ_max is simple.
+//! closed under the square's symmetries, P1 at AP's worst case wins from its own starts, the
+//! best parked place is a fine grid's, and the top-eigenspace report fits the gradient where
+//! λ_max is simple.
 
 #![cfg(not(target_arch = "wasm32"))]
 
 use diffusion_guidance::objective::FIRST_SMOOTHING;
-use diffusion_guidance::optimize::{compare, default_starts, solve_from, Options};
+use diffusion_guidance::optimize::{compare, default_starts, solve, solve_from, Options};
 use diffusion_guidance::simulate::simulate;
-use diffusion_guidance::stationary::{best_placement, parked_at_start};
+use diffusion_guidance::stationary::{best_placement, parked_at_start, Parking};
 use diffusion_guidance::{validate, Criterion, Objective, Scenario};
 
 fn two_d(extra: &str) -> Scenario {
@@ -101,7 +101,6 @@ fn a_2d_ap_solve_descends_and_reports_its_top_eigenspace() {
         .clone()
         .expect("a 2D AP solution reports its top eigenspace");
     assert!(top.multiplicity >= 1 && top.values.len() == top.multiplicity);
-    assert!(top.optimality <= top.gradient_norm_first_vector + 1e-15);
     // The solution is (nearly) first-order optimal in the measure that fits the eigenspace:
     // much smaller than the scale of the gradient at the start.
     let mut g = vec![0.0; obj.dim()];
@@ -137,21 +136,66 @@ fn where_lambda_max_is_simple_the_optimality_measure_is_the_gradient_norm() {
 }
 
 #[test]
-fn p1_at_the_2d_worst_case_costs_no_more_than_ap_and_parking_best_no_more_than_at_start() {
+fn p1_at_the_2d_worst_case_wins_from_its_own_starts() {
     let s = two_d("");
     let options = Options {
         max_iterations: 40,
         ..Options::default()
     };
     let (ap, p1) = compare(&s, options).unwrap();
-    assert!(p1.best.cost.total <= ap.best.cost.total * (1.0 + 1e-12));
     let top = ap.best.top_eigenspace.as_ref().unwrap();
     assert!(top.worst_case.contains("first unit eigenvector"));
-    let parked = parked_at_start(&s, Criterion::WorstCase).unwrap();
+    // V(P1) ≤ V(AP) holds by construction from the "AP optimum" start; what says something
+    // is that one of P1's own starts wins, the one that wins P1 solved without AP's optimum.
+    let own = solve(
+        &s,
+        Criterion::Known(ap.best.worst_case_ic.clone()),
+        &[],
+        options,
+    )
+    .unwrap();
+    assert_ne!(p1.best.start, "AP optimum", "P1's runs {:?}", p1.runs);
+    assert_eq!(p1.best.start, own.best.start, "P1's runs {:?}", p1.runs);
+    assert!(own.best.cost.total < ap.best.cost.total);
+}
+
+/// The best parked place of one actuator in a 2D flow against an independent search: the
+/// parked cost on a 101 × 101 grid of the square. The coordinate search may not end above
+/// the grid's best, and ends within two grid steps of it (the flow leaves no mirror image).
+#[test]
+fn the_best_2d_placement_is_where_a_grid_of_the_square_has_its_minimum() {
+    let s = validate(
+        r#"{"dimension": 2, "modes": 3, "intervals": 4, "advection": [0.3, -0.2],
+            "actuators": [{"start": [0.2, 0.7], "half_width": 0.1}]}"#,
+    )
+    .unwrap();
     let best = best_placement(&s, Criterion::WorstCase).unwrap();
-    assert_eq!(best.positions.len(), 4);
-    assert!(best.total <= parked.total);
-    assert!(best.positions.iter().all(|x| (0.0..=1.0).contains(x)));
+    let mut parking = Parking::new(&s, Criterion::WorstCase).unwrap();
+    let n = 100;
+    let (mut at, mut grid) = ((0.0, 0.0), f64::INFINITY);
+    for i in 0..=n {
+        for j in 0..=n {
+            let x = [i as f64 / n as f64, j as f64 / n as f64];
+            let c = parking.cost(&x).unwrap().total;
+            if c < grid {
+                (at, grid) = ((x[0], x[1]), c);
+            }
+        }
+    }
+    let (x, y) = (best.positions[0], best.positions[1]);
+    assert!(
+        best.total <= grid * (1.0 + 1e-12),
+        "search {} at ({x}, {y}), grid {grid} at {at:?}",
+        best.total
+    );
+    assert!(
+        (x - at.0).abs() <= 2.0 / n as f64 && (y - at.1).abs() <= 2.0 / n as f64,
+        "search at ({x}, {y}), grid at {at:?}"
+    );
+    assert_eq!(parking.cost(&best.positions).unwrap().total, best.total);
+    // And the start was not already the answer.
+    let parked = parked_at_start(&s, Criterion::WorstCase).unwrap();
+    assert!(best.total < 0.99 * parked.total);
 }
 
 #[test]

@@ -158,7 +158,7 @@ mod tests {
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
-    fn the_stepped_point_equals_compare_and_p1_never_exceeds_ap() {
+    fn the_stepped_point_equals_compare_and_p1_wins_from_its_own_starts() {
         let s = Scenario::from_json(r#"{"intervals": 8, "modes": 6}"#).unwrap();
         let mut point = SweepPoint::new(&s, Options::default()).unwrap();
         let mut phases = vec![point.problem()];
@@ -173,7 +173,26 @@ mod tests {
         assert_eq!(stepped.ap, ap);
         assert_eq!(stepped.p1, p1);
         assert_eq!(p1.runs.last().unwrap().start, "AP optimum");
-        assert!(p1.best.cost.total <= ap.best.cost.total * (1.0 + 1e-12));
+        // V(P1) ≤ V(AP) would hold by construction from the "AP optimum" start (its run
+        // starts at V(AP) and only descends). What says something: one of P1's own starts
+        // wins, the same one that wins P1 run from its own starts alone, and it ends below
+        // V(AP) without AP's guidance.
+        let own = solve(
+            &s,
+            Criterion::Known(ap.best.worst_case_ic.clone()),
+            &[],
+            Options::default(),
+        )
+        .unwrap();
+        assert_ne!(p1.best.start, "AP optimum", "runs {:?}", p1.runs);
+        assert_eq!(p1.best.start, own.best.start, "runs {:?}", p1.runs);
+        assert!((p1.best.cost.total - own.best.cost.total).abs() <= 1e-12 * own.best.cost.total);
+        assert!(
+            own.best.cost.total < ap.best.cost.total,
+            "P1 from its own starts {} against V(AP) {}",
+            own.best.cost.total,
+            ap.best.cost.total
+        );
         let parked = parked_at_start(&s, Criterion::WorstCase).unwrap();
         assert_eq!(stepped.parked, parked);
         #[cfg(not(target_arch = "wasm32"))]

@@ -210,4 +210,71 @@ mod tests {
         assert!((best - 0.3).abs() < 1e-6, "{best}");
         assert!((first - (1.0f64 + 0.09).sqrt()).abs() < 1e-12);
     }
+
+    /// Against an independent minimisation: for r = 2 the spectraplex is the disc
+    /// Y = [[a, b], [b, 1 − a]], (a − ½)² + b² ≤ ¼, scanned on a grid of spacing 1/1000.
+    /// The norm is convex in Y, so the scan's minimum is within (its Lipschitz constant)·δ of
+    /// the true one, and the projected gradient may not end above it.
+    #[test]
+    fn the_smallest_subgradient_matches_a_scan_of_the_spectraplex() {
+        let mut seed = 0x5eed_u64;
+        let mut rand = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let mut interior = 0;
+        for case in 0..6 {
+            let dim = 5;
+            let mut v = || (0..dim).map(|_| rand()).collect::<Vec<f64>>();
+            let g0 = v();
+            let (h00, h11, h01) = (v(), v(), v());
+            let h = vec![
+                vec![h00.clone(), h01.clone()],
+                vec![h01.clone(), h11.clone()],
+            ];
+            let (best, first) = min_subgradient(&g0, &h);
+            let norm_at = |a: f64, b: f64| -> f64 {
+                (0..dim)
+                    .map(|i| g0[i] + a * h00[i] + (1.0 - a) * h11[i] + 2.0 * b * h01[i])
+                    .map(|x| x * x)
+                    .sum::<f64>()
+                    .sqrt()
+            };
+            let steps = 1000;
+            let (mut scan, mut at) = (f64::INFINITY, (0.0, 0.0));
+            for i in 0..=steps {
+                let a = i as f64 / steps as f64;
+                let r = (a * (1.0 - a)).max(0.0).sqrt();
+                let nb = (r * steps as f64).ceil() as usize;
+                for j in 0..=2 * nb {
+                    let b = if nb == 0 {
+                        0.0
+                    } else {
+                        r * (j as f64 / nb as f64 - 1.0)
+                    };
+                    let c = norm_at(a, b);
+                    if c < scan {
+                        (scan, at) = (c, (a, b));
+                    }
+                }
+            }
+            let lip: f64 = [&h00, &h11, &h01]
+                .iter()
+                .map(|x| x.iter().map(|v| v * v).sum::<f64>().sqrt())
+                .sum::<f64>()
+                * 2.0;
+            assert!(
+                best <= scan * (1.0 + 1e-9) && scan <= best + lip / steps as f64,
+                "case {case}: projected gradient {best}, scan {scan} at {at:?}"
+            );
+            assert!((first - norm_at(1.0, 0.0)).abs() <= 1e-12 * first);
+            if at.1.abs() > 1e-2 {
+                interior += 1;
+            }
+        }
+        // The cases exercise the off-diagonal entry (a minimiser with b ≠ 0).
+        assert!(interior >= 2, "{interior} of 6 minimisers use Y₁₂");
+    }
 }
