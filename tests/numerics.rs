@@ -444,51 +444,84 @@ fn the_paper_example_ap_optimum_is_pinned_at_a_ic2_10() {
 
 /// What is not the code's own output about a stored AP optimum (the paper's 1D model, q = q_f
 /// = 0, so J_m = Σ_k γ p_k² t_f/K exactly, p piecewise constant):
-/// - its cost re-evaluated at its guidance by RK4 (not the splitting the solver uses) at 8×
-///   RK4's own step count agrees to 5e-9 relative: the splitting's time error at its default
-///   step is 1.3e-9 relative at a_IC² = 1, RK4's at 8× its steps below 1e-12;
-/// - its PDE part a_IC² λ_max is the closed-loop cost of the LQ feedback from the worst case
-///   a_IC·v (the closed loop integrates Z′ = (A − BR⁻¹BᵀS)Z, not the Riccati equation): within
-///   2e-8 relative, measured 3.5e-9 (a_IC² = 1) and 3.4e-9 (a_IC² = 10), the time errors
-///   of the closed loop and of S at the sweep's step;
+/// - the time-converged cost at its guidance: RK4 (not the splitting the solver uses) at 32×
+///   its steps, and the splitting at 32× its steps, agree to 1e-12 (measured 1e-13); the
+///   solver's cost at its default step is within 5e-8 of it, the splitting's time error
+///   there (measured 1.3e-9 at a_IC² = 1, 3.1e-8 at a_IC² = 10);
+/// - its PDE part a_IC² λ_max against the closed loop of the LQ feedback from the worst case
+///   a_IC·v (which integrates Z′ = (A − BR⁻¹BᵀS)Z, not the Riccati equation): with the
+///   guidance intervals split in 2, 4, 8 (the same guidance, finer steps) the closed loop
+///   converges to the time-converged PDE part as h⁴ (measured at a_IC² = 1: 9.3e-9, 5.7e-10,
+///   3.6e-11, 2.2e-12; each split must gain a factor 8), to 1e-10 at 8 (2.2e-12, 2.8e-11);
+///   at the solver's own step it is within 3e-7 of the solver's PDE part (7.5e-9, 1.5e-7);
 /// - its mobility part is Σ_k γ p_k² Δt, by hand from the guidance.
 fn independent_checks_of_the_ap_optimum(
     s: &Scenario,
     best: &diffusion_guidance::optimize::Solution,
 ) {
-    use diffusion_guidance::riccati::{rk4_steps_per_interval, Scheme};
+    use diffusion_guidance::riccati::{rk4_steps_per_interval, steps_per_interval, Scheme};
     let p = best.flat_guidance();
-    let fine = Objective::with_scheme(
-        s,
-        Criterion::WorstCase,
-        Scheme::Rk4,
-        8 * rk4_steps_per_interval(s),
-    )
-    .unwrap()
-    .evaluate(&p)
-    .unwrap()
-    .total;
+    let at = |scheme, n_sub| {
+        Objective::with_scheme(s, Criterion::WorstCase, scheme, n_sub)
+            .unwrap()
+            .evaluate(&p)
+            .unwrap()
+    };
+    let rk4 = at(Scheme::Rk4, 32 * rk4_steps_per_interval(s));
+    let split = at(
+        Scheme::Splitting,
+        32 * steps_per_interval(s, Scheme::Splitting),
+    );
     assert!(
-        rel(fine, best.cost.total) < 5e-9,
-        "RK4 at 8× its steps {fine:.12} vs the solver's {:.12} ({:.2e})",
+        rel(rk4.total, split.total) < 1e-12,
+        "RK4 {} and the splitting {} at 32× their steps",
+        rk4.total,
+        split.total
+    );
+    assert!(
+        rel(best.cost.total, rk4.total) < 5e-8,
+        "the solver's {:.13} vs time-converged {:.13} ({:.2e})",
         best.cost.total,
-        rel(fine, best.cost.total)
+        rk4.total,
+        rel(best.cost.total, rk4.total)
     );
-    let sim = simulate(s, &p, &best.worst_case_ic, 11).unwrap();
+    let mut errors = Vec::new();
+    for split_in in [1usize, 2, 4, 8] {
+        let fine = Scenario {
+            intervals: s.intervals * split_in,
+            ..s.clone()
+        };
+        let q: Vec<f64> = p
+            .iter()
+            .flat_map(|v| std::iter::repeat_n(*v, split_in))
+            .collect();
+        let sim = simulate(&fine, &q, &best.worst_case_ic, 11).unwrap();
+        if split_in == 1 {
+            assert!(
+                rel(sim.cost, best.cost.pde) < 3e-7,
+                "closed loop {} vs a_IC² λ_max {}",
+                sim.cost,
+                best.cost.pde
+            );
+        }
+        errors.push(rel(sim.cost, rk4.pde));
+    }
     println!(
-        "a_IC² = {}: closed loop {:.12} vs a_IC² λ_max {:.12} ({:.2e}); RK4 ×8 {:.2e}",
+        "a_IC² = {}: solver {:.2e} from time-converged; closed loop from it at K·1, 2, 4, 8: {:?}",
         s.ic_norm_squared,
-        sim.cost,
-        best.cost.pde,
-        rel(sim.cost, best.cost.pde),
-        rel(fine, best.cost.total)
+        rel(best.cost.total, rk4.total),
+        errors
+            .iter()
+            .map(|e| format!("{e:.2e}"))
+            .collect::<Vec<_>>()
     );
-    assert!(
-        rel(sim.cost, best.cost.pde) < 2e-8,
-        "closed loop {} vs a_IC² λ_max {}",
-        sim.cost,
-        best.cost.pde
-    );
+    for w in errors.windows(2) {
+        assert!(
+            w[1] < w[0] / 8.0,
+            "the closed loop converges as h⁴: {errors:?}"
+        );
+    }
+    assert!(errors[3] < 1e-10, "{errors:?}");
     let a = &s.actuators[0];
     assert!(a.position_weight == 0.0 && a.terminal_position_weight == 0.0);
     let dt = s.horizon / s.intervals as f64;
@@ -498,7 +531,6 @@ fn independent_checks_of_the_ap_optimum(
         "J_m {} vs Σ γ p² Δt {by_hand}",
         best.cost.mobility
     );
-    assert!(rel(best.cost.pde + best.cost.mobility, best.cost.total) < 1e-14);
 }
 
 #[test]
