@@ -1042,6 +1042,13 @@ mod tests {
             tape.sweep()?;
             Ok(tape.s0().to_vec())
         };
+        let (d, q) = stiffness(&stiff);
+        let interval = stiff.horizon / stiff.intervals as f64;
+        println!(
+            "{n_ok} steps per interval: h·2a(Nπ)² = {:.3}, h·ρ = {:.3}",
+            interval / n_ok as f64 * d,
+            interval / n_ok as f64 * (d + q)
+        );
         let at = sweep(n_ok).unwrap();
         let fine = sweep(4 * n_ok).unwrap();
         let scale = fine.iter().fold(0.0f64, |a, v| a.max(v.abs()));
@@ -1053,8 +1060,6 @@ mod tests {
             err <= 1e-6 * scale,
             "S_N(0) {err:e} from 4× the steps (scale {scale})"
         );
-        let (d, _) = stiffness(&stiff);
-        let interval = stiff.horizon / stiff.intervals as f64;
         let n_bad = (interval * d / 3.2).floor() as usize;
         assert!(n_bad < n_ok && n_bad >= MIN_STEPS_PER_INTERVAL);
         match sweep(n_bad) {

@@ -389,6 +389,71 @@ fn figures_draws_three_svgs_and_the_sweep() {
     ]);
     let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 6);
+    // The CSV is the `sweep` command's (one point at a time, with its own threads).
+    let o = ok(&["sweep", &small, "--xi0", "0.3:0.7:0.2", "--aic2", "1,10"]);
+    let rows = |text: &str| -> Vec<Vec<f64>> {
+        text.lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect()
+    };
+    let (fig_rows, sweep_rows) = (rows(&csv), rows(&stdout(&o)));
+    for (a, b) in fig_rows.iter().zip(&sweep_rows) {
+        assert_eq!(a[..6], b[..6], "figures' sweep.csv vs sweep");
+    }
+    // Fig. 1 plots those numbers: its top panel's four curves (V(AP), V(P1) for a_IC² = 1,
+    // then 10) and its bottom panel's two gaps V(AP) − V(P1) are one affine map each of
+    // (ξ0, value) to pixels, to the SVG's 0.01 px rounding.
+    let fig1 = series(&std::fs::read_to_string(out.join("fig1.svg")).unwrap());
+    assert_eq!(fig1.len(), 6, "six curves");
+    let of = |aic2: f64, f: &dyn Fn(&Vec<f64>) -> f64| -> Vec<(f64, f64)> {
+        fig_rows
+            .iter()
+            .filter(|r| r[1] == aic2)
+            .map(|r| (r[0], f(r)))
+            .collect()
+    };
+    let top: Vec<Vec<(f64, f64)>> = vec![
+        of(1.0, &|r| r[2]),
+        of(1.0, &|r| r[3]),
+        of(10.0, &|r| r[2]),
+        of(10.0, &|r| r[3]),
+    ];
+    assert_plotted("Fig. 1, top", &top, &fig1[..4]);
+    let gaps = vec![of(1.0, &|r| r[2] - r[3]), of(10.0, &|r| r[2] - r[3])];
+    assert_plotted("Fig. 1, gap", &gaps, &fig1[4..]);
+
+    // Fig. 2 plots the closed loops of `compare` at ξ0 = 0.5 (the default `--at`), as
+    // `simulate` writes them: per a_IC², AP's then P1's ‖Z(t)‖ (left) and ξ(t) (right).
+    let fig2 = series(&std::fs::read_to_string(out.join("fig2.svg")).unwrap());
+    assert_eq!(fig2.len(), 8);
+    let (mut norms, mut positions) = (Vec::new(), Vec::new());
+    for aic2 in [1, 10] {
+        let point = write(
+            &d,
+            &format!("at{aic2}.json"),
+            &format!(r#"{{"modes": 6, "intervals": 10, "ic_norm_squared": {aic2}}}"#),
+        );
+        let c = d.join(format!("compare{aic2}.json"));
+        ok(&["compare", &point, "--out", c.to_str().unwrap()]);
+        for which in ["ap", "p1"] {
+            let o = ok(&[
+                "simulate",
+                c.to_str().unwrap(),
+                "--which",
+                which,
+                "--grid",
+                "2",
+            ]);
+            let table = rows(&stdout(&o));
+            norms.push(table.iter().map(|r| (r[0], r[1])).collect::<Vec<_>>());
+            positions.push(table.iter().map(|r| (r[0], r[3])).collect::<Vec<_>>());
+        }
+    }
+    let left: Vec<_> = fig2.iter().step_by(2).cloned().collect();
+    let right: Vec<_> = fig2.iter().skip(1).step_by(2).cloned().collect();
+    assert_plotted("Fig. 2, ‖Z(t)‖", &norms, &left);
+    assert_plotted("Fig. 2, ξ(t)", &positions, &right);
     for (name, want) in [
         ("fig1.svg", "Fig. 1"),
         ("fig2.svg", "Fig. 2"),
@@ -458,4 +523,57 @@ fn bench_reports_both_methods() {
     assert_eq!(b["paper"]["iterations"], 3);
     assert_eq!(b["paper"]["termination"], "max_iterations");
     assert!(b["ours"]["cost"].as_f64().unwrap() > 0.0);
+}
+
+/// The data series of a figure: each clipped `<path d="M x,y L x,y …">` (legend samples are
+/// not clipped), in document order.
+fn series(svg: &str) -> Vec<Vec<(f64, f64)>> {
+    let doc = roxmltree::Document::parse(svg).expect("the figure is XML");
+    doc.descendants()
+        .filter(|n| n.has_tag_name("path") && n.attribute("clip-path").is_some())
+        .map(|n| {
+            n.attribute("d")
+                .unwrap()
+                .split(['M', 'L'])
+                .filter(|p| !p.trim().is_empty())
+                .map(|p| {
+                    let (x, y) = p.trim().split_once(',').unwrap();
+                    (x.parse().unwrap(), y.parse().unwrap())
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// That the curves `drawn` are the data `want` under one affine map per axis (fitted by least
+/// squares over all the points of the panel), to 0.02 px.
+fn assert_plotted(what: &str, want: &[Vec<(f64, f64)>], drawn: &[Vec<(f64, f64)>]) {
+    assert_eq!(want.len(), drawn.len(), "{what}: curves");
+    let mut pairs = Vec::new();
+    for (w, d) in want.iter().zip(drawn) {
+        assert_eq!(w.len(), d.len(), "{what}: points of a curve");
+        pairs.extend(w.iter().zip(d));
+    }
+    let fit = |f: &dyn Fn(&(&(f64, f64), &(f64, f64))) -> (f64, f64)| -> f64 {
+        let pts: Vec<(f64, f64)> = pairs.iter().map(f).collect();
+        let n = pts.len() as f64;
+        let (mx, my) = (
+            pts.iter().map(|p| p.0).sum::<f64>() / n,
+            pts.iter().map(|p| p.1).sum::<f64>() / n,
+        );
+        let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+        let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+        assert!(sxx > 0.0, "{what}: the data do not vary");
+        let a = sxy / sxx;
+        assert!(a.abs() > 1e-9, "{what}: a flat map");
+        pts.iter()
+            .map(|p| (my + a * (p.0 - mx) - p.1).abs())
+            .fold(0.0, f64::max)
+    };
+    let rx = fit(&|(w, d)| (w.0, d.0));
+    let ry = fit(&|(w, d)| (w.1, d.1));
+    assert!(
+        rx <= 0.02 && ry <= 0.02,
+        "{what}: the curves are {rx} px (x), {ry} px (y) off the data's affine image"
+    );
 }
