@@ -554,7 +554,8 @@ fn assert_plotted(what: &str, want: &[Vec<(f64, f64)>], drawn: &[Vec<(f64, f64)>
         assert_eq!(w.len(), d.len(), "{what}: points of a curve");
         pairs.extend(w.iter().zip(d));
     }
-    let fit = |f: &dyn Fn(&(&(f64, f64), &(f64, f64))) -> (f64, f64)| -> f64 {
+    type Pair<'a> = (&'a (f64, f64), &'a (f64, f64));
+    let fit = |f: &dyn Fn(&Pair) -> (f64, f64)| -> f64 {
         let pts: Vec<(f64, f64)> = pairs.iter().map(f).collect();
         let n = pts.len() as f64;
         let (mx, my) = (

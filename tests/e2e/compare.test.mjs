@@ -138,7 +138,15 @@ test('known versus unknown: a newer result replaces the comparison, and a P1 res
     await waitForResult(page, before);
     await panelDone(page, 'compare-known', await seqShown(page));
     assert.equal(await value(page, 'known-v-ap'), await total(page));
-    assert.notEqual(await value(page, 'known-v-p1'), first, 'P1 was solved again for the new worst case');
+    // P1 was solved for the shown result's worst case, at the start two steps down: what the
+    // native compare gives there (1e-4: AP's minimum is flat near the centre, see sweep.test.mjs).
+    const start = Number(await page.inputValue('#f-actuators-0-start'));
+    assert.equal(Number(await page.getAttribute('#cost-total', 'data-starts')), start);
+    assert.ok(Math.abs(start - 0.48) < 1e-9, `the start ${start}`);
+    const there = await native(['compare'], JSON.stringify({ actuators: [{ start }] }));
+    const vP1There = await value(page, 'known-v-p1');
+    assert.ok(Math.abs(vP1There - there.v_p1) <= 1e-4 * there.v_p1, `V(P1) ${vP1There} at ξ0 = ${start} vs native ${there.v_p1}`);
+    assert.ok(Math.abs(vP1There - first) > 1e-6 * first, `V(P1) ${vP1There} is the first result's ${first}`);
 
     // P1 after a change of the start: no AP solution of that scenario exists.
     before = await shownSeq(page);
@@ -197,7 +205,11 @@ test('a z₀ painted with a mouse and a finger is projected and solved, and P1 b
     const mouseVersion = Number(await page.getAttribute('#compare-paint', 'data-version'));
     const mouseP1 = await value(page, 'paint-v-p1');
     const mouseAp = await value(page, 'paint-ap-cost');
-    assert.ok(mouseP1 <= mouseAp, `V(P1) ${mouseP1} > AP's guidance ${mouseAp}`);
+    // (V(P1) ≤ AP's guidance on it holds by construction: P1 is also started at AP's guidance.
+    // What can fail: AP's guidance costs at most the Rayleigh bound λmax‖Z₀‖² + J_m.)
+    assert.ok(mouseP1 > 0, `V(P1) ${mouseP1}`);
+    const mouseBound = await value(page, 'paint-bound');
+    assert.ok(mouseAp <= mouseBound * (1 + 1e-12), `AP's guidance ${mouseAp} above λmax‖Z₀‖² + J_m = ${mouseBound}`);
 
     // A finger stroke at z = −1 over x = 0.297 … 0.503 (grid points 30..50), as real touch
     // input: with touch-action other than none it would pan the page and cancel the pointer.

@@ -75,7 +75,6 @@ test("known versus unknown on the square: P1 at AP's worst case costs what the n
     const vAp = await value(page, 'known-v-ap');
     const vP1 = await value(page, 'known-v-p1');
     assert.equal(vAp, await total(page), 'V(AP) is the shown result');
-    assert.ok(vP1 <= vAp * (1 + 1e-12), `V(P1) ${vP1} > V(AP) ${vAp}`);
     assert.match(await page.textContent('#known-verdict'), /^V\(P1\) ≤ V\(AP\), as Proposition 1 says/);
     assert.equal(await page.getAttribute('#known-eigenspace', 'data-multiplicity'), '1');
     assert.equal(await page.isVisible('#known-eigenspace'), false, 'a simple λ_max needs no note');
@@ -127,6 +126,10 @@ test("known versus unknown on the square: P1 at AP's worst case costs what the n
     const relP1 = Math.abs(vP1 - p1.cost.total) / p1.cost.total;
     t.diagnostic(`native P1 at the page's worst case: ${p1.cost.total} (${relP1.toExponential(2)} relative)`);
     assert.ok(relP1 <= 1e-8, `V(P1) ${vP1} vs native P1 at the same z₀ ${p1.cost.total}`);
+    // The native solve runs P1's own starts only (no AP optimum among them): the panel's V(P1)
+    // is theirs, and below V(AP) as an outcome, not by construction.
+    assert.notEqual(p1.start, 'AP optimum');
+    assert.ok(p1.cost.total < vAp, `P1 from its own starts ${p1.cost.total} vs V(AP) ${vAp}`);
 
     // Parked at the best placement, the team costs what the placement said.
     before = await shownSeq(page);
@@ -148,7 +151,7 @@ test("a repeated λ_max is named: P1 takes the library's vector of the eigenspac
     const seq = await seqShown(page);
     await panelDone(page, 'compare-known', seq);
     const vP1 = await value(page, 'known-v-p1');
-    assert.ok(vP1 <= (await total(page)) * (1 + 1e-12));
+    const vAp = await total(page);
     assert.equal(await page.getAttribute('#known-eigenspace', 'data-multiplicity'), '2');
     const note = await page.textContent('#known-eigenspace');
     t.diagnostic(note);
@@ -167,6 +170,7 @@ test("a repeated λ_max is named: P1 takes the library's vector of the eigenspac
     const rel = Math.abs(vP1 - p1.cost.total) / p1.cost.total;
     t.diagnostic(`panel V(P1) ${vP1}, native P1 at the page's worst case ${p1.cost.total} (${rel.toExponential(2)} relative)`);
     assert.ok(rel <= 1e-8, `V(P1) ${vP1} vs native ${p1.cost.total}`);
+    assert.ok(p1.cost.total < vAp, `P1 from its own starts ${p1.cost.total} vs V(AP) ${vAp}`);
     assert.deepEqual(problems, []);
   } finally {
     await context.close();
@@ -205,7 +209,9 @@ test('a z₀ painted on the square (mouse, finger, keyboard) is projected and so
     const stroke = await version();
     const strokeNorm = await value(page, 'paint-norm');
     assert.ok(strokeNorm > 0.1, `‖Z₀‖ of the stroke ${strokeNorm}`);
-    assert.ok((await value(page, 'paint-v-p1')) <= (await value(page, 'paint-ap-cost')) * (1 + 1e-12), "P1 no worse than AP's guidance, from which it also starts");
+    // (P1 no worse than AP's guidance holds by construction: P1 also starts there. What can
+    // fail: AP's guidance costs at most the Rayleigh bound λmax‖Z₀‖² + J_m.)
+    assert.ok((await value(page, 'paint-ap-cost')) <= (await value(page, 'paint-bound')) * (1 + 1e-12), "AP's guidance above λmax‖Z₀‖² + J_m");
 
     // Scaled to ‖Z₀‖ = a_IC (= 1 here), Proposition 1: V(P1) ≤ V(AP).
     await page.click('#paint-scale');
@@ -217,7 +223,8 @@ test('a z₀ painted on the square (mouse, finger, keyboard) is projected and so
     const vAp = await total(page);
     t.diagnostic(`painted z₀ scaled: ‖Z₀‖ ${norm}, V(P1) ${vP1}, AP's guidance ${apCost}, bound ${bound}, V(AP) ${vAp}`);
     assert.ok(Math.abs(norm - 1) <= 1e-12, `‖Z₀‖ = ${norm}`);
-    assert.ok(vP1 <= apCost * (1 + 1e-12) && apCost <= bound * (1 + 1e-12) && bound <= vAp * (1 + 1e-9), `V(P1) ${vP1} ≤ ${apCost} ≤ ${bound} ≤ V(AP) ${vAp}`);
+    // V(P1) ≤ AP's guidance by construction (P1 starts there); the two bounds can fail.
+    assert.ok(apCost <= bound * (1 + 1e-12) && bound <= vAp * (1 + 1e-9), `${apCost} ≤ ${bound} ≤ V(AP) ${vAp}`);
     assert.match(await page.textContent('#paint-bound'), /≤ V\(AP\) = [\d.]+, as ‖Z₀‖ ≤ a_IC$/);
     await nextFrames(page);
     for (const id of ['paint-square', 'paint-projected', 'paint-plot']) {

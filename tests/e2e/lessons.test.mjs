@@ -97,12 +97,13 @@ test('the projector mode: views fill the screen, type is at least 18 px at 1920Ã
     const map = await page.locator('#map').boundingBox();
     assert.ok(map.width >= 1200, `the map is ${map.width} px wide`);
     await page.screenshot({ path: `${ARTIFACTS}/present-1920x1080.png` });
-    const before = await shownSeq(page);
     await page.keyboard.press('ArrowRight');
     await page.waitForFunction(() => document.getElementById('lesson').dataset.step === '2');
     await page.keyboard.press('ArrowLeft');
     await page.waitForFunction(() => document.getElementById('lesson').dataset.step === '1');
-    assert.equal(await shownSeq(page) >= before, true);
+    // Back on step 1, the result shown is step 1's: its answer's numbers hold.
+    await page.waitForFunction(() => !document.body.hasAttribute('data-pending') && document.body.dataset.state === 'done');
+    await claimsHold(page, LESSON[0]);
     assert.deepEqual(problems, []);
   } finally {
     await context.close();

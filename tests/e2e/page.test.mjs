@@ -229,23 +229,28 @@ test('editing a field re-solves from the previous optimum, and the link restores
   let link;
   try {
     await solved(page);
-    const before = await total(page);
     let seq = await shownSeq(page);
     await page.fill('#f-actuators-0-start', '0.51');
     await waitForResult(page, seq);
     assert.equal(await page.getAttribute('#solve-time', 'data-mode'), 'warm');
     assert.deepEqual(await page.locator('#runs tbody td:first-child').allTextContents(), ['warm start']);
-    assert.notEqual(await total(page), before);
+    assert.equal(await page.getAttribute('#cost-total', 'data-starts'), '0.51', 'the result is for the edited start');
     assert.match(await page.textContent('#progress'), /^Done in .*warm start from the previous optimum/);
     link = page.url();
     assert.match(link, /#z=[\w-]+$/, 'the edit is in the URL');
 
     // A new K changes the guidance's shape: a cold multistart.
-    const warm = await total(page);
     seq = await shownSeq(page);
     await page.fill('#f-intervals', '50');
     await waitForResult(page, seq);
-    assert.notEqual(await total(page), warm);
+    // The result is for K = 50: the native multistart of that scenario gives its cost (1e-8:
+    // the nine starts' ends agree to 2e-10, which ranks first may differ between the builds).
+    const dir = mkdtempSync(join(tmpdir(), 'dg-page-'));
+    const out = join(dir, 'k50.json');
+    await runCli(['solve', '-', '--out', out], JSON.stringify({ intervals: 50, actuators: [{ start: 0.51 }] }));
+    const k50 = JSON.parse(readFileSync(out, 'utf8')).cost.total;
+    rmSync(dir, { recursive: true, force: true });
+    assert.ok(Math.abs((await total(page)) - k50) <= 1e-8 * k50, `K = 50: page ${await total(page)} vs native ${k50}`);
     assert.match(await page.getAttribute('#solve-time', 'data-mode'), /^cold-\d$/);
     assert.equal(await page.locator('#runs tbody tr').count(), 9);
     assert.deepEqual(problems, []);
@@ -343,7 +348,6 @@ test('dragging a start on the map (mouse or touch) and the arrow keys move it an
       return { x: box.x + x, y: box.y + y + (1 - xi) * h };
     };
     let before = await shownSeq(page);
-    let cost = await total(page);
     const from = await at('map', 0.5);
     const to = await at('map', 0.3);
     await page.mouse.move(from.x, from.y);
@@ -353,17 +357,16 @@ test('dragging a start on the map (mouse or touch) and the arrow keys move it an
     assert.ok(Math.abs(Number(await page.inputValue('#f-actuators-0-start')) - 0.3) <= 0.006);
     await waitForResult(page, before);
     assert.equal(await page.getAttribute('#solve-time', 'data-mode'), 'warm');
-    assert.notEqual(await total(page), cost, 'the result is for the dragged start');
+    assert.equal(Number(await page.getAttribute('#cost-total', 'data-starts')), Number(await page.inputValue('#f-actuators-0-start')), 'the result is for the dragged start');
 
     // A finger on the other view that shows the starts.
     before = await shownSeq(page);
-    cost = await total(page);
     const start = await at('norms', Number(await page.inputValue('#f-actuators-0-start')));
     const end = await at('norms', 0.7);
     await touchDrag(page, 'norms', 7, start, end);
     assert.ok(Math.abs(Number(await page.inputValue('#f-actuators-0-start')) - 0.7) <= 0.006);
     await waitForResult(page, before);
-    assert.notEqual(await total(page), cost, 'the result is for the start moved by touch');
+    assert.equal(Number(await page.getAttribute('#cost-total', 'data-starts')), Number(await page.inputValue('#f-actuators-0-start')), 'the result is for the start moved by touch');
 
     // A touch the browser cancels half-way ends the drag where it had got to: that edit is
     // final, so its result (with error bars) and the JSON box follow it.
@@ -377,13 +380,12 @@ test('dragging a start on the map (mouse or touch) and the arrow keys move it an
     assert.equal(JSON.parse(await page.inputValue('#scenario-json')).actuators[0].start, cancelledAt);
 
     before = await shownSeq(page);
-    cost = await total(page);
     const xi = Number(await page.inputValue('#f-actuators-0-start'));
     await page.focus('#map');
     await page.keyboard.press('ArrowUp');
     assert.equal(Number(await page.inputValue('#f-actuators-0-start')), Number((xi + 0.01).toFixed(3)));
     await waitForResult(page, before);
-    assert.notEqual(await total(page), cost, 'the result is for the start moved by the key');
+    assert.equal(Number(await page.getAttribute('#cost-total', 'data-starts')), Number((xi + 0.01).toFixed(3)), 'the result is for the start moved by the key');
     assert.deepEqual(problems, []);
   } finally {
     await context.close();

@@ -253,6 +253,8 @@ test('a 2D result exported as JSON imports back to the same scenario and cost, a
 });
 
 test('Figure 1 on the square: V(AP) over a grid of 2D starts in the worker pool, drawn as a heatmap', async (t) => {
+  // The reference for one row, V(AP) at the start (0.7, 0.7), solved natively meanwhile.
+  const corner = nativeSolve({ ...SQUARE, actuators: [{ ...SQUARE.actuators[0], start: [0.7, 0.7] }] });
   const { page, context, problems } = await openPage({ path: zLink(SQUARE), acceptDownloads: true });
   await waitForState(page, 'done', TWO_D_TIMEOUT);
   await page.fill('#sweep-from', '0.3');
@@ -279,7 +281,16 @@ test('Figure 1 on the square: V(AP) over a grid of 2D starts in the worker pool,
       [0.7, 0.7],
     ],
   );
-  for (const r of rows) assert.ok(Number.isFinite(r[3]) && r[4] <= r[3] + 1e-12, `V(P1) ≤ V(AP) at (${r[0]}, ${r[1]})`);
+  // (V(P1) ≤ V(AP) holds by construction in each row: P1 is also started at AP's optimum.)
+  // Each row's V(AP) is the multistart at that start: the native solve there (1e-6, as the
+  // page's solve against the native one above).
+  const ref = (await corner).cost.total;
+  const rel = Math.abs(rows[3][3] - ref) / ref;
+  t.diagnostic(`row (0.7, 0.7): V(AP) ${rows[3][3]}, native solve ${ref} (${rel.toExponential(2)})`);
+  assert.ok(rel <= 1e-6, `row (0.7, 0.7): V(AP) ${rows[3][3]} vs native ${ref}`);
+  // The flow breaks the mirrors, so the corners' costs differ (a sweep that ignored the start
+  // would not).
+  assert.ok(Math.abs(rows[0][3] - rows[3][3]) > 1e-3 * ref, `${rows[0][3]} vs ${rows[3][3]}`);
   await page.locator('#sweep-costs').screenshot({ path: `${ARTIFACTS}/two-d-sweep.png` });
   const drawn = await ink(page, 'sweep-costs');
   assert.ok(drawn.fraction > 0.9, `the heatmap fills its square: ${JSON.stringify(drawn)}`);
