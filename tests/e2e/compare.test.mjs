@@ -174,7 +174,7 @@ test('known versus unknown: a newer result replaces the comparison, and a P1 res
   }
 });
 
-test('a z₀ painted with a mouse and a finger is projected and solved, and P1 beats the AP guidance on it', async (t) => {
+test('a z₀ painted with a mouse and a finger is projected and solved, and AP\'s guidance on it is within the Rayleigh bound', async (t) => {
   const { page, context, problems } = await openPage();
   try {
     await solved(page);

@@ -177,7 +177,7 @@ test("a repeated λ_max is named: P1 takes the library's vector of the eigenspac
   }
 });
 
-test('a z₀ painted on the square (mouse, finger, keyboard) is projected and solved; scaled to a_IC, V(P1) ≤ V(AP)', async (t) => {
+test('a z₀ painted on the square (mouse, finger, keyboard) is projected and solved; scaled to a_IC, AP\'s guidance on it is within λmax‖Z₀‖² + J_m ≤ V(AP)', async (t) => {
   const { page, context, problems } = await opened(FLOW);
   try {
     const seq = await seqShown(page);
