@@ -585,7 +585,7 @@ test('P1 at the worst-case z₀ of the AP optimum: the field\'s message, then th
     const p1 = await total(page);
     // The value tests/numerics.rs pins (README: dg compare), to the 1e-5 by which the flat AP
     // minimum's two end points give different worst cases (docs/testing.md).
-    assert.ok(Math.abs(p1 - 0.4536922483) <= 5e-5 * 0.4536922483, `V(P1) = ${p1}, pinned 0.4536922483 (to 5e-5: tests/numerics.rs says why)`);
+    assert.ok(Math.abs(p1 - 0.4536922483) <= 5e-5 * 0.4536922483, `V(P1) = ${p1}, the stored value 0.4536922483 (to 5e-5: tests/numerics.rs says why)`);
     assert.ok(p1 < 0.8 * ap, `knowing z₀ should pay: V(P1) = ${p1}, V(AP) = ${ap}`);
     assert.ok((await ink(page, 'initial')).fraction > 0.005);
     assert.deepEqual(problems, []);
