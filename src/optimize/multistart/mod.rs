@@ -6,6 +6,8 @@
 //! [`merge`](mod@merge) (results, minima, merging shares), [`progress`] (a step's report), [`trail`]
 //! (following a drag), [`coarse`] (a followed re-solve's coarse phase), [`stepping`] (the
 //! stepping machine, with the shares by symmetry orbit), [`threads`] (one share per core).
+//!
+//! May use: the rest of [`crate::optimize`] and every layer below it.
 
 pub mod coarse;
 pub mod merge;

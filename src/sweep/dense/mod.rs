@@ -41,6 +41,10 @@
 //! [`crate::sweep::plan::check_size`] (part of [`crate::validate`]): the tape
 //! N²·(M+1) ≤ [`crate::sweep::plan::MAX_TAPE_ENTRIES`], and the work of one sweep, N³·M on the
 //! dense path or N²·n·M on the Kronecker path, ≤ [`MAX_DENSE_WORK`](crate::sweep::plan::MAX_DENSE_WORK).
+//!
+//! Holds the tape ([`DenseTape`]), its operators ([`operator`]) and the splitting
+//! ([`splitting`]). May use: the sweeps' shared schedule, [`crate::model`], [`crate::linalg`],
+//! [`crate::format`], [`crate::error`]; never the paper's model or the plan.
 
 use std::sync::OnceLock;
 

@@ -30,6 +30,10 @@
 //! accumulates its product Y = X B. The tape keeps what the reverse sweep in
 //! [`crate::sweep::paper::adjoint`] needs and nothing else: Y and Z = X ∂B/∂ξ (N×m each) for every stage,
 //! and S_j. All buffers are allocated once per tape; the time loop allocates nothing.
+//!
+//! Holds the tape ([`Tape`]), its adjoint ([`adjoint`]) and the splitting ([`splitting`]). May
+//! use: the sweeps' shared schedule, [`crate::model`], [`crate::linalg`],
+//! [`crate::format`], [`crate::error`]; never the dense model or the plan.
 
 use std::sync::OnceLock;
 

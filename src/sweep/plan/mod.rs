@@ -8,6 +8,9 @@
 //! initial condition, and for the paper's model not of the starts either), and one solve asks
 //! for it several times, as does each re-solve of a drag: each thread remembers the last
 //! [`PLANS_REMEMBERED`] plans.
+//!
+//! May use: both models' sweeps through [`crate::sweep::Sweep`], [`crate::model`],
+//! [`crate::linalg`], [`crate::format`], [`crate::error`].
 
 pub mod estimate;
 pub mod size;
