@@ -18,6 +18,7 @@
 
 pub mod accuracy;
 pub mod adjoint;
+pub mod csv;
 pub mod dense;
 pub mod dense_splitting;
 pub mod eigenbasis;

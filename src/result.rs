@@ -108,6 +108,108 @@ pub fn read_input(value: &Value) -> Result<Input> {
     })
 }
 
+/// What the closed loop of a result needs: its scenario, problem, guidance and the initial
+/// condition it was optimised for (AP's worst case `worst_case_ic`, or a P1 result's own
+/// `initial_condition`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Guided {
+    /// The scenario (complete).
+    pub scenario: Scenario,
+    /// The result's problem (AP when the file does not say).
+    pub problem: Problem,
+    /// The guidance, flat (interval-major, m·d values an interval).
+    pub guidance: Vec<f64>,
+    /// The initial condition, N coefficients.
+    pub z0: Vec<f64>,
+}
+
+fn numbers(v: &Value) -> Option<Vec<f64>> {
+    v.as_array()?.iter().map(Value::as_f64).collect()
+}
+
+/// Reads a result's guidance and initial condition (a `solve` result, the page's export, or
+/// the `half` of a `compare` result `{ap, p1}`), for its closed loop. Errors name the field
+/// by its path in the file (`p1.guidance[3]`, `ap.scenario.modes`).
+pub fn read_guided(value: &Value, half: Problem) -> Result<Guided> {
+    let (prefix, result) = match (value.get("ap"), value.get("p1")) {
+        (Some(ap), Some(p1)) => match half {
+            Problem::AP => ("ap.", ap),
+            Problem::P1 => ("p1.", p1),
+        },
+        _ => ("", value),
+    };
+    let field = |name: &str, problem: String, allowed: String| {
+        Error::invalid(format!("{prefix}{name}"), problem, allowed)
+    };
+    let scenario = read_for_solving(result)
+        .map_err(|e| e.under(prefix))?
+        .scenario;
+    let (k, m, n) = (scenario.intervals, scenario.width(), scenario.n_modes());
+    let rows_allowed = format!("{k} rows of {m} numbers (the guidance of a `solve` result)");
+    let rows = result
+        .get("guidance")
+        .ok_or_else(|| field("guidance", "missing".into(), rows_allowed.clone()))?
+        .as_array()
+        .ok_or_else(|| field("guidance", "not a list".into(), rows_allowed.clone()))?;
+    if rows.len() != k {
+        return Err(field(
+            "guidance",
+            format!("got {} rows", rows.len()),
+            rows_allowed,
+        ));
+    }
+    let mut guidance = Vec::with_capacity(k * m);
+    for (i, row) in rows.iter().enumerate() {
+        match numbers(row) {
+            Some(r) if r.len() == m && r.iter().all(|x| x.is_finite()) => guidance.extend(r),
+            _ => {
+                return Err(field(
+                    &format!("guidance[{i}]"),
+                    "not a row of finite numbers of the right length".into(),
+                    format!("{m} finite numbers"),
+                ))
+            }
+        }
+    }
+    let problem = match result.get("problem").and_then(Value::as_str) {
+        Some("P1") => Problem::P1,
+        _ => Problem::AP,
+    };
+    let z0 = if problem == Problem::P1 {
+        scenario.initial_coefficients().ok_or_else(|| {
+            field(
+                "scenario.initial_condition",
+                "missing in a P1 result".into(),
+                "coefficients or samples".into(),
+            )
+        })?
+    } else {
+        let allowed = format!("{n} finite numbers (AP's worst-case initial condition)");
+        match result.get("worst_case_ic").map(numbers) {
+            Some(Some(z)) if z.len() == n && z.iter().all(|x| x.is_finite()) => z,
+            Some(_) => return Err(field("worst_case_ic", "malformed".into(), allowed)),
+            None => return Err(field("worst_case_ic", "missing".into(), allowed)),
+        }
+    };
+    Ok(Guided {
+        scenario,
+        problem,
+        guidance,
+        z0,
+    })
+}
+
+/// Whether the optimum of a solve of `from` (for P1 when `from_known_ic`) can warm-start a
+/// solve of `to`: the same problem, and guidance of the same shape (K intervals, m actuators,
+/// d axes). A switch between AP and P1 is not: AP's optimum is a stationary point of P1 at
+/// AP's worst-case z₀ (the two gradients coincide there), so a warm P1 would not move from it.
+pub fn warm_starts(from: &Scenario, from_known_ic: bool, to: &Scenario, to_known_ic: bool) -> bool {
+    from_known_ic == to_known_ic
+        && from.intervals == to.intervals
+        && from.dimension == to.dimension
+        && from.m() == to.m()
+}
+
 /// Starts whose final cost equals this minimum's (to 10⁻⁶ relative), by label (mirror-image
 /// minima have equal costs, so both list the starts of either).
 fn reaching(ms: &Multistart, m: &Solution) -> Vec<String> {
@@ -211,6 +313,74 @@ mod tests {
             "every start reached a listed minimum"
         );
         assert!(text.ends_with("}\n"));
+    }
+
+    #[test]
+    fn a_results_guidance_and_initial_condition_are_read_with_errors_at_their_path() {
+        let s = Scenario::from_json(r#"{"modes": 3, "intervals": 2}"#).unwrap();
+        let ms = crate::optimize::solve(
+            &s,
+            crate::Criterion::WorstCase,
+            &[],
+            crate::optimize::Options::default(),
+        )
+        .unwrap();
+        let v: Value = serde_json::from_str(&result_json(&s, &ms, 1.0, None)).unwrap();
+        let g = read_guided(&v, Problem::AP).unwrap();
+        assert_eq!(g.guidance, ms.best.flat_guidance());
+        assert_eq!(g.z0, ms.best.worst_case_ic);
+        assert_eq!((g.problem, g.scenario), (Problem::AP, s));
+        let compare = json!({"ap": v.clone(), "p1": {"scenario": {}, "guidance": [[0.0]]}});
+        assert_eq!(
+            read_guided(&compare, Problem::AP).unwrap().guidance,
+            g.guidance
+        );
+        let e = read_guided(&compare, Problem::P1).unwrap_err().to_string();
+        assert!(
+            e.starts_with("p1.guidance: got 1 rows; allowed: 100 rows"),
+            "{e}"
+        );
+        let mut bad = v.clone();
+        bad["guidance"][1] = json!([1.0, 2.0]);
+        let e = read_guided(&bad, Problem::AP).unwrap_err().to_string();
+        assert!(e.starts_with("guidance[1]: not a row"), "{e}");
+        let mut bad = v.clone();
+        bad.as_object_mut().unwrap().remove("worst_case_ic");
+        let e = read_guided(&bad, Problem::AP).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "worst_case_ic: missing; allowed: 3 finite numbers (AP's worst-case initial condition)"
+        );
+        let mut p1 = v;
+        p1["problem"] = json!("P1");
+        let e = read_guided(&p1, Problem::AP).unwrap_err().to_string();
+        assert!(
+            e.starts_with("scenario.initial_condition: is missing"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn a_warm_start_needs_the_same_problem_and_guidance_shape() {
+        let s = |t: &str| Scenario::from_json(t).unwrap();
+        let base = s(r#"{"intervals": 10}"#);
+        assert!(warm_starts(
+            &base,
+            false,
+            &s(r#"{"intervals": 10, "modes": 9}"#),
+            false
+        ));
+        assert!(!warm_starts(&base, false, &base, true), "AP to P1 is cold");
+        assert!(!warm_starts(
+            &base,
+            false,
+            &s(r#"{"intervals": 11}"#),
+            false
+        ));
+        let two = s(r#"{"intervals": 10, "actuators": [{}, {"start": 0.2}]}"#);
+        assert!(!warm_starts(&base, false, &two, false));
+        let square = s(r#"{"intervals": 10, "dimension": 2}"#);
+        assert!(!warm_starts(&base, false, &square, false));
     }
 
     #[test]

@@ -39,6 +39,46 @@ pub struct Limits {
     pub modes_2d: usize,
 }
 
+/// How finely the page samples what it draws and paints: each count once, here, beside the
+/// limits it must stay within (the closed loop's [`crate::simulate::MAX_GRID_POINTS`] and
+/// [`crate::simulate::MAX_GRID_POINTS_2D`], the format's [`MAX_SAMPLES`]).
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Sampling {
+    /// Points of [0, 1] at which a shown 1D result's field z(x, t) is drawn.
+    pub field_points: usize,
+    /// Points per axis of [0, 1]² at which a shown 2D result's field z(x, y, t) is drawn.
+    pub field_points_2d: usize,
+    /// The fewest points a closed loop takes: for a simulation whose field is not drawn.
+    pub fewest_points: usize,
+    /// Points of [0, 1] of a 1D z₀ profile (the worst case, the given one).
+    pub profile_points: usize,
+    /// Samples of [0, 1], ends included, of a z₀ painted on the interval.
+    pub painted_points: usize,
+    /// Samples per axis of [0, 1]², edges included, of a z₀ painted on the square.
+    pub painted_side: usize,
+}
+
+/// The page's sampling ([`Sampling`]).
+pub const SAMPLING: Sampling = Sampling {
+    field_points: 101,
+    field_points_2d: 41,
+    fewest_points: 2,
+    profile_points: 201,
+    painted_points: 101,
+    painted_side: 41,
+};
+
+impl Sampling {
+    /// The field's points (per axis in 2D) for a scenario of `dimension`.
+    pub fn field_points_for(&self, dimension: usize) -> usize {
+        if dimension == 2 {
+            self.field_points_2d
+        } else {
+            self.field_points
+        }
+    }
+}
+
 /// The whole format, as the page reads it (`scenarioSchema()` in the browser).
 #[derive(Serialize)]
 pub struct Schema {
@@ -54,6 +94,8 @@ pub struct Schema {
     pub limits: Limits,
     /// Figure 1's sweep ([`crate::grid`]): its default grid and bounds.
     pub sweep: crate::grid::SweepSpec,
+    /// How finely the page samples what it draws and paints.
+    pub sampling: Sampling,
 }
 
 /// The format's description (see the module documentation).
@@ -72,6 +114,7 @@ pub fn schema() -> Schema {
             modes_2d: crate::scenario::MAX_MODES_2D,
         },
         sweep: crate::grid::SweepSpec::get(),
+        sampling: SAMPLING,
     }
 }
 
@@ -151,5 +194,30 @@ mod tests {
         assert_eq!(find(act, "target")["per_axis"], true);
         assert!(find(act, "gain").get("per_axis").is_none());
         assert_eq!(v["limits"]["modes_2d"], crate::scenario::MAX_MODES_2D);
+    }
+
+    #[test]
+    fn the_pages_sampling_is_within_what_the_library_takes() {
+        use crate::simulate::{MAX_GRID_POINTS, MAX_GRID_POINTS_2D};
+        let s = SAMPLING;
+        assert!((2..=MAX_GRID_POINTS).contains(&s.field_points));
+        assert!((2..=MAX_GRID_POINTS_2D).contains(&s.field_points_2d));
+        assert_eq!(s.fewest_points, 2, "the closed loop's least grid");
+        assert!(crate::simulate::simulate(
+            &Scenario::default(),
+            &[0.0; 100],
+            &[1.0; 14],
+            s.fewest_points - 1
+        )
+        .is_err());
+        assert!((2..=MAX_SAMPLES).contains(&s.profile_points));
+        assert!((2..=MAX_SAMPLES).contains(&s.painted_points));
+        assert!(s.painted_side * s.painted_side <= MAX_SAMPLES && s.painted_side >= 2);
+        let v = serde_json::to_value(schema()).unwrap();
+        assert_eq!(v["sampling"]["painted_side"], s.painted_side);
+        assert_eq!(
+            (s.field_points_for(1), s.field_points_for(2)),
+            (s.field_points, s.field_points_2d)
+        );
     }
 }

@@ -7,8 +7,13 @@
 //! let p;
 //! do { p = solver.step(); } while (!p.done);   // or solver.solve(); solver.trajectory() to draw
 //! const result = solver.result();              // {best, minima, runs}
-//! const loop = solver.closedLoop(101, 201);    // {simulation, worstProfile, givenProfile, parked}
+//! const loop = solver.closedLoop();            // {simulation, worstProfile, givenProfile, parked}
 //! ```
+//!
+//! The page asks the library every rule it applies to the format's values: the sampling and
+//! limits (`scenarioSchema`), whether a result warm-starts a scenario (`warmStartFits`), the
+//! sweep's grid and point scenarios (`sweepGrid`, `sweepPoints`), the CSV files
+//! (`closedLoopCsv`, `sweepCsv`) and the norm of a painted z₀ (`sampleNorm`).
 
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
@@ -113,20 +118,25 @@ fn profile(s: &Scenario, coefficients: &[f64], xs: &[f64]) -> Vec<f64> {
 }
 
 /// The closed loop under `guidance` from the criterion's z0 (the given one for P1, else
-/// `worst_case_ic`), both z0 profiles on `profile_points` x, and the parked cost.
+/// `worst_case_ic`), both z0 profiles on `profile_points` x, and the parked cost. The field's
+/// points and the profile's default to the page's sampling ([`crate::schema::SAMPLING`]).
 fn chain(
     s: &Scenario,
     criterion: &Criterion,
     guidance: &[f64],
     worst_case_ic: &[f64],
-    grid_points: usize,
-    profile_points: usize,
+    grid_points: Option<usize>,
+    profile_points: Option<usize>,
 ) -> Result<Chained, Error> {
     let z0 = match criterion {
         Criterion::Known(z0) => z0.as_slice(),
         Criterion::WorstCase => worst_case_ic,
     };
-    let points = profile_points.clamp(2, crate::scenario::MAX_SAMPLES);
+    let sampling = crate::schema::SAMPLING;
+    let grid_points = grid_points.unwrap_or(sampling.field_points_for(s.dimension));
+    let points = profile_points
+        .unwrap_or(sampling.profile_points)
+        .clamp(2, crate::scenario::MAX_SAMPLES);
     let xs: Vec<f64> = (0..points)
         .map(|j| j as f64 / (points - 1) as f64)
         .collect();
@@ -175,7 +185,11 @@ impl Solver {
             .best)
     }
 
-    fn chained(&self, grid_points: usize, profile_points: usize) -> Result<Chained, Error> {
+    fn chained(
+        &self,
+        grid_points: Option<usize>,
+        profile_points: Option<usize>,
+    ) -> Result<Chained, Error> {
         let best = self.best()?;
         chain(
             &self.scenario,
@@ -257,12 +271,13 @@ impl Solver {
 
     /// The closed loop of the result's best guidance, from the scenario's z0 for P1 and from
     /// the worst case for AP, the two z0 profiles on `profile_points` x and the parked cost:
-    /// `{simulation, worstProfile, givenProfile, parked}`.
+    /// `{simulation, worstProfile, givenProfile, parked}`. Without the counts, the page's
+    /// sampling for the scenario's dimension ([`crate::schema::SAMPLING`]).
     #[wasm_bindgen(js_name = closedLoop)]
     pub fn closed_loop(
         &self,
-        grid_points: usize,
-        profile_points: usize,
+        grid_points: Option<usize>,
+        profile_points: Option<usize>,
     ) -> Result<JsValue, JsError> {
         to_js(&self.chained(grid_points, profile_points).map_err(js)?)
     }
@@ -383,15 +398,16 @@ impl SweepPointStepper {
 
 /// The closed loop of a scenario (JSON text) under `guidance` (K·m values), as a result's
 /// (`Solver.closedLoop`): from the scenario's z0 when `known_ic` and
-/// it has one, else from `worst_case_ic`: `{simulation, worstProfile, givenProfile, parked}`.
+/// it has one, else from `worst_case_ic`: `{simulation, worstProfile, givenProfile, parked}`
+/// (the counts as `Solver.closedLoop`'s).
 #[wasm_bindgen(js_name = closedLoopOf)]
 pub fn closed_loop_of(
     json: &str,
     known_ic: bool,
     guidance: Vec<f64>,
     worst_case_ic: Vec<f64>,
-    grid_points: usize,
-    profile_points: usize,
+    grid_points: Option<usize>,
+    profile_points: Option<usize>,
 ) -> Result<JsValue, JsError> {
     let s = crate::validate(json).map_err(js)?;
     let criterion = criterion_for(&s, known_ic && s.initial_condition.is_some()).map_err(js)?;
@@ -457,4 +473,126 @@ impl Placement {
     pub fn result(&self) -> Result<JsValue, JsError> {
         to_js(self.search.best())
     }
+}
+
+/// Whether the optimum shown (a solve of the scenario `from`, JSON text, for P1 when
+/// `from_known_ic`) warm-starts a solve of `to` ([`crate::result::warm_starts`]). Throws for
+/// a scenario that is not valid.
+#[wasm_bindgen(js_name = warmStartFits)]
+pub fn warm_start_fits(
+    from: &str,
+    from_known_ic: bool,
+    to: &str,
+    to_known_ic: bool,
+) -> Result<bool, JsError> {
+    let (a, b) = (
+        crate::validate(from).map_err(js)?,
+        crate::validate(to).map_err(js)?,
+    );
+    Ok(crate::result::warm_starts(
+        &a,
+        from_known_ic,
+        &b,
+        to_known_ic,
+    ))
+}
+
+/// The closed loop's series as the CSV the page exports ([`crate::csv::closed_loop_series`]):
+/// `simulation` is a closed loop's `{times, norms, controls, positions, …}` (as
+/// `closedLoop` gives it) of a scenario of `dimension`.
+#[wasm_bindgen(js_name = closedLoopCsv)]
+pub fn closed_loop_csv(dimension: usize, simulation: JsValue) -> Result<String, JsError> {
+    #[derive(serde::Deserialize)]
+    struct Columns {
+        times: Vec<f64>,
+        norms: Vec<f64>,
+        controls: Vec<Vec<f64>>,
+        positions: Vec<Vec<f64>>,
+    }
+    let c: Columns =
+        serde_wasm_bindgen::from_value(simulation).map_err(|e| JsError::new(&e.to_string()))?;
+    let series = crate::csv::Series {
+        times: &c.times,
+        norms: &c.norms,
+        controls: &c.controls,
+        positions: &c.positions,
+    };
+    crate::csv::closed_loop_series(&series, dimension).map_err(js)
+}
+
+/// The sweep's rows (`[{xi0, yi0?, aic2, v_ap, v_p1, v_stationary, iterations, seconds}]`)
+/// as the CSV `diffusion-guidance sweep` writes ([`crate::csv::sweep`]).
+#[wasm_bindgen(js_name = sweepCsv)]
+pub fn sweep_csv(rows: JsValue) -> Result<String, JsError> {
+    let rows: Vec<crate::csv::SweepRow> =
+        serde_wasm_bindgen::from_value(rows).map_err(|e| JsError::new(&e.to_string()))?;
+    Ok(crate::csv::sweep(&rows))
+}
+
+#[derive(Serialize)]
+#[serde(rename_all = "snake_case")]
+enum GridRead {
+    Grid(crate::grid::PageGrid),
+    Error(crate::grid::GridError),
+}
+
+/// The sweep panel's inputs as typed, for a scenario of `dimension` ([`crate::grid::page_grid`]):
+/// `{grid: {xi0, aic2, points: [{xi0, yi0?, aic2}]}}`, or `{error: {input, message}}`,
+/// `input` one of `from`, `to`, `step`, `aic2`. Never throws.
+#[wasm_bindgen(js_name = sweepGrid)]
+pub fn sweep_grid(
+    from: &str,
+    to: &str,
+    step: &str,
+    aic2: &str,
+    dimension: usize,
+) -> Result<JsValue, JsError> {
+    let read = crate::grid::page_grid(from, to, step, aic2, dimension)
+        .map_or_else(GridRead::Error, GridRead::Grid);
+    to_js(&read)
+}
+
+#[derive(Serialize)]
+#[serde(rename_all = "snake_case")]
+enum PointsRead {
+    Scenarios(Vec<String>),
+    Error(crate::error::ErrorReport),
+}
+
+/// Each sweep point's scenario (JSON text) for a base scenario (JSON text) with one actuator
+/// ([`crate::grid::check_base`], [`crate::grid::point_scenario`]): `{scenarios: [...]}` in the
+/// order of `points` (as `sweepGrid` gives them), or `{error: {path, got, allowed, message}}`
+/// (a point's error says which point). Never throws for a bad scenario.
+#[wasm_bindgen(js_name = sweepPoints)]
+pub fn sweep_points(base: &str, points: JsValue) -> Result<JsValue, JsError> {
+    let points: Vec<crate::grid::Point> =
+        serde_wasm_bindgen::from_value(points).map_err(|e| JsError::new(&e.to_string()))?;
+    let read = crate::validate(base)
+        .and_then(|s| crate::grid::check_base(&s).map(|_| s))
+        .and_then(|s| {
+            points
+                .iter()
+                .map(|p| crate::grid::point_scenario(&s, p).map(|x| x.to_json()))
+                .collect::<Result<Vec<String>, Error>>()
+        })
+        .map_or_else(|e| PointsRead::Error(e.report()), PointsRead::Scenarios);
+    to_js(&read)
+}
+
+/// The L² norm of a painted z₀'s interpolant ([`crate::grid::sample_norm`]): `samples` a list
+/// of numbers on [0, 1], or a list of rows on [0, 1]² (first row y = 0).
+#[wasm_bindgen(js_name = sampleNorm)]
+pub fn sample_norm(samples: JsValue) -> Result<f64, JsError> {
+    #[derive(serde::Deserialize)]
+    #[serde(untagged)]
+    enum Samples {
+        Line(Vec<f64>),
+        Square(Vec<Vec<f64>>),
+    }
+    let samples: Samples =
+        serde_wasm_bindgen::from_value(samples).map_err(|e| JsError::new(&e.to_string()))?;
+    Ok(match samples {
+        Samples::Line(row) => crate::grid::sample_norm(&[row]),
+        Samples::Square(rows) => crate::grid::sample_norm(&rows),
+    })
 }

@@ -347,7 +347,17 @@ pub fn run(a: &FiguresArgs) -> CliResult<()> {
     // Validate every point (and read a given CSV) before the first solve.
     let mut at_points = Vec::new();
     for &aic2 in &a.aic2.0 {
-        at_points.push((aic2, sweep::point_scenario(&base, a.at, aic2)?));
+        at_points.push((
+            aic2,
+            sweep::point_scenario(
+                &base,
+                &diffusion_guidance::grid::Point {
+                    xi0: a.at,
+                    yi0: None,
+                    aic2,
+                },
+            )?,
+        ));
     }
     let given = match &a.from_csv {
         Some(p) => {
@@ -365,7 +375,7 @@ pub fn run(a: &FiguresArgs) -> CliResult<()> {
         None => {
             input::check_output(&csv_path)?;
             let rows = sweep::compute(&base, &a.xi0.0, &a.aic2.0, sweep::cores())?;
-            input::write_output(&csv_path, &sweep::csv(&rows))?;
+            input::write_output(&csv_path, &diffusion_guidance::csv::sweep(&rows))?;
             wrote.push(csv_path.clone());
             rows
         }

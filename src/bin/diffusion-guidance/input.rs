@@ -1,15 +1,18 @@
-//! Reading scenario and result files, and writing outputs.
+//! Reading scenario and result files (the bytes; what they hold is the library's rule,
+//! [`diffusion_guidance::result`]), and writing outputs.
 
 use std::io::{Read, Write};
 use std::path::Path;
 
+use diffusion_guidance::result::MAX_RESULT_BYTES;
 use diffusion_guidance::Scenario;
 use serde_json::Value;
 
 use crate::cli::{CliError, CliResult};
 
-/// Largest input file read, in bytes (a result with its minima is far smaller).
-const MAX_INPUT_BYTES: u64 = 64 << 20;
+/// Largest input file read, in bytes: the library's bound on a result file, which the page's
+/// import has too.
+const MAX_INPUT_BYTES: u64 = MAX_RESULT_BYTES as u64;
 
 /// A JSON input: its name for messages and its parsed value.
 pub struct Input {
@@ -47,8 +50,8 @@ pub fn read_json(path: Option<&str>) -> CliResult<Input> {
             MAX_INPUT_BYTES >> 20
         )));
     }
-    let value: Value = serde_json::from_str(&text)
-        .map_err(|e| CliError::Input(format!("{name}: not valid JSON: {e}")))?;
+    let value = diffusion_guidance::parse::json_within(&text, MAX_RESULT_BYTES)
+        .map_err(|e| CliError::library(&name, e))?;
     Ok(Input { name, value })
 }
 
