@@ -152,7 +152,7 @@ pub struct Point {
 }
 
 impl Point {
-    /// The start: [ξ0] or [ξ0, η0].
+    /// The start: `[ξ0]` or `[ξ0, η0]`.
     pub fn start(&self) -> Vec<f64> {
         match self.yi0 {
             Some(y) => vec![self.xi0, y],
@@ -252,6 +252,8 @@ pub struct PageGrid {
     pub aic2: Vec<f64>,
     /// The points, at most [`PAGE_MAX_POINTS`].
     pub points: Vec<Point>,
+    /// Each point in words ([`Point::describe`]), for the page's progress line.
+    pub labels: Vec<String>,
 }
 
 /// Reads the page's sweep inputs (as typed: ξ0 from, to and step, and a list of a_IC²
@@ -357,8 +359,10 @@ pub fn page_grid(
         ));
     }
     let xi0: Vec<f64> = (0..n).map(|i| round9(first + i as f64 * h)).collect();
+    let points = points(dimension, &xi0, &values);
     Ok(PageGrid {
-        points: points(dimension, &xi0, &values),
+        labels: points.iter().map(Point::describe).collect(),
+        points,
         xi0,
         aic2: values,
     })
@@ -529,7 +533,7 @@ mod tests {
     fn the_sample_norm_is_exact_for_interpolants_of_known_norm() {
         // z = x on [0, 1]: ‖z‖² = 1/3 on any grid (the interpolant is z itself).
         let line: Vec<f64> = (0..=10).map(|j| j as f64 / 10.0).collect();
-        assert!((sample_norm(&[line.clone()]) - (1.0f64 / 3.0).sqrt()).abs() < 1e-15);
+        assert!((sample_norm(std::slice::from_ref(&line)) - (1.0f64 / 3.0).sqrt()).abs() < 1e-15);
         // The hat at the middle of 3 samples: ∫ = 2·∫₀^½ (2x)² = 1/3.
         assert!((sample_norm(&[vec![0.0, 1.0, 0.0]]) - (1.0f64 / 3.0).sqrt()).abs() < 1e-15);
         // z = x·y on [0, 1]² (bilinear, so exact): ‖z‖² = 1/9.

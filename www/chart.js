@@ -1,17 +1,41 @@
 // Canvas drawing primitives: a device-pixel-ratio-aware canvas that redraws only when asked
-// (at most once a frame), scales, ticks, axes, legends, a diverging colour map and its bar.
+// (at most once a frame), scales, ticks, axes, legends, a diverging colour map and its bar;
+// and the registry of every chart drawn (`charts`), from which exports.js gives each its PNG
+// button.
+
+import { createStore } from './store.js';
 
 export const ACTUATOR_COLOURS = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#17becf', '#8c564b', '#e377c2'];
 export const SERIES_COLOURS = ['#4e79a7', '#f28e2b', '#e15759', '#76b7b2', '#59a14f', '#edc948', '#b07aa1', '#ff9da7', '#9c755f', '#bab0ac'];
 
 /**
+ * The charts on the page, a store (store.js): `views`, every view createCanvasView made, in
+ * the order made; `hidden`, a Set of those hidden (a chart for the other dimension). A
+ * module that shows or hides a chart calls its view's `setHidden(on)`.
+ */
+export const charts = createStore({ views: [], hidden: new Set() });
+
+/**
  * Wraps a canvas: `draw(ctx, width, height, theme)` paints it in CSS pixels on a backing
  * store of devicePixelRatio × its CSS size, and returns the plot rectangle it used (or null
- * when it had nothing to show). `invalidate()` schedules one redraw on the next frame.
+ * when it had nothing to show). `invalidate()` schedules one redraw on the next frame;
+ * `setHidden(on)` hides or shows the canvas (and tells `charts`). The view is registered in
+ * `charts`.
  */
 export function createCanvasView(canvas, draw) {
   let frame = 0;
-  const view = { canvas, plot: null, invalidate };
+  const view = { canvas, plot: null, invalidate, setHidden };
+
+  function setHidden(on) {
+    canvas.hidden = on;
+    charts.update(({ hidden }) => {
+      if (hidden.has(view) === on) return {};
+      const next = new Set(hidden);
+      if (on) next.add(view);
+      else next.delete(view);
+      return { hidden: next };
+    });
+  }
 
   function invalidate() {
     if (!frame) frame = requestAnimationFrame(render);
@@ -47,6 +71,7 @@ export function createCanvasView(canvas, draw) {
   watchPixelRatio(invalidate);
   window.matchMedia('(prefers-color-scheme: dark)').addEventListener('change', invalidate);
   invalidate();
+  charts.update(({ views, hidden }) => ({ views: [...views, view], hidden: canvas.hidden ? new Set([...hidden, view]) : hidden }));
   return view;
 }
 

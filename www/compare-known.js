@@ -2,7 +2,7 @@
 // both closed loops (the paper's Fig. 2) and V(P1) ≤ V(AP) (Proposition 1).
 
 import { createPairView, emptyPair } from './compare-charts.js';
-import { GRID_POINTS, createPanel, percent, withIc } from './compare-panel.js';
+import { createPanel, noField, percent, withIc } from './compare-panel.js';
 import { $, byIds, duration, put, row, sig } from './format.js';
 
 export function knownVersusUnknown(app) {
@@ -76,8 +76,8 @@ export function knownVersusUnknown(app) {
       knownIc: true,
       guidance: p1.best.guidance.flat(),
       worstCaseIc: ap.best.worst_case_ic,
-      gridPoints: GRID_POINTS,
-      profilePoints: 2,
+      gridPoints: noField(),
+      profilePoints: noField(),
     });
     if (!job.live()) return;
     shown = { ap, p1, sim: simulation, seconds };

@@ -1,11 +1,10 @@
 // The paint panel's surface on the interval (compare-paint.js): z₀(x) drawn as a curve with a
-// mouse, pen or finger on SAMPLES points of [0, 1], over AP's worst-case z₀ and, once solved,
-// the projection the solver saw.
+// mouse, pen or finger on the library's painted_points samples of [0, 1] (ends included), over
+// AP's worst-case z₀ and, once solved, the projection the solver saw.
 
+import { sampleNorm } from './pkg/diffusion_guidance.js'; // initialised by pool.js before the schema is known
 import { SERIES_COLOURS, axes, clipTo, createCanvasView, legend, polyline, scale, ticks, zeroLine } from './chart.js';
-import { sampleNorm } from './compare-panel.js';
-
-const SAMPLES = 101; // the painted z₀ on a uniform grid of [0, 1], ends included
+import { sampling } from './scenario.js';
 
 // Preset shapes of z₀(x), before scaling to ‖z₀‖ ≈ a_IC.
 const SHAPES = {
@@ -14,14 +13,15 @@ const SHAPES = {
   step: { label: 'Step on [0.6, 0.9]', f: (x) => (x >= 0.6 && x <= 0.9 ? 1 : 0) },
 };
 
-const gridX = (j) => j / (SAMPLES - 1);
-
 /**
  * The curve on `canvas`. `state()` is the panel's {ap, current} (current: what was solved for
  * these samples, {coefficients, profile}, or null); `changed()` is called when a stroke ends.
- * Returns the painter the panel drives (see compare-paint.js).
+ * Returns the painter the panel drives (see compare-paint.js). Made once the library's format
+ * is known (its sample count).
  */
 export function createCurvePainter(canvas, { state, changed }) {
+  const SAMPLES = sampling().painted_points;
+  const gridX = (j) => j / (SAMPLES - 1);
   const samples = new Float64Array(SAMPLES);
   let aIc = 1;
   let yMax = 2; // the drawing range ±yMax: 2·a_IC, or more for a tall shape (strokes stay inside)
@@ -126,6 +126,7 @@ export function createCurvePainter(canvas, { state, changed }) {
   return {
     canvas,
     invalidate: view.invalidate,
+    setHidden: view.setHidden,
     prompt: 'Draw z₀(x) above with a mouse, pen or finger, or pick a shape.',
     shapes: Object.fromEntries(Object.entries(SHAPES).map(([k, s]) => [k, s.label])),
     /** The samples as the scenario's `initial_condition.samples`. */
@@ -135,7 +136,7 @@ export function createCurvePainter(canvas, { state, changed }) {
     /** Replaces the samples by a preset shape scaled to ‖z₀‖ ≈ a_IC. */
     shape(name) {
       for (let j = 1; j < SAMPLES - 1; j++) samples[j] = SHAPES[name].f(gridX(j));
-      scaleBy(aIc / sampleNorm(samples));
+      scaleBy(aIc / sampleNorm(Array.from(samples)));
     },
     setNorm(norm) {
       if (norm === aIc) return;

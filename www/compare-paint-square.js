@@ -1,13 +1,13 @@
 // The paint panel's surface on the square (compare-paint.js): z₀(x, y) painted as a heatmap on
-// SIDE × SIDE points of [0, 1]². Press and drag adds a smooth ridge of Gaussian bumps (the
+// SIDE × SIDE points of [0, 1]² (SIDE the library's painted_side). Press and drag adds a smooth ridge of Gaussian bumps (the
 // brush); Shift, the right button or the Subtract toggle takes it away. From the keyboard the
 // arrows move the brush and Enter or Space paints there (Shift or `-` subtracts).
 
+import { sampleNorm } from './pkg/diffusion_guidance.js'; // initialised by pool.js before the schema is known
 import { ACTUATOR_COLOURS, clipTo, createCanvasView, heatmap, legend } from './chart.js';
-import { sampleNorm } from './compare-panel.js';
+import { sampling } from './scenario.js';
 import { HANDLE_RADIUS, absMax, canvas2dData, paths, squareAxes, squareMap, squareRect, startRings, sub } from './views2d.js';
 
-const SIDE = 41; // points per axis of the painted grid, edges included (rows from y = 0)
 const SIGMA = 0.07; // the brush's standard deviation
 const KEY_STEP = 0.05; // the brush's move per arrow key (Shift: 0.2)
 
@@ -18,7 +18,6 @@ const SHAPES = {
   step: { label: 'Step on [0.6, 0.9]²', f: (x, y) => (x >= 0.6 && x <= 0.9 && y >= 0.6 && y <= 0.9 ? 1 : 0) },
 };
 
-const at = (i) => i / (SIDE - 1);
 const clamp = (v) => Math.min(1, Math.max(0, v));
 
 /**
@@ -27,6 +26,8 @@ const clamp = (v) => Math.min(1, Math.max(0, v));
  * compare-paint.js).
  */
 export function createSquarePainter(canvas, { state, changed }) {
+  const SIDE = sampling().painted_side; // points per axis of the painted grid, edges included (rows from y = 0)
+  const at = (i) => i / (SIDE - 1);
   const grid = Array.from({ length: SIDE }, () => new Float64Array(SIDE)); // grid[j][i] at (x_i, y_j)
   let aIc = 1;
   let subtract = false; // the Subtract toggle
@@ -202,6 +203,7 @@ export function createSquarePainter(canvas, { state, changed }) {
   return {
     canvas,
     invalidate: view.invalidate,
+    setHidden: view.setHidden,
     prompt: 'Paint z₀(x, y) above: press and drag to add a bump (Shift or the right button takes one away), or pick a shape.',
     shapes: Object.fromEntries(Object.entries(SHAPES).map(([k, s]) => [k, s.label])),
     /** The grid as the scenario's 2D `initial_condition.samples` (rows from y = 0). */
@@ -211,7 +213,7 @@ export function createSquarePainter(canvas, { state, changed }) {
     /** Replaces the painting by a preset shape scaled to ‖z₀‖ ≈ a_IC. */
     shape(name) {
       for (let j = 0; j < SIDE; j++) for (let i = 0; i < SIDE; i++) grid[j][i] = j % (SIDE - 1) && i % (SIDE - 1) ? SHAPES[name].f(at(i), at(j)) : 0;
-      scaleBy(aIc / sampleNorm(grid));
+      scaleBy(aIc / sampleNorm(grid.map((row) => Array.from(row))));
     },
     setNorm(norm) {
       if (norm === aIc) return;

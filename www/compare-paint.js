@@ -7,11 +7,9 @@ import { createCanvasView, heatmap } from './chart.js';
 import { createPairView, emptyPair } from './compare-charts.js';
 import { createCurvePainter } from './compare-paint-curve.js';
 import { createSquarePainter } from './compare-paint-square.js';
-import { GRID_POINTS, createPanel, percent, withIc } from './compare-panel.js';
+import { createPanel, noField, percent, withIc } from './compare-panel.js';
 import { $, byIds, duration, put, sig } from './format.js';
 import { absMax, profileRows, squareAxes, squareMap, squareRect } from './views2d.js';
-
-const PROFILE_POINTS = 201;
 
 export function paintedInitialCondition(app) {
   const panel = createPanel(app, 'paint', 'The painted z₀ could not be solved');
@@ -23,8 +21,14 @@ export function paintedInitialCondition(app) {
   let shown = null; // {ap, version, coefficients, profile, apSim, p1, p1Sim}
 
   const hooks = { state: () => ({ ap, current: shown?.version === version ? shown : null }), changed };
-  const painters = { 1: createCurvePainter($('paint'), hooks), 2: createSquarePainter($('paint-square'), hooks) };
-  let painter = painters[1];
+  // The surfaces sample as the library says (its format, known once the solver is ready);
+  // until then there is nothing to paint on.
+  let painters = null;
+  let painter = null;
+  app.formatKnown.then(() => {
+    painters = { 1: createCurvePainter($('paint'), hooks), 2: createSquarePainter($('paint-square'), hooks) };
+    painter = painters[1];
+  });
   const shapeButtons = [...section.querySelectorAll('[data-shape]')];
 
   const labels = ["AP's guidance on this z₀", 'P1 for this z₀'];
@@ -54,11 +58,11 @@ export function paintedInitialCondition(app) {
     const next = painters[dimension === 2 ? 2 : 1];
     if (next === painter) return;
     painter = next;
-    for (const p of Object.values(painters)) p.canvas.hidden = p !== painter;
+    for (const p of Object.values(painters)) p.setHidden(p !== painter);
     ui.caption.hidden = painter !== painters[1];
     ui.caption2d.hidden = painter !== painters[2];
     ui.subtract.hidden = painter !== painters[2];
-    $('paint-projected').hidden = painter !== painters[2];
+    projected.setHidden(painter !== painters[2]);
     for (const b of shapeButtons) b.textContent = painter.shapes[b.dataset.shape];
     version += 1;
     shown = null;
@@ -84,11 +88,12 @@ export function paintedInitialCondition(app) {
   }
   for (const button of shapeButtons) {
     button.addEventListener('click', () => {
+      if (!painter) return;
       painter.shape(button.dataset.shape);
       changed();
     });
   }
-  ui.clear.addEventListener('click', () => scaleBy(0));
+  ui.clear.addEventListener('click', () => painter && scaleBy(0));
   // By the projected norm, which is what the solver sees: afterwards ‖Z₀‖ = a_IC exactly.
   ui.scale.addEventListener('click', () => scaleBy(aIc / Math.hypot(...shown.coefficients)));
   ui.toEditor.addEventListener('click', () => {
@@ -133,7 +138,7 @@ export function paintedInitialCondition(app) {
     const guidance = a.best.guidance.flat();
     const optimized = panel.solveP1(job, scenario, guidance, 'Solving P1 for the painted z₀');
     const simulate = (g) =>
-      app.pool.simulate({ scenario, knownIc: true, guidance: g, worstCaseIc: a.best.worst_case_ic, gridPoints: GRID_POINTS, profilePoints: PROFILE_POINTS });
+      app.pool.simulate({ scenario, knownIc: true, guidance: g, worstCaseIc: a.best.worst_case_ic, gridPoints: noField() });
     // Z(0) of a simulation is the projection; the AP guidance's cost on it is its Z₀ᵀS_N(0)Z₀.
     const [apRun, { result: p1, seconds }] = await Promise.all([simulate(guidance), optimized]);
     if (!job.live()) return;

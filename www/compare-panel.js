@@ -2,32 +2,14 @@
 // app's job queue), and the scenario with another initial condition.
 
 import { $, sig, status } from './format.js';
+import { sampling } from './scenario.js';
 
-export const GRID_POINTS = 2; // the panels draw no field, only ‖Z(t)‖ and ξ(t)
+/** The closed loop's points for a panel that draws no field, only ‖Z(t)‖ and ξ(t) (the library's fewest). */
+export const noField = () => sampling().fewest_points;
+
 const PAUSED = 'Paused while the solver runs; redone when it has finished.';
 
 export const percent = (x) => `${sig(100 * x, 3)} %`;
-
-// ∫ û v̂ for the piecewise-linear interpolants of samples u, v on a uniform grid of [0, 1]:
-// Σ h(u_j v_j + (u_j v_{j+1} + u_{j+1} v_j)/2 + u_{j+1} v_{j+1})/3 (for u = v the 1D panel's
-// h(a² + ab + b²)/3).
-function inner(u, v) {
-  let sum = 0;
-  for (let j = 0; j + 1 < u.length; j++) sum += (u[j] * v[j] + (u[j] * v[j + 1] + u[j + 1] * v[j]) / 2 + u[j + 1] * v[j + 1]) / 3;
-  return sum / (u.length - 1);
-}
-
-/**
- * The L² norm of painted samples' interpolant: piecewise linear on a uniform grid of [0, 1]
- * (an array), or bilinear on one of [0, 1]² (rows, first row y = 0): the same rule along y
- * with the rows' inner products in x.
- */
-export function sampleNorm(z) {
-  if (!Array.isArray(z[0]) && !ArrayBuffer.isView(z[0])) return Math.sqrt(inner(z, z));
-  let sum = 0;
-  for (let j = 0; j + 1 < z.length; j++) sum += (inner(z[j], z[j]) + inner(z[j], z[j + 1]) + inner(z[j + 1], z[j + 1])) / 3;
-  return Math.sqrt(sum / (z.length - 1));
-}
 
 function withoutIc(scenario) {
   const copy = { ...scenario };

@@ -29,7 +29,7 @@ export function setupCompare(app) {
     clearTimeout(timer);
     timer = setTimeout(update, SETTLE_MS);
   };
-  app.on('result', (r) => {
+  app.store.watch(['result'], ({ result: r }) => {
     latest = r;
     if (r.best.problem === 'AP') ap = r;
     else if (ap && !sameProblemData(ap.scenario, r.scenario)) ap = null;
@@ -37,14 +37,14 @@ export function setupCompare(app) {
   });
   // A solve starting stops the panels' work (the tasks share its workers); once it has ended,
   // with a result or without (cancelled, failed), their work for the result shown is redone.
-  app.on('state', (state) => {
+  app.store.watch(['state'], ({ state }) => {
     if (state !== 'solving') return later();
     clearTimeout(timer);
     timer = 0;
     for (const p of panels) p.stop();
   });
   // An edit means a solve is due (after its debounce): wait for it.
-  app.on('pending', (on) => {
-    if (on && timer) later();
+  app.store.watch(['pending'], ({ pending }) => {
+    if (pending && timer) later();
   });
 }

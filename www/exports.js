@@ -1,8 +1,10 @@
-// Export and import: a PNG of every chart, the shown closed loop as CSV, the shown result as
-// JSON in the shape of the CLI's `solve --out` (so `diffusion-guidance simulate` and `solve`
-// read it back), and importing such a file, or a plain scenario, by a file picker or a drop.
+// Export and import: a PNG of every chart (the charts registry of chart.js), the shown closed
+// loop as CSV and the shown result as JSON, each written by the library (so
+// `diffusion-guidance simulate` and `solve` read them back), and importing such a file, or a
+// plain scenario, by a file picker or a drop.
 
-import { readInput, resultJson } from './pkg/diffusion_guidance.js'; // initialised by pool.js before any import or result
+import { closedLoopCsv, readInput, resultJson } from './pkg/diffusion_guidance.js'; // initialised by pool.js before any import or result
+import { charts } from './chart.js';
 import { $, sig, status } from './format.js';
 import { limits } from './scenario.js';
 
@@ -42,18 +44,10 @@ function pngOf(canvas) {
   return new Promise((resolve) => out.toBlob(resolve, 'image/png'));
 }
 
-/**
- * The closed loop as CSV: `t,norm,u1..um,xi1..xim`, one row per time of the Riccati grid,
- * numbers in shortest round-trip form. These are the first columns of the CLI's `simulate`
- * CSV, under the same names (it adds z(x, t) columns), so one reader takes either file.
- */
-function closedLoopCsv(sim) {
-  const m = sim.controls[0]?.length ?? 0;
-  const numbers = Array.from({ length: m }, (_, i) => i + 1);
-  const header = ['t', 'norm', ...numbers.map((i) => `u${i}`), ...numbers.map((i) => `xi${i}`)];
-  const rows = sim.times.map((t, j) => [t, sim.norms[j], ...sim.controls[j], ...sim.positions[j]].map(String).join(','));
-  return `${[header.join(','), ...rows].join('\n')}\n`;
-}
+// The closed loop as CSV is the library's (src/csv.rs closed_loop_series): `t,norm,u1..um`,
+// then `xi1..xim` in 1D or `xi1x,xi1y,…` in 2D, one row per time of the Riccati grid: the
+// first columns of the CLI's `simulate` CSV, under the same names (it adds the field), so one
+// reader takes either file.
 
 /**
  * The shown result as the CLI's `solve --out` writes it, by the same library function
@@ -62,9 +56,9 @@ function closedLoopCsv(sim) {
  * a moment after the result); then `explorer`, which the CLI ignores: the page's version and
  * how it solved.
  */
-const resultText = (r, version) =>
+const resultText = (r, estimate, version) =>
   resultJson(JSON.stringify(r.scenario), { best: r.best, minima: r.minima, runs: r.runs }, r.seconds, {
-    error_estimate: r.estimate ?? null,
+    error_estimate: estimate?.result === r ? estimate.value : null,
     explorer: { version, workers: r.workers, warm_start: r.warm },
   });
 
@@ -80,6 +74,7 @@ class Refused extends Error {}
  * and dropping a file anywhere on the page.
  */
 export function setupExports(app) {
+  const { store } = app;
   const csvButton = $('export-csv');
   const jsonButton = $('export-json');
   const picker = $('import-file');
@@ -97,12 +92,12 @@ export function setupExports(app) {
 
   const say = (text, kind) => status(statusLine, text, kind, 'export-status');
 
-  // ---- PNG of every chart, including charts other panels add later
-  const withButton = new WeakSet();
-  function addPngButtons() {
-    for (const canvas of document.querySelectorAll('canvas.chart')) {
-      if (withButton.has(canvas)) continue;
-      withButton.add(canvas);
+  // ---- PNG of every chart in the registry (chart.js `charts`), including charts made later
+  const pngButtons = new Map(); // view -> its button
+  function addPngButtons({ views, hidden }) {
+    for (const v of views) {
+      if (pngButtons.has(v) || !v.canvas.classList.contains('chart')) continue;
+      const { canvas } = v;
       const section = canvas.closest('section, .panel') ?? canvas.parentElement;
       let tools = section.querySelector(':scope > .png-tools');
       if (!tools) {
@@ -123,39 +118,44 @@ export function setupExports(app) {
         if (blob) download(blob, name);
         else say('That view has not been drawn yet (it is hidden or empty); nothing was saved.', 'error');
       });
-      tools.append(button);
-      pngButtons.set(canvas, button);
-      label(canvas);
+      // In the panel's order of canvases, whichever was registered first.
+      const after = [...tools.children].find((b) => canvas.compareDocumentPosition(pngCanvas.get(b)) & Node.DOCUMENT_POSITION_FOLLOWING);
+      tools.insertBefore(button, after ?? null);
+      pngButtons.set(v, button);
+      pngCanvas.set(button, canvas);
     }
+    label(hidden);
   }
+  const pngCanvas = new WeakMap(); // button -> its canvas
   // A hidden chart (the paint panel's surface for the other dimension) hides its button. One
   // shown button reads "PNG"; several in one panel are told apart by their canvas.
-  const pngButtons = new WeakMap(); // canvas -> its button
-  function label(canvas) {
-    const button = pngButtons.get(canvas);
-    button.hidden = canvas.hidden;
-    const shown = [...button.parentElement.children].filter((b) => !b.hidden);
-    for (const b of shown) b.textContent = shown.length === 1 ? 'PNG' : `PNG · ${b.dataset.canvas}`;
+  function label(hidden) {
+    const panels = new Set();
+    for (const [v, button] of pngButtons) {
+      button.hidden = hidden.has(v);
+      panels.add(button.parentElement);
+    }
+    for (const tools of panels) {
+      const shown = [...tools.children].filter((b) => !b.hidden);
+      for (const b of shown) b.textContent = shown.length === 1 ? 'PNG' : `PNG · ${b.dataset.canvas}`;
+    }
   }
-  addPngButtons();
-  new MutationObserver((records) => {
-    if (records.some((r) => [...r.addedNodes].some((n) => n.nodeType === Node.ELEMENT_NODE))) addPngButtons();
-    for (const r of records) if (r.type === 'attributes' && pngButtons.has(r.target)) label(r.target);
-  }).observe(document.body, { childList: true, subtree: true, attributes: true, attributeFilter: ['hidden'] });
+  addPngButtons(charts.get());
+  charts.subscribe(addPngButtons);
 
   // ---- CSV and JSON of the shown result
   csvButton.addEventListener('click', () => {
-    const r = app.model.result;
-    if (r) download(new Blob([closedLoopCsv(r.sim)], { type: 'text/csv' }), 'diffusion-guidance-closed-loop.csv');
+    const r = store.get().result;
+    if (r) download(new Blob([closedLoopCsv(r.scenario.dimension, r.sim)], { type: 'text/csv' }), 'diffusion-guidance-closed-loop.csv');
   });
   jsonButton.addEventListener('click', () => {
-    const r = app.model.result;
+    const r = store.get().result;
     if (!r) return;
-    const text = resultText(r, app.pool.version);
+    const text = resultText(r, store.get().estimate, app.pool.version);
     download(new Blob([text], { type: 'application/json' }), 'diffusion-guidance-result.json');
   });
 
-  app.on('result', (r) => {
+  store.watch(['result'], ({ result: r }) => {
     csvButton.disabled = false;
     jsonButton.disabled = false;
     if (!pending) return;
@@ -236,10 +236,7 @@ export function setupExports(app) {
   // ---- drop a file anywhere
   let depth = 0; // dragenter/dragleave pairs: children fire them too
   const carriesFiles = (event) => Array.from(event.dataTransfer?.types ?? []).includes('Files');
-  const highlight = (on) => {
-    if (on) document.body.dataset.dropping = '';
-    else delete document.body.dataset.dropping;
-  };
+  const highlight = (on) => store.set({ dropping: on });
   document.addEventListener('dragenter', (event) => {
     if (!carriesFiles(event)) return;
     event.preventDefault();

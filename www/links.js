@@ -1,6 +1,8 @@
 // The share link in the address bar, the full explorer's link (in the embed view), the JSON
-// box and the preset select: they follow every valid edit ('scenario'). Opening a link (its
-// scenario, its flags) and refusing one the page cannot use, with the banner saying why.
+// box and the preset select: they follow every valid edit (the store's `edit`) and the open
+// lesson step (`lesson`). Opening a link (its scenario, its flags) and refusing one the page
+// cannot use, with the banner saying why. The projector mode and the embed view are the
+// store's `present` and `embed`.
 
 import { FOLLOW_QUIET_MS } from './app.js';
 import { $ } from './format.js';
@@ -8,11 +10,9 @@ import { LinkError, PRESETS, decodeLink, diffFromDefaults, encodeLink, hasEmbedF
 
 /** Returns {openLink(fallback), setPresent(on)}: see below. */
 export function setupLinks(app) {
+  const { store } = app;
   const ui = { preset: $('preset'), caption: $('preset-caption'), openFull: $('open-full'), json: $('scenario-json'), jsonError: $('json-error') };
   let linkSeq = 0;
-  let embed = false;
-  let present = false;
-  let lesson = null; // the open lesson step (0-based), which the link names
   let shown = null; // the last valid scenario and problem, for a link rewritten by a flag
 
   // The select names the preset the shown scenario is (after any edit or link), or none.
@@ -54,6 +54,7 @@ export function setupLinks(app) {
     if (!shown) return;
     const seq = ++linkSeq;
     const { diff, knownIc } = shown;
+    const { lesson, present, embed } = store.get(); // lesson: the open step (0-based), which the link names
     const step = lesson === null ? null : app.lessons.step0(lesson);
     const asStep = step && JSON.stringify(step.scenario) === JSON.stringify(diff) && step.knownIc === knownIc;
     const hash = asStep ? '' : await encodeLink(diff, knownIc);
@@ -70,9 +71,9 @@ export function setupLinks(app) {
   // for the drag's last edit, or FOLLOW_QUIET_MS without one (a cancelled pointer):
   // compressing the link took a sixth of the page's script time during a drag.
   let followTimer = 0;
-  app.on('scenario', (complete, knownIc) => {
+  store.watch(['edit'], ({ edit: { complete, knownIc }, following }) => {
     clearTimeout(followTimer);
-    if (app.following) {
+    if (following) {
       followTimer = setTimeout(() => showScenario(complete, knownIc), FOLLOW_QUIET_MS);
       return;
     }
@@ -85,24 +86,17 @@ export function setupLinks(app) {
     shown = { diff, knownIc };
     writeLink();
   }
-  app.on('lesson', (i) => {
-    lesson = i;
-    writeLink();
-  });
+  store.watch(['lesson', 'present'], writeLink);
 
   // The projector mode (a link's &present flag, or the Present button).
   function setPresent(on) {
-    present = on;
-    document.body.toggleAttribute('data-present', on);
-    app.emit('present', on);
-    writeLink();
+    store.set({ present: on });
   }
   setPresent(hasPresentFlag(location.hash));
 
   // The embed view (a link's &embed flag): the views without the editor, for an iframe.
   function setEmbed(on) {
-    embed = on;
-    document.body.toggleAttribute('data-embed', on);
+    store.set({ embed: on });
     ui.openFull.hidden = !on;
   }
   setEmbed(hasEmbedFlag(location.hash)); // at once, so an iframe never shows the editor
@@ -124,7 +118,7 @@ export function setupLinks(app) {
       return false;
     }
     if (!link) return false;
-    if (link.present !== present) setPresent(link.present);
+    if (link.present !== store.get().present) setPresent(link.present);
     // A lesson step: its own scenario, unless the link carries an edit of it.
     if (link.lesson !== null && app.lessons.step0(link.lesson - 1)) {
       if (link.text === null) return app.lessons.open(link.lesson - 1);

@@ -1,7 +1,8 @@
-// Start-up: builds the app object (app.js), the pool, the editor and the views, and hands the
-// app to each module: solve.js (the solve state machine), result.js, links.js, player.js, and
-// the panels beyond the solve (compare.js, exports.js, sweep.js). Here too: dragging the
-// starts, the editor toggle, the About panel and the page's keyboard shortcuts.
+// Start-up: builds the app object and its store (app.js), the pool, the editor and the views
+// (each subscribed to the store fields it draws), and hands the app to each module: solve.js
+// (the solve state machine), result.js, links.js, player.js, and the panels beyond the solve
+// (compare.js, exports.js, sweep.js). Here too: dragging the starts, the editor toggle, the
+// About panel and the page's keyboard shortcuts.
 
 import { fillAbout, openAbout } from './about.js';
 import { createApp } from './app.js';
@@ -24,32 +25,28 @@ import { createCostView, createInitialView, createMapView, createNormView, creat
 
 const requested = Number(new URLSearchParams(location.search).get('workers'));
 const app = createApp({ workers: Math.max(1, Math.min(4, requested || navigator.hardwareConcurrency || 2)) });
+const { store } = app;
 const W = app.workers;
 const status = $('status');
 const about = $('about');
 
-// What the views draw (see views.js).
-const model = { result: null, live: null, starts: [0.5], time: 0, selected: 0, history: new Map(), bestCost: null };
+// The views (views.js) draw the store's fields and subscribe to them.
 const views = {
-  cost: createCostView($('cost-plot'), model),
-  map: createMapView($('map'), model),
-  profile: createProfileView($('profile'), model),
-  norms: createNormView($('norms'), model),
-  initial: createInitialView($('initial'), model),
+  cost: createCostView($('cost-plot'), store),
+  map: createMapView($('map'), store),
+  profile: createProfileView($('profile'), store),
+  norms: createNormView($('norms'), store),
+  initial: createInitialView($('initial'), store),
 };
-app.model = model;
-app.redraw = (...names) => names.forEach((n) => views[n].invalidate());
 
 app.editor = createEditor($('editor'), {
   onChange(reason) {
-    model.starts = app.editor.starts();
-    app.redraw('map', 'norms');
+    store.set({ starts: app.editor.starts() });
     if (reason === 'input') app.debounce();
     else app.requestSolve(); // a changed m or K makes it a cold multistart by itself
   },
   onSelect(i) {
-    model.selected = i;
-    app.redraw('map', 'norms');
+    store.set({ selected: i });
   },
 });
 
@@ -75,7 +72,7 @@ app.pool = createPool(
 app.jobs = createJobs(app, showStatus);
 
 // The views' headings follow the dimension of the result they show.
-app.on('result', (r) => {
+store.watch(['result'], ({ result: r }) => {
   const two = r.scenario.dimension === 2;
   $('map-heading').textContent = two ? 'Field z(x, y, t) on the square under the optimal closed loop' : 'Field z(x, t) under the optimal closed loop';
   $('map-caption').textContent = two
@@ -96,7 +93,7 @@ setupPlayer(app);
 // The lesson (lessons.js): a step loads its scenario; the link follows the open step.
 app.lessons = createLessons($('lesson'), {
   load: (text, knownIc) => app.loadScenario(text, knownIc, { cold: true }),
-  onStep: (i) => app.emit('lesson', i),
+  onStep: (i) => store.set({ lesson: i }),
 });
 $('lesson-open').addEventListener('click', () => app.lessons.open(app.lessons.active() ?? 0));
 const links = setupLinks(app);
@@ -105,17 +102,15 @@ setupExports(app);
 setupSweep(app);
 
 const dragHooks = {
-  starts: () => model.starts,
-  selected: () => model.selected,
+  starts: () => store.get().starts,
+  selected: () => store.get().selected,
   select(i) {
-    model.selected = i;
-    app.redraw('map', 'norms');
+    store.set({ selected: i });
   },
   move(i, xi, final) {
-    app.following = !final; // links.js leaves the link and the JSON box until the drag ends
+    store.set({ following: !final }); // links.js leaves the link and the JSON box until the drag ends
     app.editor.setStart(i, xi, { following: !final });
-    model.starts = app.editor.starts();
-    app.redraw('map', 'norms');
+    store.set({ starts: app.editor.starts() });
     if (final) app.requestSolve();
     else app.throttle();
   },
@@ -129,8 +124,8 @@ attachSquareDragging(views.map, dragHooks);
 // On a narrow screen the editor is shown on request (style.css), so the result comes first.
 const editorToggle = $('editor-toggle');
 editorToggle.addEventListener('click', () => {
-  const open = !document.body.hasAttribute('data-editor-open');
-  document.body.toggleAttribute('data-editor-open', open);
+  const open = !store.get().editorOpen;
+  store.set({ editorOpen: open });
   editorToggle.setAttribute('aria-expanded', String(open));
   editorToggle.textContent = open ? 'Hide the editor' : 'Edit the scenario';
   if (open) $('editor').scrollIntoView({ block: 'start' });
@@ -139,15 +134,17 @@ editorToggle.addEventListener('click', () => {
 // The projector mode (&present, the Present button): the views for a room; the arrow keys step
 // through the lesson's steps when one is open, else through the presets.
 const presentToggle = $('present-toggle');
-presentToggle.addEventListener('click', () => links.setPresent(!document.body.hasAttribute('data-present')));
-app.on('present', (on) => presentToggle.setAttribute('aria-pressed', String(on)));
+presentToggle.addEventListener('click', () => links.setPresent(!store.get().present));
+const showPresent = ({ present }) => presentToggle.setAttribute('aria-pressed', String(present));
+store.watch(['present'], showPresent);
+showPresent(store.get());
 function stepShow(d) {
   if (app.lessons.active() !== null) return app.lessons.step(d);
   const at = presetIndex(JSON.parse(app.scenarioText()), app.editor.knownIc);
   const next = PRESETS[(Math.max(0, at) + d + PRESETS.length) % PRESETS.length];
   return app.loadScenario(JSON.stringify(next.scenario), next.knownIc, { cold: true });
 }
-const presenting = () => document.body.hasAttribute('data-present');
+const presenting = () => store.get().present;
 
 $('about-open').addEventListener('click', () => openAbout(about));
 $('about-close').addEventListener('click', () => about.close());
@@ -167,7 +164,7 @@ app.pool.ready.then(
     useSchema(app.pool.schema);
     fillAbout(about);
     app.editor.setDraft(draftFromScenario({}));
-    model.starts = app.editor.starts();
+    store.set({ starts: app.editor.starts() });
     app.knowFormat();
     status.textContent = `Solver ready (v${version}, ${W} worker${W === 1 ? '' : 's'})`;
     app.setState('ready');

@@ -1,5 +1,6 @@
-// The time player: Play/Pause runs through the horizon, the slider scrubs; model.time is the
-// index into the shown result's field_times. Sets app.player {toggle, step, scrub}.
+// The time player: Play/Pause runs through the horizon, the slider scrubs; the store's `time`
+// is the index into the shown result's field_times (the views follow it). Sets app.player
+// {toggle, step, scrub}.
 
 import { $, sig } from './format.js';
 
@@ -9,7 +10,7 @@ const REDUCED_STEPS = 10;
 const reducedMotion = window.matchMedia('(prefers-reduced-motion: reduce)');
 
 export function setupPlayer(app) {
-  const { model } = app;
+  const { store } = app;
   const play = $('play');
   const time = $('time');
   const timeValue = $('time-value');
@@ -20,29 +21,30 @@ export function setupPlayer(app) {
   let timer = 0; // the next jump, under reduced motion
 
   function showTime() {
-    const t = model.result?.sim.field_times[model.time] ?? 0;
+    const { result, time: k } = store.get();
+    const t = result?.sim.field_times[k] ?? 0;
     timeValue.textContent = `t = ${sig(t, 3)}`;
     time.setAttribute('aria-valuetext', `t = ${sig(t, 3)}`);
   }
 
   function setTime(k) {
-    const K = model.result?.scenario.intervals ?? 0;
-    const next = Math.max(0, Math.min(K, Math.round(k)));
-    if (next === model.time) return;
-    model.time = next;
-    time.value = String(next);
-    showTime();
-    app.redraw('map', 'profile', 'norms');
+    const K = store.get().result?.scenario.intervals ?? 0;
+    store.set({ time: Math.max(0, Math.min(K, Math.round(k))) });
   }
+  store.watch(['time'], ({ time: k }) => {
+    time.value = String(k);
+    showTime();
+  });
 
   function setPlaying(on) {
     clearTimeout(timer);
-    playing = on && Boolean(model.result);
+    const { result } = store.get();
+    playing = on && Boolean(result);
     play.textContent = playing ? 'Pause' : 'Play';
     play.setAttribute('aria-pressed', String(playing));
     if (playing) {
-      if (model.time >= model.result.scenario.intervals) setTime(0);
-      position = model.time;
+      if (store.get().time >= result.scenario.intervals) setTime(0);
+      position = store.get().time;
       lastFrame = performance.now();
       if (reducedMotion.matches) timer = setTimeout(jump, (PLAY_SECONDS * 1000) / REDUCED_STEPS);
       else requestAnimationFrame(tick);
@@ -51,9 +53,10 @@ export function setupPlayer(app) {
 
   // Reduced motion: a tenth of the horizon at a time, a still picture in between.
   function jump() {
-    if (!playing || !model.result) return;
+    const { result } = store.get();
+    if (!playing || !result) return;
     play.dataset.frames = String(++frames);
-    const K = model.result.scenario.intervals;
+    const K = result.scenario.intervals;
     position = Math.min(K, position + K / REDUCED_STEPS);
     setTime(position);
     if (position >= K) setPlaying(false);
@@ -61,9 +64,10 @@ export function setupPlayer(app) {
   }
 
   function tick(now) {
-    if (!playing || !model.result) return;
+    const { result } = store.get();
+    if (!playing || !result) return;
     play.dataset.frames = String(++frames); // so a stopped player can be told from a slow one
-    const K = model.result.scenario.intervals;
+    const K = result.scenario.intervals;
     position += ((now - lastFrame) / 1000 / PLAY_SECONDS) * K;
     lastFrame = now;
     setTime(Math.min(K, position));
@@ -73,18 +77,17 @@ export function setupPlayer(app) {
 
   const step = (dk) => {
     setPlaying(false);
-    setTime(model.time + dk);
+    setTime(store.get().time + dk);
   };
   const toggle = () => setPlaying(!playing);
 
-  app.on('result', (r) => {
+  // A new result keeps the time, within its horizon.
+  store.watch(['result'], ({ result: r, time: k }) => {
     const K = r.scenario.intervals;
-    model.time = Math.min(model.time, K);
     time.max = String(K);
-    time.value = String(model.time);
     time.disabled = false;
     play.disabled = false;
-    showTime();
+    if (!store.set({ time: Math.min(k, K) })) showTime();
   });
   play.addEventListener('click', toggle);
   time.addEventListener('input', () => {
@@ -96,7 +99,7 @@ export function setupPlayer(app) {
     toggle,
     step,
     scrub(t) {
-      const r = model.result;
+      const r = store.get().result;
       if (!r) return;
       setPlaying(false);
       setTime((t / r.scenario.horizon) * r.scenario.intervals);

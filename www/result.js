@@ -4,23 +4,26 @@
 import { $, duration, put, row, sig } from './format.js';
 
 export function setupResult(app) {
+  const { store } = app;
   const useWorst = $('use-worst');
   const gapWarning = $('gap-warning');
   useWorst.addEventListener('click', () => {
-    if (!app.model.result) return;
-    app.editor.setInitialCondition('coefficients', app.model.result.best.worst_case_ic);
+    const { result } = store.get();
+    if (!result) return;
+    app.editor.setInitialCondition('coefficients', result.best.worst_case_ic);
     app.editor.knownIc = true;
     app.requestSolve();
   });
 
   // The cost's error bars (src/accuracy.rs): the change at 2N modes and at half the step.
   // data-seq: the result they belong to.
-  app.on('estimate', (r) => {
+  store.watch(['estimate'], ({ estimate }) => {
+    if (!estimate) return; // a new result's, which shows "estimating…"
+    const { result: r, value: e } = estimate;
     const error = $('cost-error');
-    const e = r.estimate;
     if (!e) {
       put(error, 'not estimated');
-      error.title = `The error bars could not be computed: ${r.estimateError}`;
+      error.title = `The error bars could not be computed: ${estimate.error}`;
     } else {
       put(error, `modes ±${e.modes === null ? '?' : sig(e.modes, 2)}, time ±${sig(e.time, 2)}`, e.modes ?? e.time);
       error.title =
@@ -31,7 +34,7 @@ export function setupResult(app) {
     error.dataset.seq = String(r.seq);
   });
 
-  app.on('result', (r) => {
+  store.watch(['result'], ({ result: r }) => {
     const { best } = r;
     useWorst.disabled = false;
     put($('cost-total'), sig(best.cost.total, 10), best.cost.total);

@@ -31,6 +31,11 @@ export const limits = () => need().limits;
 export const formatVersion = () => need().version;
 /** Figure 1's sweep: {from, to, step, xi0 (range), aic2 (defaults), aic2_range, max_points}. */
 export const sweepSpec = () => need().sweep;
+/**
+ * How finely the page samples what it draws and paints: {field_points, field_points_2d,
+ * fewest_points, profile_points, painted_points, painted_side}.
+ */
+export const sampling = () => need().sampling;
 
 // A bump of unit norm centred at x = 0.3: (1 − ((x − 0.3)/0.15)²)², scaled, on x = 0, 0.025, …, 1.
 const BUMP = [

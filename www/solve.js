@@ -1,10 +1,11 @@
 // The solve state machine: the editor's edits go to the worker pool (validate, then a warm or
-// cold solve whose result carries its closed loop); what comes back is put in the model and
-// told to the page ('result'). <body data-state> is one of loading, ready (before the first
-// solve), solving, done, cancelled, invalid, error, failed ('state'). <body data-pending> marks
-// an edit whose solve has not started yet (debounced, or being validated; 'pending'):
-// data-state is still the previous solve's until then.
+// cold solve whose result carries its closed loop); what comes back is put in the store
+// (app.js): `result`, and while a solve runs `live`, `history` and `bestCost`. The store's
+// `state` is one of loading, ready (before the first solve), solving, done, cancelled,
+// invalid, error, failed; `pending` marks an edit whose solve has not started yet
+// (debounced, or being validated): `state` is still the previous solve's until then.
 
+import { warmStartFits } from './pkg/diffusion_guidance.js'; // initialised by pool.js before the first solve
 import { FOLLOW_QUIET_MS } from './app.js';
 import { $, duration, sig, status } from './format.js';
 import { draftFromScenario, scenarioFromDraft } from './scenario.js';
@@ -14,15 +15,14 @@ const PROGRESS_DRAW_MS = 100;
 
 /** Adds to `app` loadScenario, requestSolve, debounce, throttle, cancelSolve, setState, setProgress. */
 export function setupSolve(app) {
-  const { model, editor } = app;
+  const { store, editor } = app;
   const ui = { solve: $('solve'), cancel: $('cancel'), progress: $('progress') };
   const setProgress = (text, kind) => status(ui.progress, text, kind);
 
   function setState(state) {
-    document.body.dataset.state = state;
     ui.solve.disabled = state === 'loading' || state === 'failed';
     ui.cancel.disabled = state !== 'solving';
-    app.emit('state', state);
+    store.set({ state });
   }
 
   // An edit is pending while its debounce timer runs, while a loaded scenario (preset, link,
@@ -31,9 +31,7 @@ export function setupSolve(app) {
   let validatingEdit = false;
   let timer = 0;
   function setPending() {
-    const on = Boolean(timer) || followUp || validatingLoads > 0 || validatingEdit;
-    document.body.toggleAttribute('data-pending', on);
-    app.emit('pending', on);
+    store.set({ pending: Boolean(timer) || followUp || validatingLoads > 0 || validatingEdit });
   }
 
   function debounce() {
@@ -76,9 +74,7 @@ export function setupSolve(app) {
     }
     editor.setDraft(draftFromScenario(v.scenario));
     editor.knownIc = knownIc;
-    model.starts = editor.starts();
-    model.selected = 0;
-    app.redraw('map', 'norms');
+    store.set({ starts: editor.starts(), selected: 0 });
     requestSolve({ cold });
     return true;
   }
@@ -88,10 +84,9 @@ export function setupSolve(app) {
   let current = null; // the solve in flight: {seq, key, scenario, text, knownIc, warm, t0}
 
   /**
-   * Validates the draft and solves it: warm-started from the shown optimum when K, m and the
-   * problem (AP or P1) are unchanged (and `cold` is not asked for), else a multistart over the
-   * workers. A switch between AP and P1 is cold: AP's optimum is a stationary point of P1 at
-   * AP's worst-case z₀ (the two gradients coincide there), so a warm P1 would not move from it.
+   * Validates the draft and solves it: warm-started from the shown optimum when the library
+   * says it fits (`warmStartFits`: the same problem and guidance shape) and `cold` is not
+   * asked for, else a multistart over the workers.
    */
   async function requestSolve({ cold = false } = {}) {
     clearTimeout(timer);
@@ -124,59 +119,48 @@ export function setupSolve(app) {
         app.pool.cancel();
         current = null;
       }
-      model.live = null;
+      store.set({ live: null });
       setState('invalid');
       setProgress(`Not solved: ${v.message}. The result shown is for the last valid scenario.`, 'error');
-      app.redraw('norms');
       return;
     }
     editor.clearErrors();
     const complete = v.scenario;
     const key = JSON.stringify([complete, knownIc]);
-    app.emit('scenario', complete, knownIc);
+    if (store.get().edit?.key !== key) store.set({ edit: { key, complete, knownIc } });
     if (!cold && current?.key === key) return; // already being solved
     // the newest optimum: a solve whose closed loop is still being simulated, else the shown one
-    const shown = current?.solved ? current : model.result;
+    const shown = current?.solved ? current : store.get().result;
     if (!cold && !current && shown?.key === key) {
       setState('done');
       return;
     }
-    const warm =
-      !cold &&
-      shown != null &&
-      shown.knownIc === knownIc &&
-      shown.scenario.intervals === complete.intervals &&
-      (shown.scenario.dimension ?? 1) === (complete.dimension ?? 1) &&
-      shown.scenario.actuators.length === complete.actuators.length;
+    const warm = !cold && shown != null && warmStartFits(JSON.stringify(shown.scenario), shown.knownIc, JSON.stringify(complete), knownIc);
     startSolve({ key, scenario: complete, text, knownIc, warmStart: warm ? shown.best.guidance.flat() : null, t0 });
   }
 
   function startSolve({ key, scenario, text, knownIc, warmStart, t0 }) {
     clearTimeout(estimateTimer);
-    const rec = { seq: ++solveSeq, key, scenario, text, knownIc, warm: Boolean(warmStart), t0, count: 0 };
+    const rec = { seq: ++solveSeq, key, scenario, text, knownIc, warm: Boolean(warmStart), t0, count: 0, history: new Map(), bestCost: null, live: null };
     const W = app.workers;
     current = rec;
-    model.history = new Map();
-    model.bestCost = null;
-    model.live = null;
+    store.set({ history: rec.history, bestCost: null, live: null });
     ui.progress.dataset.count = '0';
     delete ui.progress.dataset.starts;
     setState('solving');
     performance.mark('solve-sent'); // for tests/e2e/bench.mjs: where the time to a first result goes
     setProgress(rec.warm ? 'Re-solving from the previous optimum…' : `Multistart on ${W} worker${W === 1 ? '' : 's'}…`);
-    app.redraw('cost');
     // A solve that ended without a result: the previous result stays.
     const ended = (state, text, kind) => {
       current = null;
       followUp = false;
       setPending();
-      model.live = null;
+      store.set({ live: null });
       setState(state);
       setProgress(text, kind);
-      app.redraw('norms');
     };
     app.pool.solve(
-      { scenario: text, knownIc, multistart: !rec.warm, warmStart: warmStart ?? undefined, workers: W, deferLoop: rec.warm && W > 1 && app.following },
+      { scenario: text, knownIc, multistart: !rec.warm, warmStart: warmStart ?? undefined, workers: W, deferLoop: rec.warm && W > 1 && store.get().following },
       {
         solved: (merged) => onSolved(rec, merged),
         progress: (summary, worker, report) => current === rec && onProgress(rec, summary, report),
@@ -208,24 +192,25 @@ export function setupSolve(app) {
     if (summary.starts != null) ui.progress.dataset.starts = String(summary.starts);
     let added = false;
     for (const [start, label, iteration, cost] of report.history) {
-      let series = model.history.get(label);
+      let series = rec.history.get(label);
       if (!series) {
         series = { start, points: [] };
-        model.history.set(label, series);
+        rec.history.set(label, series);
         added = true;
       }
       series.points.push([iteration, cost]);
     }
     // Legend and colours in start order, whichever worker reported first.
-    if (added) model.history = new Map([...model.history].sort((a, b) => a[1].start - b[1].start));
-    model.bestCost = summary.bestCost;
-    if (summary.leader) model.live = { trajectory: summary.leader.trajectory, horizon: rec.scenario.horizon, dimension: rec.scenario.dimension ?? 1 };
+    if (added) rec.history = new Map([...rec.history].sort((a, b) => a[1].start - b[1].start));
+    rec.bestCost = summary.bestCost;
+    if (summary.leader) rec.live = { trajectory: summary.leader.trajectory, horizon: rec.scenario.horizon, dimension: rec.scenario.dimension };
     showProgress(rec);
   }
 
-  // The progress line and the views it moves are redrawn at most every PROGRESS_DRAW_MS: the
-  // workers post up to 60 reports a second each, and redrawing at that rate kept the main
-  // thread busy for most of a multistart, taking a core from the two workers.
+  // The progress line and what it moves in the store (so the views it moves redraw) change at
+  // most every PROGRESS_DRAW_MS: the workers post up to 60 reports a second each, and
+  // redrawing at that rate kept the main thread busy for most of a multistart, taking a core
+  // from the two workers. Each change is a new Map: the store tells a change by identity.
   let progressTimer = 0;
   function showProgress(rec) {
     if (progressTimer) return;
@@ -241,7 +226,7 @@ export function setupSolve(app) {
         const running = summary.running.map((r) => `${r.label}: iteration ${r.iteration}, cost ${sig(r.cost, 6)}`).join('; ');
         setProgress(`Multistart · ${summary.finished}/${summary.starts ?? '…'} starts done${best}${running ? ` · running ${running}` : ''}`);
       }
-      app.redraw('cost', 'norms');
+      store.set({ history: new Map(rec.history), bestCost: rec.bestCost, live: rec.live });
     }, PROGRESS_DRAW_MS);
   }
 
@@ -256,13 +241,13 @@ export function setupSolve(app) {
   function onResult(rec, merged, seconds) {
     const latency = (performance.now() - rec.t0) / 1000;
     const { seq, key, scenario, knownIc, warm } = rec;
-    model.result = { seq, key, scenario, knownIc, warm, seconds, latency, ...merged };
-    app.emit('result', model.result);
-    app.redraw('map', 'profile', 'norms', 'initial', 'cost');
+    const result = { seq, key, scenario, knownIc, warm, seconds, latency, ...merged };
+    // The last progress is drawn with the result (a pending progress tick then draws nothing).
+    // A deferred loop's result may come after the next solve has started: its progress stays.
+    store.set({ result, estimate: null, ...(current === rec ? { live: null, history: new Map(rec.history), bestCost: rec.bestCost } : {}) });
     performance.mark('result-shown');
     if (current === rec) {
       current = null;
-      model.live = null;
       setState('done');
       const all = merged.runs.reduce((n, run) => n + run.iterations, 0);
       const how = rec.warm
@@ -270,8 +255,8 @@ export function setupSolve(app) {
         : `${merged.runs.length} starts on ${merged.workers} worker${merged.workers === 1 ? '' : 's'}`;
       setProgress(`Done in ${duration(seconds)} (${how}, ${all} iterations).`, 'done');
       if (followUp) requestSolve(); // the drag has moved on meanwhile: no error bars for this one
-      else if (app.following) estimateWhenStill(model.result);
-      else estimate(model.result);
+      else if (store.get().following) estimateWhenStill(result);
+      else estimate(result);
     }
   }
 
@@ -281,24 +266,22 @@ export function setupSolve(app) {
   function estimateWhenStill(r) {
     clearTimeout(estimateTimer);
     estimateTimer = setTimeout(() => {
-      if (!current && model.result === r) estimate(r);
+      if (!current && store.get().result === r) estimate(r);
     }, FOLLOW_QUIET_MS);
   }
 
   // The shown result's error bars come after it (they cost about a third of a warm re-solve):
-  // put in the result ('estimate'), unless another result is shown by then. A failed
-  // estimate is told as its message (estimateError).
+  // the store's `estimate` {result, value, error}, unless another result is shown by then. A
+  // failed estimate is told as its message (error).
   function estimate(r) {
     app.pool.estimate().then(
       (e) => {
-        if (model.result !== r || e == null) return;
-        r.estimate = e;
-        app.emit('estimate', r);
+        if (store.get().result !== r || e == null) return;
+        store.set({ estimate: { result: r, value: e, error: null } });
       },
       (err) => {
-        if (model.result !== r) return;
-        r.estimateError = err.message;
-        app.emit('estimate', r);
+        if (store.get().result !== r) return;
+        store.set({ estimate: { result: r, value: null, error: err.message } });
       },
     );
   }

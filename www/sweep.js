@@ -6,93 +6,26 @@
 // app's job queue, which keeps app.workers tasks in flight, so each worker solves its own
 // point, as the CLI gives each core its own.
 
+import { sweepCsv, sweepGrid, sweepPoints } from './pkg/diffusion_guidance.js'; // initialised by pool.js (start() waits for it)
 import { download } from './exports.js';
 import { SERIES_COLOURS, axes, clipTo, createCanvasView, extent, legend, message, polyline, scale, ticks, zeroLine } from './chart.js';
 import { $, byIds, row, sig, status } from './format.js';
 import { sweepSpec } from './scenario.js';
-import { drawSquareSweep, squarePoints } from './sweep2d.js';
+import { drawSquareSweep } from './sweep2d.js';
 
-// The grid's defaults and bounds are the library's (scenario.js sweepSpec: the most points,
-// ξ0 in the domain, a_IC² as the field ic_norm_squared).
-const CSV_HEADER = 'xi0,aic2,v_ap,v_p1,v_stationary,iterations,seconds';
-const CSV_HEADER_2D = 'xi0,yi0,aic2,v_ap,v_p1,v_stationary,iterations,seconds'; // the CLI's 2D sweep
-
-class InputError extends Error {
-  constructor(input, message) {
-    super(message);
-    this.input = input;
-  }
-}
-
-// Whether x is in a library range {min, max, min_open}, and the range as the library writes it.
-const within = (r, x) => Number.isFinite(x) && (r.min_open ? x > r.min : x >= r.min) && x <= r.max;
-const interval = (r) => `${r.min_open ? '(' : '['}${r.min}, ${r.max}]`;
-// How many positions from, from + step, … up to `to` (included), as the CLI's grid counts them.
-const positions = (from, to, step) => Math.floor((to - from) / step + 1e-9) + 1;
-
-// A number typed in `input`, in the range `r`; the message names the input as its label does
-// and gives the range, in the library's words.
-function readNumber(input, name, r) {
-  const text = input.value.trim();
-  const x = text === '' ? NaN : Number(text);
-  if (within(r, x)) return x;
-  throw new InputError(input, `${name}: got ${text || 'nothing'}; allowed: a number in ${interval(r)}`);
-}
-
-function readAic2(input, range) {
-  const parts = input.value.split(/[\s,;]+/).filter(Boolean);
-  const allowed = `allowed: numbers in ${interval(range)}, comma separated`;
-  if (!parts.length) throw new InputError(input, `a_IC² values: got nothing; ${allowed}`);
-  const values = [];
-  for (const text of parts) {
-    const x = Number(text);
-    if (!within(range, x)) throw new InputError(input, `a_IC² values: got ${text}; ${allowed}`);
-    if (values.includes(x)) throw new InputError(input, `a_IC² values: ${text} is listed twice; ${allowed}, each once`);
-    values.push(x);
-  }
-  return values;
-}
+// The grid's defaults, bounds and checks, its points and each point's scenario, and the CSV are
+// the library's (src/grid.rs, src/csv.rs): the same as the CLI's `sweep --xi0 --aic2`.
 
 /**
- * The sweep's points from the inputs, a_IC² outer and ξ0 inner: the ξ0 grid as the CLI's
- * START:STOP:STEP (STOP included, each value rounded to 1e-9). Throws an InputError.
+ * The sweep's points from the inputs for a scenario of `dimension` (the library's page_grid):
+ * {xi0, aic2, points} (a_IC² outer, ξ0 inner), or {error, input}: the message and the input
+ * to blame.
  */
-function readGrid(ui) {
-  const spec = sweepSpec();
-  const { xi0: domain, max_points: MAX_POINTS } = spec;
-  const from = readNumber(ui.from, 'ξ0 from', domain);
-  const to = readNumber(ui.to, 'ξ0 to', { ...domain, min: from });
-  const step = readNumber(ui.step, 'ξ0 step', { min: 0, max: domain.max, min_open: true });
-  const aic2 = readAic2(ui.aic2, spec.aic2_range);
-  const n = positions(from, to, step);
-  if (n * aic2.length > MAX_POINTS) {
-    throw new InputError(
-      ui.step,
-      `ξ0 step: got ${step}, which makes ${n} positions × ${aic2.length} a_IC² values = ${n * aic2.length} points; allowed: at most ${MAX_POINTS} points in all`,
-    );
-  }
-  const xi0 = Array.from({ length: n }, (_, i) => Math.round((from + i * step) * 1e9) / 1e9);
-  return { xi0, aic2, points: aic2.flatMap((a) => xi0.map((x) => ({ xi0: x, aic2: a }))) };
+function readGrid(ui, dimension) {
+  const read = sweepGrid(ui.from.value, ui.to.value, ui.step.value, ui.aic2.value, dimension);
+  return read.error ? { error: read.error.message, input: ui[read.error.input] } : read.grid;
 }
 
-// The CLI's sweep::csv. Rust's `{}` and String(x) both write the shortest text that reads
-// back as the same double (String switches to an exponent below 1e-6, Rust never does).
-function csv(rows) {
-  const two = rows.some((r) => r.yi0 !== undefined);
-  const lines = rows.map((r) => [r.xi0, ...(two ? [r.yi0] : []), r.aic2, r.v_ap, r.v_p1, r.v_stationary, r.iterations, r.seconds.toFixed(3)].join(','));
-  return `${[two ? CSV_HEADER_2D : CSV_HEADER, ...lines].join('\n')}\n`;
-}
-
-// As the CLI's point_scenario.
-function pointScenario(base, { xi0, yi0, aic2 }) {
-  const s = structuredClone(base);
-  s.actuators[0].start = yi0 === undefined ? xi0 : [xi0, yi0];
-  s.ic_norm_squared = aic2;
-  return JSON.stringify(s);
-}
-
-// A point's start, as the progress line names it.
-const where = (p) => (p.yi0 === undefined ? `ξ0 = ${p.xi0}` : `(ξ0, η0) = (${p.xi0}, ${p.yi0})`);
 
 // "8 s", "2 min 05 s".
 function clock(seconds) {
@@ -205,7 +138,7 @@ export function setupSweep(app) {
   const ui = byIds('sweep', 'grid from to step aic2 error run cancel csv progress');
   ui.rows = document.querySelector('#sweep-table tbody');
   // The run in progress or the last one, whose points the charts and the table show:
-  // {xi0, aic2, points, rows (by point, null until done), base, inFlight, done, t0,
+  // {xi0, aic2, points, labels, scenarios (by point), rows (by point, null until done), inFlight, done, t0,
   //  stopping, cancelled, failure}
   let run = null;
   const views = [createCostsView($('sweep-costs'), () => run), createGapView($('sweep-gap'), () => run)];
@@ -217,8 +150,8 @@ export function setupSweep(app) {
     ui.to.value = String(spec.to);
     ui.step.value = String(spec.step);
     ui.aic2.value = spec.aic2.join(', ');
-    const points = positions(spec.from, spec.to, spec.step) * spec.aic2.length;
-    ui.progress.textContent = `At most ${spec.max_points} points. The default grid (${points} points) takes about a minute on two free cores.`;
+    const { points } = readGrid(ui, 1);
+    ui.progress.textContent = `At most ${spec.max_points} points. The default grid (${points.length} points) takes about a minute on two free cores.`;
   });
 
   function setState(state, text) {
@@ -243,21 +176,26 @@ export function setupSweep(app) {
     setState('invalid', 'Not run.');
   }
 
+  // A grid the library refuses: its message, its input marked.
+  function refuseGrid({ error, input }) {
+    refuse(error);
+    input.setAttribute('aria-invalid', 'true');
+  }
+
   async function start() {
     clearInputError();
-    let grid;
     try {
-      grid = readGrid(ui);
+      await app.pool.ready;
     } catch (e) {
-      if (!(e instanceof InputError)) throw e;
-      refuse(e.message);
-      e.input.setAttribute('aria-invalid', 'true');
+      refuse(`The solver is not available: ${e.message}.`);
       return;
     }
+    // The grid's own errors first, before the scenario is asked for.
+    const line = readGrid(ui, 1);
+    if (line.error) return refuseGrid(line);
     setState('checking', 'Checking the editor’s scenario…');
     let v;
     try {
-      await app.pool.ready;
       v = await app.pool.validate(app.scenarioText());
     } catch (e) {
       refuse(`The solver is not available: ${e.message}.`);
@@ -267,28 +205,21 @@ export function setupSweep(app) {
       refuse(`The editor’s scenario is not valid (${v.message}); fix it first.`);
       return;
     }
-    // As the CLI's check_base.
-    const m = v.scenario.actuators.length;
-    if (m !== 1) {
-      refuse(`The editor’s scenario: actuators: got ${m} actuators; allowed: exactly 1 for a sweep over ξ0.`);
-      return;
-    }
     // On the square the starts are the grid ξ0 × ξ0 (the CLI's --xi0 on both axes).
     const two = v.scenario.dimension === 2;
-    if (two) {
-      grid.points = squarePoints(grid.xi0, grid.aic2);
-      const MAX_POINTS = sweepSpec().max_points;
-      if (grid.points.length > MAX_POINTS) {
-        refuse(`ξ0 step: got ${ui.step.value.trim()}, which makes ${grid.xi0.length} × ${grid.xi0.length} starts × ${grid.aic2.length} a_IC² values = ${grid.points.length} points on the square; allowed: at most ${MAX_POINTS} points in all`);
-        ui.step.setAttribute('aria-invalid', 'true');
-        return;
-      }
+    const grid = two ? readGrid(ui, 2) : line;
+    if (grid.error) return refuseGrid(grid);
+    // Each point's scenario, by the CLI's rule (one actuator, its start moved, a_IC² set).
+    const points = sweepPoints(JSON.stringify(v.scenario), grid.points);
+    if (points.error) {
+      refuse(`The editor’s scenario: ${points.error.message}.`);
+      return;
     }
     run = {
       ...grid,
       two,
+      scenarios: points.scenarios,
       rows: grid.points.map(() => null),
-      base: v.scenario,
       inFlight: new Map(),
       done: 0,
       t0: performance.now(),
@@ -308,8 +239,8 @@ export function setupSweep(app) {
   // Queues every point; the job queue runs app.workers of them (tasks) at a time.
   function launch(r) {
     r.points.forEach((point, index) => {
-      const live = { point, phase: 'AP', finished: 0, starts: null, task: null };
-      live.task = app.jobs.submit('sweep', { type: 'compare', scenario: pointScenario(r.base, point) }, (message) => {
+      const live = { point, label: r.labels[index], phase: 'AP', finished: 0, starts: null, task: null };
+      live.task = app.jobs.submit('sweep', { type: 'compare', scenario: r.scenarios[index] }, (message) => {
         Object.assign(live, { phase: message.phase, finished: message.finished, starts: message.starts });
         if (!r.stopping) showRunning(r);
       });
@@ -319,7 +250,7 @@ export function setupSweep(app) {
           (answer) => arrived(r, index, answer),
           (e) => {
             if (!e.cancelled && !r.failure) {
-              r.failure = `${where(point)}, a_IC² = ${point.aic2}: ${e.message}`;
+              r.failure = `${r.labels[index]}: ${e.message}`;
               stop(r);
             }
           },
@@ -374,10 +305,10 @@ export function setupSweep(app) {
     const elapsed = (performance.now() - r.t0) / 1000;
     let share = r.done;
     const running = [];
-    for (const { point, phase, finished, starts, task } of r.inFlight.values()) {
+    for (const { label, phase, finished, starts, task } of r.inFlight.values()) {
       if (!task.started) continue; // still queued
       if (starts) share += ((phase === 'P1' ? 1 : 0) + finished / starts) / 2;
-      running.push(`${where(point)}, a_IC² = ${point.aic2}: ${phase} ${finished}/${starts ?? '…'} starts`);
+      running.push(`${label}: ${phase} ${finished}/${starts ?? '…'} starts`);
     }
     const left = share > 0 ? ` · about ${clock((elapsed * (r.points.length - share)) / share)} left` : '';
     setState('running', `Sweep · ${r.done}/${r.points.length} points done · ${clock(elapsed)} elapsed${left} · ${running.length ? `running ${running.join('; ')}` : 'waiting for a worker'}`);
@@ -412,6 +343,6 @@ export function setupSweep(app) {
     setState('cancelling', `Cancelling… ${run.done} of ${run.points.length} points done.`);
   });
   ui.csv.addEventListener('click', () => {
-    if (run?.done) download(new Blob([csv(run.rows.filter(Boolean))], { type: 'text/csv' }), 'sweep.csv');
+    if (run?.done) download(new Blob([sweepCsv(run.rows.filter(Boolean))], { type: 'text/csv' }), 'sweep.csv');
   });
 }

@@ -5,9 +5,6 @@
 
 import { axes, diverging, legend, message, scale, ticks } from './chart.js';
 
-/** The points of a 2D sweep: a_IC² outer, then η0 (y), then ξ0 (x), as the CLI's sweep. */
-export const squarePoints = (xi0, aic2) => aic2.flatMap((a) => xi0.flatMap((y) => xi0.map((x) => ({ xi0: x, yi0: y, aic2: a }))));
-
 /** A heatmap of `value(row)` over the square of starts for the run's first a_IC². */
 export function drawSquareSweep(ctx, w, h, theme, run, value, label) {
   const aic2 = run.aic2[0];

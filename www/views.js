@@ -1,13 +1,15 @@
-// The five canvas views. Each reads the page's model (see main.js) when it redraws and
-// returns the rectangle it plotted in; main.js decides when a view needs redrawing.
+// The five canvas views. Each subscribes to the fields of the page's store (app.js) that it
+// draws (DRAWS below), redraws itself when one of them changes, reads the store's state when
+// it draws, and returns the rectangle it plotted in. The fields (`model` below is the state):
 //
 //   model.result    the shown solve: {scenario, knownIc, best, sim, worstProfile, givenProfile, …}
-//   model.live      {trajectory, horizon} of the leading start while a solve runs
+//   model.live      {trajectory, horizon, dimension} of the leading start while a solve runs
 //   model.starts    the editor's start positions ξᵢ(0) (drag handles)
 //   model.time      the player's index into sim.field_times
 //   model.selected  the actuator the keyboard moves
 //   model.history   Map label -> {start, points: [[iteration, cost], …]} of the current or
 //                   last solve, in start order
+//   model.bestCost  the best cost so far
 
 import {
   ACTUATOR_COLOURS,
@@ -107,13 +109,28 @@ function actuatorLegend(m, extra = []) {
   return items.concat(extra);
 }
 
+// The store's fields each view draws (a view on the square also draws `live`'s paths).
+const DRAWS = {
+  map: ['result', 'live', 'starts', 'time', 'selected'],
+  profile: ['result', 'starts', 'time'],
+  norms: ['result', 'live', 'starts', 'time', 'selected'],
+  initial: ['result', 'starts'],
+  cost: ['history', 'bestCost'],
+};
+// A canvas view (chart.js) of the store's state, redrawn when a field of `keys` changes.
+function storeView(canvas, store, keys, draw) {
+  const view = createCanvasView(canvas, (ctx, w, h, theme) => draw(ctx, w, h, theme, store.get(), view));
+  store.watch(keys, () => view.invalidate());
+  return view;
+}
+
 const horizonOf = (model) => model.result?.scenario.horizon ?? model.live?.horizon ?? 1;
 // The shown result when it is on the interval and the editor is too (a 2D result, or a 2D
 // draft, has the square's views: views2d.js).
 const lineResult = (model) => (isSquare(model) || model.result?.scenario.dimension === 2 ? null : model.result);
 
 /** (1) z(x, t) under the optimal closed loop, t across and x up, with the trajectories. */
-export function createMapView(canvas, model) {
+export function createMapView(canvas, store) {
   let cache = null; // {sim, image, max}
 
   function image(sim) {
@@ -128,7 +145,7 @@ export function createMapView(canvas, model) {
   }
 
   const square = createSquareField();
-  const view = createCanvasView(canvas, (ctx, w, h, theme) => {
+  return storeView(canvas, store, DRAWS.map, (ctx, w, h, theme, model, view) => {
     if (isSquare(model)) return square(ctx, w, h, theme, model, view);
     const r = lineResult(model);
     const horizon = horizonOf(model);
@@ -167,7 +184,6 @@ export function createMapView(canvas, model) {
     handles(ctx, model.starts, x(0), y, model.selected, theme);
     return rect;
   });
-  return view;
 }
 
 // Index into sim.times nearest to t (the times are equally spaced).
@@ -178,7 +194,7 @@ function nearestTime(sim, t) {
 }
 
 /** (2) The profile z(x, t) at the player's time, each footprint and control amplitude. */
-export function createProfileView(canvas, model) {
+export function createProfileView(canvas, store) {
   let cache = null; // {sim, zMax, uMax}
   const ranges = (sim) => {
     if (cache?.sim === sim) return cache;
@@ -190,7 +206,7 @@ export function createProfileView(canvas, model) {
     return cache;
   };
 
-  return createCanvasView(canvas, (ctx, w, h, theme) => {
+  return storeView(canvas, store, DRAWS.profile, (ctx, w, h, theme, model) => {
     if (isSquare(model) && squareResult(model)) return drawControls(ctx, w, h, theme, model);
     const r = lineResult(model);
     const sim = r?.sim;
@@ -261,13 +277,13 @@ export function createProfileView(canvas, model) {
 }
 
 /** (3) ‖Z(t)‖ over time above the trajectories ξᵢ(t) (the paper's Fig. 2). */
-export function createNormView(canvas, model) {
-  const view = createCanvasView(canvas, (ctx, w, h, theme) => {
+export function createNormView(canvas, store) {
+  return storeView(canvas, store, DRAWS.norms, (ctx, w, h, theme, model, view) => {
     const r = model.result;
     const sim = r?.sim;
     const horizon = horizonOf(model);
     const m = r?.scenario.actuators.length ?? model.starts.length;
-    const dim = r?.scenario.dimension ?? 1;
+    const dim = r?.scenario.dimension;
     const extra = [{ label: '‖Z(t)‖', colour: theme.ink }];
     if (dim === 2) extra.push({ label: 'x solid, y dashed', colour: theme.muted, kind: 'dash' });
     if (model.live) extra.push({ label: 'optimiser now', colour: theme.muted, kind: 'dash' });
@@ -302,19 +318,18 @@ export function createNormView(canvas, model) {
     if (model.live) {
       ctx.save();
       ctx.globalAlpha = 0.9;
-      trajectories(ctx, model.live.trajectory, model.live.horizon, x, y, theme, { dashed: true, dim: model.live.dimension ?? 1 });
+      trajectories(ctx, model.live.trajectory, model.live.horizon, x, y, theme, { dashed: true, dim: model.live.dimension });
       ctx.restore();
     }
     handles(ctx, model.starts, x(0), y, model.selected, theme);
     return sim || model.live ? { x: upper.x, y: upper.y, w: upper.w, h: lower.y + lower.h - upper.y } : null;
   });
-  return view;
 }
 
 /** (4) The worst-case initial condition z₀(x) = a_IC vᵀΦ_N(x) (and the given one, for P1). */
-export function createInitialView(canvas, model) {
+export function createInitialView(canvas, store) {
   const square = createSquareInitial();
-  return createCanvasView(canvas, (ctx, w, h, theme) => {
+  return storeView(canvas, store, DRAWS.initial, (ctx, w, h, theme, model) => {
     if (isSquare(model) && squareResult(model)) return square(ctx, w, h, theme, model);
     const r = lineResult(model);
     const showGiven = Boolean(r?.knownIc && r.givenProfile);
@@ -362,9 +377,9 @@ export function createInitialView(canvas, model) {
 }
 
 /** The optimiser's cost per iteration, one line per start, growing while it runs. */
-export function createCostView(canvas, model) {
+export function createCostView(canvas, store) {
   const tint = (start) => SERIES_COLOURS[start % SERIES_COLOURS.length];
-  return createCanvasView(canvas, (ctx, w, h, theme) => {
+  return storeView(canvas, store, DRAWS.cost, (ctx, w, h, theme, model) => {
     const series = [...model.history.entries()];
     const items = series.map(([label, s]) => ({ label, colour: tint(s.start) }));
     if (model.bestCost != null) items.push({ label: 'best so far', colour: theme.ink, kind: 'dash' });

@@ -9,7 +9,8 @@
 //                                               page asks another worker, 'simulate')
 //      {type: 'cancel', id}
 //      {type: 'simulate', id, scenario, knownIc, guidance, worstCaseIc, gridPoints?, profilePoints?}
-//                                               (the points default to a result's)
+//                                               (the points default to a result's: the
+//                                               library's sampling for the dimension)
 //      {type: 'estimate', id, solve}               the error bars of solve `solve`'s best: the
 //                                                   last solve's Solver is kept for them until
 //                                                   the next solve starts
@@ -151,7 +152,7 @@ async function solve({ id, scenario, knownIc = false, multistart = true, warmSta
     const result = solver.result();
     trail?.free();
     trail = solver.trail() ?? null;
-    const loop = withLoop ? solver.closedLoop(...closedLoopPoints(scenario)) : {};
+    const loop = withLoop ? solver.closedLoop() : {};
     postMessage({ type: 'result', id, result, ...loop, followed, seconds: (performance.now() - t0) / 1000 });
     finished = { id, solver };
     solver = null;
@@ -171,24 +172,11 @@ function estimate({ id, solve: of }) {
   }
 }
 
-// The field's points (per axis in 2D, where z(x, y, t) is drawn as a heatmap per interval) and
-// the 1D z₀ profile's points.
-function closedLoopPoints(text) {
-  let two = false;
-  try {
-    two = JSON.parse(text).dimension === 2;
-  } catch {
-    // The Solver refuses the text itself.
-  }
-  return two ? [41, 201] : [101, 201];
-}
-
 // The library's closed loop of a guidance, as a result's (Solver.closedLoop): one parse.
 function runSimulation({ id, scenario, knownIc, guidance, worstCaseIc, gridPoints, profilePoints }) {
   const t0 = performance.now();
   try {
-    const [grid, profile] = closedLoopPoints(scenario);
-    const loop = closedLoopOf(scenario, Boolean(knownIc), Float64Array.from(guidance), Float64Array.from(worstCaseIc), gridPoints ?? grid, profilePoints ?? profile);
+    const loop = closedLoopOf(scenario, Boolean(knownIc), Float64Array.from(guidance), Float64Array.from(worstCaseIc), gridPoints, profilePoints);
     postMessage({ type: 'simulated', id, ...loop, seconds: (performance.now() - t0) / 1000 });
   } catch (e) {
     fail(id, e);

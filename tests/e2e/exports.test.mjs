@@ -135,6 +135,36 @@ test('the CSV is the shown closed loop row for row (t, norm, u, xi) and the JSON
   assert.deepEqual(problems, []);
 });
 
+test('in 2D the CSV has an x and a y column per actuator (xi1x, xi1y, …), holding the closed loop\'s positions', async () => {
+  const square = link({ dimension: 2, modes: 2, intervals: 6, actuators: [{ start: [0.3, 0.4], half_width: 0.1 }, { start: [0.7, 0.6], half_width: 0.1 }] });
+  const { page, context, problems } = await openPage({ path: square, acceptDownloads: true });
+  try {
+    await solved(page);
+    const { header, columns } = parseCsv((await downloadOf(page, '#export-csv')).bytes.toString('utf8'));
+    assert.deepEqual(header, ['t', 'norm', 'u1', 'u2', 'xi1x', 'xi1y', 'xi2x', 'xi2y']);
+    // The closed loop of the exported guidance, simulated again in the page's own wasm: each
+    // row's positions are its (x, y) per actuator, in that order.
+    const r = await exportedJson(page);
+    const sim = await page.evaluate(async (result) => {
+      const wasm = await import(new URL('pkg/diffusion_guidance.js', location.href));
+      await wasm.default();
+      return wasm.closedLoopOf(JSON.stringify(result.scenario), false, Float64Array.from(result.guidance.flat()), Float64Array.from(result.worst_case_ic), 2, 2).simulation;
+    }, r);
+    assert.equal(sim.positions[0].length, 4, 'two positions per actuator');
+    assert.deepEqual(columns.t, sim.times);
+    for (const [c, name] of ['xi1x', 'xi1y', 'xi2x', 'xi2y'].entries()) {
+      assert.deepEqual(columns[name], sim.positions.map((x) => x[c]), name);
+    }
+    // The first row is the starts; the last row's positions are the result's final ones.
+    assert.deepEqual([0, 1, 2, 3].map((c) => columns[header[4 + c]][0]), [0.3, 0.4, 0.7, 0.6]);
+    const last = [0, 1, 2, 3].map((c) => columns[header[4 + c]].at(-1));
+    for (const [c, x] of r.trajectory.at(-1).entries()) assert.ok(Math.abs(last[c] - x) <= 1e-12, `${header[4 + c]} at t_f: ${last[c]} against the result's ${x}`);
+    assert.deepEqual(problems, []);
+  } finally {
+    await context.close();
+  }
+});
+
 test('every chart has a PNG button whose file is the canvas at its backing-store size on an opaque panel colour', async (t) => {
   const { page, problems } = await sharedPage();
   await nextFrames(page);

@@ -154,7 +154,7 @@ test('a bad grid input, too many points or a scenario with two actuators is refu
     await refused({ step: '0' }, '#sweep-step', /^ξ0 step: got 0; allowed: a number in \(0, 1\]$/);
     await refused({ from: 'abc' }, '#sweep-from', /^ξ0 from: got abc; allowed: a number in \[0, 1\]$/);
     await refused({ from: '0.5', to: '0.2' }, '#sweep-to', /^ξ0 to: got 0\.2; allowed: a number in \[0\.5, 1\]$/);
-    await refused({ aic2: '1, -2' }, '#sweep-aic2', /^a_IC² values: got -2; allowed: numbers in \(0, 1000000\]/);
+    await refused({ aic2: '1, -2' }, '#sweep-aic2', /^a_IC² values: got -2; allowed: numbers in \(0, 1e6\]/);
     await refused({ aic2: '' }, '#sweep-aic2', /^a_IC² values: got nothing/);
     await refused({ from: '0', to: '1', step: '0.001' }, '#sweep-step', /^ξ0 step: got 0\.001, which makes 1001 positions × 2 a_IC² values = 2002 points; allowed: at most 200 points in all$/);
 
