@@ -499,9 +499,11 @@ pub fn warm_start_fits(
 
 /// The closed loop's series as the CSV the page exports ([`crate::csv::closed_loop_series`]):
 /// `simulation` is a closed loop's `{times, norms, controls, positions, …}` (as
-/// `closedLoop` gives it) of a scenario of `dimension`.
+/// `closedLoop` gives it) of the scenario `scenario` (JSON text; its dimension decides the
+/// position columns).
 #[wasm_bindgen(js_name = closedLoopCsv)]
-pub fn closed_loop_csv(dimension: usize, simulation: JsValue) -> Result<String, JsError> {
+pub fn closed_loop_csv(scenario: &str, simulation: JsValue) -> Result<String, JsError> {
+    let dimension = crate::validate(scenario).map_err(js)?.dimension;
     #[derive(serde::Deserialize)]
     struct Columns {
         times: Vec<f64>,

@@ -146,7 +146,7 @@ export function setupExports(app) {
   // ---- CSV and JSON of the shown result
   csvButton.addEventListener('click', () => {
     const r = store.get().result;
-    if (r) download(new Blob([closedLoopCsv(r.scenario.dimension, r.sim)], { type: 'text/csv' }), 'diffusion-guidance-closed-loop.csv');
+    if (r) download(new Blob([closedLoopCsv(JSON.stringify(r.scenario), r.sim)], { type: 'text/csv' }), 'diffusion-guidance-closed-loop.csv');
   });
   jsonButton.addEventListener('click', () => {
     const r = store.get().result;
