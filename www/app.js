@@ -12,8 +12,9 @@
 //                solving, done, cancelled, invalid, error, failed
 //     pending    boolean             solve.js                an edit's solve is due or being
 //                                                            validated (body[data-pending])
-//     edit       {key, complete,     solve.js                the last valid edit: its complete
-//                knownIc}                                    scenario (links.js follows it)
+//     edit       {seq, key, complete, solve.js               the last validated edit (each one,
+//                knownIc}                                    the same scenario again too): its
+//                                                            complete scenario (links.js follows it)
 //     result     {seq, scenario, knownIc, best, sim, …}      the shown result with its closed
 //                                    solve.js                loop (views.js, result.js, …)
 //     estimate   {result, value,     solve.js                the shown result's error bars

@@ -23,7 +23,7 @@ export function setupCompare(app) {
 
   const update = () => {
     timer = 0;
-    if (latest && !app.pool.busy()) for (const p of panels) p.update(latest, ap);
+    if (latest && !app.pool.busy() && !app.store.get().pending) for (const p of panels) p.update(latest, ap);
   };
   const later = () => {
     clearTimeout(timer);
@@ -43,8 +43,9 @@ export function setupCompare(app) {
     timer = 0;
     for (const p of panels) p.stop();
   });
-  // An edit means a solve is due (after its debounce): wait for it.
+  // An edit means a solve is due (after its debounce): wait for it; once none is due (the
+  // edit solved, refused, or the same scenario as shown), the panels' work is redone.
   app.store.watch(['pending'], ({ pending }) => {
-    if (pending && timer) later();
+    if (!pending || timer) later();
   });
 }

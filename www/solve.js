@@ -127,7 +127,9 @@ export function setupSolve(app) {
     editor.clearErrors();
     const complete = v.scenario;
     const key = JSON.stringify([complete, knownIc]);
-    if (store.get().edit?.key !== key) store.set({ edit: { key, complete, knownIc } });
+    // Each validated edit is told, the same scenario again too: links.js writes the link back
+    // over a refused one.
+    store.set({ edit: { seq, key, complete, knownIc } });
     if (!cold && current?.key === key) return; // already being solved
     // the newest optimum: a solve whose closed loop is still being simulated, else the shown one
     const shown = current?.solved ? current : store.get().result;
