@@ -23,13 +23,13 @@ export function setupCompare(app) {
 
   const update = () => {
     timer = 0;
-    if (latest && !app.pool.busy()) for (const p of panels) p.update(latest, ap);
+    if (latest && !app.pool.busy() && !app.store.get().pending) for (const p of panels) p.update(latest, ap);
   };
   const later = () => {
     clearTimeout(timer);
     timer = setTimeout(update, SETTLE_MS);
   };
-  app.on('result', (r) => {
+  app.store.watch(['result'], ({ result: r }) => {
     latest = r;
     if (r.best.problem === 'AP') ap = r;
     else if (ap && !sameProblemData(ap.scenario, r.scenario)) ap = null;
@@ -37,14 +37,15 @@ export function setupCompare(app) {
   });
   // A solve starting stops the panels' work (the tasks share its workers); once it has ended,
   // with a result or without (cancelled, failed), their work for the result shown is redone.
-  app.on('state', (state) => {
+  app.store.watch(['state'], ({ state }) => {
     if (state !== 'solving') return later();
     clearTimeout(timer);
     timer = 0;
     for (const p of panels) p.stop();
   });
-  // An edit means a solve is due (after its debounce): wait for it.
-  app.on('pending', (on) => {
-    if (on && timer) later();
+  // An edit means a solve is due (after its debounce): wait for it; once none is due (the
+  // edit solved, refused, or the same scenario as shown), the panels' work is redone.
+  app.store.watch(['pending'], ({ pending }) => {
+    if (!pending || timer) later();
   });
 }

@@ -48,10 +48,7 @@ pub struct Simulation {
     pub field_2d: Vec<Vec<Vec<f64>>>,
 }
 
-/// Largest number of x points of the field output.
-pub const MAX_GRID_POINTS: usize = 1001;
-/// Largest number of points per axis of the 2D field output.
-pub const MAX_GRID_POINTS_2D: usize = 101;
+pub use crate::format::scenario::{MAX_GRID_POINTS, MAX_GRID_POINTS_2D};
 
 /// The largest `grid_points` [`simulate`] takes for `s`: [`MAX_GRID_POINTS`] on the interval,
 /// [`MAX_GRID_POINTS_2D`] per axis on the square.
@@ -289,5 +286,17 @@ mod tests {
         );
         assert_eq!(sim.field.len(), s.intervals + 1);
         assert!(sim.norms[0] > *sim.norms.last().unwrap());
+    }
+
+    /// The page's fewest points ([`crate::format::schema::SAMPLING`]) is the closed loop's
+    /// least grid: one fewer is refused.
+    #[test]
+    fn the_fewest_sampling_points_are_the_least_grid_the_closed_loop_takes() {
+        let fewest = crate::format::schema::SAMPLING.fewest_points;
+        let s = Scenario::default();
+        let (p, z0) = (vec![0.0; s.intervals], vec![1.0; s.modes]);
+        assert!(simulate(&s, &p, &z0, fewest).is_ok());
+        let e = simulate(&s, &p, &z0, fewest - 1).unwrap_err().to_string();
+        assert!(e.starts_with("grid_points"), "{e}");
     }
 }

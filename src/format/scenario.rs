@@ -38,6 +38,10 @@ pub const MAX_SCENARIO_BYTES: usize = 1 << 20;
 /// Largest result file read, in bytes (a result holds its scenario, guidance, trajectory and
 /// minima, so it may be larger than [`crate::format::scenario::MAX_SCENARIO_BYTES`]).
 pub const MAX_RESULT_BYTES: usize = 8 << 20;
+/// Largest number of x points of a closed loop's field output.
+pub const MAX_GRID_POINTS: usize = 1001;
+/// Largest number of points per axis of a closed loop's 2D field output.
+pub const MAX_GRID_POINTS_2D: usize = 101;
 /// Largest number of sine modes N.
 pub const MAX_MODES: usize = 64;
 /// Largest number of sine modes per axis n in 2D (N = n² ≤ 256).
