@@ -81,7 +81,7 @@ const OPENING = [
   { name: 'a negative diffusivity', hash: zLink('{"diffusivity":-0.01}'), expect: 'diffusivity: got -0.01; allowed: a number in (0, 1]' },
   { name: 'a negative interval count', hash: zLink('{"intervals":-5}'), expect: 'intervals: got -5; allowed: a whole number in [1, 1000]' },
   { name: 'a zero footprint', hash: zLink('{"actuators":[{"half_width":0}]}'), expect: 'actuators[0].half_width: got 0; allowed: a number in [0.0001, 0.5]' },
-  { name: 'more work than the sweep may do', hash: zLink('{"modes":64,"intervals":1000}'), expect: 'allowed: modes² × RK4 steps ≤' },
+  { name: 'more work than the sweep may do', hash: zLink('{"modes":64,"intervals":1000}'), expect: '(modes: the Riccati sweep would need' },
   // Too much of something.
   { name: 'a huge sample array', hash: zLink(JSON.stringify({ initial_condition: { samples: Array(200_000).fill(0) } })), expect: 'initial_condition.samples: got 200000 values' },
   { name: 'a huge actuator list', hash: zLink(JSON.stringify({ actuators: Array(5000).fill({}) })), expect: 'actuators: got 5000 actuators' },

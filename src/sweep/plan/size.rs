@@ -71,18 +71,28 @@ pub fn check_size(s: &Scenario) -> Result<()> {
             .unwrap_or(0);
         format!("actuators[{worst}].control_weight")
     };
+    let stiff = "fewer modes or intervals, or a less stiff scenario (lower diffusivity, flow, \
+                 gain or the state weights, or raise control_weight)";
+    // The linear part's work is a bound only where it has any (a flow's dense or Kronecker
+    // kernels); a diagonal A_N is bounded by the tape alone.
+    let (got_work, allowed_work) = if per_step > 0 {
+        (
+            format!(" and {work} multiply-adds of the linear part"),
+            format!(
+                " and at most {MAX_DENSE_WORK} multiply-adds (N³ × steps with a flow in 1D, \
+                 N² × n × steps in 2D)"
+            ),
+        )
+    } else {
+        (String::new(), String::new())
+    };
     Err(Error::invalid(
         field,
         format!(
             "the Riccati sweep would need {steps} RK4 steps on N = {n} modes (stiffness {linear:.3e} \
              from diffusion and flow, {quadratic:.3e} from the actuators' gain²/control_weight): a \
-             tape of {tape} numbers and {work} multiply-adds of the linear part"
+             tape of {tape} numbers{got_work}"
         ),
-        format!(
-            "a tape of at most {MAX_TAPE_ENTRIES} numbers (N² × steps) and at most {MAX_DENSE_WORK} \
-             multiply-adds (N³ × steps with a flow in 1D, N² × n × steps in 2D): fewer modes or \
-             intervals, or a less stiff scenario (lower diffusivity, flow, gain or the state \
-             weights, or raise control_weight)"
-        ),
+        format!("a tape of at most {MAX_TAPE_ENTRIES} numbers (N² × steps){allowed_work}: {stiff}"),
     ))
 }
