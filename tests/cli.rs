@@ -427,7 +427,7 @@ fn figures_draws_three_svgs_and_the_sweep() {
     // `simulate` writes them: per a_IC², AP's then P1's ‖Z(t)‖ (left) and ξ(t) (right).
     let fig2 = series(&std::fs::read_to_string(out.join("fig2.svg")).unwrap());
     assert_eq!(fig2.len(), 8);
-    let (mut norms, mut positions) = (Vec::new(), Vec::new());
+    let (mut norms, mut positions, mut controls) = (Vec::new(), Vec::new(), Vec::new());
     for aic2 in [1, 10] {
         let point = write(
             &d,
@@ -448,12 +448,21 @@ fn figures_draws_three_svgs_and_the_sweep() {
             let table = rows(&stdout(&o));
             norms.push(table.iter().map(|r| (r[0], r[1])).collect::<Vec<_>>());
             positions.push(table.iter().map(|r| (r[0], r[3])).collect::<Vec<_>>());
+            controls.push(table.iter().map(|r| (r[0], r[2])).collect::<Vec<_>>());
         }
     }
     let left: Vec<_> = fig2.iter().step_by(2).cloned().collect();
     let right: Vec<_> = fig2.iter().skip(1).step_by(2).cloned().collect();
     assert_plotted("Fig. 2, ‖Z(t)‖", &norms, &left);
     assert_plotted("Fig. 2, ξ(t)", &positions, &right);
+    // Fig. 3 draws AP's closed loop at the first a_IC² (1): over the heat map, ξ(t) against t
+    // (a white stroke under a black one), and beside it u(t) against t.
+    let fig3 = series(&std::fs::read_to_string(out.join("fig3.svg")).unwrap());
+    assert_eq!(fig3.len(), 3, "the path twice and the control");
+    let path: Vec<(f64, f64)> = positions[0].iter().map(|&(t, x)| (x, t)).collect();
+    assert_plotted("Fig. 3, ξ(t)", &[path.clone(), path], &fig3[..2]);
+    let control: Vec<(f64, f64)> = controls[0].iter().map(|&(t, u)| (u, t)).collect();
+    assert_plotted("Fig. 3, u(t)", &[control], &fig3[2..]);
     for (name, want) in [
         ("fig1.svg", "Fig. 1"),
         ("fig2.svg", "Fig. 2"),
