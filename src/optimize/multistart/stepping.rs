@@ -1,10 +1,10 @@
 //! The stepping machine: one share of a start list, advanced one L-BFGS iteration at a time
 //! (the shares of a start's symmetry orbit derived, not run).
 
-use super::coarse::*;
-use super::merge::*;
-use super::progress::*;
-use super::trail::*;
+use super::coarse::{coarse_in_time, COARSE_TOLERANCE};
+use super::merge::{gather, Multistart};
+use super::progress::StepReport;
+use super::trail::{parameters, Trail, TRAIL_ARCHIVE, TRAIL_HISTORY};
 use crate::error::{Error, Result};
 use crate::format::scenario::Scenario;
 use crate::model::motion::Motion;

@@ -1,7 +1,6 @@
 //! The multistart's tests.
 
-use super::merge::*;
-use super::trail::*;
+use super::trail::predict;
 use super::*;
 use crate::format::scenario::Scenario;
 use crate::objective::{Criterion, Objective};

@@ -1,7 +1,7 @@
 //! The native multistart: one share per core, each on its own thread, merged.
 
-use super::merge::*;
-use super::stepping::*;
+use super::merge::{merge, Multistart};
+use super::stepping::MultistartRun;
 use crate::error::Result;
 use crate::format::scenario::Scenario;
 use crate::objective::Criterion;
