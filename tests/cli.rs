@@ -540,17 +540,7 @@ fn series(svg: &str) -> Vec<Vec<(f64, f64)>> {
     let doc = roxmltree::Document::parse(svg).expect("the figure is XML");
     doc.descendants()
         .filter(|n| n.has_tag_name("path") && n.attribute("clip-path").is_some())
-        .map(|n| {
-            n.attribute("d")
-                .unwrap()
-                .split(['M', 'L'])
-                .filter(|p| !p.trim().is_empty())
-                .map(|p| {
-                    let (x, y) = p.trim().split_once(',').unwrap();
-                    (x.parse().unwrap(), y.parse().unwrap())
-                })
-                .collect()
-        })
+        .map(|n| path_points(n.attribute("d").unwrap()))
         .collect()
 }
 

@@ -27,15 +27,7 @@ fn num(n: Node, attr: &str) -> f64 {
 
 /// The points of a path's `d` ("M x,y L x,y …").
 fn points(path: Node) -> Vec<(f64, f64)> {
-    path.attribute("d")
-        .unwrap()
-        .split(['M', 'L'])
-        .filter(|p| !p.trim().is_empty())
-        .map(|p| {
-            let (x, y) = p.trim().split_once(',').unwrap();
-            (x.parse().unwrap(), y.parse().unwrap())
-        })
-        .collect()
+    path_points(path.attribute("d").unwrap())
 }
 
 fn element<'a>(doc: &'a Document, tag: &str, id: &str) -> Node<'a, 'a> {
