@@ -12,6 +12,7 @@ import { setupExports } from './exports.js';
 import { $ } from './format.js';
 import { attachSquareDragging, attachStartDragging } from './interact.js';
 import { createJobs } from './jobs.js';
+import { setupLede } from './lede.js';
 import { createLessons } from './lessons.js';
 import { setupLinks } from './links.js';
 import { setupPlayer } from './player.js';
@@ -89,6 +90,7 @@ store.watch(['result'], ({ result: r }) => {
 });
 setupSolve(app);
 setupResult(app);
+setupLede(app);
 setupPlayer(app);
 // The lesson (lessons.js): a step loads its scenario; the link follows the open step.
 app.lessons = createLessons($('lesson'), {

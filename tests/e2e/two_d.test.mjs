@@ -117,6 +117,8 @@ test('a 2D link opens the same scenario, and the page writes it back', async () 
     ['0.3', '0.6', '0.4', '-0.2'],
   );
   assert.deepEqual(await shownDiff(page), SQUARE);
+  // The subtitle names the square and its flow (SQUARE has v = (0.4, −0.2)).
+  assert.match(await page.locator('#lede-model').textContent(), /^a 2D diffusion–advection process .* on the unit square/);
   const written = await decodeLink(new URL(page.url()).hash);
   assert.deepEqual(JSON.parse(written.text), { version: 1, ...SQUARE });
   assert.deepEqual(problems, []);

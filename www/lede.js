@@ -1,0 +1,28 @@
+// The page's subtitle names the model of the scenario being edited: the interval or the
+// square, with or without flow (the library's complete scenario has `dimension` only in 2D,
+// and `advection` a number in 1D, [v_x, v_y] in 2D).
+
+import { $ } from './format.js';
+
+/** The subtitle's description of the model of a complete scenario. */
+export function describeModel(complete) {
+  const square = (complete.dimension ?? 1) === 2;
+  const v = complete.advection ?? 0;
+  const flow = Array.isArray(v) ? v.some((c) => c !== 0) : v !== 0;
+  if (square) {
+    return flow
+      ? 'a 2D diffusion–advection process ∂z/∂t = aΔz − v·∇z + Σ bᵢuᵢKᵢ(ξᵢ) on the unit square [0, 1]²'
+      : 'a 2D diffusion process ∂z/∂t = aΔz + Σ bᵢuᵢKᵢ(ξᵢ) on the unit square [0, 1]²';
+  }
+  return flow
+    ? 'a 1D diffusion–advection process ∂z/∂t = a ∂²z/∂x² − v ∂z/∂x + Σ bᵢuᵢKᵢ(ξᵢ) on [0, 1]'
+    : 'a 1D diffusion process ∂z/∂t = a ∂²z/∂x² + Σ bᵢuᵢKᵢ(ξᵢ) on [0, 1]';
+}
+
+export function setupLede(app) {
+  const el = $('lede-model');
+  app.store.watch(['edit'], ({ edit }) => {
+    const text = describeModel(edit.complete);
+    if (el.textContent !== text) el.textContent = text;
+  });
+}
