@@ -80,13 +80,16 @@ impl Objective {
     pub fn new(s: &Scenario, criterion: Criterion) -> Result<Objective> {
         s.validate()?;
         plan::check_size(s)?;
+        // The plan's scheme sweeps `s` by construction: no TimeScheme::check_for (whose
+        // eigenbasis check would decompose A_N again).
         let (scheme, n_sub) = TimeScheme::for_scenario(s);
-        Objective::with_time_scheme(s, criterion, scheme, n_sub)
+        Objective::build(s, criterion, Sweep::new(s, scheme, n_sub))
     }
 
     /// The objective on a given [`TimeScheme`] with `n_sub` steps per guidance interval (the
-    /// splittings round an odd count up). A scheme of the other model is refused, as is the
-    /// Kronecker kernel in 1D and the eigenbasis where the flow has none.
+    /// splittings round an odd count up). A scheme that cannot sweep `s` is refused
+    /// ([`TimeScheme::check_for`]: the paper's on a flow or the square, the Kronecker kernel in
+    /// 1D, the eigenbasis where the flow has none).
     pub fn with_time_scheme(
         s: &Scenario,
         criterion: Criterion,
