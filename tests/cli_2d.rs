@@ -24,7 +24,7 @@ fn solve_then_simulate_a_2d_scenario() {
     assert_eq!(v["guidance"].as_array().unwrap().len(), 3);
     assert_eq!(v["guidance"][0].as_array().unwrap().len(), 2);
     assert_eq!(v["trajectory"][0], serde_json::json!([0.3, 0.5]));
-    assert!(v["top_eigenspace"]["multiplicity"].as_u64().unwrap() >= 1);
+    assert!(v["certificate"]["multiplicity"].as_u64().unwrap() >= 1);
     assert_eq!(v["scenario"]["dimension"], 2);
     let csv = d.join("sim.csv");
     let o = ok(&[

@@ -80,7 +80,7 @@ fn the_2d_starts_are_closed_under_the_mirrors_and_the_swap() {
 }
 
 #[test]
-fn a_2d_ap_solve_descends_and_reports_its_top_eigenspace() {
+fn a_2d_ap_solve_descends_to_a_certified_crossing() {
     let s = two_d("");
     let starts = default_starts(&s);
     let mut obj = Objective::new(&s, Criterion::WorstCase).unwrap();
@@ -93,15 +93,40 @@ fn a_2d_ap_solve_descends_and_reports_its_top_eigenspace() {
     )
     .unwrap();
     assert!(sol.cost.total < initial, "{} vs {initial}", sol.cost.total);
-    assert!(sol.smoothed || sol.iterations > 0);
+    assert!(sol.smoothed || sol.crossing || sol.iterations > 0);
     assert_eq!(sol.guidance[0].len(), 4);
     assert_eq!(sol.trajectory.len(), s.intervals + 1);
     assert_eq!(sol.worst_case_profile.len(), 21 * 21);
     let top = sol
-        .top_eigenspace
+        .certificate
         .clone()
-        .expect("a 2D AP solution reports its top eigenspace");
+        .expect("an AP solution carries its certificate");
     assert!(top.multiplicity >= 1 && top.values.len() == top.multiplicity);
+    // The dual matrix is on the spectraplex: symmetric, trace 1, positive semidefinite.
+    let r = top.multiplicity;
+    let trace: f64 = (0..r).map(|a| top.dual[a][a]).sum();
+    assert!((trace - 1.0).abs() < 1e-9, "trace {trace}");
+    let y = nalgebra::DMatrix::from_fn(r, r, |a, b| top.dual[a][b]);
+    assert!(y.clone().symmetric_eigen().eigenvalues.min() > -1e-9);
+    // The crossing step finished the run, nearer stationarity than the smoothing continuation
+    // from the same start (measured: 2.0e-6 against 4.4e-6 relative; this start's minimum lies
+    // in a valley so flat that the cost moves by 1e-14 an iteration), and its certificate says
+    // converged exactly when the relative stationarity is within the tolerance.
+    assert!(sol.crossing, "the crossing step finished the run");
+    let smoothing = Options {
+        crossing: false,
+        ..Options::default()
+    };
+    let smoothed = solve_from(&s, Criterion::WorstCase, &starts[0].guidance, smoothing).unwrap();
+    let other = smoothed.certificate.unwrap();
+    assert!(
+        top.relative < other.relative && top.relative < 1e-5,
+        "relative stationarity {} against the smoothing's {}",
+        top.relative,
+        other.relative
+    );
+    assert!(sol.cost.total <= smoothed.cost.total + 1e-12);
+    assert_eq!(top.converged, top.relative <= 1e-6);
     // The solution is (nearly) first-order optimal in the measure that fits the eigenspace:
     // much smaller than the scale of the gradient at the start.
     let mut g = vec![0.0; obj.dim()];
@@ -109,9 +134,9 @@ fn a_2d_ap_solve_descends_and_reports_its_top_eigenspace() {
         .unwrap();
     let g0 = g.iter().map(|x| x * x).sum::<f64>().sqrt();
     assert!(
-        top.optimality < 1e-2 * g0,
-        "optimality {} vs start gradient {g0}",
-        top.optimality
+        top.stationarity < 1e-2 * g0,
+        "stationarity {} vs start gradient {g0}",
+        top.stationarity
     );
 }
 
@@ -130,27 +155,28 @@ fn where_lambda_max_is_simple_the_optimality_measure_is_the_gradient_norm() {
     let norm = g.iter().map(|x| x * x).sum::<f64>().sqrt();
     assert_eq!(top.multiplicity, 1);
     assert!(
-        (top.optimality - norm).abs() <= 1e-12 * norm,
+        (top.stationarity - norm).abs() <= 1e-12 * norm,
         "{} vs {norm}",
-        top.optimality
+        top.stationarity
     );
 }
 
-/// Which start wins P1 at the 2D worst case, stated precisely: here AP's optimum does. V(P1) ≤
-/// V(AP) from that start holds by construction (its run starts at V(AP) and only descends),
-/// so the test checks what does not: P1 solved from its own 13 starts alone also ends below
-/// V(AP) (Proposition 1 as an outcome), but at a worse local minimum than the one AP's
-/// optimum leads to (measured: V(AP) 0.53052, P1 from AP's optimum 0.39182, from its own
-/// best start "y sine 2 +" 0.41287; every run stopped by its rule, 19–30 iterations).
+/// P1 at the 2D worst case. V(P1) ≤ V(AP) from AP's optimum holds by construction (that run
+/// starts at V(AP) and only descends), so the test checks what does not: P1 solved from its
+/// own 13 starts alone also ends below V(AP) (Proposition 1 as an outcome). Which start wins
+/// P1 depends on which of AP's near-equal minima ranks first (measured with the crossing step:
+/// V(AP) 0.5305202 from "x sine 1 +", P1 0.34848 from its own "y sine 1 −", 0.48288 from AP's
+/// optimum; with the smoothing continuation V(AP) 0.5305210 from "x sine 2 +", whose worst case
+/// led P1 to 0.39182 from AP's optimum), so the test does not fix it.
 #[test]
-fn p1_at_the_2d_worst_case_wins_from_aps_optimum_and_its_own_starts_stay_below_ap() {
+fn p1_at_the_2d_worst_case_and_from_its_own_starts_stays_below_ap() {
     let s = two_d("");
     let options = Options {
         max_iterations: 40,
         ..Options::default()
     };
     let (ap, p1) = compare(&s, options).unwrap();
-    let top = ap.best.top_eigenspace.as_ref().unwrap();
+    let top = ap.best.certificate.as_ref().unwrap();
     assert!(top.worst_case.contains("first unit eigenvector"));
     let own = solve(
         &s,
@@ -160,14 +186,14 @@ fn p1_at_the_2d_worst_case_wins_from_aps_optimum_and_its_own_starts_stay_below_a
     )
     .unwrap();
     let (v_ap, v_p1, v_own) = (ap.best.cost.total, p1.best.cost.total, own.best.cost.total);
-    assert_eq!(p1.best.start, "AP optimum", "P1's runs {:?}", p1.runs);
+    assert!(v_p1 <= v_ap, "V(P1) {v_p1} vs V(AP) {v_ap}");
     assert!(
         v_own < v_ap,
         "P1 from its own starts {v_own} vs V(AP) {v_ap}"
     );
     assert!(
-        v_own > v_p1 * (1.0 + 1e-3),
-        "P1's own starts reach {v_own}, AP's optimum {v_p1}"
+        v_p1 <= v_own,
+        "P1 with AP's optimum as a start {v_p1}, without {v_own}"
     );
     // The runs of P1's own starts are the same in both multistarts (deterministic, and
     // none depends on AP's guidance).

@@ -354,6 +354,45 @@ impl Objective {
         Ok(out)
     }
 
+    /// The cost at `p` with the spectrum of S_N(0) (for the crossing step of
+    /// [`crate::optimize::crossing`]); with `derivative`, the sweep keeps what the reverse
+    /// sweeps of [`Objective::bilinear_gradient`] at `p` need.
+    pub fn evaluate_spectrum(
+        &mut self,
+        p: &[f64],
+        derivative: bool,
+    ) -> Result<(Evaluation, Spectrum)> {
+        let (ev, spec, _) = self.forward(p, derivative)?;
+        Ok((ev, spec))
+    }
+
+    /// ∇J_m at `p` (no sweep: the motion's reverse pass with no PDE part), after an
+    /// evaluation at `p`.
+    pub fn mobility_gradient(&mut self, p: &[f64]) -> Vec<f64> {
+        self.g_nodes.fill(0.0);
+        let mut g = vec![0.0; self.dim];
+        self.motion
+            .reverse(p, &self.bounds, &self.g_nodes, 1.0, &mut g);
+        g
+    }
+
+    /// ∇_p (uᵀ S_N(0) v) at `p` (u, v of N values; the terminal weight sym(u vᵀ)), one reverse
+    /// sweep, after [`Objective::evaluate_spectrum`] at `p` with `derivative` (checked against
+    /// central differences in this module's tests).
+    pub fn bilinear_gradient(&mut self, p: &[f64], u: &[f64], v: &[f64]) -> Vec<f64> {
+        let n = self.n;
+        for i in 0..n {
+            for j in 0..n {
+                self.lbar[i * n + j] = 0.5 * (u[i] * v[j] + v[i] * u[j]);
+            }
+        }
+        self.sweep.reverse(&self.lbar, &mut self.g_nodes);
+        let mut g = vec![0.0; self.dim];
+        self.motion
+            .reverse(p, &self.bounds, &self.g_nodes, 0.0, &mut g);
+        g
+    }
+
     /// The cost at guidance `p` (K rows of m·d values, actuator-major).
     pub fn evaluate(&mut self, p: &[f64]) -> Result<Evaluation> {
         Ok(self.forward(p, false)?.0)

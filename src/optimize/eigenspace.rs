@@ -1,122 +1,156 @@
-//! The top eigenspace of S_N(0) at an AP solution, and the first-order optimality measure that
-//! fits a repeated λ_max.
+//! The certificate of an AP solution: the top eigenspace of S_N(0), the multiplier Y and the
+//! first-order optimality measure that fits a repeated λ_max.
 //!
-//! Where the r largest eigenvalues of S_N(0) coincide (to [`GAP_TOLERANCE`] relative, the
-//! threshold at which the runs switch to smoothing), λ_max is not differentiable; its
-//! subdifferential (Clarke, for the composite with the smooth map p ↦ S_N(0; p)) is
+//! Where the r largest eigenvalues of S_N(0) coincide (to [`GAP_TOLERANCE`] relative),
+//! λ_max is not differentiable; its subdifferential (Clarke, for the composite with the smooth
+//! map p ↦ S_N(0; p)) is
 //!
 //! ```text
 //! ∂f(p) = { ∇J_m(p) + a_IC² Σ_ab Y_ab ∇_p (u_aᵀ S_N(0) u_b) : Y ⪰ 0, tr Y = 1 },
 //! ```
 //!
 //! U = [u_1 … u_r] an orthonormal basis of the top eigenspace. A point is first-order optimal
-//! when 0 ∈ ∂f(p); the measure reported is the smallest subgradient norm
-//! min_Y ‖∇J_m + a_IC² Σ Y_ab ∇(u_aᵀ S u_b)‖ over the spectraplex {Y ⪰ 0, tr Y = 1},
-//! found by projected gradient on the r×r matrix Y (r ≤ [`MAX_MULTIPLICITY`]). With r = 1 it is
-//! the gradient norm. Each ∇(u_aᵀ S u_b) is one reverse sweep of the same forward sweep.
+//! when 0 ∈ ∂f(p); the certificate's stationarity is the smallest subgradient norm
+//! min_Y ‖∇J_m + a_IC² Σ Y_ab ∇(u_aᵀ S u_b)‖ over the spectraplex {Y ⪰ 0, tr Y = 1}, its
+//! minimiser the dual matrix Y ([`super::spectraplex`], solved exactly on the face it lies on).
+//! With r = 1 it is the gradient norm. Each ∇(u_aᵀ S u_b) is one reverse sweep of the same
+//! forward sweep.
+//!
+//! Its scale, against which the certificate calls a point converged
+//! ([`STATIONARITY_TOLERANCE`]): for r ≥ 2 the norm of the gradient taken with the first
+//! eigenvector alone (Y = e₁e₁ᵀ, what a smooth method sees); for r = 1, where that is the
+//! measure itself, the larger of the norms of its two parts, ∇J_m and a_IC² ∇λ_1, which
+//! balance at an optimum. (At a saddle where both vanish, e.g. a start on a nodal line of the
+//! worst-case mode, the relative measure is of order 1: stationary, but not called converged.)
+//! The eigenvalues are `spread` = λ_1 − λ_r apart: the subgradient is one of the
+//! ε-subdifferential with ε = a_IC²·spread.
 //!
 //! The worst-case z0 is then any unit vector of the eigenspace (times a_IC): the solution's
 //! `worst_case_ic` is the eigen-solver's first one (largest-magnitude entry positive), and
-//! P1 "at the worst case" uses exactly that vector, as [`TopEigenspace::worst_case`] says.
+//! P1 "at the worst case" uses exactly that vector, as [`Certificate::worst_case`] says.
 
-use nalgebra::{DMatrix, SymmetricEigen};
+use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
+use super::spectraplex::{self, pairs};
 use super::GAP_TOLERANCE;
 use crate::error::Result;
 use crate::format::scenario::Scenario;
-use crate::linalg::spectrum::Spectrum;
 use crate::objective::{Criterion, Objective};
 
 /// The largest multiplicity examined (the eigenvalues beyond it are not counted).
 pub const MAX_MULTIPLICITY: usize = 4;
-/// Projected-gradient iterations of the optimality measure.
-const ITERATIONS: usize = 4000;
+/// The certificate calls a point converged when its stationarity is at most this times its
+/// scale.
+pub const STATIONARITY_TOLERANCE: f64 = 1e-6;
 
-/// The top eigenspace of S_N(0) at a solution.
+/// The certificate of optimality of an AP solution.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct TopEigenspace {
+pub struct Certificate {
     /// r: the number of eigenvalues within [`GAP_TOLERANCE`]·λ_max of λ_max (at most
     /// [`MAX_MULTIPLICITY`]).
     pub multiplicity: usize,
     /// Those r eigenvalues, largest first.
     pub values: Vec<f64>,
-    /// The smallest subgradient norm over the top eigenspace (module documentation).
-    pub optimality: f64,
+    /// λ_1 − λ_r.
+    pub spread: f64,
+    /// The multiplier Y (r rows of r values; symmetric, positive semidefinite, trace 1) that
+    /// gives the smallest subgradient.
+    pub dual: Vec<Vec<f64>>,
+    /// The smallest subgradient norm ‖∇J_m + a_IC² Σ Y_ab ∇(u_aᵀ S u_b)‖ (absolute, in cost
+    /// per unit of guidance).
+    #[serde(alias = "optimality")]
+    pub stationarity: f64,
+    /// Its scale (module documentation).
+    pub scale: f64,
+    /// stationarity / scale.
+    pub relative: f64,
+    /// Whether `relative` ≤ [`STATIONARITY_TOLERANCE`].
+    pub converged: bool,
     /// The norm of the gradient taken with the first eigenvector alone (Y = e₁e₁ᵀ), which
-    /// L-BFGS sees; far above `optimality` at a crossing.
+    /// L-BFGS sees; far above `stationarity` at a crossing.
     pub gradient_norm_first_vector: f64,
     /// Which unit vector of the eigenspace `worst_case_ic` is.
     pub worst_case: String,
 }
 
-/// Projects the eigenvalues of a symmetric matrix onto the unit simplex (the projection onto
-/// the spectraplex in the Frobenius norm).
-fn project_spectraplex(y: &DMatrix<f64>) -> DMatrix<f64> {
-    let eig = SymmetricEigen::new(y.clone());
-    let mut v: Vec<f64> = eig.eigenvalues.iter().copied().collect();
-    let mut sorted = v.clone();
-    sorted.sort_by(|a, b| b.total_cmp(a));
-    let (mut acc, mut theta) = (0.0, 0.0);
-    for (k, &x) in sorted.iter().enumerate() {
-        acc += x;
-        let t = (acc - 1.0) / (k + 1) as f64;
-        if x - t > 0.0 {
-            theta = t;
+/// The measure alone: the dual Y, the stationarity, its scale and the first-vector gradient.
+#[derive(Debug, Clone)]
+pub struct Measure {
+    /// Y.
+    pub dual: DMatrix<f64>,
+    /// The smallest subgradient norm.
+    pub stationarity: f64,
+    /// Its scale.
+    pub scale: f64,
+    /// stationarity / scale (0 when both vanish).
+    pub relative: f64,
+    /// ‖∇J_m + a_IC² ∇(u_1ᵀ S u_1)‖.
+    pub first: f64,
+}
+
+/// The measure from ∇J_m (`mobility`) and a_IC² ∇(u_aᵀ S u_b) for the pairs a ≤ b of an r × r
+/// cluster in [`pairs`] order (`pair_gradients`).
+pub fn certify(mobility: &[f64], pair_gradients: &[Vec<f64>], r: usize) -> Measure {
+    let mut vectors: Vec<&[f64]> = vec![mobility];
+    vectors.extend(pair_gradients.iter().map(|v| v.as_slice()));
+    let q = vectors.len();
+    let gram = DMatrix::from_fn(q, q, |i, j| {
+        vectors[i]
+            .iter()
+            .zip(vectors[j])
+            .map(|(a, b)| a * b)
+            .sum::<f64>()
+    });
+    let y = spectraplex::maximise(&gram, &DMatrix::zeros(r, r));
+    let combine = |y: &DMatrix<f64>| -> f64 {
+        let k = spectraplex::coefficients(y);
+        let mut c = vec![0.0; mobility.len()];
+        for (kj, v) in k.iter().zip(&vectors) {
+            c.iter_mut()
+                .zip(v.iter())
+                .for_each(|(ci, vi)| *ci += kj * vi);
         }
+        c.iter().map(|x| x * x).sum::<f64>().sqrt()
+    };
+    let stationarity = combine(&y);
+    let mut e1 = DMatrix::zeros(r, r);
+    e1[(0, 0)] = 1.0;
+    let first = combine(&e1);
+    let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let scale = if r >= 2 {
+        first
+    } else {
+        norm(mobility).max(pair_gradients.first().map_or(0.0, |g| norm(g)))
+    };
+    let relative = if scale > 0.0 {
+        stationarity / scale
+    } else if stationarity == 0.0 {
+        0.0
+    } else {
+        f64::INFINITY
+    };
+    Measure {
+        dual: y,
+        stationarity,
+        scale,
+        relative,
+        first,
     }
-    for x in &mut v {
-        *x = (*x - theta).max(0.0);
-    }
-    let d = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(v));
-    &eig.eigenvectors * d * eig.eigenvectors.transpose()
 }
 
 /// The smallest ‖g0 + Σ_ab Y_ab h_ab‖ over Y ⪰ 0, tr Y = 1 (`h[a][b]` symmetric in a, b), and the
 /// norm at Y = e₁e₁ᵀ.
 pub fn min_subgradient(g0: &[f64], h: &[Vec<Vec<f64>>]) -> (f64, f64) {
     let r = h.len();
-    let combine = |y: &DMatrix<f64>| -> Vec<f64> {
-        let mut c = g0.to_vec();
-        for a in 0..r {
-            for b in 0..r {
-                for (ci, hi) in c.iter_mut().zip(&h[a][b]) {
-                    *ci += y[(a, b)] * hi;
-                }
-            }
-        }
-        c
-    };
-    let norm = |c: &[f64]| c.iter().map(|x| x * x).sum::<f64>().sqrt();
-    let mut y = DMatrix::zeros(r, r);
-    y[(0, 0)] = 1.0;
-    let first = norm(&combine(&y));
-    let lip: f64 = 2.0
-        * h.iter()
-            .flatten()
-            .map(|v| v.iter().map(|x| x * x).sum::<f64>())
-            .sum::<f64>();
-    if r == 1 || lip == 0.0 {
-        return (first, first);
-    }
-    y = DMatrix::identity(r, r) / r as f64;
-    let mut best = first;
-    for _ in 0..ITERATIONS {
-        let c = combine(&y);
-        best = best.min(norm(&c));
-        let grad = DMatrix::from_fn(r, r, |a, b| {
-            2.0 * c.iter().zip(&h[a][b]).map(|(x, z)| x * z).sum::<f64>()
-        });
-        y = project_spectraplex(&(&y - grad / lip));
-    }
-    best = best.min(norm(&combine(&y)));
-    (best, first)
+    let pg: Vec<Vec<f64>> = pairs(r).into_iter().map(|(a, b)| h[a][b].clone()).collect();
+    let m = certify(g0, &pg, r);
+    (m.stationarity.min(m.first), m.first)
 }
 
-/// The top eigenspace of an AP solution of a 2D or advection scenario at guidance `p` (`None`
-/// for P1 and for the paper's 1D model).
-pub fn report(s: &Scenario, objective: &mut Objective, p: &[f64]) -> Result<Option<TopEigenspace>> {
-    if !s.is_extended() || *objective.criterion() != Criterion::WorstCase {
+/// The certificate of an AP solution at guidance `p` (`None` for P1).
+pub fn report(s: &Scenario, objective: &mut Objective, p: &[f64]) -> Result<Option<Certificate>> {
+    if *objective.criterion() != Criterion::WorstCase {
         return Ok(None);
     }
     let saved = objective.smoothing;
@@ -126,11 +160,8 @@ pub fn report(s: &Scenario, objective: &mut Objective, p: &[f64]) -> Result<Opti
     result.map(Some)
 }
 
-#[allow(clippy::needless_range_loop)] // a, b index the r×r tables and the eigenvectors
-fn report_at(s: &Scenario, objective: &mut Objective, p: &[f64]) -> Result<TopEigenspace> {
-    objective.evaluate(p)?;
-    let n = objective.n_modes();
-    let spec = Spectrum::new(objective.s0(), n)?;
+fn report_at(s: &Scenario, objective: &mut Objective, p: &[f64]) -> Result<Certificate> {
+    let (_, spec) = objective.evaluate_spectrum(p, true)?;
     let top = spec.max();
     let r = spec
         .values
@@ -140,44 +171,30 @@ fn report_at(s: &Scenario, objective: &mut Objective, p: &[f64]) -> Result<TopEi
         .count()
         .max(1);
     let aic2 = s.ic_norm_squared;
-    // L0 = 0 (the mobility gradient), then a_IC² sym(u_a u_bᵀ) for a ≤ b.
-    let mut l0s = vec![vec![0.0; n * n]];
-    let mut index = vec![vec![0usize; r]; r];
-    for a in 0..r {
-        for b in a..r {
-            let (ua, ub) = (&spec.vectors[a], &spec.vectors[b]);
-            let mut l = vec![0.0; n * n];
-            for i in 0..n {
-                for j in 0..n {
-                    l[i * n + j] = 0.5 * aic2 * (ua[i] * ub[j] + ub[i] * ua[j]);
-                }
-            }
-            index[a][b] = l0s.len();
-            index[b][a] = l0s.len();
-            l0s.push(l);
-        }
-    }
-    let grads = objective.linear_gradients(p, &l0s)?;
-    let g0 = &grads[0];
-    let h: Vec<Vec<Vec<f64>>> = (0..r)
-        .map(|a| {
-            (0..r)
-                .map(|b| {
-                    grads[index[a][b]]
-                        .iter()
-                        .zip(g0)
-                        .map(|(x, y)| x - y)
-                        .collect()
-                })
+    let mobility = objective.mobility_gradient(p);
+    let pair_gradients: Vec<Vec<f64>> = pairs(r)
+        .into_iter()
+        .map(|(a, b)| {
+            objective
+                .bilinear_gradient(p, &spec.vectors[a], &spec.vectors[b])
+                .into_iter()
+                .map(|x| aic2 * x)
                 .collect()
         })
         .collect();
-    let (optimality, first) = min_subgradient(g0, &h);
-    Ok(TopEigenspace {
+    let m = certify(&mobility, &pair_gradients, r);
+    Ok(Certificate {
         multiplicity: r,
         values: spec.values[..r].to_vec(),
-        optimality,
-        gradient_norm_first_vector: first,
+        spread: spec.values[0] - spec.values[r - 1],
+        dual: (0..r)
+            .map(|a| (0..r).map(|b| m.dual[(a, b)]).collect())
+            .collect(),
+        stationarity: m.stationarity,
+        scale: m.scale,
+        relative: m.relative,
+        converged: m.relative <= STATIONARITY_TOLERANCE,
+        gradient_norm_first_vector: m.first,
         worst_case: format!(
             "a_IC times the eigen-solver's first unit eigenvector of the top eigenspace \
              (dimension {r}; largest-magnitude entry positive){}",

@@ -13,21 +13,26 @@
 //! symmetry), so [`solve`] runs from every start of [`default_starts`] and reports the best
 //! and the distinct minima. λ_max is not differentiable where the two largest eigenvalues of
 //! S_N(0) cross; when a run ends with a relative eigen-gap below [`GAP_TOLERANCE`], it is
-//! continued on the smoothed maximum f_μ of [`crate::linalg::spectrum`] with μ = 10⁻², 10⁻³, …, 10⁻⁶
-//! times λ_max, then polished on the exact λ_max, each phase starting from the linear
-//! prediction of the minimiser in μ with the curvature pairs of the phase before
-//! ([`run::Continuation`]); the better of the two end points (by the exact cost) is kept.
+//! finished by the crossing step ([`crossing`], SQP on the multiplicity of λ_max, the default;
+//! [`Options::crossing`]) or, as the baseline, continued on the smoothed maximum f_μ of
+//! [`crate::linalg::spectrum`] with μ = 10⁻², 10⁻³, …, 10⁻⁶ times λ_max, then polished on the
+//! exact λ_max, each phase starting from the linear prediction of the minimiser in μ with the
+//! curvature pairs of the phase before ([`run::Smoothing`]); the better of the end points (by
+//! the exact cost) is kept.
 //!
 //! In 2D the continuation is the main path of every AP run (the two largest eigenvalues cross
 //! at the optimum as a rule): the run is smoothed from its first iteration, with
 //! μ = 10⁻¹ λ_max at its start ([`crate::objective::FIRST_SMOOTHING`],
-//! [`crate::objective::Objective::smoothed_for_start`]), then continued as above. (On a 2D scenario with flow, n = 3, K = 4, plain
-//! L-BFGS first and the continuation after it reached 0.7638; smoothing from the start 0.7581,
-//! in fewer iterations.) A 2D or advection AP solution reports the top eigenspace's
-//! multiplicity and the smallest subgradient over it ([`eigenspace`]).
+//! [`crate::objective::Objective::smoothed_for_start`]), then continued as above down to the
+//! phase at μ = 10⁻⁵ λ_max, where the crossing step takes over. (On a 2D scenario with flow,
+//! n = 3, K = 4, plain L-BFGS first and the continuation after it reached 0.7638; smoothing
+//! from the start 0.7581, in fewer iterations.) Every AP solution carries its certificate
+//! ([`eigenspace::Certificate`]: the multiplicity, the dual matrix and the stationarity that
+//! fits a repeated λ_max, and whether it is converged).
 //!
 //! # Modules
-//! [`eigenspace`] (the top eigenspace and its optimality measure),
+//! [`eigenspace`] (the certificate: the top eigenspace, the dual Y and the stationarity),
+//! [`crossing`] (SQP on the multiplicity), [`spectraplex`] (the dual programme over Y),
 //! [`run`] (one L-BFGS run through argmin, and the smoothing continuation), [`starts`] (the
 //! documented start set), [`symmetry`] (the starts a symmetry of the scenario maps onto
 //! earlier ones, whose runs a multistart derives), [`multistart`] (the stepped, shardable multistart, its merge and its
@@ -42,9 +47,11 @@ use crate::error::{Error, Result};
 use crate::format::scenario::Scenario;
 use crate::objective::Criterion;
 
+pub mod crossing;
 pub mod eigenspace;
 pub mod multistart;
 pub mod run;
+pub mod spectraplex;
 pub mod starts;
 pub mod symmetry;
 
@@ -81,6 +88,10 @@ pub struct Options {
     /// under a symmetry of the scenario from that run, instead of running it
     /// ([`symmetry`]); `false` runs every start (the baseline).
     pub symmetry: bool,
+    /// Whether an AP run whose top eigenvalues meet is finished by the crossing step
+    /// ([`crossing`], SQP on the multiplicity) rather than by the smoothing continuation
+    /// ([`run::Smoothing`], the baseline).
+    pub crossing: bool,
 }
 
 impl Default for Options {
@@ -92,6 +103,7 @@ impl Default for Options {
             max_iterations: 1000,
             memory: 20,
             symmetry: true,
+            crossing: true,
         }
     }
 }
@@ -215,11 +227,19 @@ pub struct Solution {
     /// `evaluations` 1). Absent for a start that was run.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub image_of: Option<String>,
-    /// AP in 2D or with advection: the top eigenspace of S_N(0), its multiplicity and the
-    /// first-order optimality measure that fits it ([`eigenspace`]). Absent for the paper's 1D
-    /// model, whose result files are unchanged.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub top_eigenspace: Option<eigenspace::TopEigenspace>,
+    /// Whether the crossing step ([`crossing`]: SQP on the multiplicity of λ_max) produced
+    /// this point.
+    #[serde(default)]
+    pub crossing: bool,
+    /// AP: the certificate of optimality ([`eigenspace`]): the top eigenspace of S_N(0), its
+    /// multiplicity, the multiplier Y and the stationarity measure that fits them, and whether
+    /// that measure calls the point converged. Absent for P1.
+    #[serde(
+        default,
+        alias = "top_eigenspace",
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub certificate: Option<eigenspace::Certificate>,
 }
 
 impl Solution {

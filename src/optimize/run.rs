@@ -8,6 +8,7 @@ use argmin::solver::linesearch::MoreThuenteLineSearch;
 use argmin::solver::quasinewton::LBFGS;
 use nalgebra::DVector;
 
+use super::crossing::Crossing;
 use super::{rows, Cost, Options, Problem as Which, Progress, Solution, Termination};
 use crate::error::{Error, Result};
 use crate::format::scenario::Scenario;
@@ -87,6 +88,9 @@ pub struct Run {
     cost: f64,
     gradient_norm: f64,
     termination: Option<Termination>,
+    /// The length of the last step (a [`Crossing`] that takes over sizes its first step and
+    /// cluster by it).
+    last_step: f64,
 }
 
 impl Run {
@@ -138,6 +142,7 @@ impl Run {
         let cost = state.get_cost();
         let gradient_norm = state.get_gradient().map(|g| g.norm()).unwrap_or(f64::NAN);
         let mut run = Run {
+            last_step: 0.0,
             problem,
             solver,
             state: Some(state),
@@ -218,10 +223,19 @@ impl Run {
         }
         let change = (new_cost - self.cost).abs();
         let tol = self.options.cost_tolerance * (1.0 + self.cost.abs());
-        self.current = state
+        let next = state
             .get_param()
             .map(|p| p.as_slice().to_vec())
             .unwrap_or_default();
+        if next.len() == self.current.len() {
+            self.last_step = next
+                .iter()
+                .zip(&self.current)
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum::<f64>()
+                .sqrt();
+        }
+        self.current = next;
         self.gradient_norm = state.get_gradient().map(|g| g.norm()).unwrap_or(f64::NAN);
         self.cost = new_cost;
         self.small_changes = if change <= tol {
@@ -248,6 +262,11 @@ impl Run {
             self.step()?;
         }
         Ok(self.progress())
+    }
+
+    /// The length of the run's last step (0 before the first).
+    pub fn last_step(&self) -> f64 {
+        self.last_step
     }
 
     /// The run's curvature pairs so far.
@@ -287,10 +306,11 @@ pub(super) fn describe(
     let a = s.ic_norm_squared.sqrt();
     let worst_case_ic: Vec<f64> = ev.top_vector.iter().map(|v| a * v).collect();
     let worst_case_profile = super::profile_of(s, &worst_case_ic);
-    let top_eigenspace = super::eigenspace::report(s, objective, guidance)?;
+    let certificate = super::eigenspace::report(s, objective, guidance)?;
     Ok(Solution {
         worst_case_profile,
-        top_eigenspace,
+        certificate,
+        crossing: false,
         problem: Which::of(objective.criterion()),
         start: String::new(),
         guidance: rows(guidance, s.width()),
@@ -360,6 +380,10 @@ const CONTINUATION: [f64; 6] = [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 0.0];
 /// time, to the same minimum.
 const FINE_FROM: usize = 2;
 
+/// With [`Options::crossing`] (2D), the phase of [`CONTINUATION`] from which the crossing run
+/// ([`Crossing`]) takes over from the smoothing, at the phase's predicted start.
+const CROSSING_FROM: usize = 4;
+
 /// The start of the phase at smoothing `mu` from the end points `before` (at `mu_before`)
 /// and `last` (at `mu_last`) of the two phases before it: p(μ) extrapolated linearly.
 fn predict(before: &[f64], mu_before: f64, last: &[f64], mu_last: f64, mu: f64) -> Vec<f64> {
@@ -371,9 +395,9 @@ fn predict(before: &[f64], mu_before: f64, last: &[f64], mu_last: f64, mu: f64) 
 }
 
 /// The smoothing continuation of a stopped run, advanced one L-BFGS iteration at a time
-/// ([`Continuation::step`]), so that a caller keeps reporting progress and can abandon it
-/// between steps (in 2D it takes most of a run's evaluations).
-pub struct Continuation {
+/// ([`Smoothing::step`]), so that a caller keeps reporting progress and can abandon it
+/// between steps. The baseline of the crossing step ([`Options::crossing`] = false).
+pub struct Smoothing {
     scenario: Scenario,
     options: Options,
     /// The first phase's end point, described.
@@ -390,6 +414,28 @@ pub struct Continuation {
     /// Iterations and evaluations of the phases before the running one.
     iterations: usize,
     evaluations: usize,
+    /// The crossing run that replaces the phases from [`CROSSING_FROM`] on
+    /// ([`Options::crossing`]).
+    crossing: Option<Crossing>,
+}
+
+/// How a stopped AP run is finished where λ_max's top eigenvalues meet: by the crossing step
+/// ([`Crossing`], the default) or by the smoothing continuation ([`Smoothing`]), advanced one
+/// iteration at a time ([`Continuation::step`]).
+pub enum Continuation {
+    /// The crossing step from the first phase's end point.
+    Crossing(Box<Finish>),
+    /// The smoothing continuation.
+    Smoothing(Box<Smoothing>),
+}
+
+/// A [`Crossing`] run and what it finishes.
+pub struct Finish {
+    scenario: Scenario,
+    first: Solution,
+    run: Option<Crossing>,
+    iterations: usize,
+    evaluations: usize,
 }
 
 /// What [`Continuation::start`] gives: the solution, or the continuation that will give it.
@@ -401,12 +447,13 @@ pub enum Finishing {
 }
 
 impl Continuation {
-    /// Describes a stopped run; for AP, starts the continuation on the smoothed λ_max when
-    /// the relative eigen-gap is below [`GAP_TOLERANCE`](super::GAP_TOLERANCE), and always in
-    /// 2D (see the module documentation). Its first phase's run is set up (one evaluation).
+    /// Describes a stopped run; for AP, finishes it where the relative eigen-gap is below
+    /// [`GAP_TOLERANCE`](super::GAP_TOLERANCE), and always in 2D (see the module
+    /// documentation): by the crossing step, or with [`Options::crossing`] off by the
+    /// smoothing continuation (whose first phase's run is then set up, one evaluation).
     /// `fine` is the objective to finish on when the run was on its coarse objective
-    /// ([`Objective::coarse`]; the run's end is described on `fine`, and the phases before
-    /// the one at 10⁻⁴ λ_max stay on the coarse one), else `None`.
+    /// ([`Objective::coarse`]; the run's end is described on `fine`; the smoothing phases
+    /// before the one at 10⁻⁴ λ_max stay on the coarse one), else `None`.
     pub fn start(
         s: &Scenario,
         run: Run,
@@ -414,35 +461,133 @@ impl Continuation {
         options: Options,
     ) -> Result<Finishing> {
         let memory = run.curvature();
+        let last_step = run.last_step();
         let (mut objective, p, iterations, evaluations, termination) = run.into_parts();
         let mut first = describe(s, fine.as_mut().unwrap_or(&mut objective), &p)?;
         first.iterations = iterations;
         first.evaluations = evaluations;
         first.termination = termination.unwrap_or(Termination::MaxIterations);
-        // In 2D the top eigenvalues of S_N(0) cross at the optimum as a rule: the smoothing
+        // In 2D the top eigenvalues of S_N(0) cross at the optimum as a rule: the
         // continuation is the main path there, not only after a small gap.
         if !(first.gap_small() || (first.problem == Which::AP && s.dimension == 2)) {
             return Ok(Finishing::Done(Box::new(first)));
         }
+        if options.crossing && s.dimension == 1 {
+            let objective = fine.unwrap_or(objective);
+            let run = Crossing::new(objective, &p, options.memory, last_step, s.ic_norm_squared)?;
+            return Ok(Finishing::Continue(Box::new(Continuation::Crossing(
+                Box::new(Finish {
+                    scenario: s.clone(),
+                    first,
+                    run: Some(run),
+                    iterations,
+                    evaluations,
+                }),
+            ))));
+        }
         objective.smoothing = CONTINUATION[0] * first.lambda_max.abs();
         let run = Run::with_memory(objective, &p, options, Some(memory))?;
-        Ok(Finishing::Continue(Box::new(Continuation {
-            scenario: s.clone(),
-            options,
-            first,
-            phase: 0,
-            run: Some(run),
-            before: None,
-            fine,
-            iterations,
-            evaluations,
-        })))
+        Ok(Finishing::Continue(Box::new(Continuation::Smoothing(
+            Box::new(Smoothing {
+                scenario: s.clone(),
+                options,
+                first,
+                phase: 0,
+                run: Some(run),
+                before: None,
+                fine,
+                iterations,
+                evaluations,
+                crossing: None,
+            }),
+        ))))
     }
 
     /// The running phase's progress, its iterations and evaluations counted from the start of
     /// the whole run.
     pub fn progress(&self) -> Progress {
-        let p = self.running().progress();
+        match self {
+            Continuation::Crossing(f) => {
+                let p = f.running().progress();
+                Progress {
+                    iteration: f.iterations + p.iteration,
+                    evaluations: f.evaluations + p.evaluations,
+                    ..p
+                }
+            }
+            Continuation::Smoothing(c) => c.progress(),
+        }
+    }
+
+    /// The running guidance.
+    pub fn guidance(&self) -> &[f64] {
+        match self {
+            Continuation::Crossing(f) => f.running().guidance(),
+            Continuation::Smoothing(c) => c.guidance(),
+        }
+    }
+
+    /// Advances by one iteration; gives the solution when done.
+    pub fn step(&mut self) -> Result<Option<Solution>> {
+        match self {
+            Continuation::Crossing(f) => f.step(),
+            Continuation::Smoothing(c) => c.step(),
+        }
+    }
+
+    /// Steps until the continuation gives its solution.
+    pub fn run_to_end(mut self) -> Result<Solution> {
+        loop {
+            if let Some(solution) = self.step()? {
+                return Ok(solution);
+            }
+        }
+    }
+}
+
+impl Finish {
+    fn running(&self) -> &Crossing {
+        self.run
+            .as_ref()
+            .expect("the crossing runs until it gives its solution")
+    }
+
+    /// One iteration of the crossing run; when it stops, the better (by the exact cost) of
+    /// its end point and the first phase's.
+    fn step(&mut self) -> Result<Option<Solution>> {
+        let run = self
+            .run
+            .as_mut()
+            .expect("running until it gives its solution");
+        if !run.is_done() {
+            run.step()?;
+            if !run.is_done() {
+                return Ok(None);
+            }
+        }
+        let run = self.run.take().expect("checked above");
+        let (mut objective, p, i, e, t) = run.into_parts();
+        let mut best = self.first.clone();
+        let mut candidate = describe(&self.scenario, &mut objective, &p)?;
+        if candidate.cost.total <= best.cost.total {
+            candidate.crossing = true;
+            candidate.termination = t.unwrap_or(Termination::MaxIterations);
+            best = candidate;
+        }
+        best.iterations = self.iterations + i;
+        best.evaluations = self.evaluations + e;
+        Ok(Some(best))
+    }
+}
+
+impl Smoothing {
+    /// The running phase's progress, its iterations and evaluations counted from the start of
+    /// the whole run.
+    pub fn progress(&self) -> Progress {
+        let p = match &self.crossing {
+            Some(c) => c.progress(),
+            None => self.running().progress(),
+        };
         Progress {
             iteration: self.iterations + p.iteration,
             evaluations: self.evaluations + p.evaluations,
@@ -452,7 +597,10 @@ impl Continuation {
 
     /// The running phase's guidance.
     pub fn guidance(&self) -> &[f64] {
-        self.running().guidance()
+        match &self.crossing {
+            Some(c) => c.guidance(),
+            None => self.running().guidance(),
+        }
     }
 
     fn running(&self) -> &Run {
@@ -463,6 +611,27 @@ impl Continuation {
     /// when it has stopped; after the last phase, returns the better (by the exact cost) of
     /// the first phase's end point and the continuation's.
     pub fn step(&mut self) -> Result<Option<Solution>> {
+        if let Some(c) = self.crossing.as_mut() {
+            if !c.is_done() {
+                c.step()?;
+                if !c.is_done() {
+                    return Ok(None);
+                }
+            }
+            let c = self.crossing.take().expect("checked above");
+            let (mut objective, p, i, e, t) = c.into_parts();
+            let mut best = self.first.clone();
+            let mut candidate = describe(&self.scenario, &mut objective, &p)?;
+            if candidate.cost.total <= best.cost.total {
+                candidate.crossing = true;
+                candidate.smoothed = true;
+                candidate.termination = t.unwrap_or(Termination::MaxIterations);
+                best = candidate;
+            }
+            best.iterations = self.iterations + i;
+            best.evaluations = self.evaluations + e;
+            return Ok(Some(best));
+        }
         let run = self.run.as_mut().expect("a phase is running between steps");
         if !run.is_done() {
             run.step()?;
@@ -491,6 +660,24 @@ impl Continuation {
                 if let Some(fine) = self.fine.take() {
                     objective = fine;
                 }
+            }
+            if self.options.crossing && self.phase >= CROSSING_FROM {
+                let objective = self.fine.take().unwrap_or(objective);
+                let last = self.before.as_ref().map_or(0.0, |b| {
+                    b.iter()
+                        .zip(&start)
+                        .map(|(x, y)| (x - y) * (x - y))
+                        .sum::<f64>()
+                        .sqrt()
+                });
+                self.crossing = Some(Crossing::new(
+                    objective,
+                    &start,
+                    self.options.memory,
+                    last,
+                    self.scenario.ic_norm_squared,
+                )?);
+                return Ok(None);
             }
             objective.smoothing = mu * scale;
             self.run = Some(Run::with_memory(

@@ -96,10 +96,11 @@ pub fn summary(title: &str, ms: &Multistart, seconds: Option<f64>) -> String {
         b.iterations,
         b.evaluations,
         b.termination.as_str(),
-        if b.smoothed {
-            ", after smoothing λ_max"
-        } else {
-            ""
+        match (b.crossing, b.smoothed) {
+            (true, true) => ", smoothing λ_max, then the crossing step",
+            (true, false) => ", then the crossing step",
+            (false, true) => ", after smoothing λ_max",
+            (false, false) => "",
         },
         ms.runs.len(),
         match ms.runs.iter().filter(|r| r.image_of.is_some()).count() {
@@ -108,6 +109,22 @@ pub fn summary(title: &str, ms: &Multistart, seconds: Option<f64>) -> String {
         },
         b.start
     );
+    if let Some(c) = &b.certificate {
+        let _ = writeln!(
+            t,
+            "  certificate {}: multiplicity {}, stationarity {:.2e} ({:.1e} of {:.3e}; dual Y eigenvalues {})",
+            if c.converged {
+                "converged"
+            } else {
+                "NOT converged"
+            },
+            c.multiplicity,
+            c.stationarity,
+            c.relative,
+            c.scale,
+            dual_eigenvalues(&c.dual)
+        );
+    }
     let finals: Vec<String> = b
         .trajectory
         .last()
@@ -280,4 +297,17 @@ pub fn compare(a: &CompareArgs) -> CliResult<()> {
         input::print_stdout(&text);
     }
     Ok(())
+}
+
+/// The eigenvalues of the certificate's dual matrix Y, largest first (how the worst case
+/// spreads over the top eigenspace).
+fn dual_eigenvalues(y: &[Vec<f64>]) -> String {
+    let r = y.len();
+    let m = nalgebra::DMatrix::from_fn(r, r, |a, b| y[a][b]);
+    let mut v: Vec<f64> = m.symmetric_eigen().eigenvalues.iter().copied().collect();
+    v.sort_by(|a, b| b.total_cmp(a));
+    v.iter()
+        .map(|x| format!("{x:.3}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }

@@ -446,7 +446,7 @@ fn the_smoothing_continuation_advances_one_iteration_a_step() {
     }
     let sol = run.result().unwrap().best.clone();
     assert!(
-        sol.smoothed || sol.iterations > last,
+        sol.smoothed || sol.crossing || sol.iterations > last,
         "the continuation ran"
     );
     assert!(
