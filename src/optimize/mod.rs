@@ -23,8 +23,9 @@
 //! In 2D the continuation is the main path of every AP run (the two largest eigenvalues cross
 //! at the optimum as a rule): the run is smoothed from its first iteration, with
 //! μ = 10⁻¹ λ_max at its start ([`crate::objective::FIRST_SMOOTHING`],
-//! [`crate::objective::Objective::smoothed_for_start`]), then continued as above down to the
-//! phase at μ = 10⁻⁵ λ_max, where the crossing step takes over. (On a 2D scenario with flow,
+//! [`crate::objective::Objective::smoothed_for_start`]), then continued as above down to
+//! μ = 10⁻⁶ λ_max; the crossing step replaces the last phase (the polish on the exact
+//! λ_max), from its predicted start. (On a 2D scenario with flow,
 //! n = 3, K = 4, plain L-BFGS first and the continuation after it reached 0.7638; smoothing
 //! from the start 0.7581, in fewer iterations.) Every AP solution carries its certificate
 //! ([`eigenspace::Certificate`]: the multiplicity, the dual matrix and the stationarity that

@@ -380,9 +380,11 @@ const CONTINUATION: [f64; 6] = [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 0.0];
 /// time, to the same minimum.
 const FINE_FROM: usize = 2;
 
-/// With [`Options::crossing`] (2D), the phase of [`CONTINUATION`] from which the crossing run
-/// ([`Crossing`]) takes over from the smoothing, at the phase's predicted start.
-const CROSSING_FROM: usize = 4;
+/// With [`Options::crossing`] (2D), the phase of [`CONTINUATION`] that the crossing run
+/// ([`Crossing`]) replaces, from the phase's predicted start: the last one, on the exact λ_max
+/// (from phase 2, 3 or 4 the three 2D presets took as many evaluations or more:
+/// `cargo run --release --example crossing_vs_smoothing still strong cross`).
+const CROSSING_FROM: usize = 5;
 
 /// The start of the phase at smoothing `mu` from the end points `before` (at `mu_before`)
 /// and `last` (at `mu_last`) of the two phases before it: p(μ) extrapolated linearly.
