@@ -36,6 +36,7 @@ use super::spectraplex::{self, pairs};
 use super::GAP_TOLERANCE;
 use crate::error::Result;
 use crate::format::scenario::Scenario;
+use crate::linalg::spectrum::Spectrum;
 use crate::objective::{Criterion, Objective};
 
 /// The largest multiplicity examined (the eigenvalues beyond it are not counted).
@@ -162,6 +163,17 @@ pub fn report(s: &Scenario, objective: &mut Objective, p: &[f64]) -> Result<Opti
 
 fn report_at(s: &Scenario, objective: &mut Objective, p: &[f64]) -> Result<Certificate> {
     let (_, spec) = objective.evaluate_spectrum(p, true)?;
+    Ok(certificate_after(s, objective, p, &spec))
+}
+
+/// The certificate at `p` right after `objective.evaluate_spectrum(p, true)` gave `spec` on
+/// the exact λ_max (the reverse sweeps reuse that forward sweep).
+pub fn certificate_after(
+    s: &Scenario,
+    objective: &mut Objective,
+    p: &[f64],
+    spec: &Spectrum,
+) -> Certificate {
     let top = spec.max();
     let r = spec
         .values
@@ -183,7 +195,7 @@ fn report_at(s: &Scenario, objective: &mut Objective, p: &[f64]) -> Result<Certi
         })
         .collect();
     let m = certify(&mobility, &pair_gradients, r);
-    Ok(Certificate {
+    Certificate {
         multiplicity: r,
         values: spec.values[..r].to_vec(),
         spread: spec.values[0] - spec.values[r - 1],
@@ -204,7 +216,7 @@ fn report_at(s: &Scenario, objective: &mut Objective, p: &[f64]) -> Result<Certi
                 ""
             }
         ),
-    })
+    }
 }
 
 #[cfg(test)]

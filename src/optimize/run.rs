@@ -300,13 +300,22 @@ pub(super) fn describe(
 ) -> Result<Solution> {
     let saved = objective.smoothing;
     objective.smoothing = 0.0;
-    let ev = objective.evaluate(guidance);
+    // AP's certificate reuses the one forward sweep (kept for its reverse sweeps).
+    let evaluated = if *objective.criterion() == Criterion::WorstCase {
+        objective
+            .evaluate_spectrum(guidance, true)
+            .map(|(ev, spec)| {
+                let c = super::eigenspace::certificate_after(s, objective, guidance, &spec);
+                (ev, Some(c))
+            })
+    } else {
+        objective.evaluate(guidance).map(|ev| (ev, None))
+    };
     objective.smoothing = saved;
-    let ev = ev?;
+    let (ev, certificate) = evaluated?;
     let a = s.ic_norm_squared.sqrt();
     let worst_case_ic: Vec<f64> = ev.top_vector.iter().map(|v| a * v).collect();
     let worst_case_profile = super::profile_of(s, &worst_case_ic);
-    let certificate = super::eigenspace::report(s, objective, guidance)?;
     Ok(Solution {
         worst_case_profile,
         certificate,
