@@ -1,60 +1,119 @@
-//! The step-halving estimates the plan makes: λ_max(S_N(0)) under reference guidances at n and
-//! 2n steps per interval, for the paper model's splitting ([`splitting_steps`]) and for a flow's
-//! choice between RK4 and the splitting ([`super::TimeScheme::for_scenario`]).
+//! The time error the plan aims at and how it estimates it: λ_max(S_N(0)) under one reference
+//! guidance at n₀ and 2n₀ steps per interval (step halving, n₀ = 2 on 32 intervals or more),
+//! carried to n steps at fourth order, for both models' splittings; RK4 likewise at its
+//! stable step where the splitting would need many more steps ([`choose`]).
 
+use super::size::fits;
 use super::stiffness::rk4_steps_per_interval;
-use crate::format::scenario::Scenario;
+use crate::format::scenario::{Actuator, Scenario};
 use crate::linalg::spectrum::Spectrum;
 use crate::model::motion::Motion;
+use crate::sweep::paper::Scheme;
 use crate::sweep::{Sweep, TimeScheme};
 
-/// Relative error of S_N(0)'s largest eigenvalue that [`super::steps_per_interval`] aims at for
-/// [`Scheme::Splitting`](crate::sweep::paper::Scheme::Splitting) (half the 1e-8 that the high-N benchmark is held to).
-pub const SPLITTING_TOLERANCE: f64 = 5e-9;
-/// Most splitting steps per interval that [`super::steps_per_interval`] tries.
+/// The time error bar a result is held to in 1D, relative to its cost: the plan chooses the
+/// steps per interval for it ([`time_tolerance`]), and [`crate::analysis::accuracy`] reports
+/// the error bar it is compared with.
+pub const TIME_TOLERANCE_1D: f64 = 1e-8;
+/// The same on the square (its mode error is far larger: 2 % at n = 6).
+pub const TIME_TOLERANCE_2D: f64 = 1e-7;
+
+/// The time error a result of `s` is held to, relative: [`TIME_TOLERANCE_2D`] on the square,
+/// else [`TIME_TOLERANCE_1D`].
+pub fn time_tolerance(s: &Scenario) -> f64 {
+    if s.dimension == 2 {
+        TIME_TOLERANCE_2D
+    } else {
+        TIME_TOLERANCE_1D
+    }
+}
+
+/// How far below [`TIME_TOLERANCE_1D`] the plan holds the reference guidance's error: the
+/// error at an optimum is not the reference's. On the page's 1D presets, at 8 steps, it was
+/// 1.1 (paper example), 0.2 (two actuators) and 3.7 (three, mixed weights) times the
+/// reference's; with this margin the paper example keeps its 8 steps (error 1.3e-9).
+pub const ESTIMATE_MARGIN_1D: f64 = 4.0;
+/// The same for [`TIME_TOLERANCE_2D`]: on the 2D presets (n = 3 and 6, and n = 8, K = 50) the
+/// error at the optimum was 0.95 to 7.2 times the reference's, the most in still water,
+/// where the optimum sits at a crossing of the top eigenvalues.
+pub const ESTIMATE_MARGIN_2D: f64 = 8.0;
+
+/// Half of [`TIME_TOLERANCE_1D`]: the relative error that the paper model's tests hold a
+/// splitting's S_N(0) to at the plan's step.
+pub const SPLITTING_TOLERANCE: f64 = 0.5 * TIME_TOLERANCE_1D;
+/// Most splitting steps per interval that the plan chooses.
 pub const MAX_SPLITTING_STEPS: usize = 256;
 
-/// [`TimeScheme::for_scenario`](super::TimeScheme::for_scenario) takes the splitting while its steps per interval are at most this
-/// many times RK4's: per step per interval the paper example's cost and gradient takes
-/// 0.064 ms with the splitting (0.51 ms at 8) and 0.43 ms with RK4 (2.1 ms at 5)
-/// (`cargo run --release --example sweep_time`).
+/// The paper's model takes the splitting while its steps per interval are at most this many
+/// times RK4's: per step per interval the paper example's cost and gradient takes 0.064 ms
+/// with the splitting and 0.43 ms with RK4 (`cargo run --release --example sweep_time`).
 pub const SPLITTING_STEP_RATIO: usize = 4;
+/// The same for a flow or the square: there a splitting step's cost and gradient costs a
+/// third of RK4's (the 2D preset n = 8, K = 50: 8.0 against 21.6 ms per step per interval;
+/// n = 6, K = 10: 0.45 against 1.21 ms).
+pub const DENSE_SPLITTING_STEP_RATIO: usize = 2;
 
-/// The scenario the splitting's step estimate sweeps: `s` with its actuators started evenly
-/// spread, actuator i of m at (i + 1)/(m + 1) (the paper example's 0.5 for one), and what the
-/// Riccati sweep never reads (the mobility weights and targets, the initial condition) set to
-/// their defaults. The step is then a property of the model, not of where the actuators
-/// start or what moving them costs: one estimate serves a whole drag of a start, or a scrubbed
-/// weight, and the objective is one smooth function of the starts (a step count that changed
-/// along a drag would move the cost by its time error, about 10⁻⁹, in a jump).
+/// The reference guidance's amplitude: it moves each actuator by ± this on each axis and
+/// back twice over the horizon, times √a_IC² (at most [`MAX_REFERENCE_AMPLITUDE`]): a larger
+/// unknown z0 weighs more against the cost of moving, and the optimum moves faster (the
+/// paper example's largest guidance is 2.4 at a_IC² = 1, 6.9 at a_IC² = 10).
+pub const REFERENCE_AMPLITUDE: f64 = 0.125;
+/// The largest amplitude of the reference guidance.
+pub const MAX_REFERENCE_AMPLITUDE: f64 = 0.4;
+
+/// Where the estimate starts actuator i of m on axis c: (i + 1 + `START_OFFSET[c]`)/(m + 1),
+/// evenly spread but off the lines of symmetry of the interval and the square. At a
+/// symmetric start a sine mode that vanishes there is not touched by the actuator, and the
+/// estimate misses that mode's error (on the 2D preset n = 8, K = 50, parked at y = 0.5 the
+/// error at 2 steps is 3e-14; at y = 0.57 it is 5e-7, as the optimum's, 3e-6).
+pub const START_OFFSET: [f64; 2] = [-0.2, 0.14];
+
+/// What a plan depends on, and so the scenario its estimate sweeps: `s` with the actuators
+/// started at [`START_OFFSET`]'s positions and what the Riccati sweep never reads (the
+/// mobility weights and targets, the initial condition) set to their defaults. The plan is
+/// then a property of the model, not of where the actuators start or what moving them costs:
+/// one estimate serves a whole drag of a start or a scrubbed weight, and the objective is one
+/// smooth function of the starts (a step count that changed along a drag would move the cost
+/// by its time error in a jump).
 pub fn estimate_scenario(s: &Scenario) -> Scenario {
     let mut key = s.clone();
-    let m = key.actuators.len();
-    let mobility = crate::format::scenario::Actuator::default();
-    for (i, a) in key.actuators.iter_mut().enumerate() {
-        a.start = (i + 1) as f64 / (m + 1) as f64;
+    let m = key.m();
+    let mobility = Actuator::default();
+    for a in key.actuators.iter_mut() {
         a.guidance_weight = mobility.guidance_weight;
         a.position_weight = mobility.position_weight;
         a.terminal_position_weight = mobility.terminal_position_weight;
         a.target = mobility.target;
     }
+    if key.dimension == 2 {
+        key.actuators_y = key.actuators.clone();
+    }
+    for i in 0..m {
+        let start: Vec<f64> = START_OFFSET[..key.dimension]
+            .iter()
+            .map(|off| (i as f64 + 1.0 + off) / (m as f64 + 1.0))
+            .collect();
+        key.set_start(i, &start);
+    }
     key.initial_condition = None;
     key
 }
 
-/// The two reference guidances of a splitting's step estimate (K × m·d values, row k, actuator
-/// i, axis c at `k·m·d + i·d + c`): none (drift only), and one that moves every actuator by
-/// ±0.25 on each axis and back twice over the horizon.
+/// The two reference guidances (K × m·d values, row k, actuator i, axis c at
+/// `k·m·d + i·d + c`): none (drift only), and the one the plan's estimate sweeps, which moves
+/// every actuator by ±[`REFERENCE_AMPLITUDE`]·√a_IC² on each axis and back twice over the
+/// horizon.
 pub fn reference_guidances(s: &Scenario) -> [Vec<f64>; 2] {
     let (k, width, d) = (s.intervals, s.width(), s.dimension);
     let w = 4.0 * std::f64::consts::PI / s.horizon;
+    let amplitude = (REFERENCE_AMPLITUDE * s.ic_norm_squared.sqrt()).min(MAX_REFERENCE_AMPLITUDE);
     let mut moving = vec![0.0; k * width];
     for row in 0..k {
         let t = (row as f64 + 0.5) * s.horizon / k as f64;
         for (i, a) in s.actuators.iter().enumerate() {
             if a.steering.abs() > 1e-12 {
                 for c in 0..d {
-                    moving[row * width + i * d + c] = 0.25 * w * (w * t).cos() / a.steering;
+                    moving[row * width + i * d + c] = amplitude * w * (w * t).cos() / a.steering;
                 }
             }
         }
@@ -89,35 +148,167 @@ pub fn top_eigenvalues(
         .collect()
 }
 
-/// The paper model's splitting: the first n = 2, 4, 8, … ≤ `limit` (and below
-/// [`MAX_SPLITTING_STEPS`]) whose λ_max(S_N(0)) under both [`reference_guidances`] differs
-/// from the one at 2n by at most [`SPLITTING_TOLERANCE`] relative (the extrapolated scheme is
-/// fourth order, so that difference is 15/16 of the error at n), or `None` (also if a sweep
-/// fails).
-pub fn splitting_steps(s: &Scenario, limit: usize) -> Option<usize> {
-    let references = reference_guidances(s);
-    let kind = TimeScheme::Paper(crate::sweep::paper::Scheme::Splitting);
-    let top = |n_sub: usize| top_eigenvalues(s, kind, n_sub, &references);
-    let differ = |a: &[f64], b: &[f64]| {
-        a.iter()
-            .zip(b)
-            .fold(0.0f64, |d, (x, y)| d.max((x - y).abs() / y.abs()))
-    };
-    let mut n_sub = 2;
-    let mut coarse = top(n_sub)?;
-    while n_sub <= limit && n_sub < MAX_SPLITTING_STEPS {
-        let fine = top(2 * n_sub)?;
-        if differ(&coarse, &fine) <= SPLITTING_TOLERANCE {
-            return Some(n_sub);
-        }
-        n_sub *= 2;
-        coarse = fine;
-    }
-    None
+/// The relative error of `kind` at `n_sub` steps per interval under the moving reference
+/// guidance of `key`, by step halving: both schemes are fourth order, so it is 16/15 of the
+/// change of λ_max(S_N(0)) from n to 2n. `None` if a sweep fails.
+pub fn error_at(key: &Scenario, kind: TimeScheme, n_sub: usize) -> Option<f64> {
+    let [_, moving] = reference_guidances(key);
+    let guidance = [moving];
+    let coarse = top_eigenvalues(key, kind, n_sub, &guidance)?[0];
+    let fine = top_eigenvalues(key, kind, 2 * n_sub, &guidance)?[0];
+    let e = (coarse - fine).abs() / fine.abs() * 16.0 / 15.0;
+    e.is_finite().then_some(e)
 }
 
-/// [`splitting_steps`] up to [`SPLITTING_STEP_RATIO`] times RK4's steps: the paper model's
-/// default when it is `Some`.
-pub fn default_splitting_steps(key: &Scenario) -> Option<usize> {
-    splitting_steps(key, SPLITTING_STEP_RATIO * rk4_steps_per_interval(key))
+/// The fewest steps n ≥ `n_at` whose error `error`·(`n_at`/n)⁴ (fourth order from `error` at
+/// `n_at` steps) is at most `target`.
+pub fn fewest_steps(error: f64, n_at: usize, target: f64) -> usize {
+    let n = n_at as f64 * (error / target).powf(0.25);
+    if n.is_finite() && n < (1u64 << 40) as f64 {
+        (n.ceil() as usize).max(n_at)
+    } else {
+        usize::MAX / 4
+    }
+}
+
+/// The relative error the plan aims at on the reference guidance of `s`: [`time_tolerance`]
+/// over the margin ([`ESTIMATE_MARGIN_1D`], [`ESTIMATE_MARGIN_2D`]).
+pub fn aim(s: &Scenario) -> f64 {
+    let margin = if s.dimension == 2 {
+        ESTIMATE_MARGIN_2D
+    } else {
+        ESTIMATE_MARGIN_1D
+    };
+    time_tolerance(s) / margin
+}
+
+/// The splitting of `key`'s model: the paper's, or the dense one for a flow or the square.
+fn splitting_of(key: &Scenario) -> TimeScheme {
+    if key.is_extended() {
+        TimeScheme::DenseSplitting
+    } else {
+        TimeScheme::Paper(Scheme::Splitting)
+    }
+}
+
+/// The fewest steps over the horizon of the estimate's coarser level: the reference guidance
+/// then turns by at most 4π/64 ≈ 0.2 rad a step. Coarser, the splitting is not yet in its
+/// fourth-order regime and step halving misleads: on K = 8 intervals (N = 6) the reference's
+/// error is 6.3e-5 at 2 steps per interval and 6.4e-5 at 4, then 5.0e-6 at 8, 3.1e-7 at 16.
+pub const COARSE_STEPS_PER_HORIZON: usize = 64;
+
+/// The splitting's steps per interval for `key` ([`estimate_scenario`]'s): the fewest even
+/// count whose error, carried at fourth order from step halving at n₀ and 2n₀ ([`fewest_steps`]),
+/// is at most [`aim`]. n₀ is the fewest even count with [`COARSE_STEPS_PER_HORIZON`] steps
+/// over the horizon (2 for K ≥ 32), doubled while the count found is above 4n₀ (an
+/// extrapolation beyond twice the finer level). `None` if a sweep fails or the count is above
+/// [`MAX_SPLITTING_STEPS`].
+pub fn splitting_steps(key: &Scenario) -> Option<usize> {
+    let kind = splitting_of(key);
+    let [_, moving] = reference_guidances(key);
+    let guidance = [moving];
+    let top = |n: usize| top_eigenvalues(key, kind, n, &guidance).map(|v| v[0]);
+    let mut n0 = COARSE_STEPS_PER_HORIZON
+        .div_ceil(key.intervals)
+        .max(2)
+        .next_multiple_of(2);
+    let (first, second) = both(|| top(n0), || top(2 * n0));
+    let (mut coarse, mut fine) = (first?, second?);
+    loop {
+        let e = (coarse - fine).abs() / fine.abs() * 16.0 / 15.0;
+        if !e.is_finite() {
+            return None;
+        }
+        let n = fewest_steps(e, n0, aim(key)).next_multiple_of(2);
+        if n <= 4 * n0 || 4 * n0 > MAX_SPLITTING_STEPS {
+            return (n <= MAX_SPLITTING_STEPS).then_some(n);
+        }
+        n0 *= 2;
+        coarse = fine;
+        fine = top(2 * n0)?;
+    }
+}
+
+/// `a()` and `b()`, natively on two threads (the estimate's two sweeps: the plan is asked for
+/// on one core while the other waits for it), in wasm one after the other.
+fn both<A: Send, B: Send>(a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B + Send) -> (A, B) {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        std::thread::scope(|scope| {
+            let other = scope.spawn(b);
+            let first = a();
+            (first, other.join().expect("an estimate's sweep panicked"))
+        })
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        (a(), b())
+    }
+}
+
+/// The most steps per interval below `cap` whose sweep of `s` fits [`super::check_size`]'s
+/// bounds ([`fits`]), at least `floor`.
+fn most_that_fit(s: &Scenario, floor: usize, cap: usize) -> usize {
+    let (mut lo, mut hi) = (floor, cap.max(floor));
+    if fits(s, hi) {
+        return hi;
+    }
+    // fits(lo) or lo is the floor; fits is monotone in the step count
+    while hi - lo > 1 {
+        let mid = lo + (hi - lo) / 2;
+        if fits(s, mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}
+
+/// The scheme and steps per interval for `key` ([`estimate_scenario`]'s), the fewest that meet
+/// [`aim`] on the reference guidance, and of the two schemes the cheaper:
+///
+/// 1. the splitting's steps ([`splitting_steps`]: two sweeps, at 2 and 4 steps on 32
+///    intervals or more);
+/// 2. if that is at most [`SPLITTING_STEP_RATIO`] (a flow or the square:
+///    [`DENSE_SPLITTING_STEP_RATIO`]) times RK4's stable step count, the splitting: RK4
+///    cannot take fewer steps, and each costs more;
+/// 3. else RK4's error at its stable step ([`error_at`]) sets its own count, at least the
+///    stable one, and the splitting is taken only if within the ratio of that.
+///
+/// RK4 on the paper's model or on [`super::dense_path`]. No count is above what the size
+/// bounds admit ([`fits`]); where the aim needs more, the result's error bar says so.
+pub fn choose(key: &Scenario) -> (TimeScheme, usize) {
+    let stable = rk4_steps_per_interval(key);
+    let (rk4, ratio) = if key.is_extended() {
+        (
+            TimeScheme::Dense(super::dense_path(key)),
+            DENSE_SPLITTING_STEP_RATIO,
+        )
+    } else {
+        (TimeScheme::Paper(Scheme::Rk4), SPLITTING_STEP_RATIO)
+    };
+    // RK4's size bound at the same count (the splitting keeps X and Z at h and 2h: about
+    // three times RK4's tape)
+    let split = splitting_steps(key).map(|n| (most_that_fit(key, 2, n) / 2 * 2).max(2));
+    if let Some(n) = split {
+        if n <= ratio * stable {
+            return (splitting_of(key), n);
+        }
+    }
+    let rk4_steps = if fits(key, 2 * stable) {
+        match error_at(key, rk4, stable) {
+            Some(e) => {
+                let want = fewest_steps(e, stable, aim(key));
+                most_that_fit(key, stable, want)
+            }
+            None => stable,
+        }
+    } else {
+        stable
+    };
+    match split {
+        Some(n) if n <= ratio * rk4_steps => (splitting_of(key), n),
+        _ => (rk4, rk4_steps),
+    }
 }

@@ -2,12 +2,14 @@
 //! are chosen ([`TimeScheme::for_scenario`]) for every sweep the crate runs: the objective,
 //! the closed loop ([`TimeScheme::for_closed_loop`]), the parked cost, the error estimate.
 //! [`stiffness`](mod@stiffness) bounds the right-hand side and gives RK4's stable step, [`size`] the one
-//! bound on a sweep's size, [`estimate`] the step-halving estimates.
+//! bound on a sweep's size, [`estimate`] the time tolerance ([`TIME_TOLERANCE_1D`],
+//! [`TIME_TOLERANCE_2D`]) and the step-halving estimate that meets it.
 //!
-//! A plan is a pure function of the model (not of the mobility weights, the targets or the
-//! initial condition, and for the paper's model not of the starts either), and one solve asks
-//! for it several times, as does each re-solve of a drag: each thread remembers the last
-//! [`PLANS_REMEMBERED`] plans.
+//! A plan is a pure function of its key ([`plan_key`]: the model, not the starts, the mobility
+//! weights and targets or the initial condition), and one solve asks for it several times, as
+//! does each re-solve of a drag, on every thread of a multistart: the process remembers the
+//! last [`PLANS_REMEMBERED`] plans (in the page, each worker's module remembers its own
+//! between solves).
 //!
 //! May use: both models' sweeps through [`crate::sweep::Sweep`], [`crate::model`],
 //! [`crate::linalg`], [`crate::format`], [`crate::error`].
@@ -17,8 +19,9 @@ pub mod size;
 pub mod stiffness;
 
 pub use estimate::{
-    estimate_scenario, reference_guidances, MAX_SPLITTING_STEPS, SPLITTING_STEP_RATIO,
-    SPLITTING_TOLERANCE,
+    estimate_scenario, reference_guidances, time_tolerance, DENSE_SPLITTING_STEP_RATIO,
+    ESTIMATE_MARGIN_1D, ESTIMATE_MARGIN_2D, MAX_SPLITTING_STEPS, SPLITTING_STEP_RATIO,
+    SPLITTING_TOLERANCE, TIME_TOLERANCE_1D, TIME_TOLERANCE_2D,
 };
 pub use size::{check_size, fits, MAX_DENSE_WORK, MAX_TAPE_ENTRIES};
 pub use stiffness::{
@@ -34,8 +37,9 @@ use crate::sweep::dense::Path;
 use crate::sweep::paper::Scheme;
 pub use crate::sweep::TimeScheme;
 
-/// How many plans [`TimeScheme::for_scenario`] remembers per thread.
-pub const PLANS_REMEMBERED: usize = 4;
+/// How many plans [`TimeScheme::for_scenario`] remembers (the process's, shared by its
+/// threads).
+pub const PLANS_REMEMBERED: usize = 16;
 
 /// The fastest kernel of the dense sweep for `s`: diagonal without advection, else the
 /// eigenbasis where [`Basis::for_scenario`] gives one, else [`Path::sine_basis`].
@@ -48,79 +52,64 @@ pub fn dense_path(s: &Scenario) -> Path {
 }
 
 /// Steps per guidance interval of the paper's model on `scheme`: RK4's stable step
-/// ([`rk4_steps_per_interval`]), or the splitting's by accuracy ([`estimate::splitting_steps`]:
-/// the plan's own where it chose the splitting, else estimated up to
-/// [`MAX_SPLITTING_STEPS`]). For convergence studies and baselines that fix the scheme.
+/// ([`rk4_steps_per_interval`]), or the splitting's by accuracy (the plan's own where it chose
+/// the splitting, else [`estimate::splitting_steps`], at most [`MAX_SPLITTING_STEPS`]). For
+/// convergence studies and baselines that fix the scheme.
 pub fn steps_per_interval(s: &Scenario, scheme: Scheme) -> usize {
     match (scheme, TimeScheme::for_scenario(s)) {
         (Scheme::Rk4, _) => rk4_steps_per_interval(s),
         (Scheme::Splitting, (TimeScheme::Paper(Scheme::Splitting), n)) => n,
         (Scheme::Splitting, _) => {
-            estimate::splitting_steps(&estimate_scenario(s), MAX_SPLITTING_STEPS)
-                .unwrap_or(MAX_SPLITTING_STEPS)
+            estimate::splitting_steps(&plan_key(s)).unwrap_or(MAX_SPLITTING_STEPS)
         }
     }
 }
 
-/// What a plan depends on: `s` with what no sweep reads (the mobility weights and targets,
-/// the initial condition) set to their defaults, and for the paper's model the starts spread
-/// evenly ([`estimate_scenario`]).
-fn plan_key(s: &Scenario) -> Scenario {
-    if !s.is_extended() {
-        return estimate_scenario(s);
-    }
-    let mut key = estimate_scenario(s);
-    for (a, b) in key.actuators.iter_mut().zip(&s.actuators) {
-        a.start = b.start;
-    }
-    key.actuators_y.clone_from(&s.actuators_y);
-    key
+/// What a plan depends on: [`estimate_scenario`], the scenario with its starts at fixed
+/// positions and what no sweep reads (the mobility weights and targets, the initial
+/// condition) at their defaults. Two scenarios that differ only there share one plan.
+pub fn plan_key(s: &Scenario) -> Scenario {
+    estimate_scenario(s)
+}
+
+thread_local! {
+    static COMPUTED_HERE: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+/// How many plans this thread has computed (not found remembered) so far: a re-solve with
+/// other starts finds its plan and leaves this unchanged.
+pub fn plans_computed() -> usize {
+    COMPUTED_HERE.get()
 }
 
 impl TimeScheme {
-    /// The scheme and its steps per interval for `s`, remembered per thread
-    /// ([`PLANS_REMEMBERED`]).
+    /// The scheme and its steps per interval for `s`: [`estimate::choose`] on its
+    /// [`plan_key`], remembered ([`PLANS_REMEMBERED`]), so that a re-solve with other starts
+    /// or mobility weights, and every thread of a multistart, takes the plan computed once.
     ///
-    /// The paper's model: the splitting where its step estimate
-    /// ([`estimate::default_splitting_steps`]) asks at most [`SPLITTING_STEP_RATIO`] times RK4's
-    /// steps per interval, RK4 at its stable step otherwise. At its own step the splitting is
-    /// the more accurate (the paper example, 8 steps against RK4's 5: 1.3e-9 against 2.9e-9
-    /// relative in the cost) and a step costs about a quarter of RK4's; with few long intervals
-    /// it asks far more steps than RK4's stability bound (K = 8, N = 6: 256 against 19), and
-    /// RK4 is the cheaper.
-    ///
-    /// 2D or flow: RK4 on [`dense_path`] at its stability bound, unless that bound is above
-    /// the accuracy floor [`MIN_STEPS_PER_INTERVAL`], RK4 at twice its steps still fits the
-    /// size bound ([`fits`]), and the splitting is as accurate with fewer steps. Both errors
-    /// are estimated by step halving (both schemes are fourth order, so the error at n is 16/15
-    /// of the change from n to 2n) of λ_max(S_N(0)) under the moving reference guidance of
-    /// [`reference_guidances`] and its mirror images ([`TimeScheme::reference_images`]), the
-    /// largest of them: RK4's at its bound, the splitting's at 2 steps, carried to n steps as
-    /// (2/n)⁴. The splitting takes the fewest even steps whose error is at most RK4's, if that
-    /// is fewer than RK4's.
+    /// The fewest steps whose time error under the reference guidance is within
+    /// [`time_tolerance`] (with a margin: [`ESTIMATE_MARGIN_1D`], [`ESTIMATE_MARGIN_2D`]), on
+    /// the splitting unless RK4 is the cheaper: two sweeps at 2 and 4 steps, and two RK4
+    /// sweeps only where the splitting needs many more steps than RK4's stability bound
+    /// (few long intervals). The paper example: the splitting at 8 steps (time error 1.3e-9
+    /// relative at its optimum); the 2D preset n = 8, K = 50: the splitting at 6.
     pub fn for_scenario(s: &Scenario) -> (TimeScheme, usize) {
-        thread_local! {
-            static PLANS: std::cell::RefCell<Vec<(Scenario, (TimeScheme, usize))>> =
-                const { std::cell::RefCell::new(Vec::new()) };
-        }
+        type Plans = Vec<(Scenario, (TimeScheme, usize))>;
+        static PLANS: std::sync::Mutex<Plans> = std::sync::Mutex::new(Vec::new());
         let key = plan_key(s);
-        if let Some(plan) = PLANS.with_borrow(|m| m.iter().find(|(k, _)| *k == key).map(|e| e.1)) {
+        // Held while a plan is computed, so that the threads of a multistart compute it once.
+        let mut plans = PLANS
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        if let Some(&(_, plan)) = plans.iter().find(|(k, _)| *k == key) {
             return plan;
         }
-        let plan = if key.is_extended() {
-            dense_plan(&key)
-        } else {
-            match estimate::default_splitting_steps(&key) {
-                Some(n) => (TimeScheme::Paper(Scheme::Splitting), n),
-                None => (TimeScheme::Paper(Scheme::Rk4), rk4_steps_per_interval(&key)),
-            }
-        };
-        PLANS.with_borrow_mut(|m| {
-            if m.len() == PLANS_REMEMBERED {
-                m.remove(0);
-            }
-            m.push((key, plan));
-        });
+        let plan = estimate::choose(&key);
+        COMPUTED_HERE.set(COMPUTED_HERE.get() + 1);
+        if plans.len() == PLANS_REMEMBERED {
+            plans.remove(0);
+        }
+        plans.push((key, plan));
         plan
     }
 
@@ -188,11 +177,12 @@ impl TimeScheme {
         }
     }
 
-    /// The guidances the error estimate of [`TimeScheme::for_scenario`] sweeps: the moving
-    /// reference guidance of [`reference_guidances`] with the sign of each axis flipped (2 in
-    /// 1D, 4 in 2D), less those that a symmetry of the scenario ([`symmetry::of`]) maps an
-    /// earlier one onto, whose λ_max is the earlier one's (on the 2D preset, the mirror in y
-    /// leaves 2 of the 4).
+    /// The moving reference guidance of [`reference_guidances`] with the sign of each axis
+    /// flipped (2 in 1D, 4 in 2D), less those that a symmetry of the scenario
+    /// ([`symmetry::of`]) maps an earlier one onto, whose λ_max is the earlier one's (on the
+    /// 2D preset, the mirror in y leaves 2 of the 4). For studies of the estimate: the plan
+    /// sweeps the reference alone, at its key's starts (off every symmetry), within its time
+    /// budget.
     pub fn reference_images(s: &Scenario) -> Vec<Vec<f64>> {
         let [_, moving] = reference_guidances(s);
         let d = s.dimension;
@@ -213,44 +203,6 @@ impl TimeScheme {
             }
         }
         images
-    }
-}
-
-/// [`TimeScheme::for_scenario`] for 2D or flow.
-fn dense_plan(s: &Scenario) -> (TimeScheme, usize) {
-    let path = dense_path(s);
-    let rk4 = rk4_steps_per_interval(s);
-    let rk4_scheme = (TimeScheme::Dense(path), rk4);
-    // The estimate sweeps RK4 at twice its steps: never beyond what check_size admits.
-    if rk4 <= MIN_STEPS_PER_INTERVAL || !fits(s, 2 * rk4) {
-        return rk4_scheme;
-    }
-    let images = TimeScheme::reference_images(s);
-    // The largest step-halving error over the images, or None if a sweep fails.
-    let error = |scheme: TimeScheme, n_sub: usize| -> Option<f64> {
-        let coarse = estimate::top_eigenvalues(s, scheme, n_sub, &images)?;
-        let fine = estimate::top_eigenvalues(s, scheme, 2 * n_sub, &images)?;
-        let worst = coarse.iter().zip(&fine).fold(0.0f64, |w, (a, b)| {
-            w.max((a - b).abs() / b.abs() * 16.0 / 15.0)
-        });
-        worst.is_finite().then_some(worst)
-    };
-    let (Some(e_rk4), Some(e_split)) = (
-        error(TimeScheme::Dense(path), rk4),
-        error(TimeScheme::DenseSplitting, 2),
-    ) else {
-        return rk4_scheme;
-    };
-    if e_rk4 <= 0.0 {
-        return rk4_scheme;
-    }
-    // e_split·(2/n)⁴ ≤ e_rk4, n even.
-    let n: f64 = 2.0 * (e_split / e_rk4).powf(0.25);
-    let split = (n.ceil() as usize).max(2).next_multiple_of(2);
-    if split < rk4 {
-        (TimeScheme::DenseSplitting, split)
-    } else {
-        rk4_scheme
     }
 }
 
