@@ -28,15 +28,13 @@ pub fn time_tolerance(s: &Scenario) -> f64 {
     }
 }
 
-/// How far below [`TIME_TOLERANCE_1D`] the plan holds the reference guidance's error: the
-/// error at an optimum is not the reference's. On the page's 1D presets, at 8 steps, it was
-/// 1.1 (paper example), 0.2 (two actuators) and 3.7 (three, mixed weights) times the
-/// reference's; with this margin the paper example keeps its 8 steps (error 1.3e-9).
-pub const ESTIMATE_MARGIN_1D: f64 = 4.0;
-/// The same for [`TIME_TOLERANCE_2D`]: on the 2D presets (n = 3 and 6, and n = 8, K = 50) the
-/// error at the optimum was 0.95 to 7.2 times the reference's, the most in still water,
-/// where the optimum sits at a crossing of the top eigenvalues.
-pub const ESTIMATE_MARGIN_2D: f64 = 8.0;
+/// How far below [`time_tolerance`] the plan holds the reference guidance's error: the error
+/// at an optimum is not the reference's. Measured at the optima of the page's presets
+/// (`tests/time_plan.rs`), the largest ratio of the error there to the estimate's was 4.9, on
+/// the 2D still-water preset at n = 3 (its optimum sits where the top eigenvalues cross, and
+/// the optimiser finds the point where the splitting's errors favour it most), and 2.5 on
+/// eight long intervals in 1D; the paper example keeps its 8 steps (error 1.3e-9).
+pub const ESTIMATE_MARGIN: f64 = 8.0;
 
 /// Half of [`TIME_TOLERANCE_1D`]: the relative error that the paper model's tests hold a
 /// splitting's S_N(0) to at the plan's step.
@@ -130,6 +128,19 @@ pub fn top_eigenvalues(
     n_sub: usize,
     guidances: &[Vec<f64>],
 ) -> Option<Vec<f64>> {
+    let tops = top_spectra(s, kind, n_sub, guidances, 1)?;
+    Some(tops.into_iter().map(|v| v[0]).collect())
+}
+
+/// The `k` largest eigenvalues of S_N(0) (largest first) under each of `guidances`, as
+/// [`top_eigenvalues`].
+pub fn top_spectra(
+    s: &Scenario,
+    kind: TimeScheme,
+    n_sub: usize,
+    guidances: &[Vec<f64>],
+    k: usize,
+) -> Option<Vec<Vec<f64>>> {
     let mut sweep = Sweep::new(s, kind, n_sub);
     let n_sub = sweep.steps_per_interval();
     let motion = Motion::with_steps_per_interval(&s.axis_scenario(), n_sub);
@@ -143,20 +154,37 @@ pub fn top_eigenvalues(
             motion.nodes(p, &bounds, &mut nodes);
             sweep.set_positions(&nodes, false);
             sweep.sweep().ok()?;
-            Some(Spectrum::new(sweep.s0(), s.n_modes()).ok()?.max())
+            let values = Spectrum::new(sweep.s0(), s.n_modes()).ok()?.values;
+            Some(values[..k.min(values.len())].to_vec())
         })
         .collect()
 }
 
+/// How many of the top eigenvalues the estimate watches: at an AP optimum they cross as a
+/// rule (multiplicity 2 or 3 in 2D, issue 27), and the computed λ_max's time error there is
+/// that of any of them. On the 2D still-water preset (n = 3) the error at its optimum on the
+/// splitting was 55 times the reference's top eigenvalue's, and 4.9 times the largest of its
+/// top three's.
+pub const WATCHED_EIGENVALUES: usize = 3;
+
+/// The relative time error between two sweeps' top eigenvalues (`coarse` at n, `fine` at 2n):
+/// 16/15 of the largest change of the [`WATCHED_EIGENVALUES`] top ones, relative to λ_max.
+fn halving_error(coarse: &[f64], fine: &[f64]) -> f64 {
+    let change = coarse
+        .iter()
+        .zip(fine)
+        .fold(0.0f64, |c, (a, b)| c.max((a - b).abs()));
+    change / fine[0].abs() * 16.0 / 15.0
+}
+
 /// The relative error of `kind` at `n_sub` steps per interval under the moving reference
 /// guidance of `key`, by step halving: both schemes are fourth order, so it is 16/15 of the
-/// change of λ_max(S_N(0)) from n to 2n. `None` if a sweep fails.
+/// change from n to 2n ([`WATCHED_EIGENVALUES`]). `None` if a sweep fails.
 pub fn error_at(key: &Scenario, kind: TimeScheme, n_sub: usize) -> Option<f64> {
     let [_, moving] = reference_guidances(key);
     let guidance = [moving];
-    let coarse = top_eigenvalues(key, kind, n_sub, &guidance)?[0];
-    let fine = top_eigenvalues(key, kind, 2 * n_sub, &guidance)?[0];
-    let e = (coarse - fine).abs() / fine.abs() * 16.0 / 15.0;
+    let top = |n: usize| top_spectra(key, kind, n, &guidance, WATCHED_EIGENVALUES);
+    let e = halving_error(&top(n_sub)?[0], &top(2 * n_sub)?[0]);
     e.is_finite().then_some(e)
 }
 
@@ -172,14 +200,9 @@ pub fn fewest_steps(error: f64, n_at: usize, target: f64) -> usize {
 }
 
 /// The relative error the plan aims at on the reference guidance of `s`: [`time_tolerance`]
-/// over the margin ([`ESTIMATE_MARGIN_1D`], [`ESTIMATE_MARGIN_2D`]).
+/// over [`ESTIMATE_MARGIN`].
 pub fn aim(s: &Scenario) -> f64 {
-    let margin = if s.dimension == 2 {
-        ESTIMATE_MARGIN_2D
-    } else {
-        ESTIMATE_MARGIN_1D
-    };
-    time_tolerance(s) / margin
+    time_tolerance(s) / ESTIMATE_MARGIN
 }
 
 /// The splitting of `key`'s model: the paper's, or the dense one for a flow or the square.
@@ -207,7 +230,9 @@ pub fn splitting_steps(key: &Scenario) -> Option<usize> {
     let kind = splitting_of(key);
     let [_, moving] = reference_guidances(key);
     let guidance = [moving];
-    let top = |n: usize| top_eigenvalues(key, kind, n, &guidance).map(|v| v[0]);
+    let top = |n: usize| {
+        top_spectra(key, kind, n, &guidance, WATCHED_EIGENVALUES).map(|mut v| v.remove(0))
+    };
     let mut n0 = COARSE_STEPS_PER_HORIZON
         .div_ceil(key.intervals)
         .max(2)
@@ -215,7 +240,7 @@ pub fn splitting_steps(key: &Scenario) -> Option<usize> {
     let (first, second) = both(|| top(n0), || top(2 * n0));
     let (mut coarse, mut fine) = (first?, second?);
     loop {
-        let e = (coarse - fine).abs() / fine.abs() * 16.0 / 15.0;
+        let e = halving_error(&coarse, &fine);
         if !e.is_finite() {
             return None;
         }

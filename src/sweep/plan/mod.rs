@@ -20,8 +20,8 @@ pub mod stiffness;
 
 pub use estimate::{
     estimate_scenario, reference_guidances, time_tolerance, DENSE_SPLITTING_STEP_RATIO,
-    ESTIMATE_MARGIN_1D, ESTIMATE_MARGIN_2D, MAX_SPLITTING_STEPS, SPLITTING_STEP_RATIO,
-    SPLITTING_TOLERANCE, TIME_TOLERANCE_1D, TIME_TOLERANCE_2D,
+    ESTIMATE_MARGIN, MAX_SPLITTING_STEPS, SPLITTING_STEP_RATIO, SPLITTING_TOLERANCE,
+    TIME_TOLERANCE_1D, TIME_TOLERANCE_2D,
 };
 pub use size::{check_size, fits, MAX_DENSE_WORK, MAX_TAPE_ENTRIES};
 pub use stiffness::{
@@ -88,7 +88,7 @@ impl TimeScheme {
     /// or mobility weights, and every thread of a multistart, takes the plan computed once.
     ///
     /// The fewest steps whose time error under the reference guidance is within
-    /// [`time_tolerance`] (with a margin: [`ESTIMATE_MARGIN_1D`], [`ESTIMATE_MARGIN_2D`]), on
+    /// [`time_tolerance`] (with a margin, [`ESTIMATE_MARGIN`]), on
     /// the splitting unless RK4 is the cheaper: two sweeps at 2 and 4 steps, and two RK4
     /// sweeps only where the splitting needs many more steps than RK4's stability bound
     /// (few long intervals). The paper example: the splitting at 8 steps (time error 1.3e-9
