@@ -3,7 +3,8 @@
 //! one single-start AP solve and the full multistart; and the largest scenarios, N = 64 with
 //! both schemes; the 2D preset of issue 15 (`two_d_n8_k50_m2`: today's default beside RK4 on the
 //! Kronecker kernel and the dense reference); and a mild flow on the
-//! eigenbasis path and the sine-basis one (`mild_flow`). Run with
+//! eigenbasis path and the sine-basis one (`mild_flow`); the time plan's choice of steps
+//! (`plan`: computed, and found remembered after a drag). Run with
 //! `cargo bench --bench solver`; figures in docs/performance.md.
 
 #[path = "../examples/common/preset_2d.rs"]
@@ -218,5 +219,43 @@ fn mild_flow(c: &mut Bench) {
     group.finish();
 }
 
-criterion_group!(solver, benches, limits, two_d, mild_flow);
+/// The time plan's choice (`sweep::plan`, issue 27 item 4: at most 50 ms): computed for the
+/// paper example, the page's 2D cross-flow preset raised to n = 6 and the 2D preset of issue
+/// 15; and found remembered for the last with its starts moved, as in a drag.
+fn plan_choice(c: &mut Bench) {
+    use diffusion_guidance::sweep::plan::{estimate, plan_key, TimeScheme};
+    let cases = [
+        ("paper_example", "{}".to_string()),
+        (
+            "two_d_n6_cross_flow",
+            r#"{"dimension": 2, "modes": 6, "intervals": 10, "advection": [0.5, 0],
+                "actuators": [{"start": [0.5, 0.25], "half_width": 0.05},
+                              {"start": [0.5, 0.75], "half_width": 0.05}]}"#
+                .to_string(),
+        ),
+        ("two_d_n8_k50_m2", preset::PRESET_2D.to_string()),
+    ];
+    let mut group = c.benchmark_group("plan");
+    group.sample_size(10);
+    for (case, json) in &cases {
+        let s = diffusion_guidance::validate(json).expect("valid");
+        let key = plan_key(&s);
+        group.bench_function(format!("choose/{case}"), |b| {
+            b.iter(|| estimate::choose(black_box(&key)))
+        });
+    }
+    let mut dragged = preset_2d();
+    TimeScheme::for_scenario(&dragged);
+    let mut x = 0.3;
+    group.bench_function("remembered_after_a_drag/two_d_n8_k50_m2", |b| {
+        b.iter(|| {
+            x = if x > 0.4 { 0.3 } else { x + 0.001 };
+            dragged.set_start(0, &[x, 0.5]);
+            TimeScheme::for_scenario(black_box(&dragged))
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(solver, benches, limits, two_d, mild_flow, plan_choice);
 criterion_main!(solver);

@@ -135,6 +135,36 @@ fn a_re_solve_with_other_starts_takes_the_plan_made_once() {
     assert_eq!(plans_computed(), before + 2, "another model, another plan");
 }
 
+/// A model and its mirror images (the flow reversed) and its swap on the square have equal
+/// costs, and so one plan: else their costs would differ by their time errors.
+#[test]
+fn a_model_and_its_mirror_images_share_one_plan() {
+    let s = scenario(
+        r#"{"dimension": 2, "modes": 4, "intervals": 6, "advection": [0.3, -0.2],
+            "actuators": [{"start": [0.3, 0.6], "half_width": 0.1}]}"#,
+    );
+    let mut mirrored = s.clone();
+    mirrored.advection = -s.advection;
+    mirrored.set_start(0, &[0.7, 0.6]);
+    let mut swapped = s.clone();
+    (swapped.advection, swapped.advection_y) = (s.advection_y, s.advection);
+    swapped.set_start(0, &[0.6, 0.3]);
+    for image in [&mirrored, &swapped] {
+        assert_eq!(plan_key(image), plan_key(&s));
+        assert_eq!(
+            TimeScheme::for_scenario(image),
+            TimeScheme::for_scenario(&s)
+        );
+    }
+    let mut other = s.clone();
+    other.advection = 0.5;
+    assert_ne!(
+        plan_key(&other),
+        plan_key(&s),
+        "another flow is another model"
+    );
+}
+
 /// The splitting is the plan's scheme unless RK4 needs fewer steps than a ratio of the
 /// splitting's: on a single long interval the splitting would need more than
 /// `MAX_SPLITTING_STEPS`, and RK4 is chosen, at least at its stable step.

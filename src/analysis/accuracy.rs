@@ -3,6 +3,10 @@
 //!
 //! - **Time**: the cost with twice as many steps per interval (same scheme, same N). Both
 //!   schemes are fourth order, so the error of the coarse cost is about 16/15 of the change.
+//!   The plan chooses the steps so that this is at most
+//!   [`time_tolerance`](crate::sweep::plan::time_tolerance) of the cost (1e-8 in 1D, 1e-7 in
+//!   2D; `tests/time_plan.rs` checks it at the page presets' optima against RK4 at 8 times
+//!   its stable step).
 //! - **Modes**: the cost of the same guidance with 2N modes (at most [`MAX_MODES`]), minus
 //!   today's. The guidance stays optimal for N modes, not 2N; since the cost is stationary at
 //!   its optimum the re-optimised V(2N) differs from it only to second order (the README's
@@ -11,7 +15,7 @@
 //!   footprint excites high modes, and the changes fall slowly (0.21 % from 14 to 20 modes,
 //!   0.09 % from 20 to 28).
 //!
-//! The mode error dwarfs the time error at the defaults (3e-3 against 5e-8 relative for the
+//! The mode error dwarfs the time error at the defaults (3e-3 against 1.3e-9 relative for the
 //! paper example), so [`solve_converged`] raises N until the mode error is below a tolerance.
 
 use serde::Serialize;
@@ -30,7 +34,8 @@ pub const MODE_TOLERANCE: f64 = 1e-4;
 pub struct ErrorEstimate {
     /// The cost.
     pub cost: f64,
-    /// The error from the time step: 16/15 of the change when the step is halved.
+    /// The error from the time step: 16/15 of the change when the step is halved (the plan's
+    /// steps aim at [`time_tolerance`](crate::sweep::plan::time_tolerance) of the cost).
     pub time: f64,
     /// The change when the modes are doubled (to `refined_modes`); `None` at [`MAX_MODES`].
     pub modes: Option<f64>,

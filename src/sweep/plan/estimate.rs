@@ -67,8 +67,10 @@ pub const MAX_REFERENCE_AMPLITUDE: f64 = 0.4;
 pub const START_OFFSET: [f64; 2] = [-0.2, 0.14];
 
 /// What a plan depends on, and so the scenario its estimate sweeps: `s` with the actuators
-/// started at [`START_OFFSET`]'s positions and what the Riccati sweep never reads (the
-/// mobility weights and targets, the initial condition) set to their defaults. The plan is
+/// started at [`START_OFFSET`]'s positions, what the Riccati sweep never reads (the mobility
+/// weights and targets, the initial condition) set to their defaults, and the flow's
+/// components made non-negative, largest first (a model and its mirror images or its swap on
+/// the square, whose costs are equal, share one plan, so that their costs stay equal). The plan is
 /// then a property of the model, not of where the actuators start or what moving them costs:
 /// one estimate serves a whole drag of a start or a scrubbed weight, and the objective is one
 /// smooth function of the starts (a step count that changed along a drag would move the cost
@@ -93,6 +95,14 @@ pub fn estimate_scenario(s: &Scenario) -> Scenario {
             .collect();
         key.set_start(i, &start);
     }
+    // The mirrors of the interval and the square reverse a flow's components, the swap of
+    // the square exchanges them: one plan for a model and its images.
+    let (vx, vy) = (key.advection.abs(), key.advection_y.abs());
+    (key.advection, key.advection_y) = if key.dimension == 2 {
+        (vx.max(vy), vx.min(vy))
+    } else {
+        (vx, vy)
+    };
     key.initial_condition = None;
     key
 }
