@@ -167,7 +167,8 @@ fn a_model_and_its_mirror_images_share_one_plan() {
 
 /// The splitting is the plan's scheme unless RK4 needs fewer steps than a ratio of the
 /// splitting's: on a single long interval the splitting would need more than
-/// `MAX_SPLITTING_STEPS`, and RK4 is chosen, at least at its stable step.
+/// `MAX_SPLITTING_STEPS`, and RK4 is chosen, at least at its stable step; the paper example
+/// keeps the splitting at 8 steps.
 #[test]
 fn rk4_is_chosen_only_where_the_splitting_needs_far_more_steps() {
     use diffusion_guidance::sweep::paper::Scheme;
@@ -175,10 +176,14 @@ fn rk4_is_chosen_only_where_the_splitting_needs_far_more_steps() {
     let (scheme, n_sub) = TimeScheme::for_scenario(&long);
     assert_eq!(scheme, TimeScheme::Paper(Scheme::Rk4));
     assert!(n_sub >= rk4_steps_per_interval(&long));
+    let split = plan::estimate::splitting_steps(&plan_key(&long));
+    assert!(
+        split.is_none_or(|n| n > plan::SPLITTING_STEP_RATIO * n_sub),
+        "the splitting would take {split:?}"
+    );
     let paper = scenario("{}");
     assert_eq!(
         TimeScheme::for_scenario(&paper),
         (TimeScheme::Paper(Scheme::Splitting), 8)
     );
-    assert!(plan::MAX_SPLITTING_STEPS >= 8);
 }
