@@ -315,13 +315,10 @@ fn most_that_fit(s: &Scenario, floor: usize, cap: usize) -> usize {
 /// bounds admit ([`fits`]); where the aim needs more, the result's error bar says so.
 pub fn choose(key: &Scenario) -> (TimeScheme, usize) {
     let stable = rk4_steps_per_interval(key);
-    let (rk4, ratio) = if key.is_extended() {
-        (
-            TimeScheme::Dense(super::dense_path(key)),
-            DENSE_SPLITTING_STEP_RATIO,
-        )
+    let ratio = if key.is_extended() {
+        DENSE_SPLITTING_STEP_RATIO
     } else {
-        (TimeScheme::Paper(Scheme::Rk4), SPLITTING_STEP_RATIO)
+        SPLITTING_STEP_RATIO
     };
     // RK4's size bound at the same count (the splitting keeps X and Z at h and 2h: about
     // three times RK4's tape)
@@ -331,6 +328,12 @@ pub fn choose(key: &Scenario) -> (TimeScheme, usize) {
             return (splitting_of(key), n);
         }
     }
+    // (dense_path decomposes A_N for the eigenbasis: only where RK4 is a candidate)
+    let rk4 = if key.is_extended() {
+        TimeScheme::Dense(super::dense_path(key))
+    } else {
+        TimeScheme::Paper(Scheme::Rk4)
+    };
     let rk4_steps = if fits(key, 2 * stable) {
         match error_at(key, rk4, stable) {
             Some(e) => {
