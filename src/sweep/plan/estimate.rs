@@ -29,11 +29,13 @@ pub fn time_tolerance(s: &Scenario) -> f64 {
 }
 
 /// How far below [`time_tolerance`] the plan holds the reference guidance's error: the error
-/// at an optimum is not the reference's. Measured at the optima of the page's presets
-/// (`tests/time_plan.rs`), the largest ratio of the error there to the estimate's was 4.9, on
-/// the 2D still-water preset at n = 3 (its optimum sits where the top eigenvalues cross, and
-/// the optimiser finds the point where the splitting's errors favour it most), and 2.5 on
-/// eight long intervals in 1D; the paper example keeps its 8 steps (error 1.3e-9).
+/// at an optimum is not the reference's. With this margin the errors at the optima of the
+/// page's presets and of `tests/time_plan.rs`'s scenarios were at most 0.58 of the tolerance
+/// (eight long intervals in 1D, 5.8e-9) and 0.52 (the 2D still-water preset at n = 3, 5.2e-8,
+/// whose optimum sits where the top eigenvalues cross, at the point where the splitting's
+/// errors favour it most); with 4, 1.1 of it on both. It is not a bound: on four long
+/// intervals with a flow (`tests/two_d_solve.rs`'s 2D scenario) the optimum's error is 3.6e-7
+/// (4.0e-7 on the plan that chose by RK4's accuracy at its stability bound).
 pub const ESTIMATE_MARGIN: f64 = 8.0;
 
 /// Half of [`TIME_TOLERANCE_1D`]: the relative error that the paper model's tests hold a
@@ -46,9 +48,10 @@ pub const MAX_SPLITTING_STEPS: usize = 256;
 /// times RK4's: per step per interval the paper example's cost and gradient takes 0.064 ms
 /// with the splitting and 0.43 ms with RK4 (`cargo run --release --example sweep_time`).
 pub const SPLITTING_STEP_RATIO: usize = 4;
-/// The same for a flow or the square: there a splitting step's cost and gradient costs a
-/// third of RK4's (the 2D preset n = 8, K = 50: 8.0 against 21.6 ms per step per interval;
-/// n = 6, K = 10: 0.45 against 1.21 ms).
+/// The same for a flow or the square: there a splitting step's cost and gradient costs about
+/// 1/2.7 of RK4's (the 2D preset n = 8, K = 50: 8.0 against 21.6 ms per step per interval;
+/// n = 6, K = 10: 0.45 against 1.21 ms); set below that, so that RK4 is kept where the
+/// splitting is not clearly the cheaper.
 pub const DENSE_SPLITTING_STEP_RATIO: usize = 2;
 
 /// The reference guidance's amplitude: it moves each actuator by ± this on each axis and
@@ -63,7 +66,7 @@ pub const MAX_REFERENCE_AMPLITUDE: f64 = 0.4;
 /// evenly spread but off the lines of symmetry of the interval and the square. At a
 /// symmetric start a sine mode that vanishes there is not touched by the actuator, and the
 /// estimate misses that mode's error (on the 2D preset n = 8, K = 50, parked at y = 0.5 the
-/// error at 2 steps is 3e-14; at y = 0.57 it is 5e-7, as the optimum's, 3e-6).
+/// error at 2 steps is 3e-14; at y = 0.57 it is 5e-7, against 3e-6 at the optimum).
 pub const START_OFFSET: [f64; 2] = [-0.2, 0.14];
 
 /// What a plan depends on, and so the scenario its estimate sweeps: `s` with the actuators
@@ -129,22 +132,10 @@ pub fn reference_guidances(s: &Scenario) -> [Vec<f64>; 2] {
     [vec![0.0; k * width], moving]
 }
 
-/// λ_max(S_N(0)) of `s` under each of `guidances`, on `kind` with `n_sub` steps per interval
-/// (what an objective's evaluation computes, without its mobility cost); `None` if a sweep
-/// fails.
-pub fn top_eigenvalues(
-    s: &Scenario,
-    kind: TimeScheme,
-    n_sub: usize,
-    guidances: &[Vec<f64>],
-) -> Option<Vec<f64>> {
-    let tops = top_spectra(s, kind, n_sub, guidances, 1)?;
-    Some(tops.into_iter().map(|v| v[0]).collect())
-}
-
-/// The `k` largest eigenvalues of S_N(0) (largest first) under each of `guidances`, as
-/// [`top_eigenvalues`].
-pub fn top_spectra(
+/// The `k` largest eigenvalues of S_N(0) (largest first) of `s` under each of `guidances`, on
+/// `kind` with `n_sub` steps per interval (what an objective's evaluation computes, without
+/// its mobility cost); `None` if a sweep fails.
+fn top_spectra(
     s: &Scenario,
     kind: TimeScheme,
     n_sub: usize,
@@ -172,9 +163,8 @@ pub fn top_spectra(
 
 /// How many of the top eigenvalues the estimate watches: at an AP optimum they cross as a
 /// rule (multiplicity 2 or 3 in 2D, issue 27), and the computed λ_max's time error there is
-/// that of any of them. On the 2D still-water preset (n = 3) the error at its optimum on the
-/// splitting was 55 times the reference's top eigenvalue's, and 4.9 times the largest of its
-/// top three's.
+/// that of any of them. On the 2D still-water preset (n = 3), watching the top one alone
+/// chose 20 steps, where the optimum's error was 6.9e-7; watching three, 38 steps and 5.2e-8.
 pub const WATCHED_EIGENVALUES: usize = 3;
 
 /// The relative time error between two sweeps' top eigenvalues (`coarse` at n, `fine` at 2n):
@@ -190,7 +180,7 @@ fn halving_error(coarse: &[f64], fine: &[f64]) -> f64 {
 /// The relative error of `kind` at `n_sub` steps per interval under the moving reference
 /// guidance of `key`, by step halving: both schemes are fourth order, so it is 16/15 of the
 /// change from n to 2n ([`WATCHED_EIGENVALUES`]). `None` if a sweep fails.
-pub fn error_at(key: &Scenario, kind: TimeScheme, n_sub: usize) -> Option<f64> {
+fn error_at(key: &Scenario, kind: TimeScheme, n_sub: usize) -> Option<f64> {
     let [_, moving] = reference_guidances(key);
     let guidance = [moving];
     let top = |n: usize| top_spectra(key, kind, n, &guidance, WATCHED_EIGENVALUES);
@@ -200,7 +190,7 @@ pub fn error_at(key: &Scenario, kind: TimeScheme, n_sub: usize) -> Option<f64> {
 
 /// The fewest steps n ≥ `n_at` whose error `error`·(`n_at`/n)⁴ (fourth order from `error` at
 /// `n_at` steps) is at most `target`.
-pub fn fewest_steps(error: f64, n_at: usize, target: f64) -> usize {
+fn fewest_steps(error: f64, n_at: usize, target: f64) -> usize {
     let n = n_at as f64 * (error / target).powf(0.25);
     if n.is_finite() && n < (1u64 << 40) as f64 {
         (n.ceil() as usize).max(n_at)
@@ -231,7 +221,7 @@ fn splitting_of(key: &Scenario) -> TimeScheme {
 pub const COARSE_STEPS_PER_HORIZON: usize = 64;
 
 /// The splitting's steps per interval for `key` ([`estimate_scenario`]'s): the fewest even
-/// count whose error, carried at fourth order from step halving at n₀ and 2n₀ ([`fewest_steps`]),
+/// count whose error, carried at fourth order from step halving at n₀ and 2n₀,
 /// is at most [`aim`]. n₀ is the fewest even count with [`COARSE_STEPS_PER_HORIZON`] steps
 /// over the horizon (2 for K ≥ 32), doubled while the count found is above 4n₀ (an
 /// extrapolation beyond twice the finer level). `None` if a sweep fails or the count is above
@@ -308,7 +298,7 @@ fn most_that_fit(s: &Scenario, floor: usize, cap: usize) -> usize {
 /// 2. if that is at most [`SPLITTING_STEP_RATIO`] (a flow or the square:
 ///    [`DENSE_SPLITTING_STEP_RATIO`]) times RK4's stable step count, the splitting: RK4
 ///    cannot take fewer steps, and each costs more;
-/// 3. else RK4's error at its stable step ([`error_at`]) sets its own count, at least the
+/// 3. else RK4's error at its stable step (step halving) sets its own count, at least the
 ///    stable one, and the splitting is taken only if within the ratio of that.
 ///
 /// RK4 on the paper's model or on [`super::dense_path`]. No count is above what the size
