@@ -3,6 +3,8 @@
 //! scheme and step the plan did not choose), and the choice is made once per model, not again
 //! when only the starts change.
 
+#![cfg(not(target_arch = "wasm32"))]
+
 use diffusion_guidance::analysis::accuracy::error_estimate;
 use diffusion_guidance::optimize::{self, Options};
 use diffusion_guidance::sweep::plan::{
