@@ -46,6 +46,7 @@ export function createCanvasView(canvas, draw) {
     const w = canvas.clientWidth;
     const h = canvas.clientHeight;
     if (!w || !h) return; // not laid out (hidden)
+    const started = performance.now();
     const dpr = window.devicePixelRatio || 1;
     const bw = Math.round(w * dpr);
     const bh = Math.round(h * dpr);
@@ -65,6 +66,8 @@ export function createCanvasView(canvas, draw) {
       canvas.dataset.plot = [plot.x, plot.y, plot.w, plot.h].map((v) => v.toFixed(1)).join(',');
       canvas.dataset.draws = String(Number(canvas.dataset.draws ?? 0) + 1);
     }
+    // The script time of all its draws so far (ms), for tools (tests/e2e/bench2d.mjs --drag).
+    canvas.dataset.drawMs = (Number(canvas.dataset.drawMs ?? 0) + performance.now() - started).toFixed(3);
   }
 
   new ResizeObserver(invalidate).observe(canvas);

@@ -9,6 +9,7 @@ import { createCurvePainter } from './compare-paint-curve.js';
 import { createSquarePainter } from './compare-paint-square.js';
 import { createPanel, noField, percent, withIc } from './compare-panel.js';
 import { $, byIds, duration, put, sig } from './format.js';
+import { stateAt } from './snapshots.js';
 import { absMax, profileRows, squareAxes, squareMap, squareRect } from './views2d.js';
 
 export function paintedInitialCondition(app) {
@@ -147,7 +148,7 @@ export function paintedInitialCondition(app) {
     shown = {
       ap: a,
       version: v,
-      coefficients: apRun.simulation.states[0],
+      coefficients: stateAt(apRun.simulation, 0),
       profile: apRun.givenProfile,
       apSim: apRun.simulation,
       p1,

@@ -122,6 +122,9 @@ export function createPool(size, onRestart, onStatus = () => {}) {
   }
 
   function receive(slot, data) {
+    // How long a result or closed loop took to come from the worker (worker.js `posted`): the
+    // copy of the message and its wait in this thread's queue.
+    if (data.posted !== undefined) data.transfer = performance.timeOrigin + performance.now() - data.posted;
     if (data.type === 'ready') {
       slot.ready = true;
       pool.version = data.version;
@@ -238,9 +241,13 @@ export function createPool(size, onRestart, onStatus = () => {}) {
     const { simulation, worstProfile, givenProfile, parked, followed } = best.result;
     shown = best;
     const result = { best: m.best, minima: m.minima, runs: m.runs, gapSmall: m.gap_small, workers: j.parts.length, followed: Boolean(followed) };
+    // Where a result's time went, for tools: the best share's solve and closed loop in its
+    // worker (seconds) and the closed loop's message from the worker (ms).
+    const r = best.result;
+    const timing = { solve: r.seconds - (r.loopSeconds ?? 0), loop: r.loopSeconds ?? 0, transfer: r.transfer };
     const seconds = (performance.now() - j.t0) / 1000;
     if (!j.deferLoop) {
-      j.handlers.result?.({ ...result, sim: simulation, worstProfile, givenProfile, parked }, seconds);
+      j.handlers.result?.({ ...result, sim: simulation, worstProfile, givenProfile, parked, timing }, seconds);
       return;
     }
     // The closed loop on another worker, while this one can take the next re-solve.
@@ -248,7 +255,11 @@ export function createPool(size, onRestart, onStatus = () => {}) {
     const other = slots.find((s) => s !== best.slot && s.ready) ?? best.slot;
     const { scenario, knownIc } = j.args;
     request(other, { type: 'simulate', scenario, knownIc, guidance: m.best.guidance.flat(), worstCaseIc: m.best.worst_case_ic }).then(
-      (loop) => j.handlers.result?.({ ...result, sim: loop.simulation, worstProfile: loop.worstProfile, givenProfile: loop.givenProfile, parked: loop.parked }, seconds),
+      (loop) =>
+        j.handlers.result?.(
+          { ...result, sim: loop.simulation, worstProfile: loop.worstProfile, givenProfile: loop.givenProfile, parked: loop.parked, timing: { ...timing, loop: loop.seconds, transfer: loop.transfer } },
+          seconds,
+        ),
       (e) => j.handlers.error?.({ message: e.message, crashed: false }),
     );
   }
@@ -296,7 +307,8 @@ export function createPool(size, onRestart, onStatus = () => {}) {
    * Starts a solve, replacing any running one. `workers` > 1 shares a multistart.
    * handlers: progress(summary, worker, report), result(merged, seconds), cancelled(),
    * error({message, crashed}); merged = {best, minima, runs, gapSmall, workers, sim,
-   * worstProfile, givenProfile, parked}. With `deferLoop` (a single-start solve), the solving
+   * worstProfile, givenProfile, parked, timing}, timing = {solve, loop (s, in the workers),
+   * transfer (ms, the closed loop's message)}. With `deferLoop` (a single-start solve), the solving
    * worker leaves out the closed loop: `solved(merged without those four)` comes first, and
    * `result` once another worker has simulated the best guidance, so that the next re-solve
    * can start meanwhile. The solve is no longer running once `solved` has come.

@@ -59,6 +59,7 @@ export function setupResult(app) {
     solveTime.dataset.mode = r.warm ? 'warm' : `cold-${r.workers}`;
     solveTime.dataset.followed = String(r.followed);
     solveTime.dataset.latency = String(r.latency);
+    solveTime.dataset.timing = JSON.stringify(r.timing ?? null); // where its time went (pool.js): for tools
     put($('parked'), `J = ${sig(r.parked.total, 6)}`, r.parked.total);
     const { sim } = r;
     const err = Math.abs(sim.cost - sim.predicted_cost) / Math.max(1e-300, Math.abs(sim.predicted_cost));

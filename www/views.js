@@ -32,6 +32,7 @@ import {
   ticks,
 } from './chart.js';
 
+import { absMaxOf, frameCount, lineField } from './snapshots.js';
 import { createSquareField, createSquareInitial, drawControls, isSquare, squareResult } from './views2d.js';
 
 const SUB = '₀₁₂₃₄₅₆₇₈₉';
@@ -135,11 +136,10 @@ export function createMapView(canvas, store) {
 
   function image(sim) {
     if (cache?.sim === sim) return cache;
-    let max = 0;
-    for (const row of sim.field) for (const v of row) max = Math.max(max, Math.abs(v));
-    max = max || 1;
+    const max = absMaxOf(sim.field);
     // Row j of the image is x = grid[j] (drawn upwards), column k the time step k.
-    const off = heatmap(sim.grid.map((_, j) => sim.field.map((f) => f[j])), max);
+    const [frames, points] = sim.field_shape;
+    const off = heatmap(Array.from({ length: points }, (_, j) => Array.from({ length: frames }, (_, k) => sim.field[k * points + j])), max);
     cache = { sim, image: off, max };
     return cache;
   }
@@ -198,11 +198,10 @@ export function createProfileView(canvas, store) {
   let cache = null; // {sim, zMax, uMax}
   const ranges = (sim) => {
     if (cache?.sim === sim) return cache;
-    let zMax = 0;
-    for (const row of sim.field) for (const v of row) zMax = Math.max(zMax, Math.abs(v));
+    const zMax = absMaxOf(sim.field);
     let uMax = 0;
     for (const row of sim.controls) for (const v of row) uMax = Math.max(uMax, Math.abs(v));
-    cache = { sim, zMax: zMax || 1, uMax: uMax || 1 };
+    cache = { sim, zMax, uMax: uMax || 1 };
     return cache;
   };
 
@@ -228,7 +227,7 @@ export function createProfileView(canvas, store) {
       message(ctx, rect, theme, 'The profile appears after the first solve.');
       return null;
     }
-    const k = Math.min(model.time, sim.field.length - 1);
+    const k = Math.min(model.time, frameCount(sim.field_shape) - 1);
     const t = sim.field_times[k];
     const j = nearestTime(sim, t);
     const acts = r.scenario.actuators;
@@ -256,7 +255,7 @@ export function createProfileView(canvas, store) {
     zeroLine(ctx, rect, y, theme);
     ctx.strokeStyle = theme.ink;
     ctx.lineWidth = 2;
-    polyline(ctx, sim.grid, sim.field[k], x, y);
+    polyline(ctx, sim.grid, lineField(sim, k), x, y);
     acts.forEach((_, i) => {
       const xi = r.best.trajectory[k][i];
       const u = sim.controls[j][i];

@@ -1,7 +1,8 @@
 // The views of a 2D result (the square [0, 1]²), drawn on the 1D views' canvases when the
 // shown result's `dimension` is 2 (views.js hands over to these):
 //
-//   field     z(x, y, t) at the player's time as a heatmap (sim.field_2d[k][row y][column x]),
+//   field     z(x, y, t) at the player's time as a heatmap (sim.field_2d, a flat Float64Array
+//             of field_2d_shape [frame k, row y, column x]: snapshots.js),
 //             each actuator's path over the square, its footprint square at that time, and
 //             the starts as drag handles (model.starts as [x, y])
 //   controls  uᵢ(t) over the horizon with the player's time (the 1D profile has no 2D twin)
@@ -9,6 +10,7 @@
 //
 // A guidance row and a trajectory row hold m·2 numbers, actuator-major (x₁, y₁, x₂, y₂, …).
 
+import { absMaxOf, fieldRows, frameCount } from './snapshots.js';
 import { ACTUATOR_COLOURS, axes, clipTo, colourBar, drawDetailed, heatmap, legend, message, polyline, scale, ticks, track, zeroLine } from './chart.js';
 
 const colour = (i) => ACTUATOR_COLOURS[i % ACTUATOR_COLOURS.length];
@@ -107,10 +109,10 @@ export function createSquareField() {
     const lg = legend(ctx, theme, items, w - 60);
     const rect = squareRect(w, h, 10 + lg.height + 6);
     const sim = r?.sim;
-    if (sim?.field_2d && cache?.sim !== sim) cache = { sim, max: absMax(sim.field_2d.flat()), frames: new Map() };
-    const k = sim ? Math.min(model.time, sim.field_2d.length - 1) : 0;
+    if (sim?.field_2d && cache?.sim !== sim) cache = { sim, max: absMaxOf(sim.field_2d), frames: new Map() };
+    const k = sim ? Math.min(model.time, frameCount(sim.field_2d_shape) - 1) : 0;
     if (sim?.field_2d) {
-      if (!cache.frames.has(k)) cache.frames.set(k, heatmap(sim.field_2d[k], cache.max));
+      if (!cache.frames.has(k)) cache.frames.set(k, heatmap(fieldRows(sim, k), cache.max));
       squareMap(ctx, rect, theme, cache.frames.get(k), cache.max, 'z');
     }
     const { x, y } = squareAxes(ctx, rect, theme, !sim);

@@ -28,16 +28,20 @@
 //                                               history = [run, label, iteration, cost] of
 //                                               every step since the previous post, run
 //                                               numbered in the whole multistart
-//      {type: 'result', id, result, simulation, worstProfile, givenProfile, parked, seconds}
+//      {type: 'result', id, result, simulation, worstProfile, givenProfile, parked, seconds, loopSeconds, posted}
 //                                               this share's result and the closed loop of its
-//                                               best (the Solver keeps its scenario; without
-//                                               the loop's four fields when loop is false); its
+//                                               best, its snapshots flat Float64Arrays whose
+//                                               buffers are transferred, not copied
+//                                               (snapshots.js); the Solver keeps its scenario; without
+//                                               the loop's four fields when loop is false;
+//                                               loopSeconds the closed loop's share of seconds); its
 //                                               error bars are asked for apart ('estimate')
 //      {type: 'cancelled', id}
 //      {type: 'estimated', id, estimate}         estimate: the library's {cost, time, modes,
 //                                               refined_modes}, or null when `solve` is no
 //                                               longer the last solve
-//      {type: 'simulated', id, simulation, worstProfile, givenProfile, parked, seconds}
+//      {type: 'simulated', id, simulation, worstProfile, givenProfile, parked, seconds, posted}
+//                                               posted: when it was sent (timeOrigin + now, ms)
 //      {type: 'task-progress', id, phase, finished, starts}   at most one per 100 ms (for
 //                                               placement: phase 'placement', evaluations,
 //                                               sweep, actuator, axis (0: x, 1: y), cost)
@@ -56,6 +60,7 @@ import init, {
   validateScenario,
   version,
 } from './pkg/diffusion_guidance.js';
+import { snapshotBuffers } from './snapshots.js';
 
 const SLICE_MS = 10;
 const POST_MS = 16;
@@ -70,6 +75,10 @@ const nextTask = () =>
     wakers.push(resolve);
     channel.port2.postMessage(null);
   });
+
+// When a message is posted, on the clock the page shares (performance.timeOrigin differs by
+// thread): the page tells from it how long the message took to reach it (pool.js).
+const stamp = () => performance.timeOrigin + performance.now();
 
 const errorMessage = (e) => (e instanceof Error ? e.message : String(e));
 // After a trap the module's memory may be inconsistent (a panic aborts mid-update).
@@ -152,8 +161,10 @@ async function solve({ id, scenario, knownIc = false, multistart = true, warmSta
     const result = solver.result();
     trail?.free();
     trail = solver.trail() ?? null;
+    const solvedAt = performance.now();
     const loop = withLoop ? solver.closedLoop() : {};
-    postMessage({ type: 'result', id, result, ...loop, followed, seconds: (performance.now() - t0) / 1000 });
+    const loopSeconds = (performance.now() - solvedAt) / 1000;
+    postMessage({ type: 'result', id, result, ...loop, followed, seconds: (performance.now() - t0) / 1000, loopSeconds, posted: stamp() }, snapshotBuffers(loop));
     finished = { id, solver };
     solver = null;
   } catch (e) {
@@ -177,7 +188,7 @@ function runSimulation({ id, scenario, knownIc, guidance, worstCaseIc, gridPoint
   const t0 = performance.now();
   try {
     const loop = closedLoopOf(scenario, Boolean(knownIc), Float64Array.from(guidance), Float64Array.from(worstCaseIc), gridPoints, profilePoints);
-    postMessage({ type: 'simulated', id, ...loop, seconds: (performance.now() - t0) / 1000 });
+    postMessage({ type: 'simulated', id, ...loop, seconds: (performance.now() - t0) / 1000, posted: stamp() }, snapshotBuffers(loop));
   } catch (e) {
     fail(id, e);
   }

@@ -8,6 +8,7 @@
 //! do { p = solver.step(); } while (!p.done);   // or solver.solve(); solver.trajectory() to draw
 //! const result = solver.result();              // {best, minima, runs}
 //! const loop = solver.closedLoop();            // {simulation, worstProfile, givenProfile, parked}
+//! loop.simulation.field_2d;                    // 2D: a Float64Array of field_2d_shape [frames, y, x]
 //! ```
 //!
 //! The page asks the library every rule it applies to the format's values: the sampling and
@@ -98,14 +99,96 @@ pub struct Solver {
     run: MultistartRun,
 }
 
-#[derive(Serialize)]
 struct Chained {
     simulation: crate::analysis::simulate::Simulation,
-    #[serde(rename = "worstProfile")]
     worst_profile: Vec<f64>,
-    #[serde(rename = "givenProfile")]
     given_profile: Option<Vec<f64>>,
     parked: crate::analysis::stationary::Parked,
+}
+
+#[wasm_bindgen]
+extern "C" {
+    #[wasm_bindgen(js_namespace = Reflect, js_name = set)]
+    fn reflect_set(target: &JsValue, key: &str, value: &JsValue) -> bool;
+    /// A copy of wasm memory's `values` as a JS Float64Array.
+    #[wasm_bindgen(js_namespace = Float64Array, js_name = from)]
+    fn float64_array(values: &[f64]) -> JsValue;
+}
+
+/// A closed loop's scalars and short series, serialised as they are; its snapshots go apart.
+#[derive(Serialize)]
+struct LoopSeries<'a> {
+    times: &'a [f64],
+    norms: &'a [f64],
+    controls: &'a [Vec<f64>],
+    positions: &'a [Vec<f64>],
+    cost: f64,
+    predicted_cost: f64,
+    grid: &'a [f64],
+    field_times: &'a [f64],
+    field_shape: [usize; 2],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    field_2d_shape: Option<[usize; 3]>,
+    states_shape: [usize; 2],
+}
+
+#[derive(Serialize)]
+struct LoopRest<'a> {
+    #[serde(rename = "worstProfile")]
+    worst_profile: &'a [f64],
+    #[serde(rename = "givenProfile")]
+    given_profile: Option<&'a [f64]>,
+    parked: &'a crate::analysis::stationary::Parked,
+}
+
+/// Rows of equal length laid end to end, and their `[rows, length]`.
+fn flat(rows: &[Vec<f64>]) -> (Vec<f64>, [usize; 2]) {
+    let len = rows.first().map_or(0, Vec::len);
+    (rows.concat(), [rows.len(), len])
+}
+
+/// A closed loop as the page takes it: `{simulation, worstProfile, givenProfile, parked}`, the
+/// simulation's snapshots flat, in Float64Arrays a worker can hand over without a copy:
+/// `field` (1D: `field_shape` = [frames, points], frame by frame), `field_2d` (2D only:
+/// `field_2d_shape` = [frames, rows (y), points (x)]) and `states` (`states_shape` = [times,
+/// N]); every other field as [`crate::analysis::simulate::Simulation`] has it.
+fn loop_to_js(c: &Chained) -> Result<JsValue, JsError> {
+    let sim = &c.simulation;
+    let (field, field_shape) = flat(&sim.field);
+    let (states, states_shape) = flat(&sim.states);
+    let field_2d_shape = sim.field_2d.first().map(|frame| {
+        [
+            sim.field_2d.len(),
+            frame.len(),
+            frame.first().map_or(0, Vec::len),
+        ]
+    });
+    let series = to_js(&LoopSeries {
+        times: &sim.times,
+        norms: &sim.norms,
+        controls: &sim.controls,
+        positions: &sim.positions,
+        cost: sim.cost,
+        predicted_cost: sim.predicted_cost,
+        grid: &sim.grid,
+        field_times: &sim.field_times,
+        field_shape,
+        field_2d_shape,
+        states_shape,
+    })?;
+    reflect_set(&series, "field", &float64_array(&field));
+    reflect_set(&series, "states", &float64_array(&states));
+    if field_2d_shape.is_some() {
+        let field_2d: Vec<f64> = sim.field_2d.iter().flatten().flatten().copied().collect();
+        reflect_set(&series, "field_2d", &float64_array(&field_2d));
+    }
+    let out = to_js(&LoopRest {
+        worst_profile: &c.worst_profile,
+        given_profile: c.given_profile.as_deref(),
+        parked: &c.parked,
+    })?;
+    reflect_set(&out, "simulation", &series);
+    Ok(out)
 }
 
 /// A z0 profile: on `xs` in 1D; in 2D on the solution's 2D profile grid
@@ -272,15 +355,17 @@ impl Solver {
 
     /// The closed loop of the result's best guidance, from the scenario's z0 for P1 and from
     /// the worst case for AP, the two z0 profiles on `profile_points` x and the parked cost:
-    /// `{simulation, worstProfile, givenProfile, parked}`. Without the counts, the page's
-    /// sampling for the scenario's dimension ([`crate::format::schema::SAMPLING`]).
+    /// `{simulation, worstProfile, givenProfile, parked}`, the simulation's snapshots (`field`,
+    /// `field_2d`, `states`) as flat Float64Arrays with their shapes ([`loop_to_js`]). Without
+    /// the counts, the page's sampling for the scenario's dimension
+    /// ([`crate::format::schema::SAMPLING`]).
     #[wasm_bindgen(js_name = closedLoop)]
     pub fn closed_loop(
         &self,
         grid_points: Option<usize>,
         profile_points: Option<usize>,
     ) -> Result<JsValue, JsError> {
-        to_js(&self.chained(grid_points, profile_points).map_err(js)?)
+        loop_to_js(&self.chained(grid_points, profile_points).map_err(js)?)
     }
 
     /// The best cost's error bars, `{cost, time, modes, refined_modes}`
@@ -400,7 +485,7 @@ impl SweepPointStepper {
 /// The closed loop of a scenario (JSON text) under `guidance` (K·m values), as a result's
 /// (`Solver.closedLoop`): from the scenario's z0 when `known_ic` and
 /// it has one, else from `worst_case_ic`: `{simulation, worstProfile, givenProfile, parked}`
-/// (the counts as `Solver.closedLoop`'s).
+/// as `Solver.closedLoop` gives it (the counts as its, the snapshots flat: [`loop_to_js`]).
 #[wasm_bindgen(js_name = closedLoopOf)]
 pub fn closed_loop_of(
     json: &str,
@@ -412,7 +497,7 @@ pub fn closed_loop_of(
 ) -> Result<JsValue, JsError> {
     let s = crate::validate(json).map_err(js)?;
     let criterion = criterion_for(&s, known_ic && s.initial_condition.is_some()).map_err(js)?;
-    to_js(
+    loop_to_js(
         &chain(
             &s,
             &criterion,
