@@ -3,6 +3,7 @@
 
 import { createPairView, emptyPair } from './compare-charts.js';
 import { createPanel, noField, percent, withIc } from './compare-panel.js';
+import { certificateOf } from './certificate.js';
 import { $, byIds, duration, put, row, sig } from './format.js';
 
 export function knownVersusUnknown(app) {
@@ -20,9 +21,10 @@ export function knownVersusUnknown(app) {
   );
 
   // In 2D and with a flow λ_max is often repeated at the optimum; any unit vector of its
-  // eigenspace is then a worst case, and the library says which one P1 was given.
+  // eigenspace is then a worst case, and the library says which one P1 was given (the
+  // certificate's worst_case; certificate.js also reads a result's older top_eigenspace).
   function eigenspace(ap) {
-    const top = ap.best.top_eigenspace;
+    const top = certificateOf(ap.best);
     ui.eigenspace.hidden = !top || top.multiplicity < 2;
     if (top) ui.eigenspace.dataset.multiplicity = String(top.multiplicity);
     else delete ui.eigenspace.dataset.multiplicity;

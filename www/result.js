@@ -1,7 +1,9 @@
 // The Result panel: the shown result's costs, λmax and eigen-gap, how it was solved, the
-// closed-loop check and every start's cost; and the editor's "Use the worst-case z₀" button.
+// closed-loop check, its optimality certificate (also beside the cost: certificate.js) and
+// every start's cost; and the editor's "Use the worst-case z₀" button.
 
-import { $, duration, put, row, sig } from './format.js';
+import { certificateOf, describe } from './certificate.js';
+import { $, byIds, duration, put, row, sig } from './format.js';
 
 export function setupResult(app) {
   const { store } = app;
@@ -34,6 +36,33 @@ export function setupResult(app) {
     error.dataset.seq = String(r.seq);
   });
 
+  // The certificate beside the cost (its verdict, multiplicity and stationarity, each part's
+  // number in its data-value; the explanation as the tooltip) and in the Result panel. Absent
+  // for P1 and for a result that carries none.
+  const cert = byIds('certificate', 'verdict multiplicity stationarity measure');
+  function showCertificate(best) {
+    const c = certificateOf(best);
+    const line = $('cost-certificate');
+    line.hidden = !c;
+    if (!c) {
+      delete line.dataset.verdict;
+      delete line.dataset.source;
+      put($('certificate'), best.problem === 'AP' ? '— (this result carries no certificate)' : '— (P1: only an AP result carries one)');
+      put($('certificate-explain'), '');
+      return;
+    }
+    const d = describe(c);
+    line.dataset.verdict = d.verdict;
+    line.dataset.source = c.legacy ? 'top_eigenspace' : 'certificate';
+    put(cert.verdict, d.lead ? `${d.lead}: ` : '');
+    put(cert.multiplicity, String(d.multiplicity), d.multiplicity);
+    put(cert.stationarity, d.stationarityText, d.stationarity);
+    put(cert.measure, d.measure);
+    line.title = d.explain;
+    put($('certificate'), d.line, d.stationarity);
+    put($('certificate-explain'), d.explain);
+  }
+
   store.watch(['result'], ({ result: r }) => {
     const { best } = r;
     useWorst.disabled = false;
@@ -46,6 +75,7 @@ export function setupResult(app) {
     $('cost-total').dataset.starts = r.scenario.actuators.map((a) => a.start).join(' ');
     put($('cost-pde'), sig(best.cost.pde, 10), best.cost.pde);
     put($('cost-mobility'), sig(best.cost.mobility, 10), best.cost.mobility);
+    showCertificate(best);
     put($('lambda-max'), sig(best.lambda_max, 10), best.lambda_max);
     const rel = best.eigen_gap / Math.abs(best.lambda_max);
     put($('eigen-gap'), `${sig(best.eigen_gap, 4)} (${sig(rel, 3)} of λmax)`, best.eigen_gap);
