@@ -28,7 +28,8 @@
 //     time       index               player.js               the player's index into field_times
 //     following  boolean             main.js                 a start is being dragged: its
 //                                                            edits are not final
-//     lesson     index | null        main.js (lessons.js)    the open lesson step
+//     lesson     {lesson, step}      main.js (lessons.js)    the open lesson step (0-based)
+//                | null
 //     present, embed                 links.js                the projector mode, the embed view
 //                                                            (body[data-present], [data-embed])
 //     editorOpen boolean             main.js                 the narrow screen's editor is shown

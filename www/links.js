@@ -6,6 +6,7 @@
 
 import { FOLLOW_QUIET_MS } from './app.js';
 import { $ } from './format.js';
+import { stepName, stepNamed } from './lessons.js';
 import { LinkError, PRESETS, decodeLink, diffFromDefaults, encodeLink, hasEmbedFlag, hasPresentFlag, oversize, presetIndex, sizeMessage, withFlags } from './scenario.js';
 
 /** Returns {openLink(fallback), setPresent(on)}: see below. */
@@ -49,18 +50,18 @@ export function setupLinks(app) {
   });
 
   // The link: the scenario (what differs from the defaults), then the flags. A lesson step
-  // whose scenario is shown unchanged is named by the step alone (#lesson=3).
+  // whose scenario is shown unchanged is named by the step alone (#lesson=3, #lesson=2d-1).
   async function writeLink() {
     if (!shown) return;
     const seq = ++linkSeq;
     const { diff, knownIc } = shown;
-    const { lesson, present, embed } = store.get(); // lesson: the open step (0-based), which the link names
-    const step = lesson === null ? null : app.lessons.step0(lesson);
+    const { lesson, present, embed } = store.get(); // lesson: the open step {lesson, step}, which the link names
+    const step = lesson === null ? null : app.lessons.stepAt(lesson);
     const asStep = step && JSON.stringify(step.scenario) === JSON.stringify(diff) && step.knownIc === knownIc;
     const hash = asStep ? '' : await encodeLink(diff, knownIc);
     if (seq !== linkSeq) return;
     const base = `${location.pathname}${location.search}`;
-    const flags = [lesson === null ? '' : `lesson=${lesson + 1}`, present ? 'present' : ''];
+    const flags = [lesson === null ? '' : `lesson=${stepName(lesson)}`, present ? 'present' : ''];
     const full = withFlags(hash, flags);
     ui.openFull.href = `${base}${full ? `#${full}` : ''}`;
     const hashShown = withFlags(hash, [...flags, embed ? 'embed' : '']);
@@ -120,9 +121,10 @@ export function setupLinks(app) {
     if (!link) return false;
     if (link.present !== store.get().present) setPresent(link.present);
     // A lesson step: its own scenario, unless the link carries an edit of it.
-    if (link.lesson !== null && app.lessons.step0(link.lesson - 1)) {
-      if (link.text === null) return app.lessons.open(link.lesson - 1);
-      app.lessons.open(link.lesson - 1, { load: false });
+    const at = link.lesson === null ? null : stepNamed(link.lesson);
+    if (at) {
+      if (link.text === null) return app.lessons.open(at);
+      app.lessons.open(at, { load: false });
     }
     const unknown = link.unknown.length ? `this page does not know ${link.unknown.length === 1 ? 'this part' : 'these parts'} of it: ${quoted(link.unknown)}` : '';
     if (link.text === null) {

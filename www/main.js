@@ -13,7 +13,7 @@ import { $ } from './format.js';
 import { attachSquareDragging, attachStartDragging } from './interact.js';
 import { createJobs } from './jobs.js';
 import { setupLede } from './lede.js';
-import { createLessons } from './lessons.js';
+import { createLessons, lessonFor } from './lessons.js';
 import { setupLinks } from './links.js';
 import { setupPlayer } from './player.js';
 import { createPool } from './pool.js';
@@ -95,9 +95,12 @@ setupPlayer(app);
 // The lesson (lessons.js): a step loads its scenario; the link follows the open step.
 app.lessons = createLessons($('lesson'), {
   load: (text, knownIc) => app.loadScenario(text, knownIc, { cold: true }),
-  onStep: (i) => store.set({ lesson: i }),
+  onStep: (at) => store.set({ lesson: at }),
 });
-$('lesson-open').addEventListener('click', () => app.lessons.open(app.lessons.active() ?? 0));
+// The Lesson button: the open step, else the first step of the lesson on the edited model.
+$('lesson-open').addEventListener('click', () =>
+  app.lessons.open(app.lessons.active() ?? { lesson: lessonFor(JSON.parse(app.scenarioText()).dimension ?? 1), step: 0 }),
+);
 const links = setupLinks(app);
 setupCompare(app);
 setupExports(app);

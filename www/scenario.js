@@ -345,7 +345,7 @@ export async function encodeLink(diff, knownIc) {
   return parts.join('&');
 }
 
-/** A hash from `encodeLink` with flags added (`embed`, `present`, `lesson=3`). */
+/** A hash from `encodeLink` with flags added (`embed`, `present`, `lesson=3`, `lesson=2d-1`). */
 export const withFlags = (hash, flags) => [hash, ...flags].filter(Boolean).join('&');
 /** The embed view's hash for a hash from `encodeLink`. */
 export const withEmbed = (hash) => withFlags(hash, ['embed']);
@@ -361,7 +361,7 @@ function parseHash(raw) {
     else if (part === 'p1') out.knownIc = true;
     else if (part === 'embed') out.embed = true;
     else if (part === 'present') out.present = true;
-    else if (/^lesson=[1-9]\d{0,2}$/.test(part)) out.lesson = Number(part.slice(7));
+    else if (/^lesson=(?:[a-z0-9]+-)?[1-9]\d{0,2}$/.test(part)) out.lesson = part.slice(7);
     else if (part !== '') out.unknown.push(readable(part));
   }
   return out;
@@ -410,10 +410,10 @@ function checkVersion(text) {
 /**
  * What a URL hash holds: `{text, knownIc, embed, present, lesson, unknown}`, `text` the
  * scenario JSON (null when the hash has no scenario part; '{}' for P1 on the defaults),
- * `lesson` the lesson step (1-based) or null, `unknown` the names of the parts the page
- * ignores; null for an empty hash. Throws a LinkError, before any decoding
- * work, for a hash over limits().link_chars, while inflating as soon as the scenario passes
- * limits().scenario_bytes, and for a version other than the format's.
+ * `lesson` the lesson step's name ('3', '2d-1': lessons.js stepNamed) or null, `unknown`
+ * the names of the parts the page ignores; null for an empty hash. Throws a LinkError,
+ * before any decoding work, for a hash over limits().link_chars, while inflating as soon as
+ * the scenario passes limits().scenario_bytes, and for a version other than the format's.
  */
 export async function decodeLink(hash) {
   const raw = hash.replace(/^#/, '');
