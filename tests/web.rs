@@ -139,3 +139,69 @@ fn the_page_writes_the_cli_result_file_to_the_byte() {
     let direct = diffusion_guidance::io::result::result_json(&s, &ms, 2.5, None);
     assert_eq!(through_js, direct);
 }
+
+/// A closed loop crosses to the page as flat Float64Arrays with their shapes (frame-major; in
+/// 2D each frame by y, then x), holding the library's simulation's numbers exactly: the 2D
+/// field, the 1D field and the states, for a square and an interval.
+#[wasm_bindgen_test]
+fn a_closed_loop_reaches_the_page_as_flat_float64_arrays_of_the_simulations_numbers() {
+    use diffusion_guidance::analysis::simulate::simulate;
+    use diffusion_guidance::bindings::wasm::closed_loop_of;
+    use diffusion_guidance::format::schema::SAMPLING;
+    use wasm_bindgen::{JsCast, JsValue};
+    let get = |v: &JsValue, k: &str| js_sys::Reflect::get(v, &k.into()).unwrap();
+    let shape = |v: &JsValue| -> Vec<usize> {
+        js_sys::Array::from(v)
+            .iter()
+            .map(|x| x.as_f64().unwrap() as usize)
+            .collect()
+    };
+    let flat = |v: JsValue| v.dyn_into::<js_sys::Float64Array>().unwrap().to_vec();
+    for json in [
+        r#"{"dimension": 2, "modes": 3, "intervals": 4, "advection": [0.5, 0], "actuators": [{"start": [0.3, 0.6], "half_width": 0.05}]}"#,
+        r#"{"modes": 5, "intervals": 6, "actuators": [{"start": 0.2}]}"#,
+    ] {
+        let s = diffusion_guidance::validate(json).unwrap();
+        let d = s.dimension;
+        // A guidance that moves (so frames differ) and a z0 with every coefficient.
+        let guidance: Vec<f64> = (0..s.intervals * d)
+            .map(|i| 0.2 + 0.6 * i as f64 / (s.intervals * d) as f64)
+            .collect();
+        let n = s.n_modes();
+        let z0: Vec<f64> = (0..n).map(|i| 1.0 / (1 + i) as f64).collect();
+        let out = closed_loop_of(json, false, guidance.clone(), z0.clone(), None, None).unwrap();
+        let sim = get(&out, "simulation");
+        let native = simulate(&s, &guidance, &z0, SAMPLING.field_points_for(d)).unwrap();
+        let states_shape = shape(&get(&sim, "states_shape"));
+        assert_eq!(states_shape, [native.states.len(), n]);
+        assert_eq!(flat(get(&sim, "states")), native.states.concat());
+        let field_shape = shape(&get(&sim, "field_shape"));
+        let field = flat(get(&sim, "field"));
+        assert_eq!(field, native.field.concat());
+        assert_eq!(field.len(), field_shape.iter().product::<usize>());
+        if d == 2 {
+            let shape_2d = shape(&get(&sim, "field_2d_shape"));
+            let (frames, ny, nx) = (shape_2d[0], shape_2d[1], shape_2d[2]);
+            assert_eq!(frames, s.intervals + 1);
+            let field_2d = flat(get(&sim, "field_2d"));
+            assert_eq!(field_2d.len(), frames * ny * nx);
+            for (k, frame) in native.field_2d.iter().enumerate() {
+                for (y, row) in frame.iter().enumerate() {
+                    for (x, &z) in row.iter().enumerate() {
+                        assert_eq!(field_2d[(k * ny + y) * nx + x].to_bits(), z.to_bits());
+                    }
+                }
+            }
+        } else {
+            assert_eq!(field_shape, [native.field.len(), native.grid.len()]);
+            assert!(get(&sim, "field_2d").is_undefined());
+            assert!(get(&sim, "field_2d_shape").is_undefined());
+        }
+        // The short series stay plain numbers and arrays.
+        assert_eq!(get(&sim, "cost").as_f64(), Some(native.cost));
+        assert_eq!(
+            js_sys::Array::from(&get(&sim, "norms")).length() as usize,
+            native.norms.len()
+        );
+    }
+}
