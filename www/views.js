@@ -110,10 +110,12 @@ function actuatorLegend(m, extra = []) {
   return items.concat(extra);
 }
 
-// The store's fields each view draws (a view on the square also draws `live`'s paths).
+// The store's fields each view draws (a view on the square also draws `live`'s paths). The
+// profile (the controls, on the square) draws no start: of `starts` it reads only whether they
+// are the square's (isSquare), and is redrawn when that changes, not at each move of a drag.
 const DRAWS = {
   map: ['result', 'live', 'starts', 'time', 'selected'],
-  profile: ['result', 'starts', 'time'],
+  profile: ['result', 'time'],
   norms: ['result', 'live', 'starts', 'time', 'selected'],
   initial: ['result', 'starts'],
   cost: ['history', 'bestCost'],
@@ -205,7 +207,13 @@ export function createProfileView(canvas, store) {
     return cache;
   };
 
-  return storeView(canvas, store, DRAWS.profile, (ctx, w, h, theme, model) => {
+  let square = isSquare(store.get());
+  store.watch(['starts'], (model) => {
+    if (isSquare(model) === square) return;
+    square = !square;
+    view.invalidate();
+  });
+  const view = storeView(canvas, store, DRAWS.profile, (ctx, w, h, theme, model) => {
     if (isSquare(model) && squareResult(model)) return drawControls(ctx, w, h, theme, model);
     const r = lineResult(model);
     const sim = r?.sim;
@@ -273,6 +281,7 @@ export function createProfileView(canvas, store) {
     ctx.restore();
     return rect;
   });
+  return view;
 }
 
 /** (3) ‖Z(t)‖ over time above the trajectories ξᵢ(t) (the paper's Fig. 2). */
