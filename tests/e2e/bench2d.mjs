@@ -11,6 +11,25 @@
 // preset; DIR the www/ of another checkout with its pkg/ built, to time a baseline side by side)
 //
 // "first step" is when the first progress report exists (the page shows each one).
+//
+// With --drag, a 2D drag in the page instead: one of the page's 2D presets (www/scenario.js)
+// opened by its link, then actuator 1's start dragged across the square with the scripted drag
+// (scripted_drag.mjs, one pointer move an animation frame) for MS milliseconds, and every
+// result shown meanwhile: how many a second, whether each was a warm re-solve following the
+// last optimum, and where a result's time went: the solve and the closed loop in the workers,
+// the closed loop's message to the page (the worker's post to this thread's handler: the copy
+// and the wait in the queue), and the page's drawing (all canvases' draw time during the drag,
+// per result). Then the closed loop's message on its own: closedLoopOf for that scenario and a
+// structuredClone of its answer (what postMessage copies), the median of 20.
+// With --presets, each 2D preset chosen in the page's preset menu: the time from the choice to
+// its result shown.
+//
+//   node tests/e2e/bench2d.mjs --drag [--preset P] [--ms MS] [--repeat R] [--root DIR] [--baseline DIR]
+//   node tests/e2e/bench2d.mjs --presets [--repeat R] [--root DIR] [--baseline DIR]
+//
+// (P: 0 still water, 1 the cross flow (default), 2 the strong flow; MS default 5000; R default
+// 1; --root the www/ to time (default this checkout's), --baseline another www/ with its pkg/
+// built, timed in turn with it, run by run: tests/e2e/bench2d_drag.mjs)
 
 import { readFileSync } from 'node:fs';
 import { cpus, loadavg } from 'node:os';
@@ -29,6 +48,17 @@ const ROOT = option('--root', undefined);
 // The preset, from the one place it is written.
 const rust = readFileSync(new URL('../../examples/common/preset_2d.rs', import.meta.url), 'utf8');
 const PRESET = JSON.parse(/PRESET_2D: &str = r#"([\s\S]*?)"#;/.exec(rust)[1]);
+
+if (args.includes('--drag') || args.includes('--presets')) {
+  const { drag, presets } = await import('./bench2d_drag.mjs');
+  const own = ROOT ?? new URL('../../www/', import.meta.url).pathname;
+  const baseline = option('--baseline', undefined);
+  const roots = [own, ...(baseline ? [baseline] : [])].map((r) => r.replace(/\/$/, ''));
+  const repeat = Number(option('--repeat', 1));
+  if (args.includes('--drag')) await drag({ roots, preset: Number(option('--preset', 1)), ms: Number(option('--ms', 5000)), repeat });
+  else await presets({ roots, repeat });
+  process.exit(0);
+}
 
 const { server, url } = await startServer({ port: 0, ...(ROOT ? { root: ROOT } : {}) });
 const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true, args: ['--no-sandbox', '--disable-gpu'] });
