@@ -1,9 +1,10 @@
-// The scripted drag of tests/e2e/bench.mjs (e) and tests/e2e/drag_probe.mjs, run inside the
-// page by `page.evaluate(scriptedDrag, [from, to])`: a pointer pressed on the map at `from`,
-// moved once an animation frame (as a mouse reports, 60–125 moves a second) in a straight line
-// to `to` over `ms` milliseconds (default one second), and let go there. Playwright's mouse.move reached the page about
-// 20 times a second here (each move a round trip, while a worker takes a core), which capped
-// the results. Resolves to {dragStart, dragEnd, moves} (performance.now() times).
+// The scripted drag of tests/e2e/bench.mjs (e), tests/e2e/drag_probe.mjs and
+// tests/e2e/bench2d_drag.mjs, run inside the page by `page.evaluate(scriptedDrag, [from, to,
+// ms])`: a pointer pressed on the map at `from`, moved once an animation frame (as a mouse
+// reports, 60–125 moves a second) in a straight line to `to` over `ms` milliseconds (default
+// one second), and let go there. Playwright's mouse.move reached the page about 20 times a
+// second here (each move a round trip, while a worker takes a core), which capped the
+// results. Resolves to {dragStart, dragEnd, moves} (performance.now() times).
 export async function scriptedDrag([a, b, ms = 1000]) {
   const map = document.getElementById('map');
   const event = (type, p, buttons = 1) =>
