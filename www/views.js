@@ -32,6 +32,7 @@ import {
   ticks,
 } from './chart.js';
 
+import { absMaxOf, frameCount, lineField } from './snapshots.js';
 import { createSquareField, createSquareInitial, drawControls, isSquare, squareResult } from './views2d.js';
 
 const SUB = '₀₁₂₃₄₅₆₇₈₉';
@@ -109,10 +110,12 @@ function actuatorLegend(m, extra = []) {
   return items.concat(extra);
 }
 
-// The store's fields each view draws (a view on the square also draws `live`'s paths).
+// The store's fields each view draws (a view on the square also draws `live`'s paths). The
+// profile (the controls, on the square) draws no start: of `starts` it reads only whether they
+// are the square's (isSquare), and is redrawn when that changes, not at each move of a drag.
 const DRAWS = {
   map: ['result', 'live', 'starts', 'time', 'selected'],
-  profile: ['result', 'starts', 'time'],
+  profile: ['result', 'time'],
   norms: ['result', 'live', 'starts', 'time', 'selected'],
   initial: ['result', 'starts'],
   cost: ['history', 'bestCost'],
@@ -135,11 +138,10 @@ export function createMapView(canvas, store) {
 
   function image(sim) {
     if (cache?.sim === sim) return cache;
-    let max = 0;
-    for (const row of sim.field) for (const v of row) max = Math.max(max, Math.abs(v));
-    max = max || 1;
+    const max = absMaxOf(sim.field);
     // Row j of the image is x = grid[j] (drawn upwards), column k the time step k.
-    const off = heatmap(sim.grid.map((_, j) => sim.field.map((f) => f[j])), max);
+    const [frames, points] = sim.field_shape;
+    const off = heatmap(Array.from({ length: points }, (_, j) => Array.from({ length: frames }, (_, k) => sim.field[k * points + j])), max);
     cache = { sim, image: off, max };
     return cache;
   }
@@ -198,15 +200,20 @@ export function createProfileView(canvas, store) {
   let cache = null; // {sim, zMax, uMax}
   const ranges = (sim) => {
     if (cache?.sim === sim) return cache;
-    let zMax = 0;
-    for (const row of sim.field) for (const v of row) zMax = Math.max(zMax, Math.abs(v));
+    const zMax = absMaxOf(sim.field);
     let uMax = 0;
     for (const row of sim.controls) for (const v of row) uMax = Math.max(uMax, Math.abs(v));
-    cache = { sim, zMax: zMax || 1, uMax: uMax || 1 };
+    cache = { sim, zMax, uMax: uMax || 1 };
     return cache;
   };
 
-  return storeView(canvas, store, DRAWS.profile, (ctx, w, h, theme, model) => {
+  let square = isSquare(store.get());
+  store.watch(['starts'], (model) => {
+    if (isSquare(model) === square) return;
+    square = !square;
+    view.invalidate();
+  });
+  const view = storeView(canvas, store, DRAWS.profile, (ctx, w, h, theme, model) => {
     if (isSquare(model) && squareResult(model)) return drawControls(ctx, w, h, theme, model);
     const r = lineResult(model);
     const sim = r?.sim;
@@ -228,7 +235,7 @@ export function createProfileView(canvas, store) {
       message(ctx, rect, theme, 'The profile appears after the first solve.');
       return null;
     }
-    const k = Math.min(model.time, sim.field.length - 1);
+    const k = Math.min(model.time, frameCount(sim.field_shape) - 1);
     const t = sim.field_times[k];
     const j = nearestTime(sim, t);
     const acts = r.scenario.actuators;
@@ -256,7 +263,7 @@ export function createProfileView(canvas, store) {
     zeroLine(ctx, rect, y, theme);
     ctx.strokeStyle = theme.ink;
     ctx.lineWidth = 2;
-    polyline(ctx, sim.grid, sim.field[k], x, y);
+    polyline(ctx, sim.grid, lineField(sim, k), x, y);
     acts.forEach((_, i) => {
       const xi = r.best.trajectory[k][i];
       const u = sim.controls[j][i];
@@ -274,6 +281,7 @@ export function createProfileView(canvas, store) {
     ctx.restore();
     return rect;
   });
+  return view;
 }
 
 /** (3) ‖Z(t)‖ over time above the trajectories ξᵢ(t) (the paper's Fig. 2). */
