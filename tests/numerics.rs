@@ -391,10 +391,12 @@ fn p1_gradient_at_the_worst_case_initial_condition_is_the_ap_gradient() {
 /// Tolerance 1e-9 relative: the optimiser stops when the cost changes by less
 /// than 1e-10 relative, and the nine starts' end points spread over 1e-8 (the best of them
 /// agrees with this value to 2e-11). These are the splitting's values (the default time
-/// scheme); RK4 at its 5 steps per interval, the baseline, gives 0.5871611267 and
-/// 3.6410863175, its larger time error (2.9e-9 relative against 1.3e-9 at a_IC² = 1).
+/// scheme, at the steps the time plan chooses for its tolerance: 8 per interval at a_IC² = 1,
+/// 22 at a_IC² = 10, where 8 left a time error of 3.1e-8 relative and gave 3.6410863908);
+/// RK4 at its 5 steps per interval, the baseline, gives 0.5871611267 at a_IC² = 1, its
+/// larger time error (2.9e-9 relative against 1.3e-9).
 const V_AP_1: f64 = 0.5871611258;
-const V_AP_10: f64 = 3.6410863908;
+const V_AP_10: f64 = 3.6410865009;
 /// Stored value: P1 at AP's worst-case initial condition a_IC·v, a_IC² = 1 (README, `dg
 /// compare`), as this code computed it.
 /// Tolerance 5e-5 relative: V(P1) depends to first order on AP's end point through v

@@ -318,13 +318,38 @@ fn the_coarse_phase_is_the_splitting_at_a_quarter_of_the_steps() {
     assert_eq!(c.objective, two.evaluate(&g).unwrap().objective, "2 steps");
     let rel = (c.objective - f.objective).abs() / f.objective;
     assert!(rel > 0.0 && rel < 1e-5, "its time error {rel}");
+    // A single long interval takes RK4 (the splitting would need far more steps), the
+    // square its dense splitting: neither has a coarse phase.
     for few in [
-        mirrored(),
+        Scenario::from_json(r#"{"intervals": 1, "modes": 6}"#).unwrap(),
         Scenario::from_json(r#"{"dimension": 2, "modes": 4, "intervals": 10}"#).unwrap(),
     ] {
         let o = Objective::new(&few, Criterion::WorstCase).unwrap();
         assert!(coarse_in_time(&few, &o).unwrap().is_none());
     }
+    // Eight long intervals are the splitting's at many steps (the plan by tolerance), with
+    // a coarse phase at a quarter of them.
+    let eight = mirrored();
+    let (scheme, n_sub) = crate::sweep::plan::TimeScheme::for_scenario(&eight);
+    assert_eq!(
+        scheme,
+        crate::sweep::plan::TimeScheme::Paper(crate::sweep::paper::Scheme::Splitting)
+    );
+    let o = Objective::new(&eight, Criterion::WorstCase).unwrap();
+    let c = coarse_in_time(&eight, &o).unwrap().expect("a coarse phase");
+    let quarter = Objective::with_time_scheme(
+        &eight,
+        Criterion::WorstCase,
+        scheme,
+        n_sub / COARSE_TIME_FACTOR,
+    )
+    .unwrap();
+    assert_eq!(c.time_scheme(), quarter.time_scheme());
+    assert!(
+        c.time_scheme().1 < n_sub / 2,
+        "{:?} of {n_sub}",
+        c.time_scheme()
+    );
 }
 
 /// The paper's actuator (ξ0 = 0.5, its own mirror image) on a short horizon.
