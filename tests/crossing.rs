@@ -144,3 +144,56 @@ fn where_lambda_max_is_simple_the_crossing_option_changes_nothing() {
     assert_eq!(on.cost, off.cost);
     assert_eq!(on.certificate.as_ref().unwrap().multiplicity, 1);
 }
+
+/// Where λ_max is simple, L-BFGS's cost-change rule stops the paper example's best start at
+/// about 6e-5 of the certificate's scale; the polish takes it on until the certificate says
+/// converged, at no higher cost, and the multistart's best says so too.
+#[test]
+fn the_polish_certifies_a_simple_optimum_the_cost_change_rule_left_short() {
+    let s = Scenario::default();
+    let start = &default_starts(&s)[7].guidance; // "sine 3 +", the best start
+    let polished = solve_from(&s, Criterion::WorstCase, start, Options::default()).unwrap();
+    let plain = Options {
+        polish: false,
+        ..Options::default()
+    };
+    let stopped = solve_from(&s, Criterion::WorstCase, start, plain).unwrap();
+    let (c, c0) = (
+        polished.certificate.clone().unwrap(),
+        stopped.certificate.unwrap(),
+    );
+    assert_eq!(c.multiplicity, 1);
+    assert!(!c0.converged, "the cost-change rule: {:e}", c0.relative);
+    assert!(c.converged && c.relative <= 0.5e-6, "{:e}", c.relative);
+    assert!(polished.cost.total <= stopped.cost.total);
+    assert!(polished.evaluations > stopped.evaluations);
+    let best =
+        diffusion_guidance::optimize::solve(&s, Criterion::WorstCase, &[], Options::default())
+            .unwrap()
+            .best;
+    assert!(best.certificate.unwrap().converged);
+}
+
+/// argmin's L-BFGS drops the objective when its line search fails; a run keeps its own handle,
+/// so an iteration cut short by its evaluation budget stops the run at its last point.
+#[test]
+fn a_line_search_cut_short_stops_the_run_at_its_last_point() {
+    let s = Scenario::default();
+    let start = default_starts(&s)[1].guidance.clone();
+    let objective = Objective::new(&s, Criterion::WorstCase).unwrap();
+    let options = Options {
+        line_search_evaluations: 1,
+        ..Options::default()
+    };
+    let mut run = diffusion_guidance::optimize::Run::new(objective, &start, options).unwrap();
+    let first = run.progress().cost;
+    let p = run.run_to_end().unwrap();
+    assert_eq!(
+        p.termination,
+        Some(diffusion_guidance::optimize::Termination::LineSearch)
+    );
+    assert!(p.cost <= first);
+    let (mut objective, g, _, evaluations, _) = run.into_parts();
+    assert_eq!(objective.evaluate(&g).unwrap().objective, p.cost);
+    assert!(evaluations >= 2);
+}

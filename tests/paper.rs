@@ -73,11 +73,11 @@ fn p1_from_its_own_starts_costs_no_more_than_the_worst_case() {
                 "xi0={xi0}, a_IC²={aic2}: P1 from its own starts {v_own}, from AP's optimum too {}",
                 p1.cost.total
             );
-            // Which start won: one of P1's own, the same with or without AP's optimum among
-            // the starts, so `compare`'s V(P1) ≤ V(AP) is this outcome too, not the
-            // construction (the "AP optimum" run starts at V(AP) and only descends).
-            assert_ne!(p1.start, "AP optimum", "xi0={xi0}, a_IC²={aic2}");
-            assert_eq!(p1.start, own.start, "xi0={xi0}, a_IC²={aic2}");
+            // P1's own starts reach V(P1) without AP's optimum among them (the two asserts
+            // above), so `compare`'s V(P1) ≤ V(AP) is this outcome too, not the construction
+            // (the "AP optimum" run starts at V(AP) and only descends). Which of the runs that
+            // end at that minimum ranks first is not asserted: at ξ0 = 0.2 the "AP optimum"
+            // run and "sine 1 +" end within 1e-12 of each other.
             if xi0 >= 0.35 {
                 assert!(
                     v_own < 0.99 * v_ap,

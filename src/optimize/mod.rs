@@ -93,6 +93,14 @@ pub struct Options {
     /// ([`crossing`], SQP on the multiplicity) rather than by the smoothing continuation
     /// ([`run::Smoothing`], the baseline).
     pub crossing: bool,
+    /// The evaluations one L-BFGS iteration may make before it fails (the run then keeps its
+    /// last point and stops, [`Termination::LineSearch`]); unbounded by default, bounded in
+    /// the polish of a run ([`run::LINE_SEARCH_EVALUATIONS`]).
+    pub line_search_evaluations: usize,
+    /// Whether a run that stops where λ_max is simple, with a certificate that says not
+    /// converged, is polished until it says converged ([`run`]'s `polish`); off in
+    /// [`Options::paper`], which is the paper's rule alone.
+    pub polish: bool,
 }
 
 impl Default for Options {
@@ -105,16 +113,19 @@ impl Default for Options {
             memory: 20,
             symmetry: true,
             crossing: true,
+            line_search_evaluations: usize::MAX,
+            polish: true,
         }
     }
 }
 
 impl Options {
-    /// The paper's stopping rule, |f_{k+1} − f_k| ≤ 10⁻⁶ (1 + |f_k|).
+    /// The paper's stopping rule, |f_{k+1} − f_k| ≤ 10⁻⁶ (1 + |f_k|), without the polish.
     pub fn paper() -> Options {
         Options {
             cost_tolerance: 1e-6,
             cost_iterations: 1,
+            polish: false,
             ..Options::default()
         }
     }

@@ -2,6 +2,7 @@
 //! and the smoothing continuation that finishes a run whose eigen-gap vanished.
 
 use std::cell::{Cell, RefCell};
+use std::rc::Rc;
 
 use argmin::core::{CostFunction, Gradient, IterState, Problem, Solver, State};
 use argmin::solver::linesearch::MoreThuenteLineSearch;
@@ -9,6 +10,7 @@ use argmin::solver::quasinewton::LBFGS;
 use nalgebra::DVector;
 
 use super::crossing::Crossing;
+use super::eigenspace::STATIONARITY_TOLERANCE;
 use super::{rows, Cost, Options, Problem as Which, Progress, Solution, Termination};
 use crate::error::{Error, Result};
 use crate::format::scenario::Scenario;
@@ -23,7 +25,19 @@ struct Wrapped {
     objective: RefCell<Objective>,
     cache: RefCell<Option<Cached>>,
     evaluations: Cell<usize>,
+    /// Evaluations the running iteration may still make ([`Options::line_search_evaluations`]).
+    budget: Cell<usize>,
 }
+
+/// The evaluations one L-BFGS iteration of [`polish`] may make
+/// ([`Options::line_search_evaluations`]). The Moré–Thuente line search takes one to three
+/// there; where the cost's decrease along the direction is below its rounding (a point
+/// already stationary to about 1e-6 of the gradient's scale) it narrows its interval for 20
+/// to 60 evaluations and fails (a drag of the paper example's ξ0 from 0.1 to 0.9 by 0.04:
+/// 353.5 fine evaluations, 225.5 with the bound, 147 without the polish). Not for a run's
+/// first iterations, whose unit step may be far off: bounded there, starts at ξ0 = 0.24
+/// stopped where they began.
+pub const LINE_SEARCH_EVALUATIONS: usize = 10;
 
 impl Wrapped {
     fn eval(&self, p: &DVector<f64>) -> Result<(f64, Vec<f64>)> {
@@ -32,6 +46,13 @@ impl Wrapped {
                 return Ok((ev.objective, g.clone()));
             }
         }
+        let left = self.budget.get();
+        if left == 0 {
+            return Err(Error::Optimizer {
+                message: "the line search took its iteration's whole budget of evaluations".into(),
+            });
+        }
+        self.budget.set(left - 1);
         let mut obj = self.objective.borrow_mut();
         let mut g = vec![0.0; obj.dim()];
         let ev = obj.evaluate_with_gradient(p.as_slice(), &mut g)?;
@@ -42,19 +63,25 @@ impl Wrapped {
     }
 }
 
-impl CostFunction for Wrapped {
+/// The handle on the objective that argmin holds. The run keeps its own: argmin's L-BFGS
+/// does not return the problem when its line search fails (it ends the state with the line
+/// search's error and drops the problem), and the run still needs the objective and its
+/// count of evaluations then.
+struct Handle(Rc<Wrapped>);
+
+impl CostFunction for Handle {
     type Param = DVector<f64>;
     type Output = f64;
     fn cost(&self, p: &Self::Param) -> std::result::Result<f64, argmin::core::Error> {
-        Ok(self.eval(p)?.0)
+        Ok(self.0.eval(p)?.0)
     }
 }
 
-impl Gradient for Wrapped {
+impl Gradient for Handle {
     type Param = DVector<f64>;
     type Gradient = DVector<f64>;
     fn gradient(&self, p: &Self::Param) -> std::result::Result<DVector<f64>, argmin::core::Error> {
-        Ok(DVector::from_vec(self.eval(p)?.1))
+        Ok(DVector::from_vec(self.0.eval(p)?.1))
     }
 }
 
@@ -77,7 +104,8 @@ pub struct Curvature(Lbfgs);
 
 /// One L-BFGS run from one starting guidance, advanced by [`Run::step`].
 pub struct Run {
-    problem: Problem<Wrapped>,
+    problem: Problem<Handle>,
+    wrapped: Rc<Wrapped>,
     solver: Lbfgs,
     state: Option<LState>,
     options: Options,
@@ -119,11 +147,12 @@ impl Run {
                 expected: objective.dim(),
             });
         }
-        let wrapped = Wrapped {
+        let wrapped = Rc::new(Wrapped {
             objective: RefCell::new(objective),
             cache: RefCell::new(None),
             evaluations: Cell::new(0),
-        };
+            budget: Cell::new(usize::MAX),
+        });
         let linesearch = MoreThuenteLineSearch::new()
             .with_c(1e-4, 0.9)
             .map_err(from_argmin)?;
@@ -135,7 +164,7 @@ impl Run {
                 .with_tolerance_cost(0.0)
                 .map_err(from_argmin)?,
         };
-        let mut problem = Problem::new(wrapped);
+        let mut problem = Problem::new(Handle(Rc::clone(&wrapped)));
         let state = LState::new().param(DVector::from_column_slice(start));
         let (mut state, _) = solver.init(&mut problem, state).map_err(from_argmin)?;
         state.update();
@@ -144,6 +173,7 @@ impl Run {
         let mut run = Run {
             last_step: 0.0,
             problem,
+            wrapped,
             solver,
             state: Some(state),
             options,
@@ -163,10 +193,7 @@ impl Run {
     }
 
     fn wrapped(&self) -> &Wrapped {
-        self.problem
-            .problem
-            .as_ref()
-            .expect("the problem is always returned by the solver")
+        &self.wrapped
     }
 
     /// Objective evaluations so far.
@@ -204,10 +231,14 @@ impl Run {
             .state
             .take()
             .expect("state is present until the run stops");
+        self.wrapped
+            .budget
+            .set(self.options.line_search_evaluations.max(1));
         let (mut state, _) = self
             .solver
             .next_iter(&mut self.problem, state)
             .map_err(from_argmin)?;
+        self.wrapped.budget.set(usize::MAX);
         self.iteration += 1;
         if state.terminated() || state.get_param().is_none() {
             self.termination = Some(Termination::LineSearch);
@@ -277,12 +308,15 @@ impl Run {
     /// Gives back the objective (for re-use) and the final guidance.
     pub fn into_parts(self) -> (Objective, Vec<f64>, usize, usize, Option<Termination>) {
         let evaluations = self.evaluations();
-        let wrapped = self
-            .problem
-            .problem
-            .expect("the problem is always returned by the solver");
+        // argmin's handle goes first (with the solver's state), leaving the run's the only one.
+        drop(self.problem);
+        drop(self.solver);
+        let objective = match Rc::try_unwrap(self.wrapped) {
+            Ok(wrapped) => wrapped.objective.into_inner(),
+            Err(shared) => shared.objective.borrow().clone(),
+        };
         (
-            wrapped.objective.into_inner(),
+            objective,
             self.current,
             self.iteration,
             evaluations,
@@ -338,6 +372,57 @@ pub(super) fn describe(
         smoothed: false,
         image_of: None,
     })
+}
+
+/// The stationarity, relative to the certificate's scale, that [`polish`] takes a run to:
+/// half the certificate's [`STATIONARITY_TOLERANCE`], so that it says converged with a margin.
+pub const POLISH_STATIONARITY: f64 = 0.5 * STATIONARITY_TOLERANCE;
+
+/// The polish's iteration cap (from where the cost-change rule stops a run it takes 5 to 20).
+pub const POLISH_ITERATIONS: usize = 60;
+
+/// Polishes a stopped run's AP solution `sol` where λ_max is simple and its certificate says
+/// it is not converged: L-BFGS goes on from it on the exact λ_max, with the run's curvature
+/// pairs, until the gradient is at most [`POLISH_STATIONARITY`] of the certificate's scale.
+/// The cost-change rule stops a run at about 6e-5 of it (on the paper example 1.56e-6 of
+/// 2.40e-2); the polish takes the paper example's best start 15 more evaluations to 5.2e-8.
+/// Returns `sol` itself where it needs none, and where the polish found no lower cost.
+fn polish(
+    s: &Scenario,
+    mut objective: Objective,
+    sol: Solution,
+    memory: Curvature,
+    options: Options,
+) -> Result<Solution> {
+    let Some(certificate) = sol.certificate.as_ref() else {
+        return Ok(sol);
+    };
+    if !options.polish || certificate.converged || certificate.multiplicity != 1 || sol.gap_small()
+    {
+        return Ok(sol);
+    }
+    let options = Options {
+        gradient_tolerance: POLISH_STATIONARITY * certificate.scale,
+        cost_tolerance: 0.0,
+        max_iterations: POLISH_ITERATIONS,
+        line_search_evaluations: LINE_SEARCH_EVALUATIONS,
+        ..options
+    };
+    objective.smoothing = 0.0;
+    let mut run = Run::with_memory(objective, &sol.flat_guidance(), options, Some(memory))?;
+    run.run_to_end()?;
+    if run.progress().cost > sol.cost.total {
+        return Ok(sol);
+    }
+    let (mut objective, p, iterations, evaluations, termination) = run.into_parts();
+    let mut polished = describe(s, &mut objective, &p)?;
+    if polished.cost.total > sol.cost.total {
+        return Ok(sol);
+    }
+    polished.iterations = sol.iterations + iterations;
+    polished.evaluations = sol.evaluations + evaluations;
+    polished.termination = termination.unwrap_or(Termination::MaxIterations);
+    Ok(polished)
 }
 
 /// Minimises from one start, with the smoothing continuation when the eigen-gap vanishes.
@@ -481,7 +566,10 @@ impl Continuation {
         // In 2D the top eigenvalues of S_N(0) cross at the optimum as a rule: the
         // continuation is the main path there, not only after a small gap.
         if !(first.gap_small() || (first.problem == Which::AP && s.dimension == 2)) {
-            return Ok(Finishing::Done(Box::new(first)));
+            let objective = fine.unwrap_or(objective);
+            return Ok(Finishing::Done(Box::new(polish(
+                s, objective, first, memory, options,
+            )?)));
         }
         if options.crossing && s.dimension == 1 {
             let objective = fine.unwrap_or(objective);
