@@ -177,6 +177,32 @@ pub struct SweepRow {
     pub seconds: f64,
 }
 
+impl SweepRow {
+    /// Solves the sweep point `p` of scenario `s` (its [`point_scenario`](crate::format::grid::point_scenario))
+    /// and makes its row: [`analysis::sweep_point`](crate::analysis::sweep_point) (with
+    /// `threaded`, each multistart on every core, else on the calling thread), `seconds` the
+    /// point's wall time. The CLI's `sweep` and the Python package's rows both come from here.
+    pub fn solve(
+        p: &crate::format::grid::Point,
+        s: &Scenario,
+        options: crate::optimize::Options,
+        threaded: bool,
+    ) -> Result<SweepRow> {
+        let t0 = std::time::Instant::now();
+        let c = crate::analysis::sweep_point(s, options, threaded)?;
+        Ok(SweepRow {
+            xi0: p.xi0,
+            yi0: p.yi0,
+            aic2: p.aic2,
+            v_ap: c.ap.best.cost.total,
+            v_p1: c.p1.best.cost.total,
+            v_stationary: c.parked.total,
+            iterations: c.ap.best.iterations,
+            seconds: t0.elapsed().as_secs_f64(),
+        })
+    }
+}
+
 /// The sweep's CSV header.
 pub const SWEEP_HEADER: &str = "xi0,aic2,v_ap,v_p1,v_stationary,iterations,seconds";
 /// The header of a 2D sweep (V over the square of starts).

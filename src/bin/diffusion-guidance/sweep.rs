@@ -1,14 +1,12 @@
 //! `sweep`: V(AP), V(P1) and the parked cost against ξ0 and a_IC² (the data of Fig. 1).
 //!
 //! The points are shared out among one worker thread per core, each running single-threaded
-//! multistarts ([`analysis::SweepPoint`]): a multistart's own threads idle while its longest
+//! multistarts ([`diffusion_guidance::analysis::SweepPoint`]): a multistart's own threads idle while its longest
 //! run finishes, so keeping every core on its own point is faster.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc;
-use std::time::Instant;
 
-use diffusion_guidance::analysis;
 use diffusion_guidance::format::grid::{self, Point};
 use diffusion_guidance::optimize::Options;
 use diffusion_guidance::Scenario;
@@ -37,23 +35,11 @@ pub fn check_base(name: &str, base: &Scenario) -> CliResult<()> {
     grid::check_base(base).map_err(|e| CliError::library(name, e))
 }
 
-/// One sweep point ([`analysis::sweep_point`]); `threaded`: each multistart on every core,
-/// else on this thread.
+/// One sweep point ([`Row::solve`]); `threaded`: each multistart on every core, else on this
+/// thread.
 fn point(p: &Point, s: &Scenario, threaded: bool) -> CliResult<Row> {
-    let t0 = Instant::now();
-    let what = format!("sweep point {}", p.describe());
-    let c = analysis::sweep_point(s, Options::default(), threaded)
-        .map_err(|e| CliError::library(&what, e))?;
-    Ok(Row {
-        xi0: p.xi0,
-        yi0: p.yi0,
-        aic2: p.aic2,
-        v_ap: c.ap.best.cost.total,
-        v_p1: c.p1.best.cost.total,
-        v_stationary: c.parked.total,
-        iterations: c.ap.best.iterations,
-        seconds: t0.elapsed().as_secs_f64(),
-    })
+    Row::solve(p, s, Options::default(), threaded)
+        .map_err(|e| CliError::library(&format!("sweep point {}", p.describe()), e))
 }
 
 /// Computes the sweep, a_IC² outer and ξ0 inner, with a progress bar: `jobs` points at a
