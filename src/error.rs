@@ -24,12 +24,14 @@ pub enum Error {
         allowed: String,
     },
     /// A field that the format does not define.
-    #[error("{field}: unknown field; allowed fields here: {allowed}")]
+    #[error("{field}: unknown field{}; allowed fields here: {allowed}", did_you_mean(.suggestion))]
     UnknownField {
         /// Path of the unknown field.
         field: String,
         /// The field names allowed in that object.
         allowed: String,
+        /// The allowed field it most likely meant (a typo, or the paper's symbol for it).
+        suggestion: Option<String>,
     },
     /// The Riccati sweep or the closed loop produced a non-finite value.
     #[error("the {stage} produced a non-finite value at t = {time}")]
@@ -104,9 +106,14 @@ impl Error {
                 problem,
                 allowed,
             },
-            Error::UnknownField { field, allowed } => Error::UnknownField {
+            Error::UnknownField {
+                field,
+                allowed,
+                suggestion,
+            } => Error::UnknownField {
                 field: format!("{prefix}{field}"),
                 allowed,
+                suggestion,
             },
             other => other,
         }
@@ -124,9 +131,13 @@ impl Error {
                 Some(problem.clone()),
                 Some(allowed.clone()),
             ),
-            Error::UnknownField { field, allowed } => (
+            Error::UnknownField {
+                field,
+                allowed,
+                suggestion,
+            } => (
                 Some(field.clone()),
-                Some("unknown field".to_string()),
+                Some(format!("unknown field{}", did_you_mean(suggestion))),
                 Some(format!("the fields {allowed}")),
             ),
             Error::Json { message } => (None, Some(message.clone()), None),
@@ -143,3 +154,11 @@ impl Error {
 
 /// Result alias for this crate.
 pub type Result<T> = std::result::Result<T, Error>;
+
+/// `" (did you mean start?)"` for a suggested field, else nothing.
+fn did_you_mean(suggestion: &Option<String>) -> String {
+    suggestion
+        .as_ref()
+        .map(|s| format!(" (did you mean {s}?)"))
+        .unwrap_or_default()
+}

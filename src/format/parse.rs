@@ -27,6 +27,64 @@ pub(crate) fn describe_value(v: &Value) -> String {
     format!("got {s}")
 }
 
+/// The paper's symbols and other names people write for a field, and the field's key.
+const ALIASES: [(&str, &str); 16] = [
+    ("xi0", "start"),
+    ("xi_0", "start"),
+    ("ξ0", "start"),
+    ("ξ₀", "start"),
+    ("a_ic2", "ic_norm_squared"),
+    ("aic2", "ic_norm_squared"),
+    ("a_ic", "ic_norm_squared"),
+    ("n", "modes"),
+    ("k", "intervals"),
+    ("a", "diffusivity"),
+    ("t_f", "horizon"),
+    ("tf", "horizon"),
+    ("v", "advection"),
+    ("velocity", "advection"),
+    ("z0", "initial_condition"),
+    ("width", "half_width"),
+];
+
+/// The allowed key an unknown `key` most likely meant: the key its symbol names
+/// ([`ALIASES`], any case), else the nearest by edit distance within a third of its length
+/// (at least 1, at most 3 edits).
+fn suggest(key: &str, allowed: &[&'static str]) -> Option<String> {
+    let lower = key.to_lowercase();
+    if let Some((_, k)) = ALIASES
+        .iter()
+        .find(|(alias, k)| *alias == lower && allowed.contains(k))
+    {
+        return Some((*k).to_string());
+    }
+    let limit = (lower.chars().count() / 3).clamp(1, 3);
+    allowed
+        .iter()
+        .map(|k| (edit_distance(&lower, k), *k))
+        .filter(|(d, _)| *d <= limit)
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, k)| k.to_string())
+}
+
+/// Levenshtein distance in characters.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut diagonal = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let above = row[j + 1];
+            row[j + 1] = (above + 1)
+                .min(row[j] + 1)
+                .min(diagonal + usize::from(ca != *cb));
+            diagonal = above;
+        }
+    }
+    row[b.len()]
+}
+
 fn check_keys(obj: &Map<String, Value>, allowed: &[&'static str], prefix: &str) -> Result<()> {
     for key in obj.keys() {
         if !allowed.contains(&key.as_str()) {
@@ -34,6 +92,7 @@ fn check_keys(obj: &Map<String, Value>, allowed: &[&'static str], prefix: &str) 
             return Err(Error::UnknownField {
                 field: format!("{prefix}{short}"),
                 allowed: allowed.join(", "),
+                suggestion: suggest(key, allowed),
             });
         }
     }
@@ -111,14 +170,22 @@ fn read_fields<T>(
 }
 
 fn read_numbers(v: &Value, path: &str, min_len: usize, max_len: usize) -> Result<Vec<f64>> {
-    let allowed = format!("a list of {min_len} to {max_len} finite numbers");
+    let allowed = if min_len == max_len {
+        format!("a list of exactly {min_len} finite numbers")
+    } else {
+        format!("a list of {min_len} to {max_len} finite numbers")
+    };
     let arr = v
         .as_array()
         .ok_or_else(|| Error::invalid(path, describe_value(v), allowed.clone()))?;
     if arr.len() < min_len || arr.len() > max_len {
         return Err(Error::invalid(
             path,
-            format!("got {} values", arr.len()),
+            format!(
+                "got {} value{}",
+                arr.len(),
+                if arr.len() == 1 { "" } else { "s" }
+            ),
             allowed,
         ));
     }
@@ -386,6 +453,51 @@ mod tests {
     }
 
     #[test]
+    fn an_unknown_field_suggests_the_field_it_most_likely_meant() {
+        for (text, field, meant) in [
+            (r#"{"interval": 50}"#, "interval", Some("intervals")),
+            (r#"{"mode": 6}"#, "mode", Some("modes")),
+            (r#"{"N": 6}"#, "N", Some("modes")),
+            (r#"{"aic2": 3}"#, "aic2", Some("ic_norm_squared")),
+            (
+                r#"{"actuators": [{"xi0": 0.3}]}"#,
+                "actuators[0].xi0",
+                Some("start"),
+            ),
+            (
+                r#"{"actuators": [{"halfwidth": 0.1}]}"#,
+                "actuators[0].halfwidth",
+                Some("half_width"),
+            ),
+            (r#"{"colour": 1}"#, "colour", None),
+            (r#"{"xi0": 0.3}"#, "xi0", None),
+        ] {
+            let e = Scenario::from_json(text).unwrap_err();
+            let Error::UnknownField {
+                field: f,
+                suggestion,
+                ..
+            } = &e
+            else {
+                panic!("{text}: {e}")
+            };
+            assert_eq!(
+                (f.as_str(), suggestion.as_deref()),
+                (field, meant),
+                "{text}"
+            );
+            let hint = meant
+                .map(|m| format!(" (did you mean {m}?)"))
+                .unwrap_or_default();
+            assert!(
+                e.to_string()
+                    .starts_with(&format!("{field}: unknown field{hint}; allowed")),
+                "{e}"
+            );
+        }
+    }
+
+    #[test]
     fn every_field_error_names_the_field_and_range() {
         let cases: &[(&str, &str)] = &[
             (
@@ -498,11 +610,11 @@ mod tests {
             ),
             (
                 r#"{"initial_condition": {"coefficients": [1]}}"#,
-                "initial_condition.coefficients: got 1 values; allowed: a list of 14 to 14",
+                "initial_condition.coefficients: got 1 value; allowed: a list of exactly 14 finite numbers",
             ),
             (
                 r#"{"initial_condition": {"samples": [1]}}"#,
-                "initial_condition.samples: got 1 values",
+                "initial_condition.samples: got 1 value;",
             ),
             (
                 r#"{"initial_condition": {"samples": [1, "x"]}}"#,

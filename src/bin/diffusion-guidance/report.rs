@@ -167,15 +167,24 @@ pub fn summary(title: &str, ms: &Multistart, seconds: Option<f64>) -> String {
 
 /// The summary's line on the cost's discretisation errors (and, with `--converged`, the mode
 /// counts solved).
-fn accuracy_line(e: &ErrorEstimate, tried: &[usize]) -> String {
+/// (`dimension` 2 counts modes per axis: `modes` n, N = n².)
+fn accuracy_line(e: &ErrorEstimate, tried: &[usize], dimension: usize) -> String {
     let rel = |x: f64| x / e.cost.abs();
+    let (symbol, per) = if dimension == 2 {
+        ("n", " per axis")
+    } else {
+        ("N", "")
+    };
     let modes = match e.modes {
         Some(m) => format!(
-            "modes ±{m:.1e} ({:.1e} relative, N → {})",
+            "modes ±{m:.1e} ({:.1e} relative, {symbol} → {}{per})",
             rel(m),
             e.refined_modes
         ),
-        None => format!("modes not estimated (N = {} is the most)", e.refined_modes),
+        None => format!(
+            "modes not estimated ({symbol} = {}{per} is the most)",
+            e.refined_modes
+        ),
     };
     let mut t = format!(
         "  accuracy    {modes}, time ±{:.1e} ({:.1e} relative)\n",
@@ -184,7 +193,7 @@ fn accuracy_line(e: &ErrorEstimate, tried: &[usize]) -> String {
     );
     if tried.len() > 1 {
         let list: Vec<String> = tried.iter().map(|n| n.to_string()).collect();
-        let _ = writeln!(t, "  converged   modes {}", list.join(" → "));
+        let _ = writeln!(t, "  converged   modes {}{per}", list.join(" → "));
     }
     t
 }
@@ -221,7 +230,7 @@ pub fn solve(a: &SolveArgs) -> CliResult<()> {
     let seconds = t0.elapsed().as_secs_f64();
     let mut text = format!("{}\n", describe_scenario(&name, &s));
     text += &summary(&format!("problem {problem}"), &ms, Some(seconds));
-    text += &accuracy_line(&estimate, &tried);
+    text += &accuracy_line(&estimate, &tried, s.dimension);
     let to_stdout = a.out.as_deref().is_some_and(|p| p.as_os_str() == "-");
     if let Some(out) = &a.out {
         let extra = json!({ "error_estimate": estimate });
