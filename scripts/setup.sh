@@ -3,7 +3,8 @@
 #
 #   scripts/setup.sh            everything (Rust wasm32 toolchain, wasm-bindgen, wasm-pack,
 #                               Chromium + ChromeDriver, npm packages)
-#   scripts/setup.sh --no-browser   skip Chromium (enough for `npm start`)
+#   scripts/setup.sh --no-browser   skip Chromium and the Python test venv (enough for
+#                                   `npm start` and `npm run build`)
 #
 # The wasm32 toolchain is found in this order:
 #   1. a Rust whose wasm32-unknown-unknown standard library is installed already;
@@ -142,5 +143,13 @@ if [ -d node_modules/playwright-core ] && [ node_modules/.package-lock.json -nt 
 else
     step "npm ci"
     npm ci --no-audit --no-fund --loglevel=error || fail "npm ci" "check access to the npm registry."
+fi
+# ---------------------------------------------------------------- Python test layer
+# python3 with venv, then target/py-venv with python/requirements-test.txt (scripts/py-env.sh).
+if [ "$WANT_BROWSER" = 1 ]; then
+    if ! command -v python3 >/dev/null 2>&1 || ! python3 -c 'import venv, ensurepip' 2>/dev/null; then
+        apt_install python3 python3-venv python3-pip
+    fi
+    bash scripts/py-env.sh || fail "the Python venv (scripts/py-env.sh)" "see the pip output above."
 fi
 step "ready"

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every test layer, in order (`npm test`): fmt, clippy, doc, native, wasm, build (`npm run
-# build`: www/pkg and the static site dist/), e2e, site (page tests against dist/). A failing
+# build`: www/pkg and the static site dist/), e2e, site (page tests against dist/), python
+# (the PyO3 package in python/, scripts/test-python.sh). A failing
 # layer does not stop the others; the exit status is non-zero if any failed. A layer that runs
 # no tests counts as failed.
 # Each layer's output is also kept in target/test-logs/LAYER.log.
@@ -27,6 +28,11 @@ cargo_passed() {
 # The "pass N" line of node --test's summary (TAP "# pass N" or spec "ℹ pass N").
 node_passed() {
     grep -Eo '^(# |ℹ )pass [0-9]+' "$1" | awk '{ n += $3 } END { print n + 0 }'
+}
+
+# The "N passed" of pytest's closing line.
+pytest_passed() {
+    grep -Eo '[0-9]+ passed' "$1" | tail -n 1 | awk '{ n += $1 } END { print n + 0 }'
 }
 
 # layer NAME COUNTER CMD...: runs CMD, logging to $LOGS/NAME.log. COUNTER is a function that
@@ -66,6 +72,8 @@ layer e2e node_passed node --test tests/e2e/
 # The built site (dist/) as a plain static host serves it under a sub-path: the page tests of
 # solving and the worker pool, share links and exports again (tests/e2e/harness.mjs DG_SITE).
 layer site node_passed env DG_SITE=dist node --test tests/e2e/page.test.mjs tests/e2e/share.test.mjs tests/e2e/exports.test.mjs
+# The wheel of python/ built into target/py-venv, and pytest against it and the CLI.
+layer python pytest_passed bash scripts/test-python.sh
 
 printf '\n'
 printf '%s\n' "${SUMMARY[@]}"
