@@ -64,7 +64,7 @@ class _Out:
                 f.write(text)
         if text.strip():
             if text.splitlines()[0].strip() != self.header:
-                raise _core_error(f"{path}: its header is not {self.header}", "out")
+                raise _file_error(f"{path}: its header is not {self.header}", "out")
             self.rows = _core.parse_sweep(text)
         self.file = open(path, "a", encoding="utf-8")
         if not text.strip():
@@ -90,7 +90,7 @@ class _Out:
         os.replace(tmp, self.path)
 
 
-def _core_error(message, path):
+def _file_error(message, path):
     from ._errors import ScenarioError
 
     return ScenarioError(message, path=path)

@@ -148,3 +148,13 @@ def test_a_dask_sweep_that_loses_a_worker_midway_loses_no_point(tmp_path, cli_sw
     assert len(table) == 6
     assert without_seconds(dg.sweep_csv(table)) == without_seconds(cli_sweep)
     assert without_seconds(out.read_text()) == without_seconds(cli_sweep)
+
+
+def test_an_out_file_of_another_sweep_is_refused_untouched(tmp_path):
+    out = tmp_path / "square.csv"
+    text = "xi0,yi0,aic2,v_ap,v_p1,v_stationary,iterations,seconds\n0.3,0.3,1,1,1,1,1,0.1\n"
+    out.write_text(text)
+    with pytest.raises(dg.ScenarioError) as info:
+        dg.sweep(SMALL, xi0=XI0, aic2=AIC2, out=str(out), bar=False)
+    assert info.value.path == "out" and "header" in str(info.value)
+    assert out.read_text() == text

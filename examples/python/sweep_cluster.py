@@ -1,0 +1,39 @@
+"""The sweep on a Dask LocalCluster of single-threaded worker processes, or on this
+process's threads: the Python side of the README's timing against `diffusion-guidance sweep`.
+
+    python examples/python/sweep_cluster.py --workers 2 --xi0 0.1:0.9:0.1 --aic2 1,10 --out s.csv
+    python examples/python/sweep_cluster.py --threads ...    # no Dask: a thread pool
+
+The scenario is the paper's example unless --scenario names a JSON file.
+"""
+
+import argparse
+
+import diffusion_guidance as dg
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--scenario", help="a scenario JSON file (default: the paper's example)")
+    ap.add_argument("--xi0", help="START:STOP:STEP or a list, as the CLI's --xi0")
+    ap.add_argument("--aic2", help="a list, as the CLI's --aic2")
+    ap.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
+    ap.add_argument("--threads", action="store_true", help="a thread pool instead of Dask")
+    ap.add_argument("--out", help="the CSV to write (resumed if it exists)")
+    a = ap.parse_args()
+    scenario = open(a.scenario).read() if a.scenario else None
+    if a.threads:
+        table = dg.sweep(scenario, xi0=a.xi0, aic2=a.aic2, workers=a.workers, out=a.out,
+                         bar=False)
+    else:
+        from distributed import Client, LocalCluster
+
+        with LocalCluster(n_workers=a.workers, threads_per_worker=1, processes=True,
+                          dashboard_address=None) as cluster, Client(cluster) as client:
+            table = dg.sweep(scenario, xi0=a.xi0, aic2=a.aic2, client=client, out=a.out,
+                             bar=False)
+    print(f"{len(table)} points, their own times adding up to {table.seconds.sum():.1f} s")
+
+
+if __name__ == "__main__":
+    main()
