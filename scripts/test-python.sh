@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The Python layer: builds the wheel of python/ (maturin, PyO3) into target/py-venv and runs
-# pytest against it and the CLI (the reference its results are compared with). The wheel is
+# pytest against it and the CLI (the reference its results are compared with); first fmt and
+# clippy of the python crate. The wheel is
 # rebuilt only when its sources (python/, src/, the manifests) changed since the last build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -8,6 +9,11 @@ cd "$(dirname "$0")/.."
 bash scripts/py-env.sh
 VENV=target/py-venv
 CLI_TARGET=${CARGO_TARGET_DIR:-$PWD/target}
+
+# The python crate is not in the root's build, so the fmt and clippy layers do not see it.
+echo "[python] cargo fmt --check and cargo clippy --all-targets -- -D warnings in python/"
+(cd python && cargo fmt -- --check && PYO3_PYTHON="$PWD/../$VENV/bin/python" \
+    CARGO_TARGET_DIR=${CARGO_TARGET_DIR:-$PWD/../target/py-build} cargo clippy -q --all-targets -- -D warnings)
 
 echo "[python] cargo build --release --bin diffusion-guidance (the CLI the tests compare with)"
 cargo build --release --bin diffusion-guidance
