@@ -356,7 +356,7 @@ impl Solver {
     /// The closed loop of the result's best guidance, from the scenario's z0 for P1 and from
     /// the worst case for AP, the two z0 profiles on `profile_points` x and the parked cost:
     /// `{simulation, worstProfile, givenProfile, parked}`, the simulation's snapshots (`field`,
-    /// `field_2d`, `states`) as flat Float64Arrays with their shapes ([`loop_to_js`]). Without
+    /// `field_2d`, `states`) as flat Float64Arrays with their shapes (`loop_to_js`). Without
     /// the counts, the page's sampling for the scenario's dimension
     /// ([`crate::format::schema::SAMPLING`]).
     #[wasm_bindgen(js_name = closedLoop)]
@@ -485,7 +485,7 @@ impl SweepPointStepper {
 /// The closed loop of a scenario (JSON text) under `guidance` (K·m values), as a result's
 /// (`Solver.closedLoop`): from the scenario's z0 when `known_ic` and
 /// it has one, else from `worst_case_ic`: `{simulation, worstProfile, givenProfile, parked}`
-/// as `Solver.closedLoop` gives it (the counts as its, the snapshots flat: [`loop_to_js`]).
+/// as `Solver.closedLoop` gives it (the counts as its, the snapshots flat: `loop_to_js`).
 #[wasm_bindgen(js_name = closedLoopOf)]
 pub fn closed_loop_of(
     json: &str,
