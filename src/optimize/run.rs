@@ -29,7 +29,7 @@ struct Wrapped {
     budget: Cell<usize>,
 }
 
-/// The evaluations one L-BFGS iteration of [`polish`] may make
+/// The evaluations one L-BFGS iteration of the polish (`polish`) may make
 /// ([`Options::line_search_evaluations`]). The Moré–Thuente line search takes one to three
 /// there; where the cost's decrease along the direction is below its rounding (a point
 /// already stationary to about 1e-6 of the gradient's scale) it narrows its interval for 20
@@ -374,7 +374,7 @@ pub(super) fn describe(
     })
 }
 
-/// The stationarity, relative to the certificate's scale, that [`polish`] takes a run to:
+/// The stationarity, relative to the certificate's scale, that the polish (`polish`) takes a run to:
 /// half the certificate's [`STATIONARITY_TOLERANCE`], so that it says converged with a margin.
 pub const POLISH_STATIONARITY: f64 = 0.5 * STATIONARITY_TOLERANCE;
 
@@ -386,7 +386,8 @@ pub const POLISH_ITERATIONS: usize = 60;
 /// pairs, until the gradient is at most [`POLISH_STATIONARITY`] of the certificate's scale.
 /// The cost-change rule stops a run at about 6e-5 of it (on the paper example 1.56e-6 of
 /// 2.40e-2); the polish takes the paper example's best start 15 more evaluations to 5.2e-8.
-/// Returns `sol` itself where it needs none, and where the polish found no lower cost.
+/// Returns `sol` itself where it needs none, where the run stopped at its iteration cap, and
+/// where the polish found no lower cost.
 fn polish(
     s: &Scenario,
     mut objective: Objective,
@@ -397,7 +398,13 @@ fn polish(
     let Some(certificate) = sol.certificate.as_ref() else {
         return Ok(sol);
     };
-    if !options.polish || certificate.converged || certificate.multiplicity != 1 || sol.gap_small()
+    // A run stopped by its iteration cap stopped where the caller asked.
+    let capped = sol.termination == Termination::MaxIterations;
+    if !options.polish
+        || capped
+        || certificate.converged
+        || certificate.multiplicity != 1
+        || sol.gap_small()
     {
         return Ok(sol);
     }
