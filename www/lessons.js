@@ -93,8 +93,8 @@ export const LESSON_2D = [
     look: 'map',
     text: 'The same problem on the unit square: z = 0 on its four edges, 6 × 6 sine modes (N = 36), and one actuator with a square footprint of side 0.1, started in the middle. The worst-case z₀ is again a_IC times the top eigenvector of S_N(0) (its panel below); press Play to watch the actuator work on it.',
     question: 'How is the cost split between the PDE part a_IC²λmax and the moving, and is λmax simple here?',
-    answer: 'J = 0.8916: a_IC²λmax = 0.6794 and J_m = 0.2122. λmax is simple (the certificate beside the cost says multiplicity 1), 5 % above the next eigenvalue. The actuator does not stay in the middle: it circles round it.',
-    shows: { 'cost-total': 0.8916, 'cost-pde': 0.6794, 'cost-mobility': 0.2122, 'certificate-multiplicity': 1 },
+    answer: 'J = 0.8916: a_IC²λmax = 0.6796 and J_m = 0.2120. λmax is simple (the certificate beside the cost says multiplicity 1), 5 % above the next eigenvalue. The actuator does not stay in the middle: it circles round it.',
+    shows: { 'cost-total': 0.8916, 'cost-pde': 0.6796, 'cost-mobility': 0.2120, 'certificate-multiplicity': 1 },
   },
   {
     title: 'A cross flow, v = (0.5, 0)',
@@ -103,7 +103,7 @@ export const LESSON_2D = [
     look: 'map',
     text: 'Now the water flows to the right at speed 0.5, across the square, and carries z with it. z = 0 still holds on the edges, so what the flow brings to the right edge is lost.',
     question: 'Does the flow make the worst case cheaper or dearer to control than still water (J = 0.8916)?',
-    answer: 'Cheaper: J = 0.6965, 22 % less, and λmax falls from 0.6794 to 0.5784. The flow sweeps z out through the downstream edge for nothing, so the actuator also moves less: J_m = 0.1181 against 0.2122.',
+    answer: 'Cheaper: J = 0.6965, 22 % less, and λmax falls from 0.6796 to 0.5784. The flow sweeps z out through the downstream edge for nothing, so the actuator also moves less: J_m = 0.1181 against 0.2120.',
     shows: { 'cost-total': 0.6965, 'lambda-max': 0.5784, 'cost-mobility': 0.1181 },
   },
   {
