@@ -7,7 +7,9 @@
 //!
 //! May use: [`crate::error`] only. Everything else in the crate builds on it.
 
+pub mod edit;
 pub mod field;
+pub mod field_grid;
 pub mod grid;
 pub mod parse;
 pub mod projection;

@@ -226,6 +226,78 @@ pub fn sweep(rows: &[SweepRow]) -> String {
     t
 }
 
+/// One point of a sweep over fields ([`crate::format::field_grid`]): the grids' values and
+/// the sweep's results, as in [`SweepRow`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GridRow {
+    /// One value per grid, in the grids' order.
+    pub values: Vec<f64>,
+    /// V(AP).
+    pub v_ap: f64,
+    /// V(P1) at AP's worst-case initial condition.
+    pub v_p1: f64,
+    /// The cost of parking at the start (AP criterion).
+    pub v_stationary: f64,
+    /// L-BFGS iterations of AP's best run.
+    pub iterations: usize,
+    /// Wall time of the point, in seconds (written to the millisecond).
+    pub seconds: f64,
+}
+
+impl GridRow {
+    /// Solves the point `values` whose scenario is `s` (its
+    /// [`point_scenario`](crate::format::field_grid::point_scenario)), as [`SweepRow::solve`].
+    pub fn solve(
+        values: &[f64],
+        s: &Scenario,
+        options: crate::optimize::Options,
+        threaded: bool,
+    ) -> Result<GridRow> {
+        let t0 = std::time::Instant::now();
+        let c = crate::analysis::sweep_point(s, options, threaded)?;
+        Ok(GridRow {
+            values: values.to_vec(),
+            v_ap: c.ap.best.cost.total,
+            v_p1: c.p1.best.cost.total,
+            v_stationary: c.parked.total,
+            iterations: c.ap.best.iterations,
+            seconds: t0.elapsed().as_secs_f64(),
+        })
+    }
+}
+
+/// The columns after a sweep's point: V(AP), V(P1), the parked cost, AP's iterations, the
+/// point's seconds (those of [`SWEEP_HEADER`]).
+pub const SWEEP_RESULT_COLUMNS: &str = "v_ap,v_p1,v_stationary,iterations,seconds";
+
+/// A sweep over fields as CSV text: one column per grid, headed by its path (quoted where it
+/// holds a comma or a quote), then [`SWEEP_RESULT_COLUMNS`].
+pub fn grid_sweep(paths: &[String], rows: &[GridRow]) -> String {
+    let quote = |p: &str| {
+        if p.contains([',', '"']) {
+            format!("\"{}\"", p.replace('"', "\"\""))
+        } else {
+            p.to_string()
+        }
+    };
+    let mut t = String::new();
+    for p in paths {
+        let _ = write!(t, "{},", quote(p));
+    }
+    let _ = writeln!(t, "{SWEEP_RESULT_COLUMNS}");
+    for r in rows {
+        for v in &r.values {
+            let _ = write!(t, "{v},");
+        }
+        let _ = writeln!(
+            t,
+            "{},{},{},{},{:.3}",
+            r.v_ap, r.v_p1, r.v_stationary, r.iterations, r.seconds
+        );
+    }
+    t
+}
+
 /// Reads a sweep CSV written by [`sweep`] (either header). The error names the line and
 /// what is wrong on it.
 pub fn parse_sweep(text: &str) -> std::result::Result<Vec<SweepRow>, String> {

@@ -6,3 +6,4 @@
 
 pub mod csv;
 pub mod result;
+pub mod result_schema;

@@ -10,7 +10,7 @@ use serde_json::{json, Value};
 
 use crate::error::{Error, Result};
 use crate::format::scenario::Scenario;
-use crate::optimize::{Multistart, Problem, Solution};
+use crate::optimize::{Multistart, Options, Problem, Solution};
 
 pub use crate::format::scenario::MAX_RESULT_BYTES;
 
@@ -106,9 +106,9 @@ pub fn read_input(value: &Value) -> Result<Input> {
     })
 }
 
-/// What the closed loop of a result needs: its scenario, problem, guidance and the initial
-/// condition it was optimised for (AP's worst case `worst_case_ic`, or a P1 result's own
-/// `initial_condition`).
+/// What the closed loop of a result needs: its scenario, problem, guidance and an initial
+/// condition: the scenario's `initial_condition` where it names one (a P1 result's own; for
+/// an AP result, AP's guidance on that known z₀), else AP's worst case `worst_case_ic`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Guided {
     /// The scenario (complete).
@@ -119,6 +119,9 @@ pub struct Guided {
     pub guidance: Vec<f64>,
     /// The initial condition, N coefficients.
     pub z0: Vec<f64>,
+    /// Whether `z0` is AP's worst case (`worst_case_ic`); else it is the scenario's
+    /// `initial_condition`.
+    pub z0_is_worst_case: bool,
 }
 
 fn numbers(v: &Value) -> Option<Vec<f64>> {
@@ -173,8 +176,12 @@ pub fn read_guided(value: &Value, half: Problem) -> Result<Guided> {
         Some("P1") => Problem::P1,
         _ => Problem::AP,
     };
-    let z0 = if problem == Problem::P1 {
-        scenario.initial_coefficients().ok_or_else(|| {
+    // An AP result whose scenario names an initial condition (added to the file, or with
+    // `--set`) is run from that z₀: AP's guidance on a known initial condition.
+    let known = scenario.initial_coefficients();
+    let z0_is_worst_case = problem == Problem::AP && known.is_none();
+    let z0 = if !z0_is_worst_case {
+        known.ok_or_else(|| {
             field(
                 "scenario.initial_condition",
                 "missing in a P1 result".into(),
@@ -194,6 +201,7 @@ pub fn read_guided(value: &Value, half: Problem) -> Result<Guided> {
         problem,
         guidance,
         z0,
+        z0_is_worst_case,
     })
 }
 
@@ -243,14 +251,48 @@ fn minima_value(ms: &Multistart) -> Value {
     )
 }
 
+/// Where a result came from, the `provenance` of every result file: the software and its
+/// version, the git commit it was built from (`null` outside git; "-dirty" where the checkout
+/// had uncommitted changes), the build (native or wasm), the time scheme and its steps per
+/// guidance interval, the modes (per axis in 2D, and in all), the tolerances the solve was
+/// held to, and its wall time in seconds.
+pub fn provenance(s: &Scenario, options: &Options, seconds: f64) -> Value {
+    let (scheme, steps) = crate::sweep::plan::TimeScheme::for_scenario(s);
+    json!({
+        "software": env!("CARGO_PKG_NAME"),
+        "version": env!("CARGO_PKG_VERSION"),
+        "commit": option_env!("DG_GIT_COMMIT"),
+        "build": if cfg!(target_arch = "wasm32") { "wasm" } else { "native" },
+        "time_scheme": scheme.label(),
+        "steps_per_interval": steps,
+        "modes": s.modes,
+        "modes_in_all": s.n_modes(),
+        "tolerances": {
+            "cost_change": options.cost_tolerance,
+            "cost_change_iterations": options.cost_iterations,
+            "gradient_norm": options.gradient_tolerance,
+            "max_iterations": options.max_iterations,
+            "certificate_stationarity": crate::optimize::eigenspace::STATIONARITY_TOLERANCE,
+            "time_error": crate::sweep::plan::time_tolerance(s),
+            "eigen_gap": crate::optimize::GAP_TOLERANCE,
+        },
+        "crossing_step": options.crossing,
+        "polish": options.polish,
+        "symmetry": options.symmetry,
+        "seconds": seconds,
+    })
+}
+
 /// A multistart as a result object (keys in sorted order); `extra` fields (an object) are
-/// added at top level.
+/// added at top level. Its `provenance` is [`provenance`] under the default options unless
+/// `extra` gives one (the CLI's, with the options it solved with).
 pub fn result_value(s: &Scenario, ms: &Multistart, seconds: f64, extra: Option<Value>) -> Value {
     let mut v = serde_json::to_value(&ms.best).expect("a solution serialises");
     v["scenario"] = serde_json::from_str(&s.to_json()).expect("a scenario is a JSON object");
     v["minima"] = minima_value(ms);
     v["runs"] = serde_json::to_value(&ms.runs).expect("runs serialise");
     v["seconds"] = json!(seconds);
+    v["provenance"] = provenance(s, &Options::default(), seconds);
     if let Some(Value::Object(fields)) = extra {
         for (k, x) in fields {
             v[k] = x;

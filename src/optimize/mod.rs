@@ -119,7 +119,47 @@ impl Default for Options {
     }
 }
 
+/// The cost-change tolerances a caller may ask for ([`Options::with_stopping`]): from near
+/// rounding to the paper's rule and a hundred times looser.
+pub const TOLERANCE_RANGE: (f64, f64) = (1e-15, 1e-4);
+
+/// The largest iteration cap a caller may ask for ([`Options::with_stopping`]).
+pub const MAX_ITERATIONS_LIMIT: usize = 100_000;
+
 impl Options {
+    /// The default options with the caller's stopping rule: `tolerance` the relative cost
+    /// change below which a run stops ([`Options::cost_tolerance`], default 1e-10), and
+    /// `max_iterations` its iteration cap (default 1000). Out-of-range values are refused,
+    /// naming the field (`tolerance`, `max_iterations`) and the allowed range.
+    pub fn with_stopping(
+        tolerance: Option<f64>,
+        max_iterations: Option<usize>,
+    ) -> crate::error::Result<Options> {
+        let mut o = Options::default();
+        if let Some(t) = tolerance {
+            let (lo, hi) = TOLERANCE_RANGE;
+            if !(t.is_finite() && (lo..=hi).contains(&t)) {
+                return Err(crate::error::Error::invalid(
+                    "tolerance",
+                    format!("got {t:e}"),
+                    format!("a relative cost change in [{lo:e}, {hi:e}]"),
+                ));
+            }
+            o.cost_tolerance = t;
+        }
+        if let Some(n) = max_iterations {
+            if !(1..=MAX_ITERATIONS_LIMIT).contains(&n) {
+                return Err(crate::error::Error::invalid(
+                    "max_iterations",
+                    format!("got {n}"),
+                    format!("a whole number in [1, {MAX_ITERATIONS_LIMIT}]"),
+                ));
+            }
+            o.max_iterations = n;
+        }
+        Ok(o)
+    }
+
     /// The paper's stopping rule, |f_{k+1} − f_k| ≤ 10⁻⁶ (1 + |f_k|), without the polish.
     pub fn paper() -> Options {
         Options {

@@ -22,6 +22,21 @@ pub enum TimeScheme {
     DenseSplitting,
 }
 
+impl TimeScheme {
+    /// The scheme in words, as a result's provenance names it: `splitting` or `rk4` (the
+    /// paper's model), `dense splitting`, `dense rk4 (kronecker kernel)`.
+    pub fn label(&self) -> String {
+        match self {
+            TimeScheme::Paper(Scheme::Splitting) => "splitting".into(),
+            TimeScheme::Paper(Scheme::Rk4) => "rk4".into(),
+            TimeScheme::Dense(path) => {
+                format!("dense rk4 ({} kernel)", format!("{path:?}").to_lowercase())
+            }
+            TimeScheme::DenseSplitting => "dense splitting".into(),
+        }
+    }
+}
+
 /// A recorded Riccati sweep of either model:
 ///
 /// ```text

@@ -21,7 +21,7 @@ const START: usize = 1;
 
 /// `bench`.
 pub fn run(a: &BenchArgs) -> CliResult<()> {
-    let (name, s) = input::scenario(a.scenario.as_deref())?;
+    let (name, s) = input::scenario(a.scenario.as_deref(), &a.edits.set)?;
     if let Some(out) = &a.out {
         input::check_output(out)?;
     }

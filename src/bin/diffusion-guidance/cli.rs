@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 
+use diffusion_guidance::format::field_grid::FieldGrid;
 use diffusion_guidance::format::grid::{Grid, DEFAULT_AIC2, DEFAULT_XI0};
 
 /// What went wrong, and which exit status it gets.
@@ -91,8 +92,28 @@ pub enum Command {
     /// The paper's method (fixed-step gradient descent) against ours, from the same start.
     Bench(BenchArgs),
     /// Print the scenario format as JSON: every field's key, symbol, meaning, unit, default
-    /// and allowed range, the size limits and the sweep's default grid (what the page reads).
-    Schema,
+    /// and allowed range, the size limits and the sweep's default grid (what the page reads);
+    /// with --results, the result files' fields instead.
+    Schema(SchemaArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct SchemaArgs {
+    /// Print the schema of the result files (solve, compare, sweep rows): every field's
+    /// path, meaning and kind (absolute cost, relative, count, flag, …).
+    #[arg(long)]
+    pub results: bool,
+}
+
+/// Edits of the scenario read (`--set`, repeatable).
+#[derive(Debug, Args, Clone, Default)]
+pub struct Edits {
+    /// Set a field of the scenario before it is used: PATH=VALUE with a JSON value, e.g.
+    /// `--set modes=6 --set 'actuators[1].start=0.7' --set 'advection=[0.5,0]'` (an index one
+    /// past a list's end appends; for a result file, its scenario). Repeatable, applied in
+    /// order; the edited scenario is validated as any other.
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub set: Vec<String>,
 }
 
 #[derive(Debug, Args)]
@@ -113,10 +134,24 @@ pub struct SolveArgs {
     /// (by default their solutions are the earlier ones' mapped): the baseline.
     #[arg(long)]
     pub every_start: bool,
+    /// Stop a run when its cost changes by at most REL·(1 + |cost|) twice in a row (default
+    /// 1e-10; the paper's rule is 1e-6 once).
+    #[arg(long, value_name = "REL")]
+    pub tolerance: Option<f64>,
+    /// Stop a run after this many L-BFGS iterations (default 1000).
+    #[arg(long, value_name = "N")]
+    pub max_iterations: Option<usize>,
+    /// Also start from the guidance of this result file (of `solve`, or the page's export; the
+    /// same problem, intervals, actuators and dimension), labelled "warm start".
+    #[arg(long, value_name = "RESULT.json")]
+    pub warm_start: Option<String>,
     /// Write the result as JSON to this file (`-`: standard output, the summary then goes to
     /// standard error).
     #[arg(long, value_name = "RESULT.json")]
     pub out: Option<PathBuf>,
+    /// Edits of the scenario.
+    #[command(flatten)]
+    pub edits: Edits,
 }
 
 /// A positive finite number.
@@ -134,11 +169,14 @@ pub struct CompareArgs {
     /// Write both results and the gap as JSON to this file (`-`: standard output).
     #[arg(long, value_name = "FILE.json")]
     pub out: Option<PathBuf>,
+    /// Edits of the scenario.
+    #[command(flatten)]
+    pub edits: Edits,
 }
 
 #[derive(Debug, Args)]
 pub struct SweepArgs {
-    /// Base scenario (one actuator) whose start and a_IC² are swept; the paper's example if
+    /// Base scenario (one actuator unless --grid) whose start and a_IC² are swept; the paper's example if
     /// omitted.
     pub scenario: Option<String>,
     /// Initial positions ξ0 as START:STOP:STEP (STOP included), or a comma-separated list.
@@ -147,6 +185,13 @@ pub struct SweepArgs {
     /// Values of a_IC², comma separated.
     #[arg(long, value_name = "LIST", default_value = DEFAULT_AIC2, value_parser = Grid::parse_aic2)]
     pub aic2: Grid,
+    /// Sweep over fields instead of ξ0 and a_IC²: PATH=START:STOP:STEP (STOP included) or
+    /// PATH=a,b,c, repeatable, the points the product of the grids (the first outermost),
+    /// e.g. `--grid 'actuators[1].start=0.5:0.9:0.1' --grid ic_norm_squared=1,10`; on the
+    /// square, `actuators[0].start[0]` and `actuators[0].start[1]`. Any team. The CSV has a
+    /// column per grid, headed by its path, then v_ap,v_p1,v_stationary,iterations,seconds.
+    #[arg(long, value_name = "PATH=GRID", value_parser = FieldGrid::parse, conflicts_with_all = ["xi0", "aic2"])]
+    pub grid: Vec<FieldGrid>,
     /// Write the CSV to this file instead of standard output.
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
@@ -154,6 +199,9 @@ pub struct SweepArgs {
     /// one point at a time with its starts spread over every core.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=256))]
     pub jobs: Option<u16>,
+    /// Edits of the scenario.
+    #[command(flatten)]
+    pub edits: Edits,
 }
 
 #[derive(Debug, Args)]
@@ -169,6 +217,9 @@ pub struct SimulateArgs {
     /// Output file; `.json` gives JSON, anything else CSV. Standard output (CSV) if omitted.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
+    /// Edits of the scenario.
+    #[command(flatten)]
+    pub edits: Edits,
 }
 
 /// The default initial position of Figs. 2 and 3 (`figures --at`).
@@ -198,6 +249,9 @@ pub struct FiguresArgs {
     /// Initial position of Figs. 2 and 3.
     #[arg(long, default_value_t = DEFAULT_AT, value_name = "XI0")]
     pub at: f64,
+    /// Edits of the scenario.
+    #[command(flatten)]
+    pub edits: Edits,
 }
 
 #[derive(Debug, Args)]
@@ -211,6 +265,9 @@ pub struct BenchArgs {
     /// Also write the measurements as JSON to this file.
     #[arg(long, value_name = "FILE.json")]
     pub out: Option<std::path::PathBuf>,
+    /// Edits of the scenario.
+    #[command(flatten)]
+    pub edits: Edits,
 }
 
 /// Which solution of a `compare` result to simulate.

@@ -340,7 +340,7 @@ fn fig3(case: &Case, at: f64) -> String {
 /// `figures`.
 pub fn run(a: &FiguresArgs) -> CliResult<()> {
     let t0 = Instant::now();
-    let (name, base) = input::scenario(a.scenario.as_deref())?;
+    let (name, base) = input::scenario(a.scenario.as_deref(), &a.edits.set)?;
     if base.dimension == 2 {
         return figures_2d::run(a, &name, &base, t0);
     }

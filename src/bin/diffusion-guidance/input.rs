@@ -22,8 +22,17 @@ pub struct Input {
     pub value: Value,
 }
 
-/// Reads and parses `path` (`-`: standard input; `None`: the paper's example, `{}`).
-pub fn read_json(path: Option<&str>) -> CliResult<Input> {
+/// Reads and parses `path` (`-`: standard input; `None`: the paper's example, `{}`), then
+/// applies the edits `set` (`--set PATH=VALUE`, [`diffusion_guidance::format::edit`]) to the
+/// scenario it holds.
+pub fn read_json(path: Option<&str>, set: &[String]) -> CliResult<Input> {
+    let mut input = read_file(path)?;
+    diffusion_guidance::format::edit::apply(&mut input.value, set)
+        .map_err(|e| CliError::library(&input.name, e))?;
+    Ok(input)
+}
+
+fn read_file(path: Option<&str>) -> CliResult<Input> {
     let (name, text) = match path {
         None => ("the paper's example".to_string(), "{}".to_string()),
         Some("-") => {
@@ -76,9 +85,9 @@ impl Input {
     }
 }
 
-/// Reads the scenario argument of a subcommand.
-pub fn scenario(path: Option<&str>) -> CliResult<(String, Scenario)> {
-    let input = read_json(path)?;
+/// Reads the scenario argument of a subcommand, with its edits (`--set`).
+pub fn scenario(path: Option<&str>, set: &[String]) -> CliResult<(String, Scenario)> {
+    let input = read_json(path, set)?;
     let s = input.scenario()?;
     Ok((input.name, s))
 }

@@ -76,12 +76,13 @@ fn run() -> ExitCode {
         Command::Simulate(a) => crate::simulate::run(&a),
         Command::Figures(a) => crate::figures::run(&a),
         Command::Bench(a) => crate::bench::run(&a),
-        Command::Schema => {
-            let schema = diffusion_guidance::format::schema::schema();
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&schema).expect("the schema serialises")
-            );
+        Command::Schema(a) => {
+            let text = if a.results {
+                serde_json::to_string_pretty(&diffusion_guidance::io::result_schema::result_schema())
+            } else {
+                serde_json::to_string_pretty(&diffusion_guidance::format::schema::schema())
+            };
+            crate::input::print_stdout(&(text.expect("the schema serialises") + "\n"));
             Ok(())
         }
     };

@@ -198,9 +198,39 @@ fn accuracy_line(e: &ErrorEstimate, tried: &[usize], dimension: usize) -> String
     t
 }
 
+/// The start of `--warm-start PATH`: the guidance of a result file, for a solve of `s`
+/// (P1 when `known_ic`), refused where its shape or problem does not fit
+/// ([`diffusion_guidance::io::result::warm_starts`]).
+fn warm_start(path: &str, s: &Scenario, known_ic: bool) -> CliResult<optimize::Start> {
+    let input = input::read_json(Some(path), &[])?;
+    let guided = diffusion_guidance::io::result::read_guided(&input.value, optimize::Problem::AP)
+        .map_err(|e| CliError::library(&format!("--warm-start {path}"), e))?;
+    let from_p1 = guided.problem == optimize::Problem::P1;
+    if !diffusion_guidance::io::result::warm_starts(&guided.scenario, from_p1, s, known_ic) {
+        let shape = |x: &Scenario, p1: bool| {
+            format!(
+                "{}, K = {}, m = {}, dimension {}",
+                if p1 { "P1" } else { "AP" },
+                x.intervals,
+                x.m(),
+                x.dimension
+            )
+        };
+        return Err(CliError::Input(format!(
+            "--warm-start {path}: its guidance is for {}; this solve is {}",
+            shape(&guided.scenario, from_p1),
+            shape(s, known_ic)
+        )));
+    }
+    Ok(optimize::Start {
+        label: "warm start".into(),
+        guidance: guided.guidance,
+    })
+}
+
 /// `solve`.
 pub fn solve(a: &SolveArgs) -> CliResult<()> {
-    let (name, s) = input::scenario(a.scenario.as_deref())?;
+    let (name, s) = input::scenario(a.scenario.as_deref(), &a.edits.set)?;
     if let Some(out) = &a.out {
         input::check_output(out)?;
     }
@@ -213,16 +243,27 @@ pub fn solve(a: &SolveArgs) -> CliResult<()> {
     };
     let t0 = Instant::now();
     let lib = |e| CliError::library(&name, e);
+    let stopping = Options::with_stopping(a.tolerance, a.max_iterations)
+        .map_err(|e| CliError::Input(format!("--{}", e.to_string().replace('_', "-"))))?;
     let options = Options {
         symmetry: !a.every_start,
-        ..Options::default()
+        ..stopping
     };
+    let warm = match &a.warm_start {
+        Some(path) => vec![warm_start(path, &s, a.known_ic)?],
+        None => Vec::new(),
+    };
+    if a.converged && !warm.is_empty() {
+        return Err(CliError::Input(
+            "--warm-start: not with --converged (each doubling of the modes solves anew)".into(),
+        ));
+    }
     let (s, ms, estimate, tried) = if a.converged {
         let c =
             accuracy::solve_converged(&s, a.known_ic, a.mode_tolerance, options).map_err(lib)?;
         (c.scenario, c.result, c.estimate, c.modes_tried)
     } else {
-        let ms = optimize::solve(&s, criterion.clone(), &[], options).map_err(lib)?;
+        let ms = optimize::solve(&s, criterion.clone(), &warm, options).map_err(lib)?;
         let e = accuracy::error_estimate(&s, &criterion, &ms.best.flat_guidance()).map_err(lib)?;
         let modes = s.modes;
         (s, ms, e, vec![modes])
@@ -233,7 +274,10 @@ pub fn solve(a: &SolveArgs) -> CliResult<()> {
     text += &accuracy_line(&estimate, &tried, s.dimension);
     let to_stdout = a.out.as_deref().is_some_and(|p| p.as_os_str() == "-");
     if let Some(out) = &a.out {
-        let extra = json!({ "error_estimate": estimate });
+        let extra = json!({
+            "error_estimate": estimate,
+            "provenance": diffusion_guidance::io::result::provenance(&s, &options, seconds),
+        });
         let json = diffusion_guidance::io::result::result_json(&s, &ms, seconds, Some(extra));
         input::write_output(out, &json)?;
         if !to_stdout {
@@ -250,7 +294,7 @@ pub fn solve(a: &SolveArgs) -> CliResult<()> {
 
 /// `compare`.
 pub fn compare(a: &CompareArgs) -> CliResult<()> {
-    let (name, s) = input::scenario(a.scenario.as_deref())?;
+    let (name, s) = input::scenario(a.scenario.as_deref(), &a.edits.set)?;
     if let Some(out) = &a.out {
         input::check_output(out)?;
     }
@@ -282,6 +326,7 @@ pub fn compare(a: &CompareArgs) -> CliResult<()> {
         for v in [&mut apv, &mut p1v] {
             if let Some(o) = v.as_object_mut() {
                 o.remove("seconds");
+                o.remove("provenance");
             }
         }
         let v = json!({
@@ -293,6 +338,7 @@ pub fn compare(a: &CompareArgs) -> CliResult<()> {
             "gap": gap,
             "relative_gap": relative,
             "seconds": seconds,
+            "provenance": diffusion_guidance::io::result::provenance(&s, &Options::default(), seconds),
         });
         let json = serde_json::to_string_pretty(&v).expect("a result serialises");
         input::write_output(out, &(json + "\n"))?;

@@ -1,7 +1,9 @@
 //! `simulate`: the closed loop under a result's guidance.
 //!
-//! The initial condition is the one the result was optimised for: AP's worst case a_IC·v
-//! (`worst_case_ic`) for an AP result, the scenario's `initial_condition` for a P1 result.
+//! The initial condition is the scenario's `initial_condition` where it names one (a P1
+//! result's own; AP's guidance on a known z0 when added to an AP result, e.g. with
+//! `--set initial_condition.coefficients=[…]`), else AP's worst case a_IC·v (`worst_case_ic`).
+//! The summary says which.
 
 use diffusion_guidance::analysis::simulate::{self as closed_loop, Simulation, MAX_GRID_POINTS};
 use diffusion_guidance::io::result::{self, Guided};
@@ -39,14 +41,19 @@ pub fn run(a: &SimulateArgs) -> CliResult<()> {
     if let Some(out) = &a.out {
         input::check_output(out)?;
     }
-    let inp = input::read_json(Some(&a.result))?;
+    let inp = input::read_json(Some(&a.result), &a.edits.set)?;
     let loaded = load(&inp, a.which)?;
     let sim = simulate(&inp.name, &loaded, a.grid)?;
     let rel = (sim.cost - sim.predicted_cost).abs() / sim.predicted_cost.abs().max(1e-300);
     let summary = format!(
-        "closed loop of {:?} from {}: J = {:.10} (Riccati prediction Z0ᵀ S_N(0) Z0 = {:.10}, relative difference {:.1e}); ‖Z(0)‖ = {:.6} → ‖Z(t_f)‖ = {:.6}; {} time steps, field on {} points\n",
+        "closed loop of {:?} from {} ({}): J = {:.10} (Riccati prediction Z0ᵀ S_N(0) Z0 = {:.10}, relative difference {:.1e}); ‖Z(0)‖ = {:.6} → ‖Z(t_f)‖ = {:.6}; {} time steps, field on {} points\n",
         loaded.problem,
         inp.name,
+        if loaded.z0_is_worst_case {
+            "z0 = AP's worst case a_IC·v, worst_case_ic"
+        } else {
+            "z0 = the scenario's initial_condition"
+        },
         sim.cost,
         sim.predicted_cost,
         rel,

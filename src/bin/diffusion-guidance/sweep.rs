@@ -7,7 +7,9 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc;
 
+use diffusion_guidance::format::field_grid::{self, FieldGrid};
 use diffusion_guidance::format::grid::{self, Point};
+use diffusion_guidance::io::csv::GridRow;
 use diffusion_guidance::optimize::Options;
 use diffusion_guidance::Scenario;
 
@@ -51,25 +53,68 @@ pub fn compute(base: &Scenario, xi0: &[f64], aic2: &[f64], jobs: usize) -> CliRe
         .into_iter()
         .map(|p| Ok((p, point_scenario(base, &p)?)))
         .collect::<CliResult<Vec<(Point, Scenario)>>>()?;
+    solve_all(&points, jobs, point, |row: &Row| {
+        format!(
+            "ξ0 = {}, a_IC² = {}: V(AP) = {:.6}, V(P1) = {:.6}",
+            row.xi0, row.aic2, row.v_ap, row.v_p1
+        )
+    })
+}
+
+/// A sweep over fields (`--grid`): its rows, in the grids' order, computed as [`compute`]'s.
+pub fn compute_grid(base: &Scenario, grids: &[FieldGrid], jobs: usize) -> CliResult<Vec<GridRow>> {
+    let values = field_grid::points(grids).map_err(|e| CliError::library("--grid", e))?;
+    let points = values
+        .into_iter()
+        .map(|v| {
+            let s = field_grid::point_scenario(base, grids, &v)
+                .map_err(|e| CliError::library("sweep", e))?;
+            Ok((v, s))
+        })
+        .collect::<CliResult<Vec<(Vec<f64>, Scenario)>>>()?;
+    let solve = |v: &Vec<f64>, s: &Scenario, threaded: bool| {
+        GridRow::solve(v, s, Options::default(), threaded).map_err(|e| {
+            CliError::library(&format!("grid point {}", field_grid::describe(grids, v)), e)
+        })
+    };
+    solve_all(&points, jobs, solve, |row: &GridRow| {
+        format!(
+            "{}: V(AP) = {:.6}, V(P1) = {:.6}",
+            field_grid::describe(grids, &row.values),
+            row.v_ap,
+            row.v_p1
+        )
+    })
+}
+
+/// Solves `points` (each its scenario) `jobs` at a time, each on one thread (or, with `jobs`
+/// = 1, one at a time with its starts on every core), with a progress bar; the rows in the
+/// points' order. The first error stops the sweep.
+fn solve_all<P: Sync, R: Send + Clone>(
+    points: &[(P, Scenario)],
+    jobs: usize,
+    solve: impl Fn(&P, &Scenario, bool) -> CliResult<R> + Sync,
+    describe: impl Fn(&R) -> String,
+) -> CliResult<Vec<R>> {
     let threaded = jobs <= 1;
     let workers = jobs.min(points.len()).max(1);
     let mut bar = Progress::new("sweep", points.len());
     let next = AtomicUsize::new(0);
     let failed = std::sync::atomic::AtomicBool::new(false);
-    let mut slots: Vec<Option<Row>> = vec![None; points.len()];
+    let mut slots: Vec<Option<R>> = vec![None; points.len()];
     let mut first_error = None;
     std::thread::scope(|scope| {
-        let (tx, rx) = mpsc::channel::<(usize, CliResult<Row>)>();
+        let (tx, rx) = mpsc::channel::<(usize, CliResult<R>)>();
         for _ in 0..workers {
             let tx = tx.clone();
-            let (points, next, failed) = (&points, &next, &failed);
+            let (next, failed, solve) = (&next, &failed, &solve);
             scope.spawn(move || loop {
                 let i = next.fetch_add(1, Ordering::Relaxed);
                 if i >= points.len() || failed.load(Ordering::Relaxed) {
                     break;
                 }
                 let (p, s) = &points[i];
-                if tx.send((i, point(p, s, threaded))).is_err() {
+                if tx.send((i, solve(p, s, threaded))).is_err() {
                     break;
                 }
             });
@@ -78,10 +123,7 @@ pub fn compute(base: &Scenario, xi0: &[f64], aic2: &[f64], jobs: usize) -> CliRe
         for (i, r) in rx {
             match r {
                 Ok(row) => {
-                    bar.step(&format!(
-                        "ξ0 = {}, a_IC² = {}: V(AP) = {:.6}, V(P1) = {:.6}",
-                        row.xi0, row.aic2, row.v_ap, row.v_p1
-                    ));
+                    bar.step(&describe(&row));
                     slots[i] = Some(row);
                 }
                 Err(e) => {
@@ -107,18 +149,20 @@ pub fn cores() -> usize {
 
 /// `sweep`.
 pub fn run(a: &SweepArgs) -> CliResult<()> {
-    let (name, base) = input::scenario(a.scenario.as_deref())?;
-    check_base(&name, &base)?;
+    let (name, base) = input::scenario(a.scenario.as_deref(), &a.edits.set)?;
     if let Some(out) = &a.out {
         input::check_output(out)?;
     }
-    let rows = compute(
-        &base,
-        &a.xi0.0,
-        &a.aic2.0,
-        a.jobs.map_or_else(cores, usize::from),
-    )?;
-    let text = diffusion_guidance::io::csv::sweep(&rows);
+    let jobs = a.jobs.map_or_else(cores, usize::from);
+    let text = if a.grid.is_empty() {
+        check_base(&name, &base)?;
+        let rows = compute(&base, &a.xi0.0, &a.aic2.0, jobs)?;
+        diffusion_guidance::io::csv::sweep(&rows)
+    } else {
+        let rows = compute_grid(&base, &a.grid, jobs)?;
+        let paths: Vec<String> = a.grid.iter().map(|g| g.path.clone()).collect();
+        diffusion_guidance::io::csv::grid_sweep(&paths, &rows)
+    };
     match &a.out {
         Some(out) => {
             input::write_output(out, &text)?;
