@@ -188,17 +188,16 @@ impl SweepRow {
         options: crate::optimize::Options,
         threaded: bool,
     ) -> Result<SweepRow> {
-        let t0 = std::time::Instant::now();
-        let c = crate::analysis::sweep_point(s, options, threaded)?;
+        let r = GridRow::solve(&[], s, options, threaded)?;
         Ok(SweepRow {
             xi0: p.xi0,
             yi0: p.yi0,
             aic2: p.aic2,
-            v_ap: c.ap.best.cost.total,
-            v_p1: c.p1.best.cost.total,
-            v_stationary: c.parked.total,
-            iterations: c.ap.best.iterations,
-            seconds: t0.elapsed().as_secs_f64(),
+            v_ap: r.v_ap,
+            v_p1: r.v_p1,
+            v_stationary: r.v_stationary,
+            iterations: r.iterations,
+            seconds: r.seconds,
         })
     }
 }
