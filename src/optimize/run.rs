@@ -398,10 +398,15 @@ fn polish(
     let Some(certificate) = sol.certificate.as_ref() else {
         return Ok(sol);
     };
-    // A run stopped by its iteration cap stopped where the caller asked.
+    // A run stopped by its iteration cap stopped where the caller asked; one whose gradient
+    // is already within the absolute rule is at a stationary point whose scale is itself
+    // near zero (the parked start at the paper example's centre, a saddle of the symmetry:
+    // relative stationarity ~1 of a scale ~1e-17), which no polish improves.
     let capped = sol.termination == Termination::MaxIterations;
+    let stationary = certificate.stationarity <= options.gradient_tolerance;
     if !options.polish
         || capped
+        || stationary
         || certificate.converged
         || certificate.multiplicity != 1
         || sol.gap_small()
