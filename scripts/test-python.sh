@@ -18,7 +18,10 @@ echo "[python] cargo fmt --check and cargo clippy --all-targets -- -D warnings i
 echo "[python] cargo build --release --bin diffusion-guidance (the CLI the tests compare with)"
 cargo build --release --bin diffusion-guidance
 
-stamp=$(find src python/src python/diffusion_guidance Cargo.toml Cargo.lock \
+# The library embeds its git commit in every result's provenance (build.rs): a new commit or
+# a change in the checkout's state is a new wheel too.
+stamp=$({ git rev-parse HEAD 2>/dev/null; git status --porcelain --untracked-files=no 2>/dev/null; } | sha256sum | cut -d' ' -f1)
+stamp=$stamp-$(find build.rs src python/src python/diffusion_guidance Cargo.toml Cargo.lock \
     python/Cargo.toml python/Cargo.lock python/pyproject.toml -type f ! -name '*.pyc' -print0 |
     sort -z | xargs -0 sha256sum | sha256sum | cut -d' ' -f1)
 if [ "$(cat "$VENV/.wheel" 2>/dev/null)" = "$stamp" ] && "$VENV/bin/python" -c 'import diffusion_guidance' 2>/dev/null; then

@@ -53,17 +53,21 @@ def validate(scenario=None):
     return json.loads(_core.validate(scenario_text(scenario)))
 
 
-def solve(scenario=None, known_ic=False, *, every_start=False, progress=None, bar=True):
+def solve(scenario=None, known_ic=False, *, every_start=False, tolerance=None,
+          max_iterations=None, progress=None, bar=True):
     """Solves AP (the worst case over initial conditions of norm a_IC), or P1 with
     ``known_ic`` (the scenario's ``initial_condition``), from every default start, with the
-    cost's error bars: what ``diffusion-guidance solve`` computes.
+    cost's error bars: what ``diffusion-guidance solve`` computes (``every_start``,
+    ``tolerance`` and ``max_iterations`` are its ``--every-start``, ``--tolerance`` and
+    ``--max-iterations``; None: the library's defaults).
 
     The GIL is released while solving and Ctrl-C stops it. ``progress``, if given, is called
     about ten times a second with a dict ``{phase, fraction, finished, starts, best_cost}``;
     with ``bar`` a tqdm bar is drawn when tqdm is installed. Returns a :class:`Result`.
     """
     with Bar(progress, bar, "solve", unit="start") as report:
-        return _core.solve(scenario_text(scenario), known_ic, every_start, report)
+        return _core.solve(scenario_text(scenario), known_ic, every_start, tolerance,
+                           max_iterations, report)
 
 
 def compare(scenario=None):

@@ -1,7 +1,8 @@
 //! The result of a solve (`dg.Result`) and of the paper's experiment (`dg.Comparison`).
 
 use diffusion_guidance::analysis::accuracy::ErrorEstimate;
-use diffusion_guidance::optimize::Multistart;
+use diffusion_guidance::io::result::{provenance, read_guided, result_value};
+use diffusion_guidance::optimize::{Multistart, Options};
 use diffusion_guidance::{Criterion, Objective, Scenario};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -16,42 +17,49 @@ use crate::errors::to_py;
 #[pyclass(name = "Result", module = "diffusion_guidance", frozen)]
 pub struct Solved {
     scenario: Scenario,
-    criterion: Criterion,
     ms: Multistart,
     seconds: f64,
     estimate: Option<ErrorEstimate>,
+    options: Options,
 }
 
 impl Solved {
-    /// A result of `ms` for `scenario` (complete) under `criterion`; `seconds` its wall time
-    /// (NaN for a half of a comparison, whose file has no time of its own).
+    /// A result of `ms` for `scenario` (complete), solved with `options`; `seconds` its wall
+    /// time (NaN for a half of a comparison, whose part of the file has neither a time nor a
+    /// provenance of its own, as the CLI's `compare` writes it).
     pub fn new(
         scenario: Scenario,
-        criterion: Criterion,
         ms: Multistart,
         seconds: f64,
         estimate: Option<ErrorEstimate>,
+        options: Options,
     ) -> Solved {
         Solved {
             scenario,
-            criterion,
             ms,
             seconds,
             estimate,
+            options,
         }
     }
 
+    /// What `solve --out` adds to the library's result: the error bars and the provenance
+    /// under the options solved with.
+    fn extra(&self) -> Option<serde_json::Value> {
+        self.estimate.map(|e| {
+            json!({
+                "error_estimate": e,
+                "provenance": provenance(&self.scenario, &self.options, self.seconds),
+            })
+        })
+    }
+
     fn value(&self) -> serde_json::Value {
-        let extra = self.estimate.map(|e| json!({ "error_estimate": e }));
-        let mut v = diffusion_guidance::io::result::result_value(
-            &self.scenario,
-            &self.ms,
-            self.seconds,
-            extra,
-        );
+        let mut v = result_value(&self.scenario, &self.ms, self.seconds, self.extra());
         if self.seconds.is_nan() {
             if let Some(o) = v.as_object_mut() {
                 o.remove("seconds");
+                o.remove("provenance");
             }
         }
         v
@@ -66,8 +74,12 @@ impl Solved {
             return serde_json::to_string_pretty(&self.value()).expect("a result serialises")
                 + "\n";
         }
-        let extra = self.estimate.map(|e| json!({ "error_estimate": e }));
-        diffusion_guidance::io::result::result_json(&self.scenario, &self.ms, self.seconds, extra)
+        diffusion_guidance::io::result::result_json(
+            &self.scenario,
+            &self.ms,
+            self.seconds,
+            self.extra(),
+        )
     }
 
     /// The result as a dict (the JSON file's content).
@@ -193,26 +205,36 @@ impl Solved {
         Ok(convert::vector(py, &values))
     }
 
-    /// The closed loop under the best guidance from the initial condition it was solved for
-    /// (the given one for P1, the worst case a_IC·v for AP), the field on `grid_points` per
-    /// axis (default: the page's sampling): a dict of arrays (see `dg.simulate`).
+    /// The closed loop under the best guidance from the initial condition the library's rule
+    /// for a result file gives (`io::result::read_guided`, as `diffusion-guidance simulate`
+    /// reads it), the field on `grid_points` per axis (default: the page's sampling): a dict
+    /// of arrays (see `dg.simulate`).
     #[pyo3(signature = (grid_points = None))]
     fn simulate<'py>(
         &self,
         py: Python<'py>,
         grid_points: Option<usize>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let z0 = match &self.criterion {
-            Criterion::Known(z) => z.clone(),
-            Criterion::WorstCase => self.ms.best.worst_case_ic.clone(),
-        };
-        let guidance = self.ms.best.flat_guidance();
-        let s = &self.scenario;
-        let points = crate::solve::grid_points(s, grid_points);
+        let g = read_guided(&self.value(), self.ms.best.problem).map_err(to_py)?;
+        let points = crate::solve::grid_points(&g.scenario, grid_points);
         let sim = py
-            .detach(|| diffusion_guidance::analysis::simulate::simulate(s, &guidance, &z0, points))
+            .detach(|| {
+                diffusion_guidance::analysis::simulate::simulate(
+                    &g.scenario,
+                    &g.guidance,
+                    &g.z0,
+                    points,
+                )
+            })
             .map_err(to_py)?;
-        crate::solve::simulation(py, s, &sim)
+        crate::solve::simulation(py, &g.scenario, &sim)
+    }
+
+    /// Where the result came from (software, version, commit, time scheme, tolerances, …), as
+    /// the result file's `provenance`; None for a comparison's half.
+    #[getter]
+    fn provenance<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        convert::to_object(py, &self.value().get("provenance"))
     }
 
     fn __repr__(&self) -> String {

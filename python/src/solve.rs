@@ -172,24 +172,28 @@ fn multistart(
 }
 
 /// Solves AP (or P1 with `known_ic`) from every default start, as `diffusion-guidance solve`
-/// does (with `every_start`: as `solve --every-start`), and the cost's error bars. The GIL is
+/// does (with `every_start`, `tolerance`, `max_iterations`: as `solve --every-start
+/// --tolerance --max-iterations`, checked by the library), and the cost's error bars. The GIL is
 /// released while solving; Ctrl-C stops the solve; `progress` (a callable) is called with a
 /// dict `{phase, fraction, finished, starts, best_cost}` about ten times a second.
 #[pyfunction]
-#[pyo3(signature = (scenario, known_ic = false, every_start = false, progress = None))]
+#[pyo3(signature = (scenario, known_ic = false, every_start = false, tolerance = None, max_iterations = None, progress = None))]
 pub fn solve(
     py: Python<'_>,
     scenario: &str,
     known_ic: bool,
     every_start: bool,
+    tolerance: Option<f64>,
+    max_iterations: Option<usize>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Solved> {
     let s = crate::read_scenario(scenario)?;
     let criterion = optimize::criterion_for(&s, known_ic).map_err(to_py)?;
     let t0 = Instant::now();
+    let stopping = Options::with_stopping(tolerance, max_iterations).map_err(to_py)?;
     let options = Options {
         symmetry: !every_start,
-        ..Options::default()
+        ..stopping
     };
     let ms = multistart(py, &s, &criterion, options, progress.as_ref(), "solve")?;
     let guidance = ms.best.flat_guidance();
@@ -197,7 +201,7 @@ pub fn solve(
         .detach(|| accuracy::error_estimate(&s, &criterion, &guidance))
         .map_err(to_py)?;
     let seconds = t0.elapsed().as_secs_f64();
-    Ok(Solved::new(s, criterion, ms, seconds, Some(estimate)))
+    Ok(Solved::new(s, ms, seconds, Some(estimate), options))
 }
 
 /// The paper's experiment, as `diffusion-guidance compare` runs it (`analysis::compare`): AP,
@@ -212,9 +216,10 @@ pub fn compare(py: Python<'_>, scenario: &str) -> PyResult<Comparison> {
     let seconds = t0.elapsed().as_secs_f64();
     let z0 = ap.best.worst_case_ic.clone();
     let mut p1_scenario = s.clone();
-    p1_scenario.initial_condition = Some(InitialCondition::Coefficients(z0.clone()));
-    let ap = Solved::new(s, Criterion::WorstCase, ap, f64::NAN, None);
-    let p1 = Solved::new(p1_scenario, Criterion::Known(z0), p1, f64::NAN, None);
+    p1_scenario.initial_condition = Some(InitialCondition::Coefficients(z0));
+    let options = Options::default();
+    let ap = Solved::new(s, ap, f64::NAN, None, options);
+    let p1 = Solved::new(p1_scenario, p1, f64::NAN, None, options);
     Comparison::new(py, ap, p1, seconds)
 }
 

@@ -20,7 +20,8 @@ LONG = {"intervals": 100, "actuators": [{"start": 0.3}, {"start": 0.7}]}
 
 
 def drop_seconds(text):
-    return re.sub(r'^  "seconds": [^\n]*\n', "", text, flags=re.M)
+    """The text without its wall times (the result's and its provenance's)."""
+    return re.sub(r'^ +"seconds": [^\n]*\n', "", text, flags=re.M)
 
 
 @pytest.mark.parametrize("scenario", [SMALL, SMALL_2D], ids=["1d", "2d"])
@@ -32,6 +33,17 @@ def test_json_is_the_text_solve_out_writes_but_for_seconds(cli, tmp_path, scenar
     ours = dg.solve(scenario, bar=False).json()
     assert '"seconds"' in ours
     assert drop_seconds(ours) == drop_seconds(theirs)
+
+
+def test_the_stopping_options_are_the_clis_and_the_librarys_to_check(cli, small_file, tmp_path):
+    cli("solve", small_file, "--tolerance", "1e-6", "--max-iterations", 30, "--every-start",
+        "--out", tmp_path / "r.json")
+    r = dg.solve(SMALL, tolerance=1e-6, max_iterations=30, every_start=True, bar=False)
+    assert r.provenance["tolerances"]["cost_change"] == 1e-6
+    assert drop_seconds(r.json()) == drop_seconds((tmp_path / "r.json").read_text())
+    with pytest.raises(dg.ScenarioError) as info:
+        dg.solve(SMALL, tolerance=2.0, bar=False)
+    assert info.value.path == "tolerance" and info.value.allowed
 
 
 def test_p1_json_is_the_text_solve_known_ic_writes(cli, tmp_path):
