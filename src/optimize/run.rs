@@ -677,18 +677,34 @@ impl Finish {
             }
         }
         let run = self.run.take().expect("checked above");
-        let (mut objective, p, i, e, t) = run.into_parts();
-        let mut best = self.first.clone();
-        let mut candidate = describe(&self.scenario, &mut objective, &p)?;
-        if candidate.cost.total <= best.cost.total {
-            candidate.crossing = true;
-            candidate.termination = t.unwrap_or(Termination::MaxIterations);
-            best = candidate;
-        }
-        best.iterations = self.iterations + i;
-        best.evaluations = self.evaluations + e;
-        Ok(Some(best))
+        let counts = (self.iterations, self.evaluations);
+        crossing_outcome(&self.scenario, &self.first, run, counts, false).map(Some)
     }
+}
+
+/// The end of a finished crossing run `run` that followed `first` (the run's end described
+/// on the exact λ_max): the better by the exact cost of the two, flagged `crossing` (and
+/// `smoothed`, after the smoothing continuation's phases) where the crossing's, with the
+/// iterations and evaluations counted on from `before`.
+fn crossing_outcome(
+    scenario: &Scenario,
+    first: &Solution,
+    run: Crossing,
+    before: (usize, usize),
+    smoothed: bool,
+) -> Result<Solution> {
+    let (mut objective, p, i, e, t) = run.into_parts();
+    let mut best = first.clone();
+    let mut candidate = describe(scenario, &mut objective, &p)?;
+    if candidate.cost.total <= best.cost.total {
+        candidate.crossing = true;
+        candidate.smoothed = smoothed;
+        candidate.termination = t.unwrap_or(Termination::MaxIterations);
+        best = candidate;
+    }
+    best.iterations = before.0 + i;
+    best.evaluations = before.1 + e;
+    Ok(best)
 }
 
 impl Smoothing {
@@ -730,18 +746,8 @@ impl Smoothing {
                 }
             }
             let c = self.crossing.take().expect("checked above");
-            let (mut objective, p, i, e, t) = c.into_parts();
-            let mut best = self.first.clone();
-            let mut candidate = describe(&self.scenario, &mut objective, &p)?;
-            if candidate.cost.total <= best.cost.total {
-                candidate.crossing = true;
-                candidate.smoothed = true;
-                candidate.termination = t.unwrap_or(Termination::MaxIterations);
-                best = candidate;
-            }
-            best.iterations = self.iterations + i;
-            best.evaluations = self.evaluations + e;
-            return Ok(Some(best));
+            let counts = (self.iterations, self.evaluations);
+            return crossing_outcome(&self.scenario, &self.first, c, counts, true).map(Some);
         }
         let run = self.run.as_mut().expect("a phase is running between steps");
         if !run.is_done() {
