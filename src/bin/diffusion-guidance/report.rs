@@ -243,8 +243,18 @@ pub fn solve(a: &SolveArgs) -> CliResult<()> {
     };
     let t0 = Instant::now();
     let lib = |e| CliError::library(&name, e);
-    let stopping = Options::with_stopping(a.tolerance, a.max_iterations)
-        .map_err(|e| CliError::Input(format!("--{}", e.to_string().replace('_', "-"))))?;
+    // The library names the option's field (`max_iterations`); the CLI its flag.
+    let stopping = Options::with_stopping(a.tolerance, a.max_iterations).map_err(|e| match e {
+        diffusion_guidance::Error::InvalidField {
+            field,
+            problem,
+            allowed,
+        } => CliError::Input(format!(
+            "--{}: {problem}; allowed: {allowed}",
+            field.replace('_', "-")
+        )),
+        other => CliError::library("solve", other),
+    })?;
     let options = Options {
         symmetry: !a.every_start,
         ..stopping
