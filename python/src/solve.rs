@@ -21,16 +21,6 @@ use crate::result::{Comparison, Solved};
 /// How often a solve takes the GIL to check for Ctrl-C and call the progress callback.
 const POLL: Duration = Duration::from_millis(100);
 
-/// The number of shares `optimize::solve` runs a multistart in natively: one per core, at
-/// most one per start.
-fn shares(starts: usize) -> usize {
-    std::thread::available_parallelism()
-        .map(|n| n.get())
-        .unwrap_or(1)
-        .min(starts)
-        .max(1)
-}
-
 /// What the shares report between two polls: (finished, starts, best cost) per share.
 type Reports = Mutex<Vec<(usize, usize, Option<f64>)>>;
 
@@ -85,7 +75,7 @@ fn multistart(
     phase: &str,
 ) -> PyResult<Multistart> {
     let starts = optimize::default_starts(s);
-    let w = shares(starts.len());
+    let w = diffusion_guidance::optimize::multistart::shares(starts.len());
     let cancel = AtomicBool::new(false);
     let reports: Reports = Mutex::new(vec![(0, 0, None); w]);
     let (parts, interrupted) = py.detach(|| {

@@ -20,7 +20,7 @@ pub use coarse::{coarse_in_time, COARSE_TIME_FACTOR, COARSE_TOLERANCE};
 pub use merge::{gather, merge, merge_shares, same_minimum, Multistart, RunSummary};
 pub use progress::StepReport;
 pub use stepping::MultistartRun;
-pub use threads::solve;
+pub use threads::{shares, solve};
 pub use trail::{parameters, Trail, IMAGE_REACH, MAX_EXTRAPOLATION, TRAIL_ARCHIVE, TRAIL_HISTORY};
 
 #[cfg(test)]

@@ -8,7 +8,7 @@ use crate::objective::Criterion;
 use crate::optimize::{Options, Start};
 
 /// The number of shares [`solve`] runs at once: one per core natively, one in wasm.
-pub(super) fn shares(starts: usize) -> usize {
+pub fn shares(starts: usize) -> usize {
     #[cfg(not(target_arch = "wasm32"))]
     let cores = std::thread::available_parallelism()
         .map(|n| n.get())
