@@ -19,7 +19,7 @@ use std::f64::consts::{PI, SQRT_2};
 use diffusion_guidance::analysis::compare;
 use diffusion_guidance::analysis::simulate::simulate;
 use diffusion_guidance::model::galerkin::{eigenvalues, field, input_column};
-use diffusion_guidance::optimize::{default_starts, solve, Options, Problem};
+use diffusion_guidance::optimize::{default_starts, solve, Options, Problem, COST_TIE};
 use diffusion_guidance::{Actuator, Criterion, Objective, Scenario};
 
 // In the browser the same functions are registered with wasm-bindgen-test's runner.
@@ -398,14 +398,16 @@ fn p1_gradient_at_the_worst_case_initial_condition_is_the_ap_gradient() {
 const V_AP_1: f64 = 0.5871611258;
 const V_AP_10: f64 = 3.6410865009;
 /// Stored value: P1 at AP's worst-case initial condition a_IC·v, a_IC² = 1 (README, `dg
-/// compare`), as this code computed it.
-/// Tolerance 5e-5 relative: V(P1) depends to first order on AP's end point through v
-/// (README, the sweep), and AP's minimum is flat — its starts end 1e-3 apart in ξ(t) at costs
-/// 1e-10 apart, and which one ranks first depends on the last bits of the sweep's arithmetic:
-/// the wasm build picks "constant −" (V(P1) = 0.4536931430), the native build "sine 2 −"
-/// (0.4536922483) or, since the RK4 stage pass sums in another order, "sine 3 +"
-/// (0.4536843941, 1.7e-5 below).
-const V_P1_1: f64 = 0.4536922483;
+/// compare`), as this code computes it natively and in the browser.
+/// V(P1) depends to first order on AP's end point through v (README, the sweep), and AP's
+/// minimum is flat: its starts end 1e-3 apart in ξ(t) at costs 1e-10 apart. When the best was
+/// the lowest of them, which one ranked first depended on the last bits of the arithmetic (the
+/// wasm build picked "constant −", 0.4536931430; the native build "sine 2 −", 0.4536922483).
+/// Costs that tie within `COST_TIE` now rank in start order, so both builds take "constant +"
+/// whatever rounding does; its run still ends a little elsewhere in each (native 0.4536931207,
+/// wasm 0.4536931402: its end point is known to the certificate's stationarity, 5e-8, and
+/// polishing it to 6e-9 moves V(P1) to 0.4536931335), hence 7 digits (1e-7 relative).
+const V_P1_1: f64 = 0.4536931207;
 
 #[test]
 fn the_paper_example_ap_optimum_is_pinned_at_a_ic2_1() {
@@ -543,12 +545,21 @@ fn p1_at_the_worst_case_is_pinned_first_order_optimal_and_below_ap() {
     let (ap, p1) = compare(&s, Options::default()).unwrap();
     let v_p1 = p1.best.cost.total;
     assert!(
-        rel(v_p1, V_P1_1) < 5e-5,
+        rel(v_p1, V_P1_1) < 1e-7,
         "V(P1) = {v_p1:.12} vs pinned {V_P1_1} (AP from {} at {:.13})",
         ap.best.start,
         ap.best.cost.total
     );
     assert!(rel(ap.best.cost.total, V_AP_1) < 1e-9);
+    // The tie rule's choice: the first start of those whose costs tie with the lowest.
+    let tied: Vec<&str> = ap
+        .runs
+        .iter()
+        .filter(|r| r.cost <= ap.best.cost.total * (1.0 + COST_TIE))
+        .map(|r| r.start.as_str())
+        .collect();
+    assert!(tied.len() > 2, "runs {:?}", ap.runs);
+    assert_eq!(ap.best.start, tied[0], "runs {:?}", ap.runs);
     // What starting at AP's optimum cannot give by itself: P1's end point is first-order
     // optimal for P1 (its gradient a tiny fraction of the gradient at a default start)...
     let z0 = ap.best.worst_case_ic.clone();

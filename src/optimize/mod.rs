@@ -58,7 +58,7 @@ pub mod symmetry;
 
 pub use multistart::{
     gather, merge, merge_shares, same_minimum, solve, Multistart, MultistartRun, RunSummary,
-    StepReport, Trail,
+    StepReport, Trail, COST_TIE,
 };
 pub use run::{finish, solve_from, Curvature, Run};
 pub use starts::{default_starts, starts_with_warm, Start, START_DISPLACEMENT};

@@ -23,9 +23,10 @@ pub struct RunSummary {
 /// The outcome of a multistart (or of one share of it).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Multistart {
-    /// The lowest-cost solution.
+    /// The lowest-cost solution (of those that tie, the first start's).
     pub best: Solution,
-    /// The distinct minima found, lowest cost first (the best is the first).
+    /// The distinct minima found, lowest cost first (the best is the first; costs that tie
+    /// within [`COST_TIE`] in start order).
     pub minima: Vec<Solution>,
     /// Per start, in start order.
     pub runs: Vec<RunSummary>,
@@ -48,13 +49,35 @@ pub fn same_minimum(a: &Solution, b: &Solution) -> bool {
     dc && dx
 }
 
+/// Costs within this relative distance of each other tie: which of them ranks first is then
+/// the start order's choice, not rounding's. The runs that end at one minimum from different
+/// starts agree in cost to about 10⁻¹⁴ relative, but which of them is lowest is an accident of
+/// rounding that moves between builds (native and wasm evaluate `exp` differently), and what
+/// depends on the best's guidance to first order — its worst-case initial condition, hence
+/// V(P1) at AP's worst case — moves with it (by 10⁻⁸ on the paper's example).
+pub const COST_TIE: f64 = 1e-10;
+
 /// The distinct minima of `candidates` (given in start order, each tagged with a value
-/// carried along): sorted by cost, equal costs in start order, each kept unless it is the
-/// [`same_minimum`] as one kept before it.
-pub(super) fn distinct<T>(mut candidates: Vec<(T, Solution)>) -> Vec<(T, Solution)> {
-    candidates.sort_by(|a, b| a.1.cost.total.total_cmp(&b.1.cost.total));
+/// carried along): by cost, costs that tie ([`COST_TIE`] of the lowest of them) in start
+/// order, each kept unless it is the [`same_minimum`] as one kept before it.
+pub(super) fn distinct<T>(candidates: Vec<(T, Solution)>) -> Vec<(T, Solution)> {
+    let mut ranked: Vec<(usize, (T, Solution))> = candidates.into_iter().enumerate().collect();
+    ranked.sort_by(|a, b| a.1 .1.cost.total.total_cmp(&b.1 .1.cost.total));
+    // Each tie: the lowest cost left and every cost within COST_TIE of it, in start order.
+    let mut head = 0;
+    while head < ranked.len() {
+        let low = ranked[head].1 .1.cost.total;
+        let bound = low + COST_TIE * low.abs();
+        // At least the lowest itself (a NaN cost ties with nothing).
+        let end = head
+            + ranked[head..]
+                .partition_point(|c| c.1 .1.cost.total <= bound)
+                .max(1);
+        ranked[head..end].sort_by_key(|c| c.0);
+        head = end;
+    }
     let mut kept: Vec<(T, Solution)> = Vec::new();
-    for c in candidates {
+    for (_, c) in ranked {
         if !kept.iter().any(|k| same_minimum(&k.1, &c.1)) {
             kept.push(c);
         }

@@ -17,7 +17,7 @@ pub mod threads;
 pub mod trail;
 
 pub use coarse::{coarse_in_time, COARSE_TIME_FACTOR, COARSE_TOLERANCE};
-pub use merge::{gather, merge, merge_shares, same_minimum, Multistart, RunSummary};
+pub use merge::{gather, merge, merge_shares, same_minimum, Multistart, RunSummary, COST_TIE};
 pub use progress::StepReport;
 pub use stepping::MultistartRun;
 pub use threads::{shares, solve};

@@ -496,3 +496,37 @@ fn an_empty_share_is_refused() {
     assert_eq!(one.len(), 1);
     assert!(MultistartRun::new(&s, Criterion::WorstCase, one, 1, 2, Options::default()).is_err());
 }
+
+#[test]
+fn costs_that_tie_rank_in_start_order_and_others_by_cost() {
+    let s = small();
+    let base = one_call(&s, default_starts(&s)).best;
+    let c = base.cost.total;
+    let with = |label: &str, cost: f64| {
+        let mut sol = base.clone();
+        sol.start = label.into();
+        sol.cost.total = cost;
+        sol
+    };
+    // "a" is 1e-13 above "b": a tie, so the earlier start ranks first, in gather and in the
+    // merge of two shares alike.
+    let tied = gather(vec![with("a", c * (1.0 + 1e-13)), with("b", c)]).unwrap();
+    assert_eq!(tied.best.start, "a");
+    assert_eq!(tied.minima.len(), 1, "the same minimum");
+    let shares = [with("a", c * (1.0 + 1e-13)), with("b", c)]
+        .into_iter()
+        .map(|sol| gather(vec![sol]).unwrap())
+        .collect();
+    assert_eq!(merge(shares).unwrap().best.start, "a");
+    // 1e-9 above: not a tie, the lower cost ranks first.
+    let apart = gather(vec![with("a", c * (1.0 + 1e-9)), with("b", c)]).unwrap();
+    assert_eq!(apart.best.start, "b");
+    // A tie does not pull a cost from further off forward: "c" is 2 ties above "a".
+    let chain = gather(vec![
+        with("c", c * (1.0 + 2.0 * COST_TIE)),
+        with("a", c * (1.0 + 0.9 * COST_TIE)),
+        with("b", c),
+    ])
+    .unwrap();
+    assert_eq!(chain.best.start, "a");
+}
