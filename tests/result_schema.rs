@@ -144,6 +144,37 @@ fn every_field_of_every_result_file_is_in_the_schema_and_back() {
         .filter(|c| *c != "yi0")
         .collect();
     assert_eq!(header, in_1d);
+    // with --out, the provenance file beside it: in the schema and back, its columns the CSV's
+    let (file_all, file_always) = fields(&s, "sweep_file");
+    for (name, extra) in [
+        ("xi0", vec!["--xi0", "0.3,0.4", "--aic2", "1"]),
+        (
+            "grid",
+            vec!["--grid", "ic_norm_squared=1,2", "--grid", "modes=4,6"],
+        ),
+    ] {
+        let out = d.join(format!("{name}.csv"));
+        let mut args = vec![
+            "sweep",
+            input.as_str(),
+            "--jobs",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend(extra);
+        ok(&args);
+        let side = json(&d.join(format!("{name}.provenance.json")));
+        check(&side, &file_all, &file_always, name);
+        let csv = std::fs::read_to_string(&out).unwrap();
+        let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+        assert_eq!(side["columns"], serde_json::json!(header), "{name}");
+        assert_eq!(side["rows"], csv.lines().count() - 1, "{name}");
+        assert_eq!(side["provenance"]["version"], env!("CARGO_PKG_VERSION"));
+    }
+    let side = json(&d.join("grid.provenance.json"));
+    assert_eq!(side["axes"][1]["path"], "modes");
+    assert_eq!(side["axes"][1]["values"], serde_json::json!([4.0, 6.0]));
 }
 
 #[test]

@@ -283,6 +283,44 @@ pub fn provenance(s: &Scenario, options: &Options, seconds: f64) -> Value {
     })
 }
 
+/// The provenance file of a sweep (`sweep --out F.csv` writes it beside the CSV, as
+/// [`sweep_provenance_path`] names it; the Python package's `sweep(out=…)` too): the base
+/// scenario, the axes swept (`{path, values}` each: `xi0`, `yi0`, `aic2`, or the fields of
+/// `--grid`), the CSV's columns and rows, and [`provenance`] of the base scenario with the
+/// sweep's wall time. A CSV stays plain (any reader takes it); where a point's fields change the
+/// time plan or the modes (a grid over `modes`), the provenance is the base's.
+pub fn sweep_provenance(
+    base: &Scenario,
+    options: &Options,
+    axes: &[(String, Vec<f64>)],
+    columns: &[String],
+    rows: usize,
+    seconds: f64,
+) -> Value {
+    let axes: Vec<Value> = axes
+        .iter()
+        .map(|(path, values)| json!({ "path": path, "values": values }))
+        .collect();
+    json!({
+        "scenario": serde_json::from_str::<Value>(&base.to_json()).expect("a scenario is a JSON object"),
+        "axes": axes,
+        "columns": columns,
+        "rows": rows,
+        "provenance": provenance(base, options, seconds),
+    })
+}
+
+/// Where a sweep's CSV `csv` keeps its provenance ([`sweep_provenance`]): beside it, its name's
+/// `.csv` (if any) replaced by `.provenance.json` (`fig1.csv` → `fig1.provenance.json`).
+pub fn sweep_provenance_path(csv: &std::path::Path) -> std::path::PathBuf {
+    let name = csv
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let stem = name.strip_suffix(".csv").unwrap_or(&name);
+    csv.with_file_name(format!("{stem}.provenance.json"))
+}
+
 /// A multistart as a result object (keys in sorted order); `extra` fields (an object) are
 /// added at top level. Its `provenance` is [`provenance`] under the default options unless
 /// `extra` gives one (the CLI's, with the options it solved with).

@@ -1,5 +1,5 @@
 //! The result files' schema (`diffusion-guidance schema --results`): every field of a `solve`
-//! result, of a `compare` result and of a sweep row, with its meaning, its unit and whether it
+//! result, of a `compare` result, of a sweep row and of a sweep's provenance file, with its meaning, its unit and whether it
 //! is absolute, relative, a count or a flag. tests/result_schema.rs holds it against the files
 //! the CLI writes, field for field, both ways.
 
@@ -224,6 +224,17 @@ const SWEEP_ROW: &[ResultField] = &[
     ),
 ];
 
+/// The provenance file beside a sweep's CSV (`sweep --out F.csv` writes `F.provenance.json`,
+/// [`super::result::sweep_provenance`]), with [`PROVENANCE`] after these.
+const SWEEP_FILE: &[ResultField] = &[
+    f("scenario", Structure, "the base scenario, complete, before each point's values are set"),
+    f("axes", Structure, "the axes swept, in the CSV's order (the first outermost for --grid; a_IC² outermost for ξ0 and a_IC²)"),
+    f("axes[].path", Text, "the field swept: xi0, yi0 and aic2, or a --grid path"),
+    f("axes[].values", Structure, "its values, in order"),
+    f("columns", Text, "the CSV's header, column by column"),
+    f("rows", Count, "the CSV's rows (points)"),
+];
+
 /// A kind and what it means.
 #[derive(Debug, Clone, Serialize)]
 pub struct KindMeaning {
@@ -245,6 +256,8 @@ pub struct ResultSchema {
     pub compare: Vec<ResultField>,
     /// The fields of `ap` and `p1` in a `compare` result.
     pub compare_halves: Vec<ResultField>,
+    /// The provenance file beside a sweep's CSV (`F.provenance.json` for `F.csv`).
+    pub sweep_file: Vec<ResultField>,
     /// A sweep's CSV columns; a sweep over fields (`sweep --grid`) has a column per grid,
     /// headed by its path, in place of xi0, yi0 and aic2.
     pub sweep_row: Vec<ResultField>,
@@ -321,6 +334,7 @@ pub fn result_schema() -> ResultSchema {
             .collect(),
         compare: COMPARE_FILE.iter().chain(PROVENANCE).cloned().collect(),
         compare_halves: halves,
+        sweep_file: SWEEP_FILE.iter().chain(PROVENANCE).cloned().collect(),
         sweep_row: SWEEP_ROW.to_vec(),
     }
 }

@@ -9,7 +9,8 @@ use std::sync::mpsc;
 
 use diffusion_guidance::format::field_grid::{self, FieldGrid};
 use diffusion_guidance::format::grid::{self, Point};
-use diffusion_guidance::io::csv::GridRow;
+use diffusion_guidance::io::csv::{self, GridRow};
+use diffusion_guidance::io::result;
 use diffusion_guidance::optimize::Options;
 use diffusion_guidance::Scenario;
 
@@ -152,22 +153,62 @@ pub fn run(a: &SweepArgs) -> CliResult<()> {
     let (name, base) = input::scenario(a.scenario.as_deref(), &a.edits.set)?;
     if let Some(out) = &a.out {
         input::check_output(out)?;
+        if out.as_os_str() != "-" {
+            input::check_output(&result::sweep_provenance_path(out))?;
+        }
     }
     let jobs = a.jobs.map_or_else(cores, usize::from);
-    let text = if a.grid.is_empty() {
+    let t0 = std::time::Instant::now();
+    let (text, axes, columns): (String, Vec<(String, Vec<f64>)>, Vec<String>) = if a.grid.is_empty()
+    {
         check_base(&name, &base)?;
         let rows = compute(&base, &a.xi0.0, &a.aic2.0, jobs)?;
-        diffusion_guidance::io::csv::sweep(&rows)
+        let mut axes = vec![("xi0".to_string(), a.xi0.0.clone())];
+        let header = if base.dimension == 2 {
+            axes.push(("yi0".to_string(), a.xi0.0.clone()));
+            csv::SWEEP_HEADER_2D
+        } else {
+            csv::SWEEP_HEADER
+        };
+        axes.push(("aic2".to_string(), a.aic2.0.clone()));
+        let columns = header.split(',').map(String::from).collect();
+        (csv::sweep(&rows), axes, columns)
     } else {
         let rows = compute_grid(&base, &a.grid, jobs)?;
         let paths: Vec<String> = a.grid.iter().map(|g| g.path.clone()).collect();
-        diffusion_guidance::io::csv::grid_sweep(&paths, &rows)
+        let axes = a
+            .grid
+            .iter()
+            .map(|g| (g.path.clone(), g.values.clone()))
+            .collect();
+        let columns = paths
+            .iter()
+            .cloned()
+            .chain(csv::SWEEP_RESULT_COLUMNS.split(',').map(String::from))
+            .collect();
+        (csv::grid_sweep(&paths, &rows), axes, columns)
     };
     match &a.out {
         Some(out) => {
             input::write_output(out, &text)?;
             if out.as_os_str() != "-" {
-                input::print_stderr(&format!("wrote {}\n", out.display()));
+                // Beside the CSV, what made it (the CSV itself stays plain for any reader).
+                let rows = text.lines().count() - 1;
+                let seconds = t0.elapsed().as_secs_f64();
+                let provenance = result::sweep_provenance(
+                    &base,
+                    &Options::default(),
+                    &axes,
+                    &columns,
+                    rows,
+                    seconds,
+                );
+                let side = result::sweep_provenance_path(out);
+                let json = serde_json::to_string_pretty(&provenance)
+                    .expect("provenance serialises")
+                    + "\n";
+                input::write_output(&side, &json)?;
+                input::print_stderr(&format!("wrote {} and {}\n", out.display(), side.display()));
             }
         }
         None => input::print_stdout(&text),
