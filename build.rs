@@ -27,6 +27,16 @@ fn main() {
         }
         println!("cargo:rerun-if-changed={dir}/index");
     }
+    // And when the sources change, so that "-dirty" follows an edit: the CLI and the Python
+    // wheel built from one checkout then say the same (the python tests compare them).
+    for sources in [
+        "src",
+        "python/src",
+        "python/diffusion_guidance",
+        "Cargo.toml",
+    ] {
+        println!("cargo:rerun-if-changed={sources}");
+    }
     let dirty =
         git(&["status", "--porcelain", "--untracked-files=no"]).is_some_and(|s| !s.is_empty());
     let suffix = if dirty { "-dirty" } else { "" };

@@ -113,7 +113,7 @@ fn solve_takes_a_stopping_rule_and_a_warm_start() {
         &[
             "--warm-start",
             "its guidance is for AP, K = 10",
-            "this solve is AP, K = 100",
+            "allowed: a result of the same problem and shape (AP, K = 100",
         ],
     );
 }

@@ -10,9 +10,7 @@ def _plain(value):
     raise TypeError(f"{type(value).__name__} is not a JSON value")
 
 
-def scenario_text(scenario):
-    """JSON text of a scenario: None (the paper's example, ``{}``), JSON text, a dict, or a
-    result (its file's text, whose scenario the library reads)."""
+def _text(scenario):
     from ._core import Comparison, Result
 
     if scenario is None:
@@ -26,3 +24,26 @@ def scenario_text(scenario):
     if isinstance(scenario, Comparison):
         return scenario.ap.json()
     return json.dumps(scenario, default=_plain)
+
+
+def assignments(edits):
+    """``set=`` as the CLI's ``--set PATH=VALUE`` list: a dict ``{path: value}`` (the value
+    any JSON value, NumPy arrays too), or ``"PATH=VALUE"`` texts (one, or a list)."""
+    if edits is None:
+        return []
+    if isinstance(edits, str):
+        return [edits]
+    if isinstance(edits, dict):
+        return [f"{path}={json.dumps(value, default=_plain)}" for path, value in edits.items()]
+    return [str(e) for e in edits]
+
+
+def scenario_text(scenario, edits=None):
+    """JSON text of a scenario: None (the paper's example, ``{}``), JSON text, a dict, or a
+    result (its file's text, whose scenario the library reads); with ``edits`` (``set=``,
+    see :func:`assignments`) each field set in turn by the library's ``--set``."""
+    from . import _core
+
+    text = _text(scenario)
+    edits = assignments(edits)
+    return _core.edit(text, edits) if edits else text

@@ -43,6 +43,16 @@ fn validate(scenario: &str) -> PyResult<String> {
     Ok(read_scenario(scenario)?.to_json())
 }
 
+/// The scenario (or result file) `text` with each `PATH=VALUE` of `assignments` applied in
+/// turn, as the CLI's `--set` applies them (`format::edit::apply`): JSON text. The edited
+/// scenario is validated where it is used, as any other.
+#[pyfunction]
+fn edit(text: &str, assignments: Vec<String>) -> PyResult<String> {
+    let mut value = read_json(text)?;
+    diffusion_guidance::format::edit::apply(&mut value, &assignments).map_err(errors::to_py)?;
+    Ok(value.to_string())
+}
+
 /// The library's version.
 #[pyfunction]
 fn version() -> &'static str {
@@ -54,6 +64,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(schema, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;
+    m.add_function(wrap_pyfunction!(edit, m)?)?;
     m.add_class::<result::Solved>()?;
     m.add_class::<result::Comparison>()?;
     m.add_function(wrap_pyfunction!(solve::solve, m)?)?;
@@ -68,5 +79,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::parse_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_header, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_check, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::field_sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::field_point, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::field_csv, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::parse_field_sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_provenance, m)?)?;
     Ok(())
 }

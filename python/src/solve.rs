@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 
 use diffusion_guidance::analysis::{self, accuracy, simulate::Simulation};
 use diffusion_guidance::format::schema::SAMPLING;
-use diffusion_guidance::optimize::{self, Multistart, MultistartRun, Options, Problem};
+use diffusion_guidance::optimize::{self, Multistart, MultistartRun, Options, Problem, Start};
 use diffusion_guidance::{Criterion, Error, InitialCondition, Scenario};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -62,7 +62,7 @@ fn report(
     Ok(())
 }
 
-/// `optimize::solve(s, criterion, &[], options)`, stepped: the same starts in the same
+/// `optimize::solve(s, criterion, extra, options)`, stepped: the same starts in the same
 /// shares, each share a `MultistartRun` on its own thread, merged as the library merges them
 /// (so the result is the library's, bit for bit). Between steps the calling thread checks for
 /// Ctrl-C (KeyboardInterrupt stops every share at its next step) and reports progress.
@@ -70,11 +70,13 @@ fn multistart(
     py: Python<'_>,
     s: &Scenario,
     criterion: &Criterion,
+    extra: &[Start],
     options: Options,
     progress: Option<&Py<PyAny>>,
     phase: &str,
 ) -> PyResult<Multistart> {
-    let starts = optimize::default_starts(s);
+    let mut starts = optimize::default_starts(s);
+    starts.extend_from_slice(extra);
     let w = diffusion_guidance::optimize::multistart::shares(starts.len());
     let cancel = AtomicBool::new(false);
     let reports: Reports = Mutex::new(vec![(0, 0, None); w]);
@@ -161,13 +163,38 @@ fn multistart(
     optimize::merge(done).map_err(to_py)
 }
 
+/// A solve's failure: the library's error, or Python's (Ctrl-C, a failing callback), so that
+/// the library's loop of [`accuracy::solve_converged_with`] can carry either.
+enum Failure {
+    Library(Error),
+    Python(PyErr),
+}
+
+impl From<Error> for Failure {
+    fn from(e: Error) -> Self {
+        Failure::Library(e)
+    }
+}
+
+impl From<Failure> for PyErr {
+    fn from(f: Failure) -> Self {
+        match f {
+            Failure::Library(e) => to_py(e),
+            Failure::Python(e) => e,
+        }
+    }
+}
+
 /// Solves AP (or P1 with `known_ic`) from every default start, as `diffusion-guidance solve`
-/// does (with `every_start`, `tolerance`, `max_iterations`: as `solve --every-start
-/// --tolerance --max-iterations`, checked by the library), and the cost's error bars. The GIL is
-/// released while solving; Ctrl-C stops the solve; `progress` (a callable) is called with a
-/// dict `{phase, fraction, finished, starts, best_cost}` about ten times a second.
+/// does (with `every_start`, `tolerance`, `max_iterations`, `warm_start` (a result file's
+/// JSON text), `converged` and `mode_tolerance`: as `solve --every-start --tolerance
+/// --max-iterations --warm-start --converged --mode-tolerance`, checked by the library), and
+/// the cost's error bars. The GIL is released while solving; Ctrl-C stops the solve;
+/// `progress` (a callable) is called with a dict `{phase, fraction, finished, starts,
+/// best_cost}` about ten times a second.
 #[pyfunction]
-#[pyo3(signature = (scenario, known_ic = false, every_start = false, tolerance = None, max_iterations = None, progress = None))]
+#[pyo3(signature = (scenario, known_ic = false, every_start = false, tolerance = None, max_iterations = None, progress = None, warm_start = None, converged = false, mode_tolerance = None))]
+#[allow(clippy::too_many_arguments)]
 pub fn solve(
     py: Python<'_>,
     scenario: &str,
@@ -176,6 +203,9 @@ pub fn solve(
     tolerance: Option<f64>,
     max_iterations: Option<usize>,
     progress: Option<Py<PyAny>>,
+    warm_start: Option<&str>,
+    converged: bool,
+    mode_tolerance: Option<f64>,
 ) -> PyResult<Solved> {
     let s = crate::read_scenario(scenario)?;
     let criterion = optimize::criterion_for(&s, known_ic).map_err(to_py)?;
@@ -185,11 +215,68 @@ pub fn solve(
         symmetry: !every_start,
         ..stopping
     };
-    let ms = multistart(py, &s, &criterion, options, progress.as_ref(), "solve")?;
-    let guidance = ms.best.flat_guidance();
-    let estimate = py
-        .detach(|| accuracy::error_estimate(&s, &criterion, &guidance))
-        .map_err(to_py)?;
+    let warm = match warm_start {
+        Some(text) => {
+            vec![
+                diffusion_guidance::io::result::warm_start(&crate::read_json(text)?, &s, known_ic)
+                    .map_err(to_py)?,
+            ]
+        }
+        None => Vec::new(),
+    };
+    if converged && !warm.is_empty() {
+        return Err(errors::option(
+            "warm_start",
+            "not with converged (each doubling of the modes solves anew)",
+            None,
+        ));
+    }
+    if !converged && mode_tolerance.is_some() {
+        return Err(errors::option(
+            "mode_tolerance",
+            "only with converged",
+            None,
+        ));
+    }
+    let (s, ms, estimate) = if converged {
+        let rel = mode_tolerance.unwrap_or(accuracy::MODE_TOLERANCE);
+        if !(rel.is_finite() && rel > 0.0) {
+            return Err(errors::option(
+                "mode_tolerance",
+                &format!("got {rel}"),
+                Some("a positive relative error"),
+            ));
+        }
+        let c = accuracy::solve_converged_with(&s, known_ic, rel, |sc, criterion, extra| {
+            let phase = format!("solve at N = {}", sc.modes);
+            multistart(
+                py,
+                sc,
+                &criterion,
+                extra,
+                options,
+                progress.as_ref(),
+                &phase,
+            )
+            .map_err(Failure::Python)
+        })?;
+        (c.scenario, c.result, c.estimate)
+    } else {
+        let ms = multistart(
+            py,
+            &s,
+            &criterion,
+            &warm,
+            options,
+            progress.as_ref(),
+            "solve",
+        )?;
+        let guidance = ms.best.flat_guidance();
+        let estimate = py
+            .detach(|| accuracy::error_estimate(&s, &criterion, &guidance))
+            .map_err(to_py)?;
+        (s, ms, estimate)
+    };
     let seconds = t0.elapsed().as_secs_f64();
     Ok(Solved::new(s, ms, seconds, Some(estimate), options))
 }

@@ -3,8 +3,10 @@
 //! (`format::grid`, `io::csv::SweepRow::solve`), exactly what `diffusion-guidance sweep`
 //! computes.
 
+use diffusion_guidance::format::field_grid::{self, FieldGrid};
 use diffusion_guidance::format::grid::{self, Grid, Point};
-use diffusion_guidance::io::csv::{self, SweepRow};
+use diffusion_guidance::io::csv::{self, GridRow, SweepRow};
+use diffusion_guidance::io::result;
 use diffusion_guidance::optimize::Options;
 use diffusion_guidance::Scenario;
 use pyo3::prelude::*;
@@ -140,4 +142,85 @@ pub fn sweep_check<'py>(
         point_scenario(&base, p)?;
     }
     convert::to_object(py, &points)
+}
+
+/// The grids of a sweep over fields, each `PATH=START:STOP:STEP` or `PATH=a,b,c` as the CLI's
+/// `--grid` takes it (`format::field_grid::FieldGrid::parse`), the error naming `fields`.
+fn field_grids(grids: &[String]) -> PyResult<Vec<FieldGrid>> {
+    grids
+        .iter()
+        .map(|g| FieldGrid::parse(g).map_err(|e| errors::option("fields", &e, None)))
+        .collect()
+}
+
+/// The points of a sweep of `scenario` over fields (`grids` as [`field_grids`] reads them),
+/// the first grid outermost, as `diffusion-guidance sweep --grid` computes them: `(paths,
+/// points)`, each point one value per path. Every point's scenario is checked first.
+#[pyfunction]
+pub fn field_sweep(scenario: &str, grids: Vec<String>) -> PyResult<(Vec<String>, Vec<Vec<f64>>)> {
+    let base = crate::read_scenario(scenario)?;
+    let grids = field_grids(&grids)?;
+    let points = field_grid::points(&grids).map_err(to_py)?;
+    for v in &points {
+        field_grid::point_scenario(&base, &grids, v).map_err(to_py)?;
+    }
+    Ok((grids.into_iter().map(|g| g.path).collect(), points))
+}
+
+/// One point of a sweep over fields (`GridRow::solve` on the calling thread, as the CLI's
+/// `sweep --grid` solves it, with the GIL released): `{values, v_ap, v_p1, v_stationary,
+/// iterations, seconds}`.
+#[pyfunction]
+pub fn field_point<'py>(
+    py: Python<'py>,
+    scenario: &str,
+    grids: Vec<String>,
+    values: Vec<f64>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let base = crate::read_scenario(scenario)?;
+    let grids = field_grids(&grids)?;
+    let s = field_grid::point_scenario(&base, &grids, &values).map_err(to_py)?;
+    let row = py
+        .detach(|| GridRow::solve(&values, &s, Options::default(), false))
+        .map_err(to_py)?;
+    convert::to_object(py, &row)
+}
+
+/// Rows of a sweep over `paths` (dicts as `field_point` gives them) as the CSV
+/// `diffusion-guidance sweep --grid --out` writes.
+#[pyfunction]
+pub fn field_csv(paths: Vec<String>, rows: &Bound<'_, PyAny>) -> PyResult<String> {
+    let rows: Vec<GridRow> = serde_json::from_str(&convert::to_json(rows)?)
+        .map_err(|e| errors::option("rows", &e.to_string(), None))?;
+    Ok(csv::grid_sweep(&paths, &rows))
+}
+
+/// A sweep-over-fields CSV's rows (`io::csv::parse_grid_sweep`), as dicts.
+#[pyfunction]
+pub fn parse_field_sweep<'py>(
+    py: Python<'py>,
+    paths: Vec<String>,
+    text: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    let rows = csv::parse_grid_sweep(&paths, text).map_err(|e| errors::option("csv", &e, None))?;
+    convert::to_object(py, &rows)
+}
+
+/// The provenance file of a sweep of `scenario` (`io::result::sweep_provenance`, what the
+/// CLI writes beside `sweep --out F.csv` as F.provenance.json), as JSON text; and its path
+/// for the CSV `out` (`io::result::sweep_provenance_path`).
+#[pyfunction]
+pub fn sweep_provenance(
+    scenario: &str,
+    axes: Vec<(String, Vec<f64>)>,
+    columns: Vec<String>,
+    rows: usize,
+    seconds: f64,
+    out: &str,
+) -> PyResult<(String, String)> {
+    let base = crate::read_scenario(scenario)?;
+    let v = result::sweep_provenance(&base, &Options::default(), &axes, &columns, rows, seconds);
+    let text = serde_json::to_string_pretty(&v).expect("provenance serialises") + "\n";
+    let path = result::sweep_provenance_path(std::path::Path::new(out));
+    Ok((text, path.to_string_lossy().into_owned()))
 }

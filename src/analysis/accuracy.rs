@@ -147,12 +147,26 @@ pub fn solve_converged(
     tolerance: f64,
     options: Options,
 ) -> Result<Converged> {
+    solve_converged_with(s, known_ic, tolerance, |scenario, criterion, extra| {
+        optimize::solve(scenario, criterion, extra, options)
+    })
+}
+
+/// [`solve_converged`] with the caller's multistart `solve(scenario, criterion, extra starts)`
+/// (the Python package's, stepped so that Ctrl-C and progress reach it), which must be
+/// [`optimize::solve`]'s; its error type takes the library's.
+pub fn solve_converged_with<E: From<crate::error::Error>>(
+    s: &Scenario,
+    known_ic: bool,
+    tolerance: f64,
+    mut solve: impl FnMut(&Scenario, Criterion, &[Start]) -> std::result::Result<Multistart, E>,
+) -> std::result::Result<Converged, E> {
     let mut scenario = s.clone();
     let mut extra: Vec<Start> = Vec::new();
     let mut modes_tried = Vec::new();
     loop {
         let criterion = optimize::criterion_for(&scenario, known_ic)?;
-        let result = optimize::solve(&scenario, criterion.clone(), &extra, options)?;
+        let result = solve(&scenario, criterion.clone(), &extra)?;
         modes_tried.push(scenario.modes);
         let estimate = error_estimate(&scenario, &criterion, &result.best.flat_guidance())?;
         // Done when the mode error is small enough, or cannot be estimated (N at its largest).

@@ -337,6 +337,42 @@ pub fn parse_sweep(text: &str) -> std::result::Result<Vec<SweepRow>, String> {
     Ok(rows)
 }
 
+/// Reads a sweep over fields written by [`grid_sweep`] for `paths` (the Python package's
+/// `sweep(fields=…, out=…)` resumes from it). The error names the line and what is wrong.
+pub fn parse_grid_sweep(paths: &[String], text: &str) -> std::result::Result<Vec<GridRow>, String> {
+    let header = grid_sweep(paths, &[]);
+    let mut lines = text.lines();
+    if lines.next().map(str::trim) != Some(header.trim_end()) {
+        return Err(format!("line 1: expected the header {}", header.trim_end()));
+    }
+    let (k, columns) = (paths.len(), paths.len() + 5);
+    let mut rows = Vec::new();
+    for (i, line) in lines.enumerate() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let bad = |what: &str| format!("line {}: {what}", i + 2);
+        let f: Vec<&str> = line.split(',').collect();
+        if f.len() != columns {
+            return Err(bad(&format!("expected {columns} comma-separated values")));
+        }
+        let num = |j: usize| -> std::result::Result<f64, String> {
+            f[j].trim()
+                .parse::<f64>()
+                .map_err(|_| bad(&format!("column {} is not a number", j + 1)))
+        };
+        rows.push(GridRow {
+            values: (0..k).map(num).collect::<std::result::Result<_, _>>()?,
+            v_ap: num(k)?,
+            v_p1: num(k + 1)?,
+            v_stationary: num(k + 2)?,
+            iterations: num(k + 3)? as usize,
+            seconds: num(k + 4)?,
+        });
+    }
+    Ok(rows)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -466,5 +502,30 @@ mod tests {
             parse_sweep(&format!("{SWEEP_HEADER}\n1,2,3\n")).unwrap_err(),
             "line 2: expected 7 comma-separated values"
         );
+    }
+
+    #[test]
+    fn a_sweep_over_fields_reads_back_and_a_wrong_header_is_named() {
+        let paths = vec!["modes".to_string(), "advection[0]".to_string()];
+        let row = GridRow {
+            values: vec![6.0, 0.25],
+            v_ap: 0.5,
+            v_p1: 0.4,
+            v_stationary: 1.5,
+            iterations: 12,
+            seconds: 0.125,
+        };
+        let text = grid_sweep(&paths, std::slice::from_ref(&row));
+        assert_eq!(parse_grid_sweep(&paths, &text).unwrap(), vec![row]);
+        let other = vec!["modes".to_string()];
+        let e = parse_grid_sweep(&other, &text).unwrap_err();
+        assert!(
+            e.starts_with("line 1: expected the header modes,v_ap"),
+            "{e}"
+        );
+        let short = text.replace(",0.125", "");
+        assert!(parse_grid_sweep(&paths, &short)
+            .unwrap_err()
+            .contains("line 2: expected 7"));
     }
 }

@@ -216,6 +216,38 @@ pub fn warm_starts(from: &Scenario, from_known_ic: bool, to: &Scenario, to_known
         && from.m() == to.m()
 }
 
+/// The start a result file `value` (of `solve`, of the page's export, or a `compare` file's AP
+/// half) gives a solve of `s` (P1 when `known_ic`): its guidance, labelled "warm start"
+/// (`solve --warm-start`, the Python package's `solve(warm_start=…)`). Refused, naming
+/// `warm_start`, where the file has no guidance or where [`warm_starts`] says it does not fit.
+pub fn warm_start(value: &Value, s: &Scenario, known_ic: bool) -> Result<crate::optimize::Start> {
+    let guided = read_guided(value, Problem::AP)?;
+    let from_p1 = guided.problem == Problem::P1;
+    if !warm_starts(&guided.scenario, from_p1, s, known_ic) {
+        let shape = |x: &Scenario, p1: bool| {
+            format!(
+                "{}, K = {}, m = {}, dimension {}",
+                if p1 { "P1" } else { "AP" },
+                x.intervals,
+                x.m(),
+                x.dimension
+            )
+        };
+        return Err(Error::invalid(
+            "warm_start",
+            format!("its guidance is for {}", shape(&guided.scenario, from_p1)),
+            format!(
+                "a result of the same problem and shape ({})",
+                shape(s, known_ic)
+            ),
+        ));
+    }
+    Ok(crate::optimize::Start {
+        label: "warm start".into(),
+        guidance: guided.guidance,
+    })
+}
+
 /// Starts whose final cost equals this minimum's (to 10⁻⁶ relative), by label (mirror-image
 /// minima have equal costs, so both list the starts of either).
 fn reaching(ms: &Multistart, m: &Solution) -> Vec<String> {

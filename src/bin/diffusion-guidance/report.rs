@@ -198,33 +198,19 @@ fn accuracy_line(e: &ErrorEstimate, tried: &[usize], dimension: usize) -> String
     t
 }
 
-/// The start of `--warm-start PATH`: the guidance of a result file, for a solve of `s`
-/// (P1 when `known_ic`), refused where its shape or problem does not fit
-/// ([`diffusion_guidance::io::result::warm_starts`]).
+/// The start of `--warm-start PATH` ([`diffusion_guidance::io::result::warm_start`]), its
+/// error naming the flag and the file.
 fn warm_start(path: &str, s: &Scenario, known_ic: bool) -> CliResult<optimize::Start> {
     let input = input::read_json(Some(path), &[])?;
-    let guided = diffusion_guidance::io::result::read_guided(&input.value, optimize::Problem::AP)
-        .map_err(|e| CliError::library(&format!("--warm-start {path}"), e))?;
-    let from_p1 = guided.problem == optimize::Problem::P1;
-    if !diffusion_guidance::io::result::warm_starts(&guided.scenario, from_p1, s, known_ic) {
-        let shape = |x: &Scenario, p1: bool| {
-            format!(
-                "{}, K = {}, m = {}, dimension {}",
-                if p1 { "P1" } else { "AP" },
-                x.intervals,
-                x.m(),
-                x.dimension
-            )
-        };
-        return Err(CliError::Input(format!(
-            "--warm-start {path}: its guidance is for {}; this solve is {}",
-            shape(&guided.scenario, from_p1),
-            shape(s, known_ic)
-        )));
-    }
-    Ok(optimize::Start {
-        label: "warm start".into(),
-        guidance: guided.guidance,
+    diffusion_guidance::io::result::warm_start(&input.value, s, known_ic).map_err(|e| match e {
+        diffusion_guidance::Error::InvalidField {
+            field,
+            problem,
+            allowed,
+        } if field == "warm_start" => CliError::Input(format!(
+            "--warm-start {path}: {problem}; allowed: {allowed}"
+        )),
+        other => CliError::library(&format!("--warm-start {path}"), other),
     })
 }
 
