@@ -8,6 +8,7 @@ The scenario is the paper's example unless --scenario names a JSON file.
 """
 
 import argparse
+import time
 
 import diffusion_guidance as dg
 
@@ -22,17 +23,26 @@ def main():
     ap.add_argument("--out", help="the CSV to write (resumed if it exists)")
     a = ap.parse_args()
     scenario = open(a.scenario).read() if a.scenario else None
+    t0 = time.perf_counter()
     if a.threads:
+        t1 = time.perf_counter()
         table = dg.sweep(scenario, xi0=a.xi0, aic2=a.aic2, workers=a.workers, out=a.out,
                          bar=False)
+        t2 = time.perf_counter()
     else:
         from distributed import Client, LocalCluster
 
         with LocalCluster(n_workers=a.workers, threads_per_worker=1, processes=True,
                           dashboard_address=None) as cluster, Client(cluster) as client:
+            client.wait_for_workers(a.workers)
+            t1 = time.perf_counter()
             table = dg.sweep(scenario, xi0=a.xi0, aic2=a.aic2, client=client, out=a.out,
                              bar=False)
-    print(f"{len(table)} points, their own times adding up to {table.seconds.sum():.1f} s")
+            t2 = time.perf_counter()
+    # The sweep's own time (the cluster up: its throughput) and the whole, start-up included.
+    print(f"{len(table)} points in {t2 - t1:.2f} s ({len(table) / (t2 - t1):.3f} points/s; "
+          f"{time.perf_counter() - t0:.2f} s with the cluster's start and stop), their own "
+          f"times adding up to {table.seconds.sum():.1f} s")
 
 
 if __name__ == "__main__":

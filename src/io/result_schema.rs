@@ -186,7 +186,7 @@ const COMPARE_FILE: &[ResultField] = &[
     f("ap", Structure, "AP's result: a solution's fields and its scenario"),
     f("p1", Structure, "P1's result at AP's worst case: a solution's fields and its scenario, whose initial_condition is AP's worst_case_ic"),
     f("v_ap", Cost, "V(AP), AP's best cost (absolute)"),
-    f("v_p1", Cost, "V(P1) at AP's worst-case initial condition (absolute)"),
+    f("v_p1", Cost, "V(P1) at AP's worst-case initial condition (absolute): at the worst case of AP's best, which among runs whose costs tie within 1e-10 relative (optimize::COST_TIE) is the first start's"),
     f("gap", Cost, "V(AP) − V(P1) (absolute; ≥ 0 by the max-min inequality)"),
     f("relative_gap", Relative, "gap / V(AP)"),
     f("seconds", Seconds, "the comparison's wall time"),
