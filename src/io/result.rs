@@ -315,6 +315,9 @@ pub fn provenance(s: &Scenario, options: &Options, seconds: f64) -> Value {
     })
 }
 
+/// The axes of a sweep, in the CSV's order: each swept field's path and its values.
+pub type SweepAxes = Vec<(String, Vec<f64>)>;
+
 /// The provenance file of a sweep (`sweep --out F.csv` writes it beside the CSV, as
 /// [`sweep_provenance_path`] names it; the Python package's `sweep(out=…)` too): the base
 /// scenario, the axes swept (`{path, values}` each: `xi0`, `yi0`, `aic2`, or the fields of
@@ -324,7 +327,7 @@ pub fn provenance(s: &Scenario, options: &Options, seconds: f64) -> Value {
 pub fn sweep_provenance(
     base: &Scenario,
     options: &Options,
-    axes: &[(String, Vec<f64>)],
+    axes: &SweepAxes,
     columns: &[String],
     rows: usize,
     seconds: f64,

@@ -159,8 +159,7 @@ pub fn run(a: &SweepArgs) -> CliResult<()> {
     }
     let jobs = a.jobs.map_or_else(cores, usize::from);
     let t0 = std::time::Instant::now();
-    let (text, axes, columns): (String, Vec<(String, Vec<f64>)>, Vec<String>) = if a.grid.is_empty()
-    {
+    let (text, axes, columns): (String, result::SweepAxes, Vec<String>) = if a.grid.is_empty() {
         check_base(&name, &base)?;
         let rows = compute(&base, &a.xi0.0, &a.aic2.0, jobs)?;
         let mut axes = vec![("xi0".to_string(), a.xi0.0.clone())];
