@@ -5,12 +5,24 @@ process's threads: the Python side of the README's timing against `diffusion-gui
     python examples/python/sweep_cluster.py --threads ...    # no Dask: a thread pool
 
 The scenario is the paper's example unless --scenario names a JSON file.
+
+Each point is one long call into the library, so the cluster runs with what such tasks need
+of Dask (LEAN): no statistical profiler sampling each worker every 10 ms, and the event loops'
+tick and system monitors at 1 s and 5 s instead of 20 ms and 0.5 s. An idle two-worker
+LocalCluster then takes 0.03 of a core instead of 0.1 (on a two-core machine, a tenth of the
+sweep's CPU); --dask-defaults keeps Dask's settings.
 """
 
 import argparse
 import time
 
 import diffusion_guidance as dg
+
+LEAN = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.system-monitor.interval": "5s",
+}
 
 
 def main():
@@ -21,6 +33,8 @@ def main():
     ap.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
     ap.add_argument("--threads", action="store_true", help="a thread pool instead of Dask")
     ap.add_argument("--out", help="the CSV to write (resumed if it exists)")
+    ap.add_argument("--dask-defaults", action="store_true",
+                    help="Dask's own settings instead of LEAN")
     a = ap.parse_args()
     scenario = open(a.scenario).read() if a.scenario else None
     t0 = time.perf_counter()
@@ -30,10 +44,12 @@ def main():
                          bar=False)
         t2 = time.perf_counter()
     else:
+        import dask
         from distributed import Client, LocalCluster
 
-        with LocalCluster(n_workers=a.workers, threads_per_worker=1, processes=True,
-                          dashboard_address=None) as cluster, Client(cluster) as client:
+        settings = dask.config.set({} if a.dask_defaults else LEAN)
+        with settings, LocalCluster(n_workers=a.workers, threads_per_worker=1, processes=True,
+                                    dashboard_address=None) as cluster, Client(cluster) as client:
             client.wait_for_workers(a.workers)
             t1 = time.perf_counter()
             table = dg.sweep(scenario, xi0=a.xi0, aic2=a.aic2, client=client, out=a.out,
