@@ -4,6 +4,7 @@
 
 import { actuatorFields, icFields, topFields } from './scenario.js';
 import { CANVAS_KEYS, SHORTCUTS } from './shortcuts.js';
+import { allowedWords, t, tOr } from './i18n.js';
 
 const MATHML = 'http://www.w3.org/1998/Math/MathML';
 
@@ -48,24 +49,29 @@ function keys(names) {
   names.forEach((name, i) => {
     const kbd = document.createElement('kbd');
     kbd.textContent = name;
-    span.append(...(i > 0 ? [' or ', kbd] : [kbd]));
+    span.append(...(i > 0 ? [t('about.keys.or'), kbd] : [kbd]));
   });
   return span;
 }
 
 // "a number in (0, 1]" -> "(0, 1]"; "a whole number in [1, 64]" -> "whole, [1, 64]".
-const allowed = (f) => f.allowed.replace(/^a number in /, '').replace(/^a whole number in /, 'whole, ');
+const allowed = (f) => {
+  const whole = /^a whole number in (.+)$/.exec(f.allowed);
+  return whole ? t('about.allowed.whole', { range: whole[1] }) : f.allowed.replace(/^a number in /, '');
+};
+// A field's sentence, translated by its key (the library's English where the catalogue has none).
+const detail = (group, f) => tOr(`field.${group}${f.key}.detail`, f.detail);
 
 /** Fills the About dialog's tables (the parameter table once the format is known). */
 export function fillAbout(dialog) {
   dialog.querySelector('#about-parameters tbody').replaceChildren(
-    ...topFields().map((f) => row(symbolMath(f.symbol), code(f.key), f.detail, String(f.default), allowed(f))),
-    ...actuatorFields().map((f) => row(symbolMath(f.symbol), code(`actuators[i].${f.key}`), f.detail, String(f.default), allowed(f))),
-    ...icFields().map((f) => row(symbolMath(f.symbol), code(`initial_condition.${f.key}`), f.detail, 'not given', '')),
+    ...topFields().map((f) => row(symbolMath(f.symbol), code(f.key), detail('', f), String(f.default), allowed(f))),
+    ...actuatorFields().map((f) => row(symbolMath(f.symbol), code(`actuators[i].${f.key}`), detail('actuators.', f), String(f.default), allowed(f))),
+    ...icFields().map((f) => row(symbolMath(f.symbol), code(`initial_condition.${f.key}`), detail('initial_condition.', f), t('about.not-given'), '')),
   );
   dialog.querySelector('#about-shortcuts tbody').replaceChildren(
     ...SHORTCUTS.map((s) => row(keys(s.names), s.does)),
-    ...CANVAS_KEYS.map((s) => row(keys(s.names), `on the map or trajectory view (Tab to it): ${s.does}`)),
+    ...CANVAS_KEYS.map((s) => row(keys(s.names), t('about.canvas-key', { does: s.does }))),
   );
 }
 

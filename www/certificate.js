@@ -10,6 +10,7 @@
 // (tests/e2e/certificate.test.mjs runs it in Node).
 
 import { sig } from './format.js';
+import { t } from './i18n.js';
 
 /**
  * A solution's certificate in one shape: the library's fields, `crossing`, and `legacy`
@@ -19,19 +20,19 @@ import { sig } from './format.js';
 export function certificateOf(solution) {
   const c = solution?.certificate;
   if (c) return { ...c, crossing: Boolean(solution.crossing), legacy: false };
-  const t = solution?.top_eigenspace;
-  if (!t) return null;
+  const top = solution?.top_eigenspace;
+  if (!top) return null;
   return {
-    multiplicity: t.multiplicity,
-    values: t.values,
+    multiplicity: top.multiplicity,
+    values: top.values,
     spread: null,
     dual: null,
-    stationarity: t.optimality ?? t.stationarity,
+    stationarity: top.optimality ?? top.stationarity,
     scale: null,
     relative: null,
     converged: null,
-    gradient_norm_first_vector: t.gradient_norm_first_vector,
-    worst_case: t.worst_case,
+    gradient_norm_first_vector: top.gradient_norm_first_vector,
+    worst_case: top.worst_case,
     crossing: false,
     legacy: true,
   };
@@ -53,23 +54,21 @@ const matrix = (rows) => `[${rows.map((row) => row.map((v) => sig(v, 2)).join(' 
  */
 export function describe(c) {
   const verdict = verdictOf(c);
-  const lead = { certified: 'optimum certified', 'not converged': 'not converged', unjudged: null }[verdict];
-  const measure = c.legacy ? 'absolute' : 'relative';
+  const lead = { certified: t('cert.certified'), 'not converged': t('cert.not-converged'), unjudged: null }[verdict];
+  const measure = t(c.legacy ? 'cert.absolute' : 'cert.relative');
   const stationarity = c.legacy ? c.stationarity : c.relative;
-  const line = `${lead ? `${lead}: ` : ''}multiplicity ${c.multiplicity}, stationarity ${num(stationarity)} (${measure})`;
+  const line = `${lead ? `${lead}: ` : ''}${t('cert.line', { multiplicity: c.multiplicity, stationarity: num(stationarity), measure })}`;
   const r = c.multiplicity;
   const values = c.values.map((v) => sig(v, 10)).join(', ');
   const top =
     r === 1
-      ? `λmax of S_N(0) is simple (${values}): the cost has a gradient, and at an optimum it vanishes.`
-      : `The top ${r} eigenvalues of S_N(0) coincide (${values}${c.spread === null ? '' : `; spread ${num(c.spread)}`}): λmax has no gradient here. ` +
-        `Every unit combination of their ${r} eigenvectors is a worst-case z₀ of the same cost, and at an optimum a weighted sum of their gradients balances ∇J_m.`;
+      ? t('cert.simple', { values })
+      : t('cert.repeated', { r, values: `${values}${c.spread === null ? '' : t('cert.spread', { spread: num(c.spread) })}` });
   const sum = r === 1 ? '‖∇J_m + a_IC² ∇λmax‖' : '‖∇J_m + a_IC² Σ Y_ij ∇(u_iᵀS_N(0)u_j)‖';
-  const dual = c.dual && r > 1 ? ` with the weights Y = ${matrix(c.dual)} (positive semidefinite, trace 1)` : '';
+  const dual = c.dual && r > 1 ? t('cert.dual', { matrix: matrix(c.dual) }) : '';
   const measured = c.legacy
-    ? `The stationarity ${sum}${dual} is ${num(c.stationarity)} (this result gives it absolute only: it was written without a scale or a verdict; the gradient with the first eigenvector alone is ${num(c.gradient_norm_first_vector)}).`
-    : `The stationarity ${sum}${dual} is ${num(c.stationarity)}, ${num(c.relative)} of its scale ${num(c.scale)}: ` +
-      (c.converged ? 'small enough for the library to call the point converged.' : 'too large for the library to call the point converged: the optimiser stopped short of the optimum.');
-  const how = c.crossing ? ' The crossing step (SQP on the multiplicity of λmax) produced this point.' : '';
+    ? t('cert.legacy', { sum, dual, value: num(c.stationarity), first: num(c.gradient_norm_first_vector) })
+    : t(c.converged ? 'cert.measured.converged' : 'cert.measured.short', { sum, dual, value: num(c.stationarity), relative: num(c.relative), scale: num(c.scale) });
+  const how = c.crossing ? t('cert.crossing') : '';
   return { verdict, lead, multiplicity: r, stationarity, stationarityText: num(stationarity), measure, line, explain: `${top} ${measured}${how}` };
 }

@@ -5,6 +5,7 @@
 import { ACTUATOR_COLOURS, axes, clipTo, createCanvasView, extent, legend, message, polyline, scale, ticks } from './chart.js';
 import { sig } from './format.js';
 import { HANDLE_RADIUS, paths, squareAxes, startRings } from './views2d.js';
+import { t } from './i18n.js';
 
 const actuatorColour = (i) => ACTUATOR_COLOURS[i % ACTUATOR_COLOURS.length];
 
@@ -40,7 +41,7 @@ function drawSquarePair(ctx, w, h, theme, key, data, series, empty) {
   const x = scale(0, horizon, upper.x, upper.x + upper.w);
   const [, nMax] = extent(series.flatMap((s) => s.sim.norms), { zero: true });
   const yn = scale(0, nMax, upper.y + upper.h, upper.y);
-  axes(ctx, upper, theme, { x, y: yn, xTicks: ticks(0, horizon, 4), yTicks: ticks(0, nMax, 3), xLabel: 'time t', yLabel: '‖Z(t)‖' });
+  axes(ctx, upper, theme, { x, y: yn, xTicks: ticks(0, horizon, 4), yTicks: ticks(0, nMax, 3), xLabel: t('axis.time'), yLabel: '‖Z(t)‖' });
   const s2 = squareAxes(ctx, square, theme, true);
   key.draw(left, 8);
   if (!series.length) {
@@ -70,7 +71,7 @@ export function createPairView(canvas, labels, empty, get) {
     const series = (data?.series ?? []).map((s, i) => ({ ...s, label: labels[i], dashed: i > 0 }));
     const m = data?.scenario.actuators.length ?? 1;
     const items = series.map((s) => ({ label: s.label, colour: theme.ink, kind: s.dashed ? 'dash' : 'line' }));
-    for (let i = 0; m > 1 && i < m; i++) items.push({ label: `actuator ${i + 1}`, colour: actuatorColour(i), kind: 'dot' });
+    for (let i = 0; m > 1 && i < m; i++) items.push({ label: t('legend.actuator', { n: i + 1 }), colour: actuatorColour(i), kind: 'dot' });
     const key = legend(ctx, theme, items, w - 60);
     // The square's layout wants a taller canvas (style.css).
     canvas.dataset.layout = data?.scenario.dimension === 2 ? 'square' : 'interval';
@@ -88,7 +89,7 @@ export function createPairView(canvas, labels, empty, get) {
     const y = scale(0, 1, lower.y + lower.h, lower.y);
     const tTicks = ticks(0, horizon, 5);
     axes(ctx, upper, theme, { x, y: yn, xTicks: tTicks, yTicks: ticks(0, nMax, 3), yLabel: '‖Z(t)‖', xTickLabels: false });
-    axes(ctx, lower, theme, { x, y, xTicks: tTicks, yTicks: ticks(0, 1, 4), xLabel: 'time t', yLabel: 'position ξ' });
+    axes(ctx, lower, theme, { x, y, xTicks: tTicks, yTicks: ticks(0, 1, 4), xLabel: t('axis.time'), yLabel: t('axis.position-xi') });
     key.draw(left, 8);
     if (!series.length) {
       message(ctx, upper, theme, empty);
@@ -132,7 +133,7 @@ export function createBarView(canvas, get) {
       xTicks: centres,
       yTicks: ticks(0, top, 4),
       xFormat: (c) => bars[Math.floor(c)].label,
-      yLabel: 'cost J',
+      yLabel: t('axis.cost'),
       grid: false,
     });
     if (!bars.length) return null;

@@ -5,16 +5,17 @@ import { createPairView, emptyPair } from './compare-charts.js';
 import { createPanel, noField, percent, withIc } from './compare-panel.js';
 import { certificateOf } from './certificate.js';
 import { $, byIds, duration, put, row, sig } from './format.js';
+import { t } from './i18n.js';
 
 export function knownVersusUnknown(app) {
-  const panel = createPanel(app, 'known', 'P1 at the worst case failed');
+  const panel = createPanel(app, 'known', t('known.failed'));
   const { section, say, jobs } = panel;
   const ui = byIds('known', 'note body v-ap v-p1 gap solve verdict eigenspace');
   const parts = $('known-parts').tBodies[0];
   let shown = null; // {ap, p1, sim, seconds}
   let working = null; // the AP result being compared
-  const labels = ['AP: z₀ unknown (its worst case)', 'P1: z₀ known'];
-  const plot = createPairView($('known-plot'), labels, 'Both closed loops appear after the first AP solve.', () =>
+  const labels = [t('known.label.ap'), t('known.label.p1')];
+  const plot = createPairView($('known-plot'), labels, t('known.empty'), () =>
     shown
       ? { scenario: shown.ap.scenario, series: [{ sim: shown.ap.sim, trajectory: shown.ap.best.trajectory }, { sim: shown.sim, trajectory: shown.p1.best.trajectory }] }
       : emptyPair(working?.scenario),
@@ -29,9 +30,7 @@ export function knownVersusUnknown(app) {
     if (top) ui.eigenspace.dataset.multiplicity = String(top.multiplicity);
     else delete ui.eigenspace.dataset.multiplicity;
     if (ui.eigenspace.hidden) return;
-    ui.eigenspace.textContent =
-      `λ_max is repeated here: the top ${top.multiplicity} eigenvalues of S_N(0) (${top.values.map((v) => sig(v, 8)).join(', ')}) ` +
-      `agree to the library's tolerance. P1 was solved at z₀ = ${top.worst_case}.`;
+    ui.eigenspace.textContent = t('known.repeated', { r: top.multiplicity, values: top.values.map((v) => sig(v, 8)).join(', '), worst: top.worst_case });
   }
 
   function render() {
@@ -41,21 +40,20 @@ export function knownVersusUnknown(app) {
     section.dataset.seq = String(ap.seq);
     put(ui.vAp, sig(vAp, 10), vAp);
     put(ui.vP1, sig(vP1, 10), vP1);
-    put(ui.gap, `${sig(vAp - vP1, 4)} (${percent((vAp - vP1) / vAp)} of V(AP))`, (vAp - vP1) / vAp);
+    put(ui.gap, t('known.gap', { gap: sig(vAp - vP1, 4), percent: percent((vAp - vP1) / vAp) }), (vAp - vP1) / vAp);
     parts.replaceChildren(
       ...[
         ['AP', ap.best.cost, ap.sim],
         ['P1', p1.best.cost, sim],
       ].map(([name, cost, s]) => row([name, sig(cost.pde, 6), sig(cost.mobility, 6), sig(s.norms.at(-1), 4)], true)),
     );
-    put(ui.solve, `${p1.runs.length} starts, ${duration(seconds)}`, seconds);
+    put(ui.solve, t('known.solve', { starts: p1.runs.length, time: duration(seconds) }), seconds);
     const holds = vP1 <= vAp * (1 + 1e-12);
     eigenspace(ap);
     ui.verdict.className = holds ? 'verdict' : 'verdict warning';
     ui.verdict.textContent = holds
-      ? `V(P1) ≤ V(AP), as Proposition 1 says: knowing z₀ lowers the optimal cost by ${percent((vAp - vP1) / vAp)}. ` +
-        "AP's guidance has to serve every z₀ of norm a_IC; P1's serves this one."
-      : "V(P1) > V(AP), against Proposition 1: the P1 solve, started among others from AP's guidance, stopped early.";
+      ? t('known.holds', { percent: percent((vAp - vP1) / vAp) })
+      : t('known.fails');
     plot.invalidate();
   }
 
@@ -69,9 +67,9 @@ export function knownVersusUnknown(app) {
   }
 
   async function compare(job, ap) {
-    say("Solving P1 at this result's worst-case z₀ (the default starts and AP's optimum)…", 'solving');
+    say(t('known.solving'), 'solving');
     const scenario = withIc(ap.scenario, { coefficients: ap.best.worst_case_ic });
-    const { result: p1, seconds } = await panel.solveP1(job, scenario, ap.best.guidance.flat(), "Solving P1 at this result's worst-case z₀");
+    const { result: p1, seconds } = await panel.solveP1(job, scenario, ap.best.guidance.flat(), t('known.solving.short'));
     if (!job.live()) return;
     const { simulation } = await app.pool.simulate({
       scenario,
@@ -84,7 +82,7 @@ export function knownVersusUnknown(app) {
     if (!job.live()) return;
     shown = { ap, p1, sim: simulation, seconds };
     render();
-    say(`Done: P1 solved at AP's worst-case z₀ in ${duration(seconds)}.`, 'done');
+    say(t('known.done', { time: duration(seconds) }), 'done');
   }
 
   return {
@@ -96,8 +94,8 @@ export function knownVersusUnknown(app) {
       ui.note.hidden = !p1Shown;
       if (p1Shown) {
         ui.note.textContent = ap
-          ? `The shown result is P1 for its given z₀ (V = ${sig(r.best.cost.total, 8)}). Here: the AP solution of the same scenario, against P1 at AP's worst-case z₀.`
-          : 'The shown result is P1 for a given z₀, and there is no AP solution of this scenario to compare it with. Untick “Known initial condition” to solve AP; this panel then solves P1 at its worst-case z₀.';
+          ? t('known.note.p1', { v: sig(r.best.cost.total, 8) })
+          : t('known.note.no-ap');
       }
       if (!ap) {
         jobs.stop();

@@ -5,12 +5,13 @@
 import { sampleNorm } from './pkg/diffusion_guidance.js'; // initialised by pool.js before the schema is known
 import { SERIES_COLOURS, axes, clipTo, createCanvasView, legend, polyline, scale, ticks, zeroLine } from './chart.js';
 import { sampling } from './scenario.js';
+import { t } from './i18n.js';
 
 // Preset shapes of z₀(x), before scaling to ‖z₀‖ ≈ a_IC.
 const SHAPES = {
   sine: { label: 'sin πx', f: (x) => Math.sin(Math.PI * x) },
-  bump: { label: 'Bump at x = 0.25', f: (x) => Math.exp(-(((x - 0.25) / 0.08) ** 2)) },
-  step: { label: 'Step on [0.6, 0.9]', f: (x) => (x >= 0.6 && x <= 0.9 ? 1 : 0) },
+  bump: { label: t('page.shape.bump'), f: (x) => Math.exp(-(((x - 0.25) / 0.08) ** 2)) },
+  step: { label: t('page.shape.step'), f: (x) => (x >= 0.6 && x <= 0.9 ? 1 : 0) },
 };
 
 /**
@@ -29,9 +30,9 @@ export function createCurvePainter(canvas, { state, changed }) {
 
   const view = createCanvasView(canvas, (ctx, w, h, theme) => {
     const { ap, current } = state();
-    const items = [{ label: 'painted z₀', colour: theme.muted }];
-    if (current) items.push({ label: `projected on ${current.coefficients.length} modes`, colour: SERIES_COLOURS[1] });
-    if (ap) items.push({ label: "AP's worst-case z₀", colour: theme.ink, kind: 'dash' });
+    const items = [{ label: t('legend.painted'), colour: theme.muted }];
+    if (current) items.push({ label: t('legend.projected', { n: current.coefficients.length }), colour: SERIES_COLOURS[1] });
+    if (ap) items.push({ label: t('legend.ap-worst'), colour: theme.ink, kind: 'dash' });
     const key = legend(ctx, theme, items, w - 60);
     const rect = { x: 52, y: 16 + key.height, w: Math.max(10, w - 52 - 14), h: 0 };
     rect.h = Math.max(10, h - rect.y - 40);
@@ -39,7 +40,7 @@ export function createCurvePainter(canvas, { state, changed }) {
     const y = scale(-yMax, yMax, rect.y + rect.h, rect.y);
     frame = { rect, x, y };
     canvas.dataset.yRange = `${-yMax},${yMax}`;
-    axes(ctx, rect, theme, { x, y, xTicks: ticks(0, 1, 5), yTicks: ticks(-yMax, yMax, 4), xLabel: 'position x', yLabel: 'z₀(x)' });
+    axes(ctx, rect, theme, { x, y, xTicks: ticks(0, 1, 5), yTicks: ticks(-yMax, yMax, 4), xLabel: t('axis.position-x'), yLabel: 'z₀(x)' });
     key.draw(rect.x, 8);
     clipTo(ctx, rect);
     zeroLine(ctx, rect, y, theme);
@@ -127,7 +128,7 @@ export function createCurvePainter(canvas, { state, changed }) {
     canvas,
     invalidate: view.invalidate,
     setHidden: view.setHidden,
-    prompt: 'Draw z₀(x) above with a mouse, pen or finger, or pick a shape.',
+    prompt: t('paint.prompt'),
     shapes: Object.fromEntries(Object.entries(SHAPES).map(([k, s]) => [k, s.label])),
     /** The samples as the scenario's `initial_condition.samples`. */
     samples: () => Array.from(samples),

@@ -7,6 +7,7 @@ import { sampleNorm } from './pkg/diffusion_guidance.js'; // initialised by pool
 import { ACTUATOR_COLOURS, clipTo, createCanvasView, heatmap, legend } from './chart.js';
 import { sampling } from './scenario.js';
 import { HANDLE_RADIUS, absMax, canvas2dData, paths, squareAxes, squareMap, squareRect, startRings, sub } from './views2d.js';
+import { t } from './i18n.js';
 
 const SIGMA = 0.07; // the brush's standard deviation
 const KEY_STEP = 0.05; // the brush's move per arrow key (Shift: 0.2)
@@ -14,8 +15,8 @@ const KEY_STEP = 0.05; // the brush's move per arrow key (Shift: 0.2)
 // Preset shapes of z₀(x, y), before scaling to ‖z₀‖ ≈ a_IC.
 const SHAPES = {
   sine: { label: 'sin πx sin πy', f: (x, y) => Math.sin(Math.PI * x) * Math.sin(Math.PI * y) },
-  bump: { label: 'Bump at (0.25, 0.25)', f: (x, y) => Math.exp(-(((x - 0.25) / 0.08) ** 2) - ((y - 0.25) / 0.08) ** 2) },
-  step: { label: 'Step on [0.6, 0.9]²', f: (x, y) => (x >= 0.6 && x <= 0.9 && y >= 0.6 && y <= 0.9 ? 1 : 0) },
+  bump: { label: t('shape2d.bump'), f: (x, y) => Math.exp(-(((x - 0.25) / 0.08) ** 2) - ((y - 0.25) / 0.08) ** 2) },
+  step: { label: t('shape2d.step'), f: (x, y) => (x >= 0.6 && x <= 0.9 && y >= 0.6 && y <= 0.9 ? 1 : 0) },
 };
 
 const clamp = (v) => Math.min(1, Math.max(0, v));
@@ -70,7 +71,7 @@ export function createSquarePainter(canvas, { state, changed }) {
     const { ap } = state();
     const m = ap?.scenario.actuators.length ?? 0;
     const items = [];
-    for (let i = 0; i < m; i++) items.push({ label: `AP's ξ${sub(i + 1)}(t)`, colour: ACTUATOR_COLOURS[i % ACTUATOR_COLOURS.length], kind: 'dash' });
+    for (let i = 0; i < m; i++) items.push({ label: t('legend.ap-path', { xi: `ξ${sub(i + 1)}(t)` }), colour: ACTUATOR_COLOURS[i % ACTUATOR_COLOURS.length], kind: 'dash' });
     const key = legend(ctx, theme, items, w - 60);
     const rect = squareRect(w, h, 10 + key.height + 6);
     if (!image) {
@@ -204,7 +205,7 @@ export function createSquarePainter(canvas, { state, changed }) {
     canvas,
     invalidate: view.invalidate,
     setHidden: view.setHidden,
-    prompt: 'Paint z₀(x, y) above: press and drag to add a bump (Shift or the right button takes one away), or pick a shape.',
+    prompt: t('paint.prompt.2d'),
     shapes: Object.fromEntries(Object.entries(SHAPES).map(([k, s]) => [k, s.label])),
     /** The grid as the scenario's 2D `initial_condition.samples` (rows from y = 0). */
     samples: () => grid.map((row) => Array.from(row)),

@@ -11,9 +11,10 @@ import { createPanel, noField, percent, withIc } from './compare-panel.js';
 import { $, byIds, duration, put, sig } from './format.js';
 import { stateAt } from './snapshots.js';
 import { absMax, profileRows, squareAxes, squareMap, squareRect } from './views2d.js';
+import { t } from './i18n.js';
 
 export function paintedInitialCondition(app) {
-  const panel = createPanel(app, 'paint', 'The painted z₀ could not be solved');
+  const panel = createPanel(app, 'paint', t('paint.failed'));
   const { section, say, jobs } = panel;
   const ui = byIds('paint', 'results norm v-p1 ap-cost ap-parts gap bound verdict clear scale to-editor subtract caption caption-2d');
   let version = 0; // of the painting; bumped by each stroke, shape or scaling, and by a change of surface
@@ -32,8 +33,8 @@ export function paintedInitialCondition(app) {
   });
   const shapeButtons = [...section.querySelectorAll('[data-shape]')];
 
-  const labels = ["AP's guidance on this z₀", 'P1 for this z₀'];
-  const paths = createPairView($('paint-plot'), labels, 'Paint z₀ above, or pick a shape.', () =>
+  const labels = [t('paint.label.ap'), t('paint.label.p1')];
+  const paths = createPairView($('paint-plot'), labels, t('paint.empty'), () =>
     shown
       ? { scenario: shown.ap.scenario, series: [{ sim: shown.apSim, trajectory: shown.ap.best.trajectory }, { sim: shown.p1Sim, trajectory: shown.p1.best.trajectory }] }
       : emptyPair(ap?.scenario),
@@ -50,7 +51,7 @@ export function paintedInitialCondition(app) {
     ctx.font = theme.type(12);
     ctx.textAlign = 'left';
     ctx.textBaseline = 'middle';
-    ctx.fillText(`What the solver sees: z₀ projected on ${shown.coefficients.length} modes`, 8, 14);
+    ctx.fillText(t('paint.projected', { n: shown.coefficients.length }), 8, 14);
     return rect;
   });
 
@@ -118,13 +119,13 @@ export function paintedInitialCondition(app) {
     put(ui.vP1, sig(vP1, 10), vP1);
     put(ui.apCost, sig(apCost, 10), apCost);
     put(ui.apParts, `= ${sig(apSim.predicted_cost, 6)} + ${sig(a.best.cost.mobility, 6)}`);
-    put(ui.gap, `${sig(apCost - vP1, 4)} (ratio ${sig(apCost / vP1, 5)})`, apCost - vP1);
+    put(ui.gap, t('paint.gap', { gap: sig(apCost - vP1, 4), ratio: sig(apCost / vP1, 5) }), apCost - vP1);
     const inBall = z2 <= aIc * aIc * (1 + 1e-9);
-    put(ui.bound, `${sig(bound, 6)}${inBall ? ` ≤ V(AP) = ${sig(a.best.cost.total, 6)}, as ‖Z₀‖ ≤ a_IC` : ''}`, bound);
+    put(ui.bound, `${sig(bound, 6)}${inBall ? t('paint.bound', { v: sig(a.best.cost.total, 6) }) : ''}`, bound);
     ui.verdict.textContent =
       vP1 <= apCost * (1 + 1e-12)
-        ? `AP's guidance, computed without knowing z₀, costs ${percent((apCost - vP1) / vP1)} more on this z₀ than the optimum P1 finds knowing it.`
-        : "P1 ended above AP's guidance, from which it was also started: its solve stopped early.";
+        ? t('paint.verdict', { percent: percent((apCost - vP1) / vP1) })
+        : t('paint.verdict.fails');
     ui.results.hidden = false;
     ui.scale.disabled = z2 === 0;
     ui.toEditor.disabled = false;
@@ -134,10 +135,10 @@ export function paintedInitialCondition(app) {
   }
 
   async function solve(job, a, v) {
-    say('Projecting z₀ on the modes and solving P1 for it…', 'solving');
+    say(t('paint.solving'), 'solving');
     const scenario = withIc(a.scenario, { samples: painter.samples() });
     const guidance = a.best.guidance.flat();
-    const optimized = panel.solveP1(job, scenario, guidance, 'Solving P1 for the painted z₀');
+    const optimized = panel.solveP1(job, scenario, guidance, t('paint.solving.short'));
     const simulate = (g) =>
       app.pool.simulate({ scenario, knownIc: true, guidance: g, worstCaseIc: a.best.worst_case_ic, gridPoints: noField() });
     // Z(0) of a simulation is the projection; the AP guidance's cost on it is its Z₀ᵀS_N(0)Z₀.
@@ -155,7 +156,7 @@ export function paintedInitialCondition(app) {
       p1Sim: p1Run.simulation,
     };
     render();
-    say(`Done: P1 solved for the painted z₀ in ${duration(seconds)}.`, 'done');
+    say(t('paint.done', { time: duration(seconds) }), 'done');
   }
 
   function evaluate() {
@@ -170,7 +171,7 @@ export function paintedInitialCondition(app) {
       return;
     }
     if (!ap) {
-      say('Waiting for an AP solution of this scenario, whose guidance this z₀ is tried on.', 'unavailable');
+      say(t('paint.waiting-ap'), 'unavailable');
       return;
     }
     if (app.pool.busy()) {

@@ -3,11 +3,12 @@
 
 import { $, sig, status } from './format.js';
 import { sampling } from './scenario.js';
+import { t } from './i18n.js';
 
 /** The closed loop's points for a panel that draws no field, only ‖Z(t)‖ and ξ(t) (the library's fewest). */
 export const noField = () => sampling().fewest_points;
 
-const PAUSED = 'Paused while the solver runs; redone when it has finished.';
+const PAUSED = t('panel.paused');
 
 export const percent = (x) => `${sig(100 * x, 3)} %`;
 
@@ -39,7 +40,7 @@ export function createPanel(app, name, failure) {
   };
   const solveP1 = (job, scenario, warmStart, what) =>
     job.task({ type: 'optimize', scenario, knownIc: true, multistart: true, warmStart }, (p) => {
-      if (job.live()) line.textContent = `${what}: ${p.finished}/${p.starts} starts done, best ${sig(p.cost, 6)}…`;
+      if (job.live()) line.textContent = t('panel.p1-progress', { what, finished: p.finished, starts: p.starts, cost: sig(p.cost, 6) });
     });
   return { section, say, jobs, stop, solveP1, PAUSED };
 }

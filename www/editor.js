@@ -4,6 +4,7 @@
 
 import { ACTUATOR_COLOURS } from './chart.js';
 import { actuatorFields, draftDimension, limits, newActuator, topFields } from './scenario.js';
+import { libraryMessage, readDecimal, t, tOr } from './i18n.js';
 
 const el = (tag, props = {}, ...children) => {
   const node = document.createElement(tag);
@@ -29,6 +30,10 @@ function symbol(spec) {
 export const FOLLOW_FIELD_MS = 100;
 
 const idFor = (path) => `f-${path.replace(/[^a-z0-9_]+/gi, '-').replace(/-$/, '')}`;
+
+// A field's label in the page's language, by its key (`field.modes.meaning`,
+// `field.actuators.start.meaning`); the library's English where the catalogue has none.
+const meaning = (path, f) => tOr(`field.${path.startsWith('actuators[') ? 'actuators.' : ''}${f.key}.meaning`, f.meaning);
 
 /**
  * @param root      the element the editor fills
@@ -59,7 +64,10 @@ export function createEditor(root, { onChange, onSelect }) {
   const knownIc = root.querySelector('#known-ic');
   const general = root.querySelector('#scenario-error');
 
+  // A text input and its note, which says how a number typed with a decimal comma was read
+  // ("0,25": read as 0.25) in a language that writes one.
   function input(id, path, f, value, assign, label) {
+    const note = el('p', { id: `${id}-note`, className: 'field-note', hidden: true, 'aria-live': 'polite' });
     const node = el('input', {
       id,
       type: 'text',
@@ -69,15 +77,22 @@ export function createEditor(root, { onChange, onSelect }) {
       placeholder: String(f.default),
       value,
       dataset: { path, step: String(f.step) },
-      'aria-describedby': `${id}-error`,
+      'aria-describedby': `${id}-error ${id}-note`,
     });
     if (label) node.setAttribute('aria-label', label);
+    const showRead = () => {
+      const { read } = readDecimal(node.value);
+      note.hidden = read === null;
+      note.textContent = read === null ? '' : t('input.read-as', { value: String(read) });
+    };
     node.addEventListener('input', () => {
       assign(node.value);
+      showRead();
       onChange('input');
     });
     node.addEventListener('keydown', (event) => nudge(event, node, f, assign));
-    return node;
+    showRead();
+    return [node, note];
   }
 
   // One field: a text input; a per-axis field in 2D: x and y inputs (the error, which names
@@ -85,7 +100,7 @@ export function createEditor(root, { onChange, onSelect }) {
   function field(path, f, value, assign) {
     const id = idFor(path);
     const error = el('p', { id: `${id}-error`, className: 'field-error', hidden: true, dataset: { errorFor: path } });
-    const label = (forId) => el('label', { htmlFor: forId }, symbol(f.symbol), ' ', el('span', { className: 'meaning' }, f.meaning));
+    const label = (forId) => el('label', { htmlFor: forId }, symbol(f.symbol), ' ', el('span', { className: 'meaning' }, meaning(path, f)));
     if (f.key === 'dimension' && f.range.whole) {
       const select = el('select', { id, dataset: { path }, 'aria-describedby': `${id}-error` });
       for (let d = f.range.min; d <= f.range.max; d++) select.append(new Option(`${d}D`, String(d)));
@@ -99,7 +114,7 @@ export function createEditor(root, { onChange, onSelect }) {
       return el('div', { className: 'field', dataset: { path } }, label(id), select, error);
     }
     if (!f.per_axis) {
-      return el('div', { className: 'field', dataset: { path } }, label(id), input(id, path, f, value, assign), error);
+      return el('div', { className: 'field', dataset: { path } }, label(id), ...input(id, path, f, value, assign), error);
     }
     // The draft holds a per-axis field as [x, y] texts; the inputs write into that pair.
     const [vx, vy] = value;
@@ -107,14 +122,14 @@ export function createEditor(root, { onChange, onSelect }) {
       value[axis] = v;
     };
     if (draftDimension(draft) !== 2) {
-      return el('div', { className: 'field', dataset: { path } }, label(id), input(id, path, f, vx, setAxis(0)), error);
+      return el('div', { className: 'field', dataset: { path } }, label(id), ...input(id, path, f, vx, setAxis(0)), error);
     }
-    const x = input(id, path, f, vx, setAxis(0), `${f.meaning}, x`);
-    const y = input(`${id}-y`, path, f, vy, setAxis(1), `${f.meaning}, y`);
+    const [x, xNote] = input(id, path, f, vx, setAxis(0), `${meaning(path, f)}, x`);
+    const [y, yNote] = input(`${id}-y`, path, f, vy, setAxis(1), `${meaning(path, f)}, y`);
     y.dataset.axis = 'y';
     x.dataset.axis = 'x';
     const pair = el('div', { className: 'axis-pair' }, el('span', { className: 'axis' }, 'x'), x, el('span', { className: 'axis' }, 'y'), y);
-    return el('div', { className: 'field per-axis', dataset: { path } }, label(id), pair, error);
+    return el('div', { className: 'field per-axis', dataset: { path } }, label(id), pair, xNote, yNote, error);
   }
 
   // ArrowUp/ArrowDown step a number (Shift: ×10, Alt: ×0.1); Enter solves at once.
@@ -125,7 +140,8 @@ export function createEditor(root, { onChange, onSelect }) {
       return;
     }
     if (event.key !== 'ArrowUp' && event.key !== 'ArrowDown') return;
-    const x = Number(input.value.trim() === '' ? f.default : input.value);
+    const typed = readDecimal(input.value).text;
+    const x = Number(typed === '' ? f.default : typed);
     if (!Number.isFinite(x)) return;
     event.preventDefault();
     const step = f.step * (event.shiftKey ? 10 : event.altKey ? 0.1 : 1) * (event.key === 'ArrowUp' ? 1 : -1);
@@ -154,9 +170,9 @@ export function createEditor(root, { onChange, onSelect }) {
         const remove = el('button', {
           type: 'button',
           className: 'secondary small',
-          textContent: 'Remove',
+          textContent: t('editor.remove'),
           disabled: m === 1,
-          'aria-label': `Remove actuator ${i + 1}`,
+          'aria-label': t('editor.remove.aria', { n: i + 1 }),
         });
         remove.addEventListener('click', () => {
           draft.actuators.splice(i, 1);
@@ -165,7 +181,7 @@ export function createEditor(root, { onChange, onSelect }) {
         });
         const swatch = el('span', { className: 'swatch', 'aria-hidden': 'true' });
         swatch.style.setProperty('--swatch', ACTUATOR_COLOURS[i % ACTUATOR_COLOURS.length]);
-        const legendEl = el('legend', {}, swatch, `Actuator ${i + 1}`);
+        const legendEl = el('legend', {}, swatch, t('editor.actuator', { n: i + 1 }));
         const fields = actuatorFields().map((f) =>
           field(`${path}.${f.key}`, f, a[f.key], (v) => {
             a[f.key] = v;
@@ -222,7 +238,10 @@ export function createEditor(root, { onChange, onSelect }) {
      */
     starts() {
       const f = actuatorFields().find((g) => g.key === 'start');
-      const num = (t) => (t.trim() === '' ? f.default : Number(t));
+      const num = (text) => {
+        const typed = readDecimal(text).text;
+        return typed === '' ? f.default : Number(typed);
+      };
       const two = draftDimension(draft) === 2;
       return draft.actuators.map((a) => (two ? [num(a.start[0]), num(a.start[1])] : num(a.start[0])));
     },
@@ -263,7 +282,7 @@ export function createEditor(root, { onChange, onSelect }) {
       editor.clearErrors();
       const target = errorTarget(path);
       const node = target ?? general;
-      node.textContent = message;
+      node.textContent = libraryMessage(message);
       node.hidden = false;
       if (target?.parentElement?.classList.contains('field')) {
         for (const input of target.parentElement.querySelectorAll('input, select')) input.setAttribute('aria-invalid', 'true');

@@ -7,6 +7,7 @@ import { closedLoopCsv, readInput, resultJson } from './pkg/diffusion_guidance.j
 import { charts } from './chart.js';
 import { $, sig, status } from './format.js';
 import { limits } from './scenario.js';
+import { libraryMessage, t } from './i18n.js';
 
 const MiB = (n) => `${(n / (1 << 20)).toFixed(1)} MiB`;
 
@@ -111,12 +112,12 @@ export function setupExports(app) {
       button.type = 'button';
       button.className = 'secondary small png';
       button.dataset.canvas = view;
-      button.title = `Save this view as a PNG image (${name})`;
+      button.title = t('export.png', { name });
       button.setAttribute('aria-label', button.title);
       button.addEventListener('click', async () => {
         const blob = canvas.width > 0 && canvas.height > 0 ? await pngOf(canvas) : null;
         if (blob) download(blob, name);
-        else say('That view has not been drawn yet (it is hidden or empty); nothing was saved.', 'error');
+        else say(t('export.png.empty'), 'error');
       });
       // In the panel's order of canvases, whichever was registered first.
       const after = [...tools.children].find((b) => canvas.compareDocumentPosition(pngCanvas.get(b)) & Node.DOCUMENT_POSITION_FOLLOWING);
@@ -166,33 +167,27 @@ export function setupExports(app) {
     const { name, what, cost } = pending;
     pending = null;
     const total = r.best.cost.total;
-    const file = `Imported ${name} (${what})`;
-    if (cost === null) say(`${file} and solved it: J = ${sig(total, 10)}.`, 'done');
-    else if (Math.abs(total - cost) <= 1e-9 * Math.abs(cost)) say(`${file}: re-solved to the file's cost, J = ${sig(total, 10)}.`, 'done');
-    else {
-      say(
-        `${file}: re-solved to J = ${sig(total, 10)}; the file says J = ${sig(cost, 10)} ` +
-          '(a result from a warm start follows one local minimum, which a multistart need not reach).',
-        'warn',
-      );
-    }
+    const file = t('import.file', { name, what });
+    if (cost === null) say(t('import.solved', { file, total: sig(total, 10) }), 'done');
+    else if (Math.abs(total - cost) <= 1e-9 * Math.abs(cost)) say(t('import.same', { file, total: sig(total, 10) }), 'done');
+    else say(t('import.differs', { file, total: sig(total, 10), cost: sig(cost, 10) }), 'warn');
   });
 
   // ---- import
   function refuse(name, why) {
-    app.banner.show(`Not imported: ${name}: ${why}. The scenario and result shown are kept.`, 'import', { reveal: true });
+    app.banner.show(t('import.refused', { name, why }), 'import', { reveal: true });
     say('');
     settle('refused');
   }
 
   async function importFile(file) {
     const seq = ++importSeq;
-    const name = file.name || 'the file';
+    const name = file.name || t('import.the-file');
     if (file.size > limits().result_bytes) {
-      refuse(name, `it is ${MiB(file.size)}; the limit is ${MiB(limits().result_bytes)}`);
+      refuse(name, t('import.too-large', { size: MiB(file.size), limit: MiB(limits().result_bytes) }));
       return;
     }
-    say(`Reading ${name}…`);
+    say(t('import.reading', { name }));
     let found;
     let v;
     try {
@@ -200,13 +195,13 @@ export function setupExports(app) {
       try {
         text = await file.text();
       } catch {
-        throw new Refused('it could not be read');
+        throw new Refused(t('import.unreadable'));
       }
       // The library's one rule for what a file holds (src/result.rs read_input): a scenario,
       // a result (a P1 result with its z₀) or a compare result's AP half; errors name the
       // field by its path in the file.
       const read = readInput(text);
-      if (read.error) throw new Refused(read.error.message);
+      if (read.error) throw new Refused(libraryMessage(read.error.message));
       found = read.input;
       v = { scenario: found.scenario };
     } catch (e) {
@@ -219,7 +214,7 @@ export function setupExports(app) {
     const knownIc = found.problem ? found.problem === 'P1' : app.editor.knownIc && Boolean(v.scenario.initial_condition);
     app.banner.hide('import'); // this import's predecessor's refusal, if it is still shown
     pending = { key: JSON.stringify([v.scenario, knownIc]), name, what: found.what, cost: found.cost ?? null };
-    say(`Imported ${name} (${found.what}${found.cost === null ? '' : `, J = ${sig(found.cost, 10)}`}); solving it…`);
+    say(t('import.solving', { name, what: `${found.what}${found.cost === null ? '' : `, J = ${sig(found.cost, 10)}`}` }));
     settle('accepted');
     // A cold multistart, as the CLI's `solve` runs: it reproduces a multistart result's optimum
     // exactly, with its minima and every start, instead of trusting the file's numbers.
@@ -260,6 +255,6 @@ export function setupExports(app) {
     highlight(false);
     const files = [...event.dataTransfer.files];
     if (files.length === 1) importFile(files[0]);
-    else refuse(`${files.length} files`, 'drop one scenario or result JSON at a time');
+    else refuse(t('import.files', { n: files.length }), t('import.one-at-a-time'));
   });
 }

@@ -3,6 +3,7 @@
 // and `advection` a number in 1D, [v_x, v_y] in 2D).
 
 import { $ } from './format.js';
+import { t } from './i18n.js';
 
 /** The subtitle's description of the model of a complete scenario. */
 export function describeModel(complete) {
@@ -10,13 +11,9 @@ export function describeModel(complete) {
   const v = complete.advection ?? 0;
   const flow = Array.isArray(v) ? v.some((c) => c !== 0) : v !== 0;
   if (square) {
-    return flow
-      ? 'a 2D diffusion–advection process ∂z/∂t = aΔz − v·∇z + Σ bᵢuᵢKᵢ(ξᵢ) on the unit square [0, 1]²'
-      : 'a 2D diffusion process ∂z/∂t = aΔz + Σ bᵢuᵢKᵢ(ξᵢ) on the unit square [0, 1]²';
+    return t(flow ? 'lede.2d.flow' : 'lede.2d');
   }
-  return flow
-    ? 'a 1D diffusion–advection process ∂z/∂t = a ∂²z/∂x² − v ∂z/∂x + Σ bᵢuᵢKᵢ(ξᵢ) on [0, 1]'
-    : 'a 1D diffusion process ∂z/∂t = a ∂²z/∂x² + Σ bᵢuᵢKᵢ(ξᵢ) on [0, 1]';
+  return t(flow ? 'lede.1d.flow' : 'page.lede-model');
 }
 
 export function setupLede(app) {

@@ -5,75 +5,77 @@
 // paper's, on the interval (LESSON), and one on the square (LESSON_2D). A link opens a step
 // (`#lesson=3`, `#lesson=2d-2`); in the projector mode the arrow keys step through them.
 
+import { t } from './i18n.js';
+
 export const LESSON = [
   {
-    title: 'The worst case is an eigenvector',
+    title: t('lesson.1.title'),
     scenario: {},
     knownIc: false,
     look: 'initial',
-    text: 'AP does not know z₀, only its norm a_IC. The LQ feedback from z₀ costs Z₀ᵀS_N(0)Z₀, and over all z₀ of norm a_IC that is largest at the top eigenvector v of S_N(0): the worst case is z₀ = a_IC·v, drawn here.',
-    question: 'In the Result panel, how do the PDE part of the cost and λmax compare, with a_IC² = 1?',
-    answer: 'They are equal, 0.4426: the PDE part is a_IC²·λmax, the cost of the worst z₀. Any other z₀ of the same norm costs Z₀ᵀS_N(0)Z₀ ≤ λmax·a_IC².',
+    text: t('lesson.1.text'),
+    question: t('lesson.1.question'),
+    answer: t('lesson.1.answer'),
     shows: { 'cost-pde': 0.4426, 'lambda-max': 0.4426 },
   },
   {
-    title: 'Why the actuator leaves the middle',
+    title: t('lesson.2.title'),
     scenario: {},
     knownIc: false,
     look: 'map',
-    text: 'The actuator starts at x = 0.5 and moves away before it settles. The worst-case z₀ (in its own panel) looks mostly like one sine period, sin 2πx, with a node at the middle.',
-    question: 'Why can an actuator parked at x = 0.5 do nothing about that z₀, and what does moving save?',
-    answer: 'Every even mode sin 2nπx is zero at x = 0.5, so a footprint centred there cannot push on it. Parked at ξ(0) the cost is 1.146; moving brings it to 0.5872.',
+    text: t('lesson.2.text'),
+    question: t('lesson.2.question'),
+    answer: t('lesson.2.answer'),
     shows: { parked: 1.146, 'cost-total': 0.5872 },
   },
   {
-    title: 'What a_IC² changes',
+    title: t('lesson.3.title'),
     scenario: { ic_norm_squared: 10 },
     knownIc: false,
     look: 'map',
-    text: 'a_IC² is the squared norm of the unknown z₀. The PDE part of the cost is a_IC²·λmax, so a larger a_IC² makes the PDE cost weigh more against the cost of moving.',
-    question: 'Compared with a_IC² = 1 (mobility part 0.1445), is more spent on moving?',
-    answer: 'Yes: the mobility part J_m is 0.5601, almost four times as much; the path now dips to x ≈ 0.08 where before it stayed above 0.25.',
+    text: t('lesson.3.text'),
+    question: t('lesson.3.question'),
+    answer: t('lesson.3.answer'),
     shows: { 'cost-mobility': 0.5601, 'cost-total': 3.641 },
   },
   {
-    title: 'Knowing z₀ helps (Proposition 1)',
+    title: t('lesson.4.title'),
     scenario: {},
     knownIc: false,
     look: 'compare-known',
-    text: 'P1 knows z₀. Here it is solved at AP’s own worst case, so both problems face the same z₀: AP’s guidance had to be ready for every z₀ of norm a_IC, P1’s only for this one.',
-    question: 'Which is lower, V(P1) or V(AP), and by how much?',
-    answer: 'V(P1) ≈ 0.4537 is below V(AP) ≈ 0.5872, about 23 % lower. Proposition 1 says V(P1) ≤ V(AP) always.',
+    text: t('lesson.4.text'),
+    question: t('lesson.4.question'),
+    answer: t('lesson.4.answer'),
     shows: { 'known-v-p1': 0.4537, 'known-v-ap': 0.5872 },
   },
   {
-    title: 'Where to start',
+    title: t('lesson.5.title'),
     scenario: { actuators: [{ start: 0.2 }] },
     knownIc: false,
     look: 'map',
-    text: 'The same problem from ξ₀ = 0.2. The paper’s Figure 1 (the sweep at the bottom of the page) draws V(AP) against the start.',
-    question: 'Is the optimal cost lower from ξ₀ = 0.2 than from the middle (0.5872)?',
-    answer: 'Yes, 0.4714. V(AP) is highest at the middle, where the actuator must first move off the node of the worst mode, and lowest near ξ₀ = 0.2 and 0.8.',
+    text: t('lesson.5.text'),
+    question: t('lesson.5.question'),
+    answer: t('lesson.5.answer'),
     shows: { 'cost-total': 0.4714 },
   },
   {
-    title: 'Stationary against mobile',
+    title: t('lesson.6.title'),
     scenario: { actuators: [{ start: 0.2 }] },
     knownIc: false,
     look: 'compare-stationary',
-    text: 'A stationary actuator pays nothing for moving; its position is the only thing to choose. The panel finds the best fixed position for the same worst-case criterion.',
-    question: 'Does moving pay, against the best fixed place?',
-    answer: 'Yes: the mobile optimum costs 0.4714, less than half of the best stationary placement, 1.146 at x = 0.5.',
+    text: t('lesson.6.text'),
+    question: t('lesson.6.question'),
+    answer: t('lesson.6.answer'),
     shows: { 'stationary-mobile': 0.4714, 'stationary-best': 1.146 },
   },
   {
-    title: 'Two actuators',
+    title: t('lesson.7.title'),
     scenario: { actuators: [{ start: 0.25 }, { start: 0.75 }] },
     knownIc: false,
     look: 'initial',
-    text: 'Two actuators, started symmetrically about the middle, share the work. The scenario is its own mirror image in x = 0.5.',
-    question: 'What symmetry does the worst-case z₀ have now, and what does the second actuator save?',
-    answer: 'It is symmetric about x = 0.5 (only odd modes): the mirror symmetry keeps the symmetric and the antisymmetric modes apart in S_N(0), and the worst case is of one kind. J is 0.3456, against 0.5872 for one actuator.',
+    text: t('lesson.7.text'),
+    question: t('lesson.7.question'),
+    answer: t('lesson.7.answer'),
     shows: { 'cost-total': 0.3456 },
   },
 ];
@@ -87,53 +89,53 @@ const ONE = [{ half_width: 0.05 }];
 
 export const LESSON_2D = [
   {
-    title: 'On the square, in still water',
+    title: t('lesson2d.1.title'),
     scenario: { ...SQUARE, actuators: ONE },
     knownIc: false,
     look: 'map',
-    text: 'The same problem on the unit square: z = 0 on its four edges, 6 × 6 sine modes (N = 36), and one actuator with a square footprint of side 0.1, started in the middle. The worst-case z₀ is again a_IC times the top eigenvector of S_N(0) (its panel below); press Play to watch the actuator work on it.',
-    question: 'How is the cost split between the PDE part a_IC²λmax and the moving, and is λmax simple here?',
-    answer: 'J = 0.8916: a_IC²λmax = 0.6796 and J_m = 0.2120. λmax is simple (the certificate beside the cost says multiplicity 1), 5 % above the next eigenvalue. The actuator does not stay in the middle: it circles round it.',
+    text: t('lesson2d.1.text'),
+    question: t('lesson2d.1.question'),
+    answer: t('lesson2d.1.answer'),
     shows: { 'cost-total': 0.8916, 'cost-pde': 0.6796, 'cost-mobility': 0.2120, 'certificate-multiplicity': 1 },
   },
   {
-    title: 'A cross flow, v = (0.5, 0)',
+    title: t('lesson2d.2.title'),
     scenario: { ...SQUARE, advection: [0.5, 0], actuators: ONE },
     knownIc: false,
     look: 'map',
-    text: 'Now the water flows to the right at speed 0.5, across the square, and carries z with it. z = 0 still holds on the edges, so what the flow brings to the right edge is lost.',
-    question: 'Does the flow make the worst case cheaper or dearer to control than still water (J = 0.8916)?',
-    answer: 'Cheaper: J = 0.6965, 22 % less, and λmax falls from 0.6796 to 0.5784. The flow sweeps z out through the downstream edge for nothing, so the actuator also moves less: J_m = 0.1181 against 0.2120.',
+    text: t('lesson2d.2.text'),
+    question: t('lesson2d.2.question'),
+    answer: t('lesson2d.2.answer'),
     shows: { 'cost-total': 0.6965, 'lambda-max': 0.5784, 'cost-mobility': 0.1181 },
   },
   {
-    title: 'A strong flow, v = (2, 0)',
+    title: t('lesson2d.3.title'),
     scenario: { ...SQUARE, advection: [2, 0], actuators: ONE },
     knownIc: false,
     look: 'map',
-    text: 'Four times the speed: z now crosses the square in half the horizon.',
-    question: 'Cheaper again, and by how much against still water?',
-    answer: 'Cheaper again: J = 0.5171, 42 % below still water (0.8916), with λmax = 0.4810. The actuator drifts upstream, left of the middle: what it removes there is what the flow would carry across the square.',
+    text: t('lesson2d.3.text'),
+    question: t('lesson2d.3.question'),
+    answer: t('lesson2d.3.answer'),
     shows: { 'cost-total': 0.5171, 'lambda-max': 0.481 },
   },
   {
-    title: 'The crossing: many worst cases',
+    title: t('lesson2d.4.title'),
     scenario: { ...SQUARE, advection: [0.5, 0], actuators: ONE },
     knownIc: false,
     look: 'certificate',
-    text: 'Back to the cross flow. At its optimum the two largest eigenvalues of S_N(0) are equal: the certificate says multiplicity 2. That is typical of minimising a largest eigenvalue: pushing the top one down lifts the next one up to meet it, and the optimum lies where they meet. There λmax has no gradient; the certificate checks instead that a weighted sum of the two eigenvalues’ gradients (the weights are its dual matrix Y) balances the gradient of J_m.',
-    question: 'With λ₁ = λ₂ and orthonormal eigenvectors v₁, v₂, what does z₀ = a_IC(cos θ·v₁ + sin θ·v₂) cost, and how many worst cases are there?',
-    answer: 'Z₀ᵀS_N(0)Z₀ = a_IC²(cos²θ·λ₁ + sin²θ·λ₂) = a_IC²λmax = 0.5784 for every θ: not one worst case but a whole circle of them, every unit combination of v₁ and v₂, and the guidance has to serve all of them at once. The worst-case panel draws the library’s first one, v₁.',
+    text: t('lesson2d.4.text'),
+    question: t('lesson2d.4.question'),
+    answer: t('lesson2d.4.answer'),
     shows: { 'certificate-multiplicity': 2, 'lambda-max': 0.5784 },
   },
   {
-    title: 'Where to start',
+    title: t('lesson2d.5.title'),
     scenario: { ...SQUARE, actuators: [{ start: [0.3, 0.3], half_width: 0.05 }] },
     knownIc: false,
     look: 'map',
-    text: 'Still water again, with the actuator started at (0.3, 0.3) instead of the middle. Drag its dot on the map to try other starts: each position is re-solved from the last optimum as you drag.',
-    question: 'Is this start cheaper than the middle (J = 0.8916), and is λmax simple at its optimum?',
-    answer: 'Cheaper: J = 0.8343, 6 % less. And its optimum sits at a crossing too: the certificate says multiplicity 2, where from the middle λmax was simple.',
+    text: t('lesson2d.5.text'),
+    question: t('lesson2d.5.question'),
+    answer: t('lesson2d.5.answer'),
     shows: { 'cost-total': 0.8343, 'certificate-multiplicity': 2 },
   },
 ];
@@ -143,8 +145,8 @@ export const LESSON_2D = [
  * for the square's, #lesson=2d-3), `dimension` the scenarios it is about, `title` its heading.
  */
 export const LESSONS = [
-  { key: '', dimension: 1, title: 'Lesson', other: 'The lesson on the interval', steps: LESSON },
-  { key: '2d', dimension: 2, title: 'Lesson on the square', other: 'The lesson on the square (2D)', steps: LESSON_2D },
+  { key: '', dimension: 1, title: t('lesson.heading'), other: t('lesson.other'), steps: LESSON },
+  { key: '2d', dimension: 2, title: t('lesson2d.heading'), other: t('lesson2d.other'), steps: LESSON_2D },
 ];
 
 /** A step's name in a link ({lesson, step}, both 0-based): '3', '2d-3'. */
@@ -191,27 +193,26 @@ export function createLessons(panel, { load, onStep = () => {} }) {
   function render() {
     const lesson = LESSONS[at.lesson];
     const s = stepAt(at);
-    const nav = (text, d, label) =>
-      el('button', { type: 'button', className: 'secondary small', textContent: text, disabled: !lesson.steps[at.step + d], ariaLabel: label, onclick: () => step(d) });
-    const answer = el('details', { className: 'lesson-answer' }, el('summary', { textContent: 'Show the answer' }), el('p', { textContent: s.answer }));
-    const look = el('button', { type: 'button', className: 'link', textContent: 'Look at it', onclick: () => mark(s.look) });
+    const nav = (text, d) => el('button', { type: 'button', className: 'secondary small', textContent: text, disabled: !lesson.steps[at.step + d], onclick: () => step(d) });
+    const answer = el('details', { className: 'lesson-answer' }, el('summary', { textContent: t('lesson.show-answer') }), el('p', { textContent: s.answer }));
+    const look = el('button', { type: 'button', className: 'link', textContent: t('lesson.look'), onclick: () => mark(s.look) });
     // The other lessons, from their first step.
     const others = LESSONS.map((l, i) => [l, i])
       .filter(([, i]) => i !== at.lesson)
       .flatMap(([l, i]) => [' ', el('button', { type: 'button', className: 'link', textContent: l.other, onclick: () => open({ lesson: i, step: 0 }) })]);
     panel.replaceChildren(
-      el('h2', { id: 'lesson-heading', textContent: `${lesson.title}, step ${at.step + 1} of ${lesson.steps.length}: ${s.title}` }),
+      el('h2', { id: 'lesson-heading', textContent: t('lesson.step-heading', { lesson: lesson.title, step: at.step + 1, steps: lesson.steps.length, title: s.title }) }),
       el('p', { className: 'lesson-text' }, s.text, ' ', look),
-      el('p', { className: 'lesson-question' }, el('strong', { textContent: 'Question. ' }), s.question),
+      el('p', { className: 'lesson-question' }, el('strong', { textContent: t('lesson.question') }), s.question),
       answer,
       el(
         'div',
         { className: 'actions' },
-        nav('Previous step', -1, 'Previous lesson step'),
-        nav('Next step', 1, 'Next lesson step'),
-        el('button', { type: 'button', className: 'secondary small', textContent: 'Close the lesson', onclick: () => close() }),
+        nav(t('lesson.previous'), -1),
+        nav(t('lesson.next'), 1),
+        el('button', { type: 'button', className: 'secondary small', textContent: t('lesson.close'), onclick: () => close() }),
       ),
-      el('p', { className: 'lesson-others' }, 'Also:', ...others),
+      el('p', { className: 'lesson-others' }, t('lesson.also'), ...others),
     );
     panel.dataset.step = String(at.step + 1);
     panel.dataset.lesson = lesson.key;

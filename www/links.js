@@ -8,6 +8,7 @@ import { FOLLOW_QUIET_MS } from './app.js';
 import { $ } from './format.js';
 import { stepName, stepNamed } from './lessons.js';
 import { LinkError, PRESETS, decodeLink, diffFromDefaults, encodeLink, hasEmbedFlag, hasPresentFlag, oversize, presetIndex, sizeMessage, withFlags } from './scenario.js';
+import { language, languageChosen, libraryMessage, t } from './i18n.js';
 
 /** Returns {openLink(fallback), setPresent(on)}: see below. */
 export function setupLinks(app) {
@@ -19,7 +20,7 @@ export function setupLinks(app) {
   // The select names the preset the shown scenario is (after any edit or link), or none.
   function showPreset(index) {
     ui.preset.value = index < 0 ? '' : String(index);
-    ui.caption.textContent = index < 0 ? 'Edited: not one of the presets.' : PRESETS[index].caption;
+    ui.caption.textContent = index < 0 ? t('preset.edited') : PRESETS[index].caption;
   }
   PRESETS.forEach((preset, i) => ui.preset.append(new Option(preset.name, String(i))));
   ui.preset.addEventListener('change', () => {
@@ -34,7 +35,7 @@ export function setupLinks(app) {
     const text = ui.json.value.trim() || '{}';
     const size = oversize(text);
     if (size !== null) {
-      ui.jsonError.textContent = `The scenario is too large (${sizeMessage(size)}). Nothing was loaded.`;
+      ui.jsonError.textContent = t('json.too-large', { size: sizeMessage(size) });
       ui.jsonError.hidden = false;
       return;
     }
@@ -43,9 +44,9 @@ export function setupLinks(app) {
   $('copy-link').addEventListener('click', async () => {
     try {
       await navigator.clipboard.writeText(location.href);
-      app.setProgress('Link copied.', 'done');
+      app.setProgress(t('link.copied'), 'done');
     } catch {
-      app.setProgress(`Copy this link: ${location.href}`);
+      app.setProgress(t('link.copy-this', { href: location.href }));
     }
   });
 
@@ -61,7 +62,7 @@ export function setupLinks(app) {
     const hash = asStep ? '' : await encodeLink(diff, knownIc);
     if (seq !== linkSeq) return;
     const base = `${location.pathname}${location.search}`;
-    const flags = [lesson === null ? '' : `lesson=${stepName(lesson)}`, present ? 'present' : ''];
+    const flags = [lesson === null ? '' : `lesson=${stepName(lesson)}`, present ? 'present' : '', languageChosen() ? `lang=${language()}` : ''];
     const full = withFlags(hash, flags);
     ui.openFull.href = `${base}${full ? `#${full}` : ''}`;
     const hashShown = withFlags(hash, [...flags, embed ? 'embed' : '']);
@@ -114,8 +115,8 @@ export function setupLinks(app) {
     try {
       link = await decodeLink(hash);
     } catch (e) {
-      const why = e instanceof LinkError ? e.message : 'its data could not be decoded';
-      app.banner.show(`The link was not loaded: ${why}. Showing ${fallback}.`);
+      const why = e instanceof LinkError ? e.message : t('link.undecodable');
+      app.banner.show(t('link.refused', { why, fallback }));
       return false;
     }
     if (!link) return false;
@@ -126,17 +127,17 @@ export function setupLinks(app) {
       if (link.text === null) return app.lessons.open(at);
       app.lessons.open(at, { load: false });
     }
-    const unknown = link.unknown.length ? `this page does not know ${link.unknown.length === 1 ? 'this part' : 'these parts'} of it: ${quoted(link.unknown)}` : '';
+    const unknown = link.unknown.length ? t(link.unknown.length === 1 ? 'link.unknown.one' : 'link.unknown.other', { parts: quoted(link.unknown) }) : '';
     if (link.text === null) {
-      if (unknown) app.banner.show(`The link holds no scenario (it has no z= or j= part; ${unknown}). Showing ${fallback}.`);
+      if (unknown) app.banner.show(t('link.no-scenario', { unknown, fallback }));
       return false;
     }
-    const v = await app.pool.validate(link.text, link.knownIc).catch(() => ({ ok: false, message: 'the solver stopped' }));
+    const v = await app.pool.validate(link.text, link.knownIc).catch(() => ({ ok: false, message: t('link.solver-stopped') }));
     if (!v.ok) {
-      app.banner.show(`The scenario in the link is not valid (${v.message}). Showing ${fallback}.`);
+      app.banner.show(t('link.invalid', { message: libraryMessage(v.message), fallback }));
       return false;
     }
-    if (unknown) app.banner.show(`The link's scenario is loaded, but ${unknown} (ignored; a newer release may use ${link.unknown.length === 1 ? 'it' : 'them'}).`);
+    if (unknown) app.banner.show(t(link.unknown.length === 1 ? 'link.loaded-unknown.one' : 'link.loaded-unknown.other', { unknown }));
     else app.banner.hide();
     return app.loadScenario(link.text, link.knownIc, { cold: true });
   }
@@ -146,5 +147,5 @@ export function setupLinks(app) {
 // '"a"', '"a", "b"', '"a", "b" and 3 more': names from a link, for a message (shown as text).
 function quoted(names) {
   const shown = names.slice(0, 2).map((n) => `"${n}"`).join(', ');
-  return names.length > 2 ? `${shown} and ${names.length - 2} more` : shown;
+  return names.length > 2 ? t('link.names.more', { names: shown, n: names.length - 2 }) : shown;
 }

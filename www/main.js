@@ -23,6 +23,9 @@ import { attachShortcuts } from './shortcuts.js';
 import { setupSolve } from './solve.js';
 import { setupSweep } from './sweep.js';
 import { createCostView, createInitialView, createMapView, createNormView, createProfileView } from './views.js';
+import { t, translatePage } from './i18n.js';
+
+translatePage(); // the static text of index.html, in the page's language, before anything else writes
 
 const requested = Number(new URLSearchParams(location.search).get('workers'));
 const app = createApp({ workers: Math.max(1, Math.min(4, requested || navigator.hardwareConcurrency || 2)) });
@@ -62,10 +65,10 @@ app.pool = createPool(
   (event) => {
     if (event.type === 'failed') {
       app.setState('failed');
-      app.banner.show(`The solver worker keeps failing to start (${event.message}). Reload the page.`);
+      app.banner.show(t('pool.failed', { message: event.message }));
     } else if (!event.interrupted) {
       // An idle worker died (a solve it was running reports that itself).
-      app.banner.show(`A solver worker stopped (${event.message}) and has been restarted; your scenario and the last result are kept.`);
+      app.banner.show(t('pool.restarted', { message: event.message }));
     }
   },
   () => app.jobs && showStatus(),
@@ -75,18 +78,11 @@ app.jobs = createJobs(app, showStatus);
 // The views' headings follow the dimension of the result they show.
 store.watch(['result'], ({ result: r }) => {
   const two = r.scenario.dimension === 2;
-  $('map-heading').textContent = two ? 'Field z(x, y, t) on the square under the optimal closed loop' : 'Field z(x, t) under the optimal closed loop';
-  $('map-caption').textContent = two
-    ? 'Seen from above at the player’s time: each path over the square, its footprint now, its start as a dot. Drag a dot to move that start (keys: 1–8 pick an actuator, arrows move it, , and . step time, space plays).'
-    : "The paper's Fig. 3 seen from above. Drag a dot at t = 0 to move an actuator's start (keys: 1–8 pick an actuator, ↑/↓ move it, ←/→ step time, space plays).";
-  $('profile-heading').firstChild.textContent = two ? 'Controls uᵢ(t), with the field map at ' : 'Profile at time ';
-  $('ic-heading').textContent = two ? 'Worst-case initial condition z₀(x, y)' : 'Worst-case initial condition';
-  $('map').setAttribute(
-    'aria-label',
-    two
-      ? 'Heatmap of z(x, y) at the player\'s time with each actuator\'s path and footprint; drag a dot to move that actuator\'s start'
-      : "Space-time map of z(x, t) with the actuator trajectories; drag a dot to move that actuator's start",
-  );
+  $('map-heading').textContent = t(two ? 'page.map-heading.2d' : 'page.map-heading');
+  $('map-caption').textContent = t(two ? 'page.map-caption.2d' : 'page.map-caption');
+  $('profile-heading-text').textContent = t(two ? 'page.profile-heading-text.2d' : 'page.profile-heading-text');
+  $('ic-heading').textContent = t(two ? 'page.ic-heading.2d' : 'page.ic-heading');
+  $('map').setAttribute('aria-label', t(two ? 'page.map.aria.2d' : 'page.map.aria'));
 });
 setupSolve(app);
 setupResult(app);
@@ -132,7 +128,7 @@ editorToggle.addEventListener('click', () => {
   const open = !store.get().editorOpen;
   store.set({ editorOpen: open });
   editorToggle.setAttribute('aria-expanded', String(open));
-  editorToggle.textContent = open ? 'Hide the editor' : 'Edit the scenario';
+  editorToggle.textContent = t(open ? 'page.editor-toggle.hide' : 'page.editor-toggle');
   if (open) $('editor').scrollIntoView({ block: 'start' });
 });
 
@@ -171,17 +167,17 @@ app.pool.ready.then(
     app.editor.setDraft(draftFromScenario({}));
     store.set({ starts: app.editor.starts() });
     app.knowFormat();
-    status.textContent = `Solver ready (v${version}, ${W} worker${W === 1 ? '' : 's'})`;
+    status.textContent = t(W === 1 ? 'status.ready.one' : 'status.ready.other', { version, n: W });
     app.setState('ready');
-    if (!(await links.openLink('the paper example'))) app.requestSolve({ cold: true });
+    if (!(await links.openLink(t('link.fallback.paper')))) app.requestSolve({ cold: true });
     // A link pasted into the address bar of the open page changes only the hash.
     // A refused one is replaced by the link of what the page shows.
     window.addEventListener('hashchange', async () => {
-      if (!(await links.openLink('the previous scenario'))) app.requestSolve();
+      if (!(await links.openLink(t('link.fallback.previous')))) app.requestSolve();
     });
   },
   (e) => {
-    status.textContent = `The solver failed to load: ${e.message}`;
+    status.textContent = t('status.failed', { message: e.message });
     app.setState('failed');
   },
 );

@@ -3,6 +3,7 @@
 // {toggle, step, scrub}.
 
 import { $, sig } from './format.js';
+import { t } from './i18n.js';
 
 const PLAY_SECONDS = 6; // the whole horizon plays in this long
 // With prefers-reduced-motion the horizon plays in this many jumps instead of an animation.
@@ -22,9 +23,9 @@ export function setupPlayer(app) {
 
   function showTime() {
     const { result, time: k } = store.get();
-    const t = result?.sim.field_times[k] ?? 0;
-    timeValue.textContent = `t = ${sig(t, 3)}`;
-    time.setAttribute('aria-valuetext', `t = ${sig(t, 3)}`);
+    const now = result?.sim.field_times[k] ?? 0;
+    timeValue.textContent = `t = ${sig(now, 3)}`;
+    time.setAttribute('aria-valuetext', `t = ${sig(now, 3)}`);
   }
 
   function setTime(k) {
@@ -40,7 +41,7 @@ export function setupPlayer(app) {
     clearTimeout(timer);
     const { result } = store.get();
     playing = on && Boolean(result);
-    play.textContent = playing ? 'Pause' : 'Play';
+    play.textContent = t(playing ? 'page.play.pause' : 'page.play');
     play.setAttribute('aria-pressed', String(playing));
     if (playing) {
       if (store.get().time >= result.scenario.intervals) setTime(0);

@@ -4,6 +4,7 @@
 
 import { certificateOf, describe } from './certificate.js';
 import { $, byIds, duration, put, row, sig } from './format.js';
+import { t } from './i18n.js';
 
 export function setupResult(app) {
   const { store } = app;
@@ -24,14 +25,14 @@ export function setupResult(app) {
     const { result: r, value: e } = estimate;
     const error = $('cost-error');
     if (!e) {
-      put(error, 'not estimated');
-      error.title = `The error bars could not be computed: ${estimate.error}`;
+      put(error, t('result.not-estimated'));
+      error.title = t('result.estimate-failed', { message: estimate.error });
     } else {
-      put(error, `modes ±${e.modes === null ? '?' : sig(e.modes, 2)}, time ±${sig(e.time, 2)}`, e.modes ?? e.time);
+      put(error, t('result.error-bars', { modes: e.modes === null ? '?' : sig(e.modes, 2), time: sig(e.time, 2) }), e.modes ?? e.time);
       error.title =
         e.modes === null
-          ? `N = ${e.refined_modes} is the most modes: the mode error is not estimated. Time: the change when the step is halved.`
-          : `Modes: the change of this guidance's cost at ${e.refined_modes} modes (a lower bound on the error against the PDE). Time: the change when the step is halved.`;
+          ? t('result.error-bars.max', { n: e.refined_modes })
+          : t('result.error-bars.explain', { n: e.refined_modes });
     }
     error.dataset.seq = String(r.seq);
   });
@@ -47,7 +48,7 @@ export function setupResult(app) {
     if (!c) {
       delete line.dataset.verdict;
       delete line.dataset.source;
-      put($('certificate'), best.problem === 'AP' ? '— (this result carries no certificate)' : '— (P1: only an AP result carries one)');
+      put($('certificate'), t(best.problem === 'AP' ? 'result.no-certificate' : 'result.no-certificate.p1'));
       put($('certificate-explain'), '');
       return;
     }
@@ -68,8 +69,8 @@ export function setupResult(app) {
     useWorst.disabled = false;
     put($('cost-total'), sig(best.cost.total, 10), best.cost.total);
     const error = $('cost-error');
-    put(error, 'estimating…');
-    error.title = 'The error bars of this cost come once it is shown (not while a drag goes on).';
+    put(error, t('result.estimating'));
+    error.title = t('result.estimating.title');
     delete error.dataset.seq;
     $('cost-total').dataset.seq = String(r.seq);
     $('cost-total').dataset.starts = r.scenario.actuators.map((a) => a.start).join(' ');
@@ -78,14 +79,15 @@ export function setupResult(app) {
     showCertificate(best);
     put($('lambda-max'), sig(best.lambda_max, 10), best.lambda_max);
     const rel = best.eigen_gap / Math.abs(best.lambda_max);
-    put($('eigen-gap'), `${sig(best.eigen_gap, 4)} (${sig(rel, 3)} of λmax)`, best.eigen_gap);
-    put($('problem'), best.problem === 'AP' ? 'AP (worst-case z₀)' : 'P1 (given z₀)');
-    put($('best-start'), best.smoothed ? `${best.start} (smoothed λmax)` : best.start);
+    put($('eigen-gap'), t('result.eigen-gap', { gap: sig(best.eigen_gap, 4), rel: sig(rel, 3) }), best.eigen_gap);
+    put($('problem'), t(best.problem === 'AP' ? 'result.problem.ap' : 'result.problem.p1'));
+    put($('best-start'), best.smoothed ? t('result.smoothed', { start: best.start }) : best.start);
     const all = r.runs.reduce((n, run) => n + run.iterations, 0);
     put($('iterations'), `${best.iterations} / ${all}`);
     put($('termination'), best.termination.replaceAll('_', ' '));
     const solveTime = $('solve-time');
-    put(solveTime, `${duration(r.seconds)} (${r.warm ? 'warm start' : `multistart, ${r.workers} worker${r.workers === 1 ? '' : 's'}`})`, r.seconds);
+    const how = r.warm ? t('result.warm') : t(r.workers === 1 ? 'result.multistart.one' : 'result.multistart.other', { n: r.workers });
+    put(solveTime, `${duration(r.seconds)} (${how})`, r.seconds);
     solveTime.dataset.mode = r.warm ? 'warm' : `cold-${r.workers}`;
     solveTime.dataset.followed = String(r.followed);
     solveTime.dataset.latency = String(r.latency);
@@ -93,17 +95,17 @@ export function setupResult(app) {
     put($('parked'), `J = ${sig(r.parked.total, 6)}`, r.parked.total);
     const { sim } = r;
     const err = Math.abs(sim.cost - sim.predicted_cost) / Math.max(1e-300, Math.abs(sim.predicted_cost));
-    put($('closed-loop'), `${sig(sim.cost, 8)} (${sig(err, 2)} relative)`, err);
+    put($('closed-loop'), t('result.closed-loop', { cost: sig(sim.cost, 8), err: sig(err, 2) }), err);
     $('closed-loop').dataset.predicted = String(sim.predicted_cost); // z₀ᵀ S_N(0) z₀ of the guidance simulated: for tests
     gapWarning.hidden = !r.gapSmall; // the library's optimize::GAP_TOLERANCE, as its smoothing
     gapWarning.textContent = r.gapSmall
-      ? `The eigen-gap is small (${sig(rel, 2)} of λmax): the two largest eigenvalues of S_N(0) nearly cross, so λmax is barely differentiable here and the worst-case z₀ may switch between two shapes under a small edit.`
+      ? t('result.gap-small', { rel: sig(rel, 2) })
       : '';
     $('runs').tBodies[0].replaceChildren(
       ...r.runs.map(({ start, cost, iterations, image_of: of }) => {
         // A start a symmetry maps onto an earlier one is not run: its solution is that one's mapped.
         const tr = row([start, sig(cost, 10), of === undefined ? String(iterations) : [`${iterations} *`, iterations]]);
-        if (of !== undefined) tr.cells[2].title = `The image of "${of}" under a symmetry of the scenario: its solution is that start's, mapped, not run again.`;
+        if (of !== undefined) tr.cells[2].title = t('result.image', { of });
         if (start === best.start) tr.className = 'best';
         return tr;
       }),
@@ -111,7 +113,7 @@ export function setupResult(app) {
     const images = r.runs.filter((run) => run.image_of !== undefined);
     $('runs-note').hidden = images.length === 0;
     $('runs-note').textContent = images.length
-      ? `* ${images.length} of the ${r.runs.length} starts are images of earlier ones under a symmetry of the scenario (${images.map((run) => `${run.start} of ${run.image_of}`).join(', ')}): their solutions are those starts' mapped, not run again.`
+      ? t('result.images', { n: images.length, runs: r.runs.length, list: images.map((run) => t('result.image-of', { start: run.start, of: run.image_of })).join(', ') })
       : '';
   });
 }

@@ -4,6 +4,8 @@
 // here: the worker runs the library's own `validateScenario`. No default or limit is written
 // in this file: each comes from the schema, which `useSchema` sets once the solver is ready.
 
+import { readDecimal, t } from './i18n.js';
+
 let format = null;
 
 /** Sets the library's scenario format (the worker's `scenarioSchema()`), once, at start-up. */
@@ -50,32 +52,32 @@ const BUMP = [
  */
 export const PRESETS = [
   {
-    name: 'Paper example (Fig. 2), a_IC² = 1',
-    caption: 'The actuator leaves the middle, where it cannot touch the even modes; the worst-case z₀ is below.',
+    name: t('preset.paper.name'),
+    caption: t('preset.paper.caption'),
     scenario: {},
     knownIc: false,
   },
   {
-    name: 'Paper example (Fig. 2), a_IC² = 10',
-    caption: 'A larger unknown z₀ weighs more against the cost of moving: the actuator travels further than at a_IC² = 1.',
+    name: t('preset.paper10.name'),
+    caption: t('preset.paper10.caption'),
     scenario: { ic_norm_squared: 10 },
     knownIc: false,
   },
   {
-    name: 'Off-centre start: ξ₀ = 0.1',
-    caption: 'From near the wall the path sweeps across the domain, and J is lower than from the middle (Fig. 1).',
+    name: t('preset.off-centre.name'),
+    caption: t('preset.off-centre.caption'),
     scenario: { actuators: [{ start: 0.1 }] },
     knownIc: false,
   },
   {
-    name: 'Two actuators: ξ₀ = 0.25, 0.75',
-    caption: 'Two actuators share the work: both head for the middle, and J is well below one actuator’s.',
+    name: t('preset.two.name'),
+    caption: t('preset.two.caption'),
     scenario: { actuators: [{ start: 0.25 }, { start: 0.75 }] },
     knownIc: false,
   },
   {
-    name: 'Three actuators: mixed speeds, costs',
-    caption: 'Actuator 1 moves fast and cheaply (β = 2, γ = 0.05); 3 is slow and dear (β = 0.5, γ = 0.2, R = 0.4): who travels?',
+    name: t('preset.three.name'),
+    caption: t('preset.three.caption'),
     scenario: {
       modes: 10,
       intervals: 50,
@@ -88,14 +90,14 @@ export const PRESETS = [
     knownIc: false,
   },
   {
-    name: 'Known bump z₀ at x = 0.3 (P1)',
-    caption: 'P1 knows where the heat is: from ξ₀ = 0.7 the actuator heads for the bump. Untick P1 to compare AP.',
+    name: t('preset.bump.name'),
+    caption: t('preset.bump.caption'),
     scenario: { actuators: [{ start: 0.7 }], initial_condition: { samples: BUMP } },
     knownIc: true,
   },
   {
-    name: 'Stationary versus mobile: ξ₀ = 0.2',
-    caption: 'Moving pays: from ξ₀ = 0.2, J is under half that of the best fixed place, x = 0.5 (see Mobile versus stationary).',
+    name: t('preset.stationary.name'),
+    caption: t('preset.stationary.caption'),
     scenario: { actuators: [{ start: 0.2 }] },
     knownIc: false,
   },
@@ -104,14 +106,14 @@ export const PRESETS = [
   // a 1D one of the same N and K (the dense sweep, the smoothing continuation): these take
   // 3 to 18 s on two busy workers.
   {
-    name: '2D: one actuator in still water',
-    caption: 'On the square: Play shows z(x, y, t) with the path and the footprint; the worst-case z₀ is below.',
+    name: t('preset.2d-still.name'),
+    caption: t('preset.2d-still.caption'),
     scenario: { dimension: 2, modes: 3, intervals: 10, actuators: [{ start: [0.3, 0.3], half_width: 0.05 }] },
     knownIc: false,
   },
   {
-    name: '2D: two actuators in a cross flow',
-    caption: 'The flow v = (0.5, 0) crosses the line the two actuators start on: watch their paths against it.',
+    name: t('preset.2d-cross.name'),
+    caption: t('preset.2d-cross.caption'),
     scenario: {
       dimension: 2,
       modes: 3,
@@ -125,8 +127,8 @@ export const PRESETS = [
     knownIc: false,
   },
   {
-    name: '2D: a strong flow, v = (2, 0)',
-    caption: 'The flow carries z to the right: the actuator heads upstream, to x ≈ 0.2, left of the worst-case z₀’s centre.',
+    name: t('preset.2d-strong.name'),
+    caption: t('preset.2d-strong.caption'),
     scenario: { dimension: 2, modes: 3, intervals: 10, advection: [2, 0], actuators: [{ half_width: 0.05 }] },
     knownIc: false,
   },
@@ -181,7 +183,7 @@ export function scenarioFromDraft(draft) {
       line
         .split(/[\s,]+/)
         .filter((t) => t !== '')
-        .map((t) => parseValue(t));
+        .map((word) => parseValue(word));
     // A 2D grid of samples: one row (y) per line or per ';'.
     const values =
       two && draft.ic.kind === 'samples'
@@ -195,11 +197,12 @@ export function scenarioFromDraft(draft) {
   return out;
 }
 
+// A number typed in the page's language (a decimal comma where it writes one: readDecimal).
 function parseValue(text) {
-  const t = String(text ?? '').trim();
-  if (t === '') return undefined;
-  const x = Number(t);
-  return Number.isFinite(x) ? x : t;
+  const typed = readDecimal(text).text;
+  if (typed === '') return undefined;
+  const x = Number(typed);
+  return Number.isFinite(x) ? x : typed;
 }
 
 // A field's draft text(s) from a complete scenario's value: [x, y] for a per-axis field (a
@@ -271,7 +274,7 @@ const KiB = (n) => `${Math.ceil(n / 1024)} KiB`;
 
 const unb64url = (text) => {
   if (!/^[A-Za-z0-9_-]*$/.test(text) || text.length % 4 === 1) {
-    throw new LinkError('its data is not valid base64url (the link may have been cut off or altered)');
+    throw new LinkError(t('link.error.base64'));
   }
   const bin = atob(text.replaceAll('-', '+').replaceAll('_', '/'));
   return Uint8Array.from(bin, (c) => c.charCodeAt(0));
@@ -292,13 +295,13 @@ async function inflateCapped(bytes, limit) {
       size += value.byteLength;
       if (size > limit) {
         reader.cancel().catch(() => {});
-        throw new LinkError(`its scenario is larger than ${KiB(limit)} once decompressed (the limit is ${KiB(limit)})`);
+        throw new LinkError(t('link.error.inflated', { limit: KiB(limit) }));
       }
       chunks.push(value);
     }
   } catch (e) {
     if (e instanceof LinkError) throw e;
-    throw new LinkError('its data is not valid compressed data (the link may have been cut off or altered)');
+    throw new LinkError(t('link.error.deflate'));
   }
   const out = new Uint8Array(size);
   let at = 0;
@@ -313,7 +316,7 @@ function utf8(bytes) {
   try {
     return new TextDecoder('utf-8', { fatal: true }).decode(bytes);
   } catch {
-    throw new LinkError('its scenario is not UTF-8 text');
+    throw new LinkError(t('link.error.utf8'));
   }
 }
 
@@ -328,7 +331,7 @@ export function oversize(text) {
 }
 
 /** An oversize text's message: "400 KiB; the limit is 1024 KiB". */
-export const sizeMessage = (size) => `${KiB(size)}; the limit is ${KiB(limits().scenario_bytes)}`;
+export const sizeMessage = (size) => t('size.limit', { size: KiB(size), limit: KiB(limits().scenario_bytes) });
 
 /** The URL hash (without '#') for a scenario diff and problem; '' for the paper's example. */
 export async function encodeLink(diff, knownIc) {
@@ -361,6 +364,7 @@ function parseHash(raw) {
     else if (part === 'p1') out.knownIc = true;
     else if (part === 'embed') out.embed = true;
     else if (part === 'present') out.present = true;
+    else if (name === 'lang') continue; // the page's language (i18n.js reads it; a bad one is ignored)
     else if (/^lesson=(?:[a-z0-9]+-)?[1-9]\d{0,2}$/.test(part)) out.lesson = part.slice(7);
     else if (part !== '') out.unknown.push(readable(part));
   }
@@ -400,11 +404,11 @@ function checkVersion(text) {
   const v = value.version;
   if (v === FORMAT_VERSION) return;
   if (Number.isInteger(v) && v > FORMAT_VERSION) {
-    throw new LinkError(`it was made by a newer version of the explorer (scenario format version ${v}; this page reads version ${FORMAT_VERSION})`);
+    throw new LinkError(t('link.error.newer', { v, version: FORMAT_VERSION }));
   }
   const what =
-    typeof v === 'string' ? `the string ${JSON.stringify(readable(v))}` : typeof v === 'number' ? String(v) : v === null ? 'null' : Array.isArray(v) ? 'a list' : typeof v === 'object' ? 'an object' : String(v);
-  throw new LinkError(`its scenario format version is ${what}, which is not a version of the format (this page reads version ${FORMAT_VERSION})`);
+    typeof v === 'string' ? t('link.error.version.string', { text: JSON.stringify(readable(v)) }) : typeof v === 'number' ? String(v) : v === null ? 'null' : Array.isArray(v) ? t('link.error.version.list') : typeof v === 'object' ? t('link.error.version.object') : String(v);
+  throw new LinkError(t('link.error.version', { what, version: FORMAT_VERSION }));
 }
 
 /**
@@ -419,21 +423,21 @@ export async function decodeLink(hash) {
   const raw = hash.replace(/^#/, '');
   const { link_chars: MAX_LINK_CHARS, scenario_bytes: MAX_SCENARIO_BYTES } = limits();
   if (raw.length > MAX_LINK_CHARS) {
-    throw new LinkError(`it is too long (${KiB(raw.length)} of link data; the limit is ${KiB(MAX_LINK_CHARS)})`);
+    throw new LinkError(t('link.error.long', { size: KiB(raw.length), limit: KiB(MAX_LINK_CHARS) }));
   }
   if (raw === '') return null;
   const { payloads, knownIc, embed, present, lesson, unknown } = parseHash(raw);
   if (payloads.length > 1) {
-    throw new LinkError(`it has ${payloads.length} scenario parts (${payloads.map((p) => `${p.name}=`).join(', ')}); a link holds one`);
+    throw new LinkError(t('link.error.parts', { n: payloads.length, parts: payloads.map((p) => `${p.name}=`).join(', ') }));
   }
   let text = payloads.length === 0 && knownIc ? '{}' : null;
   const [payload] = payloads;
   if (payload?.name === 'z') {
-    if (typeof DecompressionStream !== 'function') throw new LinkError('this browser cannot decompress it');
+    if (typeof DecompressionStream !== 'function') throw new LinkError(t('link.error.browser'));
     text = utf8(await inflateCapped(unb64url(payload.data), MAX_SCENARIO_BYTES));
   } else if (payload?.name === 'j') {
     const bytes = unb64url(payload.data);
-    if (bytes.byteLength > MAX_SCENARIO_BYTES) throw new LinkError(`its scenario is larger than ${KiB(MAX_SCENARIO_BYTES)}`);
+    if (bytes.byteLength > MAX_SCENARIO_BYTES) throw new LinkError(t('link.error.large', { limit: KiB(MAX_SCENARIO_BYTES) }));
     text = utf8(bytes);
   }
   if (text !== null) checkVersion(text);

@@ -2,23 +2,25 @@
 // while the focus is in a text field, a text area or a select, where the keys are typing; the
 // canvases with drag handles (interact.js) handle their own keys first.
 
+import { t } from './i18n.js';
+
 /**
  * `keys`: KeyboardEvent.key values (letters in lower case; 'Mod+…' is Ctrl or ⌘ with it),
  * `names`: how the About panel writes them, `action`: the name of the handler it calls.
  */
 export const SHORTCUTS = [
-  { keys: ['k', ' '], names: ['k', 'Space'], action: 'togglePlay', does: 'play or pause the time player' },
-  { keys: [',', 'ArrowLeft'], names: [',', '←'], action: 'back', does: 'step the time back one interval' },
-  { keys: ['.', 'ArrowRight'], names: ['.', '→'], action: 'forward', does: 'step the time forward one interval' },
-  { keys: ['s', 'Mod+Enter'], names: ['s', 'Ctrl + Enter', '⌘ + Enter'], action: 'solve', does: 'solve from the nine starts (Solve (multistart))' },
-  { keys: ['Escape'], names: ['Escape'], action: 'cancel', does: 'cancel the running solve (also in a text field)' },
-  { keys: ['?'], names: ['?'], action: 'help', does: 'open this panel at the shortcuts' },
+  { keys: ['k', ' '], names: ['k', t('keys.space')], action: 'togglePlay', does: t('shortcut.play') },
+  { keys: [',', 'ArrowLeft'], names: [',', '←'], action: 'back', does: t('shortcut.back') },
+  { keys: ['.', 'ArrowRight'], names: ['.', '→'], action: 'forward', does: t('shortcut.forward') },
+  { keys: ['s', 'Mod+Enter'], names: ['s', t('keys.ctrl-enter'), '⌘ + Enter'], action: 'solve', does: t('shortcut.solve') },
+  { keys: ['Escape'], names: ['Escape'], action: 'cancel', does: t('shortcut.cancel') },
+  { keys: ['?'], names: ['?'], action: 'help', does: t('shortcut.help') },
 ];
 
 /** Keys of the map and trajectory canvases (interact.js), listed beside the page-wide ones. */
 export const CANVAS_KEYS = [
-  { names: ['1–8'], does: 'pick the actuator the arrows move' },
-  { names: ['↑', '↓'], does: 'move its start by 0.01 (Shift 0.1, Alt 0.001) and re-solve' },
+  { names: ['1–8'], does: t('shortcut.pick') },
+  { names: ['↑', '↓'], does: t('shortcut.move') },
 ];
 
 const TEXT_ENTRY = 'textarea, select, [contenteditable]:not([contenteditable="false"])';

@@ -9,6 +9,7 @@ import { warmStartFits } from './pkg/diffusion_guidance.js'; // initialised by p
 import { FOLLOW_QUIET_MS } from './app.js';
 import { $, duration, sig, status } from './format.js';
 import { draftFromScenario, scenarioFromDraft } from './scenario.js';
+import { libraryMessage, t } from './i18n.js';
 
 const DEBOUNCE_MS = 150;
 const PROGRESS_DRAW_MS = 100;
@@ -65,7 +66,7 @@ export function setupSolve(app) {
     if (!v) return false;
     if (!v.ok) {
       if (errorAt) {
-        errorAt.textContent = v.message;
+        errorAt.textContent = libraryMessage(v.message);
         errorAt.hidden = false;
       } else {
         editor.showError(v.error);
@@ -121,7 +122,7 @@ export function setupSolve(app) {
       }
       store.set({ live: null });
       setState('invalid');
-      setProgress(`Not solved: ${v.message}. The result shown is for the last valid scenario.`, 'error');
+      setProgress(t('solve.invalid', { message: libraryMessage(v.message) }), 'error');
       return;
     }
     editor.clearErrors();
@@ -151,7 +152,7 @@ export function setupSolve(app) {
     delete ui.progress.dataset.starts;
     setState('solving');
     performance.mark('solve-sent'); // for tests/e2e/bench.mjs: where the time to a first result goes
-    setProgress(rec.warm ? 'Re-solving from the previous optimum…' : `Multistart on ${W} worker${W === 1 ? '' : 's'}…`);
+    setProgress(rec.warm ? t('solve.warm') : t(W === 1 ? 'solve.multistart.one' : 'solve.multistart.other', { n: W }));
     // A solve that ended without a result: the previous result stays.
     const ended = (state, text, kind) => {
       current = null;
@@ -170,17 +171,17 @@ export function setupSolve(app) {
         cancelled: () => {
           if (current !== rec) return;
           const s = rec.summary;
-          ended('cancelled', s ? `Cancelled after ${s.finished} of ${s.starts ?? '?'} starts; the result shown is the previous one.` : 'Cancelled.', 'cancelled');
+          ended('cancelled', s ? t('solve.cancelled.after', { finished: s.finished, starts: s.starts ?? '?' }) : t('solve.cancelled'), 'cancelled');
         },
         error: ({ message, crashed }) => {
           if (current !== rec) return;
           if (crashed) {
-            ended('error', 'The solver stopped unexpectedly; the result shown is the previous one.', 'error');
-            app.banner.show(`The solver worker stopped (${message}). It has been restarted; your scenario and the last result are kept. Press Solve to try again.`);
+            ended('error', t('solve.crashed'), 'error');
+            app.banner.show(t('solve.crashed.banner', { message }));
           } else {
             // The scenario was validated for its problem first, so no field is to blame here.
-            ended('error', `Error: ${message}`, 'error');
-            app.banner.show(`The solver failed: ${message}`);
+            ended('error', t('solve.error', { message: libraryMessage(message) }), 'error');
+            app.banner.show(t('solve.failed', { message: libraryMessage(message) }));
           }
         },
       },
@@ -222,11 +223,11 @@ export function setupSolve(app) {
       const summary = rec.summary;
       const lead = summary.leader;
       if (rec.warm) {
-        setProgress(`Re-solving from the previous optimum · iteration ${lead.iteration} · cost ${sig(lead.cost, 8)}`);
+        setProgress(t('solve.warm.progress', { iteration: lead.iteration, cost: sig(lead.cost, 8) }));
       } else {
-        const best = summary.bestCost == null ? '' : ` · best so far ${sig(summary.bestCost, 8)}`;
-        const running = summary.running.map((r) => `${r.label}: iteration ${r.iteration}, cost ${sig(r.cost, 6)}`).join('; ');
-        setProgress(`Multistart · ${summary.finished}/${summary.starts ?? '…'} starts done${best}${running ? ` · running ${running}` : ''}`);
+        const best = summary.bestCost == null ? '' : t('solve.progress.best', { cost: sig(summary.bestCost, 8) });
+        const running = summary.running.map((r) => t('solve.progress.start', { label: r.label, iteration: r.iteration, cost: sig(r.cost, 6) })).join('; ');
+        setProgress(t('solve.progress', { finished: summary.finished, starts: summary.starts ?? '…', best, running: running ? t('solve.progress.running', { running }) : '' }));
       }
       store.set({ history: new Map(rec.history), bestCost: rec.bestCost, live: rec.live });
     }, PROGRESS_DRAW_MS);
@@ -253,9 +254,9 @@ export function setupSolve(app) {
       setState('done');
       const all = merged.runs.reduce((n, run) => n + run.iterations, 0);
       const how = rec.warm
-        ? `warm start from the previous optimum${merged.followed ? ', with its curvature' : ''}`
-        : `${merged.runs.length} starts on ${merged.workers} worker${merged.workers === 1 ? '' : 's'}`;
-      setProgress(`Done in ${duration(seconds)} (${how}, ${all} iterations).`, 'done');
+        ? t(merged.followed ? 'solve.how.warm.curvature' : 'solve.how.warm')
+        : t(merged.workers === 1 ? 'solve.how.starts.one' : 'solve.how.starts.other', { starts: merged.runs.length, n: merged.workers });
+      setProgress(t('solve.done', { time: duration(seconds), how, iterations: all }), 'done');
       if (followUp) requestSolve(); // the drag has moved on meanwhile: no error bars for this one
       else if (store.get().following) estimateWhenStill(result);
       else estimate(result);

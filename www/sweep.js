@@ -12,6 +12,7 @@ import { SERIES_COLOURS, axes, clipTo, createCanvasView, extent, legend, message
 import { $, byIds, row, sig, status } from './format.js';
 import { sweepSpec } from './scenario.js';
 import { drawSquareSweep } from './sweep2d.js';
+import { libraryMessage, readDecimal, t } from './i18n.js';
 
 // The grid's defaults, bounds and checks, its points and each point's scenario, and the CSV are
 // the library's (src/grid.rs, src/csv.rs): the same as the CLI's `sweep --xi0 --aic2`.
@@ -22,8 +23,10 @@ import { drawSquareSweep } from './sweep2d.js';
  * to blame.
  */
 function readGrid(ui, dimension) {
-  const read = sweepGrid(ui.from.value, ui.to.value, ui.step.value, ui.aic2.value, dimension);
-  return read.error ? { error: read.error.message, input: ui[read.error.input] } : read.grid;
+  // A single number may be typed with a decimal comma (readDecimal); the a_IC² list is comma separated.
+  const one = (input) => readDecimal(input.value).text;
+  const read = sweepGrid(one(ui.from), one(ui.to), one(ui.step), ui.aic2.value, dimension);
+  return read.error ? { error: libraryMessage(read.error.message), input: ui[read.error.input] } : read.grid;
 }
 
 
@@ -55,10 +58,10 @@ function chart(ctx, w, h, theme, run, { items, values, yLabel }, paint) {
   const y = scale(lo, hi, rect.y + rect.h, rect.y);
   const xTicks = ticks(x0, x1, Math.max(3, Math.round(rect.w / 70)));
   const yTicks = ticks(lo, hi, Math.max(2, Math.round(rect.h / 40)));
-  axes(ctx, rect, theme, { x, y, xTicks, yTicks, xLabel: 'initial position ξ0', yLabel });
+  axes(ctx, rect, theme, { x, y, xTicks, yTicks, xLabel: t('sweep.axis.xi0'), yLabel });
   lg.draw(rect.x, 8);
   if (!values.length) {
-    message(ctx, rect, theme, run ? 'The first point is on its way.' : 'Press Run sweep to compute it.');
+    message(ctx, rect, theme, t(run ? 'sweep.chart.first' : 'sweep.chart.press'));
     return null;
   }
   clipTo(ctx, rect, 5); // a little beyond the frame, so the marks on it are whole
@@ -108,7 +111,7 @@ function createCostsView(canvas, shown) {
       { label: `V(P1), a_IC² = ${g.aic2}`, colour: g.colour, kind: 'dash' },
     ]);
     const values = gs.flatMap((g) => g.rows.flatMap((r) => [r.v_ap, r.v_p1]));
-    return chart(ctx, w, h, theme, run, { items, values, yLabel: 'optimal cost' }, (f) => {
+    return chart(ctx, w, h, theme, run, { items, values, yLabel: t('sweep.axis.cost') }, (f) => {
       for (const g of gs) {
         curve(ctx, theme, g.rows, (r) => r.v_ap, f, g.colour);
         curve(ctx, theme, g.rows, (r) => r.v_p1, f, g.colour, { dashed: true, hollow: true });
@@ -151,7 +154,7 @@ export function setupSweep(app) {
     ui.step.value = String(spec.step);
     ui.aic2.value = spec.aic2.join(', ');
     const { points } = readGrid(ui, 1);
-    ui.progress.textContent = `At most ${spec.max_points} points. The default grid (${points.length} points) takes about a minute on two free cores.`;
+    ui.progress.textContent = t('sweep.intro', { max: spec.max_points, points: points.length });
   });
 
   function setState(state, text) {
@@ -173,7 +176,7 @@ export function setupSweep(app) {
   function refuse(message) {
     ui.error.textContent = message;
     ui.error.hidden = false;
-    setState('invalid', 'Not run.');
+    setState('invalid', t('sweep.not-run'));
   }
 
   // A grid the library refuses: its message, its input marked.
@@ -187,22 +190,22 @@ export function setupSweep(app) {
     try {
       await app.pool.ready;
     } catch (e) {
-      refuse(`The solver is not available: ${e.message}.`);
+      refuse(t('sweep.no-solver', { message: e.message }));
       return;
     }
     // The grid's own errors first, before the scenario is asked for.
     const line = readGrid(ui, 1);
     if (line.error) return refuseGrid(line);
-    setState('checking', 'Checking the editor’s scenario…');
+    setState('checking', t('sweep.checking'));
     let v;
     try {
       v = await app.pool.validate(app.scenarioText());
     } catch (e) {
-      refuse(`The solver is not available: ${e.message}.`);
+      refuse(t('sweep.no-solver', { message: e.message }));
       return;
     }
     if (!v.ok) {
-      refuse(`The editor’s scenario is not valid (${v.message}); fix it first.`);
+      refuse(t('sweep.invalid', { message: libraryMessage(v.message) }));
       return;
     }
     // On the square the starts are the grid ξ0 × ξ0 (the CLI's --xi0 on both axes).
@@ -212,7 +215,7 @@ export function setupSweep(app) {
     // Each point's scenario, by the CLI's rule (one actuator, its start moved, a_IC² set).
     const points = sweepPoints(JSON.stringify(v.scenario), grid.points);
     if (points.error) {
-      refuse(`The editor’s scenario: ${points.error.message}.`);
+      refuse(t('sweep.scenario-error', { message: libraryMessage(points.error.message) }));
       return;
     }
     run = {
@@ -289,13 +292,13 @@ export function setupSweep(app) {
 
   function finished(r) {
     const took = clock((performance.now() - r.t0) / 1000);
-    const done = `${r.done} of ${r.points.length} point${r.points.length === 1 ? '' : 's'}`;
+    const done = t(r.points.length === 1 ? 'sweep.points-of.one' : 'sweep.points-of.other', { done: r.done, points: r.points.length });
     if (r.failure) {
-      setState('error', `Stopped after ${done} (${took}): ${r.failure}. The points done stay.`);
+      setState('error', t('sweep.stopped', { done, took, failure: r.failure }));
     } else if (r.cancelled) {
-      setState('cancelled', `Cancelled after ${done} (${took}); the points done stay.`);
+      setState('cancelled', t('sweep.cancelled', { done, took }));
     } else {
-      setState('done', `Done: ${done} in ${took} on ${app.workers} worker${app.workers === 1 ? '' : 's'}.`);
+      setState('done', t(app.workers === 1 ? 'sweep.done.one' : 'sweep.done.other', { done, took, n: app.workers }));
     }
   }
 
@@ -308,10 +311,11 @@ export function setupSweep(app) {
     for (const { label, phase, finished, starts, task } of r.inFlight.values()) {
       if (!task.started) continue; // still queued
       if (starts) share += ((phase === 'P1' ? 1 : 0) + finished / starts) / 2;
-      running.push(`${label}: ${phase} ${finished}/${starts ?? '…'} starts`);
+      running.push(t('sweep.running.point', { label, phase, finished, starts: starts ?? '…' }));
     }
-    const left = share > 0 ? ` · about ${clock((elapsed * (r.points.length - share)) / share)} left` : '';
-    setState('running', `Sweep · ${r.done}/${r.points.length} points done · ${clock(elapsed)} elapsed${left} · ${running.length ? `running ${running.join('; ')}` : 'waiting for a worker'}`);
+    const left = share > 0 ? t('sweep.left', { time: clock((elapsed * (r.points.length - share)) / share) }) : '';
+    const now = running.length ? t('sweep.running', { running: running.join('; ') }) : t('sweep.waiting');
+    setState('running', t('sweep.progress', { done: r.done, points: r.points.length, elapsed: clock(elapsed), left, now }));
   }
 
   function showRows(r) {
@@ -340,7 +344,7 @@ export function setupSweep(app) {
     if (!run || run.stopping) return;
     run.cancelled = true;
     stop(run);
-    setState('cancelling', `Cancelling… ${run.done} of ${run.points.length} points done.`);
+    setState('cancelling', t('sweep.cancelling', { done: run.done, points: run.points.length }));
   });
   ui.csv.addEventListener('click', () => {
     if (run?.done) download(new Blob([sweepCsv(run.rows.filter(Boolean))], { type: 'text/csv' }), 'sweep.csv');

@@ -4,11 +4,12 @@
 // V(AP) − V(P1) likewise, each cell drawn as its point arrives.
 
 import { axes, diverging, legend, message, scale, ticks } from './chart.js';
+import { t } from './i18n.js';
 
 /** A heatmap of `value(row)` over the square of starts for the run's first a_IC². */
 export function drawSquareSweep(ctx, w, h, theme, run, value, label) {
   const aic2 = run.aic2[0];
-  const lg = legend(ctx, theme, [{ label: `${label} over the starts (ξ0, η0), a_IC² = ${aic2}`, colour: theme.ink }], w - 60);
+  const lg = legend(ctx, theme, [{ label: t('sweep2d.legend', { label, aic2 }), colour: theme.ink }], w - 60);
   const top = 10 + lg.height + 6;
   const side = Math.max(10, Math.min(w - 60 - 80, h - top - 44));
   const rect = { x: Math.max(60, Math.round((w - side - 80 + 60) / 2)), y: top, w: side, h: side };
@@ -34,14 +35,14 @@ export function drawSquareSweep(ctx, w, h, theme, run, value, label) {
     y,
     xTicks: ticks(lo0, hi0, 5),
     yTicks: ticks(lo0, hi0, 5),
-    xLabel: 'start ξ0 (x)',
-    yLabel: 'start η0 (y)',
+    xLabel: t('sweep2d.axis.x'),
+    yLabel: t('sweep2d.axis.y'),
     grid: rows.length === 0,
     yLabelX: rect.x - 46,
   });
   lg.draw(rect.x, 8);
   if (!rows.length) {
-    message(ctx, rect, theme, 'The first point is on its way.');
+    message(ctx, rect, theme, t('sweep.chart.first'));
     return null;
   }
   // The bar runs from white (the lowest) to red (the highest), as the cells.

@@ -34,6 +34,7 @@ import {
 
 import { absMaxOf, frameCount, lineField } from './snapshots.js';
 import { createSquareField, createSquareInitial, drawControls, isSquare, squareResult } from './views2d.js';
+import { t } from './i18n.js';
 
 const SUB = '₀₁₂₃₄₅₆₇₈₉';
 const sub = (n) => String(n).replace(/\d/g, (d) => SUB[d]);
@@ -43,13 +44,13 @@ const HANDLE_RADIUS = 7;
 // move left of it, and the axis label further still.
 const HANDLE_LEFT = 64;
 
-function timeMarker(ctx, rect, x, t, theme) {
+function timeMarker(ctx, rect, x, time, theme) {
   ctx.save();
   ctx.strokeStyle = theme.ink;
   ctx.globalAlpha = 0.7;
   ctx.setLineDash([4, 4]);
   ctx.lineWidth = 1;
-  const px = Math.round(x(t)) + 0.5;
+  const px = Math.round(x(time)) + 0.5;
   ctx.beginPath();
   ctx.moveTo(px, rect.y);
   ctx.lineTo(px, rect.y + rect.h);
@@ -170,14 +171,14 @@ export function createMapView(canvas, store) {
       y,
       xTicks: ticks(0, horizon, 5),
       yTicks: ticks(0, 1, 4),
-      xLabel: 'time t',
-      yLabel: 'position x',
+      xLabel: t('axis.time'),
+      yLabel: t('axis.position-x'),
       grid: !sim,
       yTickPad: HANDLE_RADIUS + 6,
     });
     lg.draw(rect.x, 8);
     if (!sim) {
-      message(ctx, rect, theme, 'The field appears after the first solve.');
+      message(ctx, rect, theme, t('chart.field-after-solve'));
       handles(ctx, model.starts, x(0), y, model.selected, theme);
       return null;
     }
@@ -219,8 +220,8 @@ export function createProfileView(canvas, store) {
     const sim = r?.sim;
     const items = [
       { label: 'z(x, t)', colour: theme.ink },
-      { label: 'footprint ξᵢ ± wᵢ', colour: colour(0), kind: 'band' },
-      { label: 'control uᵢ (right axis)', colour: colour(0), kind: 'stem' },
+      { label: t('legend.footprint'), colour: colour(0), kind: 'band' },
+      { label: t('legend.control-right'), colour: colour(0), kind: 'stem' },
     ];
     const lg = legend(ctx, theme, items, w - 60);
     const rect = { x: 52, y: 10 + lg.height + 6, w: Math.max(10, w - 52 - 60), h: 0 };
@@ -231,13 +232,13 @@ export function createProfileView(canvas, store) {
     const yu = scale(-uMax * 1.08, uMax * 1.08, rect.y + rect.h, rect.y);
     lg.draw(rect.x, 8);
     if (!sim) {
-      axes(ctx, rect, theme, { x, y, xTicks: ticks(0, 1, 5), yTicks: ticks(-1, 1, 4), xLabel: 'position x', yLabel: 'z' });
-      message(ctx, rect, theme, 'The profile appears after the first solve.');
+      axes(ctx, rect, theme, { x, y, xTicks: ticks(0, 1, 5), yTicks: ticks(-1, 1, 4), xLabel: t('axis.position-x'), yLabel: 'z' });
+      message(ctx, rect, theme, t('chart.profile-after-solve'));
       return null;
     }
     const k = Math.min(model.time, frameCount(sim.field_shape) - 1);
-    const t = sim.field_times[k];
-    const j = nearestTime(sim, t);
+    const now = sim.field_times[k];
+    const j = nearestTime(sim, now);
     const acts = r.scenario.actuators;
     // Footprints first, under the curve.
     acts.forEach((a, i) => {
@@ -255,10 +256,10 @@ export function createProfileView(canvas, store) {
       y,
       xTicks: ticks(0, 1, 5),
       yTicks: ticks(-zMax, zMax, 4),
-      xLabel: 'position x',
+      xLabel: t('axis.position-x'),
       yLabel: 'z(x, t)',
     });
-    rightAxis(ctx, rect, theme, yu, ticks(-uMax, uMax, 4), 'control u');
+    rightAxis(ctx, rect, theme, yu, ticks(-uMax, uMax, 4), t('axis.control'));
     clipTo(ctx, rect);
     zeroLine(ctx, rect, y, theme);
     ctx.strokeStyle = theme.ink;
@@ -293,8 +294,8 @@ export function createNormView(canvas, store) {
     const m = r?.scenario.actuators.length ?? model.starts.length;
     const dim = r?.scenario.dimension;
     const extra = [{ label: '‖Z(t)‖', colour: theme.ink }];
-    if (dim === 2) extra.push({ label: 'x solid, y dashed', colour: theme.muted, kind: 'dash' });
-    if (model.live) extra.push({ label: 'optimiser now', colour: theme.muted, kind: 'dash' });
+    if (dim === 2) extra.push({ label: t('legend.x-solid-y-dashed'), colour: theme.muted, kind: 'dash' });
+    if (model.live) extra.push({ label: t('legend.optimiser-now'), colour: theme.muted, kind: 'dash' });
     const lg = legend(ctx, theme, actuatorLegend(m, extra), w - 60);
     const top = 10 + lg.height + 6;
     const inner = Math.max(40, h - top - 40 - 14);
@@ -308,7 +309,7 @@ export function createNormView(canvas, store) {
     canvas.dataset.handles = [x(0), y(1), y(0) - y(1)].map((v) => v.toFixed(1)).join(',');
     const xTicks = ticks(0, horizon, 5);
     axes(ctx, upper, theme, { x, y: yn, xTicks, yTicks: ticks(0, nMax, 3), yLabel: '‖Z(t)‖', xTickLabels: false, yTickPad: HANDLE_RADIUS + 6 });
-    axes(ctx, lower, theme, { x, y, xTicks, yTicks: ticks(0, 1, 4), xLabel: 'time t', yLabel: dim === 2 ? 'position ξ (x, y)' : 'position ξ', yTickPad: HANDLE_RADIUS + 6 });
+    axes(ctx, lower, theme, { x, y, xTicks, yTicks: ticks(0, 1, 4), xLabel: t('axis.time'), yLabel: t(dim === 2 ? 'axis.position-xi.2d' : 'axis.position-xi'), yTickPad: HANDLE_RADIUS + 6 });
     lg.draw(upper.x, 8);
     if (sim) {
       ctx.save();
@@ -317,11 +318,11 @@ export function createNormView(canvas, store) {
       polyline(ctx, sim.times, sim.norms, x, yn);
       ctx.restore();
       trajectories(ctx, r.best.trajectory, horizon, x, y, theme, { dim });
-      const t = sim.field_times[model.time] ?? 0;
-      timeMarker(ctx, upper, x, t, theme);
-      timeMarker(ctx, lower, x, t, theme);
+      const now = sim.field_times[model.time] ?? 0;
+      timeMarker(ctx, upper, x, now, theme);
+      timeMarker(ctx, lower, x, now, theme);
     } else if (!model.live) {
-      message(ctx, upper, theme, 'Waiting for the first solve.');
+      message(ctx, upper, theme, t('chart.waiting'));
     }
     if (model.live) {
       ctx.save();
@@ -341,8 +342,8 @@ export function createInitialView(canvas, store) {
     if (isSquare(model) && squareResult(model)) return square(ctx, w, h, theme, model);
     const r = lineResult(model);
     const showGiven = Boolean(r?.knownIc && r.givenProfile);
-    const items = [{ label: 'worst-case z₀ (a_IC·v)', colour: theme.ink }];
-    if (showGiven) items.push({ label: 'given z₀ (P1)', colour: SERIES_COLOURS[1] });
+    const items = [{ label: t('legend.worst-case'), colour: theme.ink }];
+    if (showGiven) items.push({ label: t('legend.given'), colour: SERIES_COLOURS[1] });
     const m = r?.scenario.actuators.length ?? 0;
     for (let i = 0; i < m; i++) items.push({ label: `ξ${sub(i + 1)}(0)`, colour: colour(i), kind: 'dash' });
     const lg = legend(ctx, theme, items, w - 60);
@@ -352,10 +353,10 @@ export function createInitialView(canvas, store) {
     const [lo, hi] = extent(values, { zero: true });
     const x = scale(0, 1, rect.x, rect.x + rect.w);
     const y = scale(lo, hi, rect.y + rect.h, rect.y);
-    axes(ctx, rect, theme, { x, y, xTicks: ticks(0, 1, 5), yTicks: ticks(lo, hi, 4), xLabel: 'position x', yLabel: 'z₀(x)' });
+    axes(ctx, rect, theme, { x, y, xTicks: ticks(0, 1, 5), yTicks: ticks(lo, hi, 4), xLabel: t('axis.position-x'), yLabel: 'z₀(x)' });
     lg.draw(rect.x, 8);
     if (!r) {
-      message(ctx, rect, theme, 'Waiting for the first solve.');
+      message(ctx, rect, theme, t('chart.waiting'));
       return null;
     }
     const xs = r.worstProfile.map((_, j) => j / (r.worstProfile.length - 1));
@@ -390,7 +391,7 @@ export function createCostView(canvas, store) {
   return storeView(canvas, store, DRAWS.cost, (ctx, w, h, theme, model) => {
     const series = [...model.history.entries()];
     const items = series.map(([label, s]) => ({ label, colour: tint(s.start) }));
-    if (model.bestCost != null) items.push({ label: 'best so far', colour: theme.ink, kind: 'dash' });
+    if (model.bestCost != null) items.push({ label: t('legend.best-so-far'), colour: theme.ink, kind: 'dash' });
     const lg = legend(ctx, theme, items, w - 60);
     const rect = { x: 56, y: 10 + lg.height + 6, w: Math.max(10, w - 56 - 16), h: 0 };
     rect.h = Math.max(10, h - rect.y - 40);
@@ -413,12 +414,12 @@ export function createCostView(canvas, store) {
       y,
       xTicks: ticks(0, itMax, 5),
       yTicks: log ? logTicks(lo, hi) : ticks(lo, hi, 4),
-      xLabel: 'iteration (within each start)',
-      yLabel: log ? 'cost J (log)' : 'cost J',
+      xLabel: t('axis.iteration'),
+      yLabel: t(log ? 'axis.cost.log' : 'axis.cost'),
     });
     lg.draw(rect.x, 8);
     if (!costs.length) {
-      message(ctx, rect, theme, 'The cost of each iteration appears here while solving.');
+      message(ctx, rect, theme, t('chart.cost-while-solving'));
       return null;
     }
     clipTo(ctx, rect, 5);

@@ -12,6 +12,7 @@
 
 import { absMaxOf, fieldRows, frameCount } from './snapshots.js';
 import { ACTUATOR_COLOURS, axes, clipTo, colourBar, drawDetailed, heatmap, legend, message, polyline, scale, ticks, track, zeroLine } from './chart.js';
+import { t } from './i18n.js';
 
 const colour = (i) => ACTUATOR_COLOURS[i % ACTUATOR_COLOURS.length];
 const SUB = '₀₁₂₃₄₅₆₇₈₉';
@@ -105,7 +106,7 @@ export function createSquareField() {
     const r = squareResult(model);
     const m = r?.scenario.actuators.length ?? model.starts.length;
     const items = [];
-    for (let i = 0; i < m; i++) items.push({ label: `ξ${sub(i + 1)}(t) and its footprint`, colour: colour(i) });
+    for (let i = 0; i < m; i++) items.push({ label: t('legend.path-footprint', { xi: `ξ${sub(i + 1)}(t)` }), colour: colour(i) });
     const lg = legend(ctx, theme, items, w - 60);
     const rect = squareRect(w, h, 10 + lg.height + 6);
     const sim = r?.sim;
@@ -155,7 +156,7 @@ export function createSquareField() {
     });
     ctx.restore();
     if (!sim) {
-      message(ctx, rect, theme, model.live ? 'Solving…' : 'The field appears after the first solve.');
+      message(ctx, rect, theme, t(model.live ? 'chart.solving' : 'chart.field-after-solve'));
       return null;
     }
     return rect;
@@ -181,7 +182,7 @@ export function drawControls(ctx, w, h, theme, model) {
   const uMax = absMax(sim.controls) * 1.08;
   const x = scale(0, horizon, rect.x, rect.x + rect.w);
   const y = scale(-uMax, uMax, rect.y + rect.h, rect.y);
-  axes(ctx, rect, theme, { x, y, xTicks: ticks(0, horizon, 5), yTicks: ticks(-uMax, uMax, 4), xLabel: 'time t', yLabel: 'control u' });
+  axes(ctx, rect, theme, { x, y, xTicks: ticks(0, horizon, 5), yTicks: ticks(-uMax, uMax, 4), xLabel: t('axis.time'), yLabel: t('axis.control') });
   lg.draw(rect.x, 8);
   clipTo(ctx, rect);
   zeroLine(ctx, rect, y, theme);
@@ -196,14 +197,14 @@ export function drawControls(ctx, w, h, theme, model) {
       y,
     );
   }
-  const t = sim.field_times[model.time] ?? 0;
+  const now = sim.field_times[model.time] ?? 0;
   ctx.strokeStyle = theme.ink;
   ctx.globalAlpha = 0.7;
   ctx.setLineDash([4, 4]);
   ctx.lineWidth = 1;
   ctx.beginPath();
-  ctx.moveTo(Math.round(x(t)) + 0.5, rect.y);
-  ctx.lineTo(Math.round(x(t)) + 0.5, rect.y + rect.h);
+  ctx.moveTo(Math.round(x(now)) + 0.5, rect.y);
+  ctx.lineTo(Math.round(x(now)) + 0.5, rect.y + rect.h);
   ctx.stroke();
   ctx.restore();
   return rect;
