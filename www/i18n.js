@@ -95,6 +95,18 @@ export function setLanguage(code) {
   location.reload();
 }
 
+/** The language switch: a <select> of the languages, each named in itself; a choice reloads the page in it. */
+export function setupLanguageSwitch(select) {
+  select.replaceChildren(
+    ...Object.entries(LANGUAGES).map(([code, { name }]) => {
+      const option = new Option(name, code, false, code === current);
+      option.lang = code;
+      return option;
+    }),
+  );
+  select.addEventListener('change', () => setLanguage(select.value));
+}
+
 /**
  * Fills the static text of `root` from the catalogue: data-i18n (text), data-i18n-html
  * (the catalogue's own markup: sub- and superscripts, code), and data-i18n-<attribute>

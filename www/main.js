@@ -23,9 +23,10 @@ import { attachShortcuts } from './shortcuts.js';
 import { setupSolve } from './solve.js';
 import { setupSweep } from './sweep.js';
 import { createCostView, createInitialView, createMapView, createNormView, createProfileView } from './views.js';
-import { t, translatePage } from './i18n.js';
+import { setupLanguageSwitch, t, translatePage } from './i18n.js';
 
 translatePage(); // the static text of index.html, in the page's language, before anything else writes
+setupLanguageSwitch($('language'));
 
 const requested = Number(new URLSearchParams(location.search).get('workers'));
 const app = createApp({ workers: Math.max(1, Math.min(4, requested || navigator.hardwareConcurrency || 2)) });
