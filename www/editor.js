@@ -96,7 +96,8 @@ export function createEditor(root, { onChange, onSelect }) {
   }
 
   // One field: a text input; a per-axis field in 2D: x and y inputs (the error, which names
-  // the field, shows under both); `dimension`: a switch between its allowed values.
+  // the field, shows under both); `dimension`: a switch between its allowed values. The
+  // error follows the input at once; the decimal-comma note comes after it.
   function field(path, f, value, assign) {
     const id = idFor(path);
     const error = el('p', { id: `${id}-error`, className: 'field-error', hidden: true, dataset: { errorFor: path } });
@@ -114,7 +115,8 @@ export function createEditor(root, { onChange, onSelect }) {
       return el('div', { className: 'field', dataset: { path } }, label(id), select, error);
     }
     if (!f.per_axis) {
-      return el('div', { className: 'field', dataset: { path } }, label(id), ...input(id, path, f, value, assign), error);
+      const [node, note] = input(id, path, f, value, assign);
+      return el('div', { className: 'field', dataset: { path } }, label(id), node, error, note);
     }
     // The draft holds a per-axis field as [x, y] texts; the inputs write into that pair.
     const [vx, vy] = value;
@@ -122,14 +124,15 @@ export function createEditor(root, { onChange, onSelect }) {
       value[axis] = v;
     };
     if (draftDimension(draft) !== 2) {
-      return el('div', { className: 'field', dataset: { path } }, label(id), ...input(id, path, f, vx, setAxis(0)), error);
+      const [node, note] = input(id, path, f, vx, setAxis(0));
+      return el('div', { className: 'field', dataset: { path } }, label(id), node, error, note);
     }
     const [x, xNote] = input(id, path, f, vx, setAxis(0), `${meaning(path, f)}, x`);
     const [y, yNote] = input(`${id}-y`, path, f, vy, setAxis(1), `${meaning(path, f)}, y`);
     y.dataset.axis = 'y';
     x.dataset.axis = 'x';
     const pair = el('div', { className: 'axis-pair' }, el('span', { className: 'axis' }, 'x'), x, el('span', { className: 'axis' }, 'y'), y);
-    return el('div', { className: 'field per-axis', dataset: { path } }, label(id), pair, xNote, yNote, error);
+    return el('div', { className: 'field per-axis', dataset: { path } }, label(id), pair, error, xNote, yNote);
   }
 
   // ArrowUp/ArrowDown step a number (Shift: ×10, Alt: ×0.1); Enter solves at once.

@@ -144,6 +144,12 @@ export function allowedWords(text) {
   return s;
 }
 
+// What the library was given, in words: "the string "abc"" translated around the quoted text.
+function gotWords(text) {
+  const m = /^the string (".*")$/.exec(text);
+  return m ? t('lib.got.string', { text: m[1] }) : text;
+}
+
 /**
  * A library error message in the page's language: its known shapes (a field's value out of
  * range, an unknown field, a list of the wrong length) are translated around the field
@@ -158,7 +164,7 @@ export function libraryMessage(message) {
     return suggestion ? t('lib.unknown.suggest', { path, suggestion, fields }) : t('lib.unknown', { path, fields });
   }
   m = /^(\S+): got (.+); allowed: (.+)$/.exec(s);
-  if (m) return t('lib.invalid', { path: m[1], got: m[2], allowed: allowedWords(m[3]) });
+  if (m) return t('lib.invalid', { path: m[1], got: gotWords(m[2]), allowed: allowedWords(m[3]) });
   m = /^(\S+): (.+); allowed: (.+)$/.exec(s);
   if (m) return t('lib.invalid.other', { path: m[1], problem: m[2], allowed: allowedWords(m[3]) });
   m = /^scenario is not valid JSON: (.+)$/.exec(s);

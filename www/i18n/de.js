@@ -470,6 +470,7 @@ export default {
 
   'lib.allowed.whole': 'eine ganze Zahl in {range}',
   'lib.allowed.number': 'eine Zahl in {range}',
+  'lib.got.string': 'die Zeichenkette {text}',
   'lib.invalid': '{path}: erhalten {got}; erlaubt: {allowed}',
   'lib.invalid.other': '{path}: {problem}; erlaubt: {allowed}',
   'lib.unknown': '{path}: unbekanntes Feld; erlaubte Felder hier: {fields}',

@@ -475,6 +475,7 @@ export default {
   // the library's messages, by their shapes (i18n.js libraryMessage; English shows the library's own text)
   "lib.allowed.whole": "a whole number in {range}",
   "lib.allowed.number": "a number in {range}",
+  "lib.got.string": "the string {text}",
   "lib.invalid": "{path}: got {got}; allowed: {allowed}",
   "lib.invalid.other": "{path}: {problem}; allowed: {allowed}",
   "lib.unknown": "{path}: unknown field; allowed fields here: {fields}",

@@ -470,6 +470,7 @@ export default {
 
   'lib.allowed.whole': 'un número entero en {range}',
   'lib.allowed.number': 'un número en {range}',
+  'lib.got.string': 'la cadena {text}',
   'lib.invalid': '{path}: se recibió {got}; permitido: {allowed}',
   'lib.invalid.other': '{path}: {problem}; permitido: {allowed}',
   'lib.unknown': '{path}: campo desconocido; campos permitidos aquí: {fields}',

@@ -470,6 +470,7 @@ export default {
 
   'lib.allowed.whole': 'un nombre entier dans {range}',
   'lib.allowed.number': 'un nombre dans {range}',
+  'lib.got.string': 'la chaîne {text}',
   'lib.invalid': '{path} : reçu {got} ; autorisé : {allowed}',
   'lib.invalid.other': '{path} : {problem} ; autorisé : {allowed}',
   'lib.unknown': '{path} : champ inconnu ; champs autorisés ici : {fields}',
