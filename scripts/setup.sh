@@ -138,7 +138,8 @@ if [ "$WANT_BROWSER" = 1 ]; then
 fi
 
 # ---------------------------------------------------------------- npm packages
-if [ -d node_modules/playwright-core ] && [ node_modules/.package-lock.json -nt package-lock.json ]; then
+# playwright-core drives Chromium in the e2e tests; @axe-core/playwright runs axe-core there.
+if [ -d node_modules/playwright-core ] && [ -d node_modules/@axe-core/playwright ] && [ node_modules/.package-lock.json -nt package-lock.json ]; then
     step "npm packages: installed"
 else
     step "npm ci"

@@ -24,7 +24,12 @@ function symbolMath(spec) {
   if (lower && upper) node = mathNode('msubsup', node, token(lower), token(upper));
   else if (lower) node = mathNode('msub', node, token(lower));
   else if (upper) node = mathNode('msup', node, token(upper));
-  return mathNode('math', node);
+  // Its text for a reader that does not read MathML (a table's row header needs one):
+  // "a IC²", "t f".
+  const math = mathNode('math', node);
+  const power = { 2: '²', 3: '³' }[upper] ?? (upper ? `^${upper}` : '');
+  math.setAttribute('aria-label', `${base}${lower ? ` ${lower}` : ''}${power}`);
+  return math;
 }
 
 function row(...cells) {

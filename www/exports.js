@@ -113,7 +113,6 @@ export function setupExports(app) {
       button.className = 'secondary small png';
       button.dataset.canvas = view;
       button.title = t('export.png', { name });
-      button.setAttribute('aria-label', button.title);
       button.addEventListener('click', async () => {
         const blob = canvas.width > 0 && canvas.height > 0 ? await pngOf(canvas) : null;
         if (blob) download(blob, name);
@@ -129,7 +128,8 @@ export function setupExports(app) {
   }
   const pngCanvas = new WeakMap(); // button -> its canvas
   // A hidden chart (the paint panel's surface for the other dimension) hides its button. One
-  // shown button reads "PNG"; several in one panel are told apart by their canvas.
+  // shown button reads "PNG"; several in one panel are told apart by their canvas. The
+  // accessible name starts with the text shown (WCAG 2.5.3), then says what it saves.
   function label(hidden) {
     const panels = new Set();
     for (const [v, button] of pngButtons) {
@@ -138,7 +138,10 @@ export function setupExports(app) {
     }
     for (const tools of panels) {
       const shown = [...tools.children].filter((b) => !b.hidden);
-      for (const b of shown) b.textContent = shown.length === 1 ? 'PNG' : `PNG · ${b.dataset.canvas}`;
+      for (const b of shown) {
+        b.textContent = shown.length === 1 ? 'PNG' : `PNG · ${b.dataset.canvas}`;
+        b.setAttribute('aria-label', t('export.png.aria', { text: b.textContent, title: b.title }));
+      }
     }
   }
   addPngButtons(charts.get());

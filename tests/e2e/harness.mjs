@@ -78,11 +78,11 @@ export function useBrowser({ prepare, staticHost = Boolean(SITE) } = {}) {
 /**
  * Opens the page at `path` (query and hash) in a new context and records problems:
  * console errors (and warnings with `warnings`), uncaught exceptions, failed requests and
- * HTTP errors. `locale` is the browser's language (navigator.languages), English unless given.
- * Returns {page, context, problems}.
+ * HTTP errors. `locale` is the browser's language (navigator.languages), English unless given;
+ * `colorScheme` its light or dark preference. Returns {page, context, problems}.
  */
-export async function openPage({ viewport = { width: 1280, height: 800 }, deviceScaleFactor = 1, path = '', warnings = false, acceptDownloads = false, locale = 'en-US' } = {}) {
-  const context = await env.browser.newContext({ viewport, deviceScaleFactor, acceptDownloads, locale });
+export async function openPage({ viewport = { width: 1280, height: 800 }, deviceScaleFactor = 1, path = '', warnings = false, acceptDownloads = false, locale = 'en-US', colorScheme = 'light' } = {}) {
+  const context = await env.browser.newContext({ viewport, deviceScaleFactor, acceptDownloads, locale, colorScheme });
   const page = await context.newPage();
   const problems = [];
   const watchConsole = (where) => (msg) => {

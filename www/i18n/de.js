@@ -453,6 +453,7 @@ export default {
   'legend.ap-path': '{xi} von AP',
   'paint.prompt.2d': 'Malen Sie oben z₀(x, y): drücken und ziehen fügt einen Hügel hinzu (Umschalt oder die rechte Taste nimmt einen weg), oder wählen Sie eine Form.',
   'export.png': 'Diese Ansicht als PNG-Bild speichern ({name})',
+  'export.png.aria': '{text}: {title}',
   'export.png.empty': 'Diese Ansicht ist noch nicht gezeichnet (sie ist verborgen oder leer); nichts wurde gespeichert.',
   'import.file': '{name} importiert ({what})',
   'import.solved': '{file} und gelöst: J = {total}.',

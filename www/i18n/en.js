@@ -457,6 +457,7 @@ export default {
   "legend.ap-path": "AP's {xi}",
   "paint.prompt.2d": "Paint z₀(x, y) above: press and drag to add a bump (Shift or the right button takes one away), or pick a shape.",
   "export.png": "Save this view as a PNG image ({name})",
+  "export.png.aria": "{text}: {title}",
   "export.png.empty": "That view has not been drawn yet (it is hidden or empty); nothing was saved.",
   "import.file": "Imported {name} ({what})",
   "import.solved": "{file} and solved it: J = {total}.",

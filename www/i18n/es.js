@@ -453,6 +453,7 @@ export default {
   'legend.ap-path': '{xi} de AP',
   'paint.prompt.2d': 'Pinte z₀(x, y) arriba: pulse y arrastre para añadir un relieve (Mayús o el botón derecho quita uno), o elija una forma.',
   'export.png': 'Guardar esta vista como imagen PNG ({name})',
+  'export.png.aria': '{text}: {title}',
   'export.png.empty': 'Esa vista aún no se ha dibujado (está oculta o vacía); no se guardó nada.',
   'import.file': '{name} importado ({what})',
   'import.solved': '{file} y resuelto: J = {total}.',

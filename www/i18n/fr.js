@@ -453,6 +453,7 @@ export default {
   'legend.ap-path': '{xi} d’AP',
   'paint.prompt.2d': 'Peignez z₀(x, y) ci-dessus : appuyez et faites glisser pour ajouter une bosse (Maj ou le bouton droit en retire une), ou choisissez une forme.',
   'export.png': 'Enregistrer cette vue en image PNG ({name})',
+  'export.png.aria': '{text}: {title}',
   'export.png.empty': 'Cette vue n’est pas encore dessinée (elle est masquée ou vide) ; rien n’a été enregistré.',
   'import.file': '{name} importé ({what})',
   'import.solved': '{file} et résolu : J = {total}.',
