@@ -7,6 +7,7 @@
 import { fillAbout, openAbout } from './about.js';
 import { createApp } from './app.js';
 import { setupCompare } from './compare.js';
+import { setupDescriptions } from './describe.js';
 import { createEditor } from './editor.js';
 import { setupExports } from './exports.js';
 import { $ } from './format.js';
@@ -87,6 +88,7 @@ store.watch(['result'], ({ result: r }) => {
 });
 setupSolve(app);
 setupResult(app);
+setupDescriptions(app); // the charts in words, and the announcement of each final result
 setupLede(app);
 setupPlayer(app);
 // The lesson (lessons.js): a step loads its scenario; the link follows the open step.
