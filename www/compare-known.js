@@ -6,6 +6,7 @@ import { createPanel, noField, percent, withIc } from './compare-panel.js';
 import { certificateOf } from './certificate.js';
 import { $, byIds, duration, put, row, sig } from './format.js';
 import { t } from './i18n.js';
+import { describeCanvas } from './describe.js';
 
 export function knownVersusUnknown(app) {
   const panel = createPanel(app, 'known', t('known.failed'));
@@ -20,6 +21,7 @@ export function knownVersusUnknown(app) {
       ? { scenario: shown.ap.scenario, series: [{ sim: shown.ap.sim, trajectory: shown.ap.best.trajectory }, { sim: shown.sim, trajectory: shown.p1.best.trajectory }] }
       : emptyPair(working?.scenario),
   );
+  describeCanvas($('known-plot'), t('known.empty'));
 
   // In 2D and with a flow λ_max is often repeated at the optimum; any unit vector of its
   // eigenspace is then a worst case, and the library says which one P1 was given (the
@@ -55,10 +57,12 @@ export function knownVersusUnknown(app) {
       ? t('known.holds', { percent: percent((vAp - vP1) / vAp) })
       : t('known.fails');
     plot.invalidate();
+    describeCanvas($('known-plot'), t('describe.known', { ap: sig(ap.sim.norms.at(-1), 3), p1: sig(sim.norms.at(-1), 3), vap: sig(vAp, 6), vp1: sig(vP1, 6) }));
   }
 
   function clear() {
     shown = null;
+    describeCanvas($('known-plot'), t('known.empty'));
     for (const el of [ui.vAp, ui.vP1, ui.gap, ui.solve]) put(el, '—');
     parts.replaceChildren(...['AP', 'P1'].map((name) => row([name, '—', '—', '—'], true)));
     ui.verdict.textContent = '';

@@ -12,6 +12,7 @@ import { $, byIds, duration, put, sig } from './format.js';
 import { stateAt } from './snapshots.js';
 import { absMax, profileRows, squareAxes, squareMap, squareRect } from './views2d.js';
 import { t } from './i18n.js';
+import { describeCanvas } from './describe.js';
 
 export function paintedInitialCondition(app) {
   const panel = createPanel(app, 'paint', t('paint.failed'));
@@ -127,6 +128,7 @@ export function paintedInitialCondition(app) {
         ? t('paint.verdict', { percent: percent((apCost - vP1) / vP1) })
         : t('paint.verdict.fails');
     ui.results.hidden = false;
+    describe(t('describe.paint', { norm: sig(Math.sqrt(z2), 3), n: coefficients.length, vp1: sig(vP1, 6), ap: sig(apCost, 6) }));
     ui.scale.disabled = z2 === 0;
     ui.toEditor.disabled = false;
     painter.invalidate();
@@ -159,9 +161,14 @@ export function paintedInitialCondition(app) {
     say(t('paint.done', { time: duration(seconds) }), 'done');
   }
 
+  // The four views of the painting share one description: what was painted and what it costs.
+  const describe = (text) => describeCanvas(['paint', 'paint-square', 'paint-projected', 'paint-plot'].map($), text);
+  describe(t('describe.paint.empty'));
+
   function evaluate() {
     if (!painter.any()) {
       jobs.stop();
+      describe(t('describe.paint.empty'));
       shown = null;
       ui.results.hidden = true;
       ui.scale.disabled = true;

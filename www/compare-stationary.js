@@ -6,6 +6,7 @@ import { createBarView } from './compare-charts.js';
 import { createPanel, percent } from './compare-panel.js';
 import { $, byIds, duration, put, sig } from './format.js';
 import { t } from './i18n.js';
+import { describeCanvas } from './describe.js';
 
 export function mobileVersusStationary(app) {
   const panel = createPanel(app, 'stationary', t('stationary.failed'));
@@ -19,6 +20,7 @@ export function mobileVersusStationary(app) {
       { label: t('stationary.bar.parked'), value: shown.r.parked.total, colour: SERIES_COLOURS[9] },
     ],
   );
+  describeCanvas($('stationary-plot'), t('page.stationary-status'));
   // Positions are m·d values, actuator-major: on the square each actuator's is a point (x, y).
   const at = (positions, d) =>
     d === 2
@@ -40,6 +42,7 @@ export function mobileVersusStationary(app) {
         ? t('stationary.moving-better', { fixed: percent((fixed - mobile) / fixed), parked: percent((r.parked.total - mobile) / r.parked.total) })
         : t('stationary.fixed-better', { by: percent((mobile - fixed) / mobile), at: at(placement.positions, d), from: at(r.parked.positions, d) });
     bars.invalidate();
+    describeCanvas($('stationary-plot'), t('describe.stationary', { mobile: sig(mobile, 6), fixed: sig(fixed, 6), at: at(placement.positions, d), parked: sig(r.parked.total, 6) }));
   }
 
   async function place(job, r) {

@@ -13,6 +13,7 @@ import { $, byIds, row, sig, status } from './format.js';
 import { sweepSpec } from './scenario.js';
 import { drawSquareSweep } from './sweep2d.js';
 import { libraryMessage, readDecimal, t } from './i18n.js';
+import { describeCanvas } from './describe.js';
 
 // The grid's defaults, bounds and checks, its points and each point's scenario, and the CSV are
 // the library's (src/grid.rs, src/csv.rs): the same as the CLI's `sweep --xi0 --aic2`.
@@ -318,7 +319,25 @@ export function setupSweep(app) {
     setState('running', t('sweep.progress', { done: r.done, points: r.points.length, elapsed: clock(elapsed), left, now }));
   }
 
+  // Both charts in words: how many points, where V(AP) is lowest, how large the gap gets.
+  function describeRun(r) {
+    const rows = r?.rows.filter(Boolean) ?? [];
+    if (!rows.length) {
+      const empty = t(r ? 'sweep.chart.first' : 'sweep.chart.press');
+      describeCanvas($('sweep-costs'), empty);
+      describeCanvas($('sweep-gap'), empty);
+      return;
+    }
+    const best = rows.reduce((b, p) => (p.v_ap < b.v_ap ? p : b));
+    const at = best.yi0 === undefined ? String(best.xi0) : `(${best.xi0}, ${best.yi0})`;
+    const gaps = rows.map(gapOf);
+    describeCanvas($('sweep-costs'), t('describe.sweep', { done: rows.length, points: r.points.length, min: sig(best.v_ap, 6), at, aic2: best.aic2 }));
+    describeCanvas($('sweep-gap'), t('describe.sweep-gap', { min: sig(Math.min(...gaps), 3), max: sig(Math.max(...gaps), 3) }));
+  }
+  describeRun(null);
+
   function showRows(r) {
+    describeRun(r);
     ui.rows.replaceChildren(
       ...r.rows.filter(Boolean).map((p) =>
         row([

@@ -489,6 +489,12 @@ export default {
   'describe.actuator-now': 'Aktor {n} bei {at} mit Steuerung u = {u}',
   'describe.profile': 'Bei t = {t}: {actuators}.',
   'describe.path.1d.direct': 'Aktor {n} verlässt {start} und kommt bei {end} zur Ruhe.',
+  'describe.known': 'Durchgezogen, die Steuerung von AP: ‖Z(t_f)‖ = {ap}, V(AP) = {vap}. Gestrichelt, die von P1 beim ungünstigsten z₀ von AP: ‖Z(t_f)‖ = {p1}, V(P1) = {vp1}.',
+  'describe.stationary': 'Balken der Kosten J: mobil {mobile}, beste stationäre {fixed} bei ξ = {at}, geparkt bei ξ(0) {parked}.',
+  'describe.paint': 'Das gezeichnete z₀, projiziert auf {n} Moden, hat ‖Z₀‖ = {norm}. V(P1) dafür ist {vp1}; die Steuerung von AP kostet darauf {ap}.',
+  'describe.paint.empty': 'Noch ist nichts gezeichnet.',
+  'describe.sweep': '{done} von {points} Punkten fertig; V(AP) ist am niedrigsten, {min}, bei ξ0 = {at} mit a_IC² = {aic2}.',
+  'describe.sweep-gap': 'Die Lücke V(AP) − V(P1) reicht von {min} bis {max}.',
 
   'lib.allowed.whole': 'eine ganze Zahl in {range}',
   'lib.allowed.number': 'eine Zahl in {range}',

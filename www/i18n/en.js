@@ -496,6 +496,13 @@ export default {
 
   "describe.path.1d.direct": "Actuator {n} leaves {start} and settles at {end}.",
 
+  "describe.known": "Solid, AP’s guidance: ‖Z(t_f)‖ = {ap}, V(AP) = {vap}. Dashed, P1’s at AP’s worst-case z₀: ‖Z(t_f)‖ = {p1}, V(P1) = {vp1}.",
+  "describe.stationary": "Bars of the cost J: mobile {mobile}, best stationary {fixed} at ξ = {at}, parked at ξ(0) {parked}.",
+  "describe.paint": "The painted z₀, projected on {n} modes, has ‖Z₀‖ = {norm}. V(P1) for it is {vp1}; AP’s guidance costs {ap} on it.",
+  "describe.paint.empty": "Nothing is painted yet.",
+  "describe.sweep": "{done} of {points} points done; V(AP) is lowest, {min}, at ξ0 = {at} with a_IC² = {aic2}.",
+  "describe.sweep-gap": "The gap V(AP) − V(P1) ranges from {min} to {max}.",
+
   // the library's messages, by their shapes (i18n.js libraryMessage; English shows the library's own text)
   "lib.allowed.whole": "a whole number in {range}",
   "lib.allowed.number": "a number in {range}",

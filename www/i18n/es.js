@@ -489,6 +489,12 @@ export default {
   'describe.actuator-now': 'actuador {n} en {at} con control u = {u}',
   'describe.profile': 'En t = {t}: {actuators}.',
   'describe.path.1d.direct': 'El actuador {n} sale de {start} y se asienta en {end}.',
+  'describe.known': 'Continuo, el guiado de AP: ‖Z(t_f)‖ = {ap}, V(AP) = {vap}. A trazos, el de P1 en el z₀ del peor caso de AP: ‖Z(t_f)‖ = {p1}, V(P1) = {vp1}.',
+  'describe.stationary': 'Barras del coste J: móvil {mobile}, mejor estacionario {fixed} en ξ = {at}, aparcado en ξ(0) {parked}.',
+  'describe.paint': 'El z₀ dibujado, proyectado sobre {n} modos, tiene ‖Z₀‖ = {norm}. V(P1) para él es {vp1}; el guiado de AP cuesta {ap} sobre él.',
+  'describe.paint.empty': 'Aún no hay nada dibujado.',
+  'describe.sweep': '{done} de {points} puntos hechos; V(AP) es mínimo, {min}, en ξ0 = {at} con a_IC² = {aic2}.',
+  'describe.sweep-gap': 'La brecha V(AP) − V(P1) va de {min} a {max}.',
 
   'lib.allowed.whole': 'un número entero en {range}',
   'lib.allowed.number': 'un número en {range}',

@@ -489,6 +489,12 @@ export default {
   'describe.actuator-now': 'actionneur {n} en {at} avec la commande u = {u}',
   'describe.profile': 'En t = {t} : {actuators}.',
   'describe.path.1d.direct': 'L’actionneur {n} quitte {start} et se stabilise en {end}.',
+  'describe.known': 'En trait plein, le guidage d’AP : ‖Z(t_f)‖ = {ap}, V(AP) = {vap}. En tirets, celui de P1 au z₀ du pire cas d’AP : ‖Z(t_f)‖ = {p1}, V(P1) = {vp1}.',
+  'describe.stationary': 'Barres du coût J : mobile {mobile}, meilleur immobile {fixed} en ξ = {at}, garé en ξ(0) {parked}.',
+  'describe.paint': 'Le z₀ dessiné, projeté sur {n} modes, a ‖Z₀‖ = {norm}. V(P1) pour lui vaut {vp1} ; le guidage d’AP y coûte {ap}.',
+  'describe.paint.empty': 'Rien n’est encore dessiné.',
+  'describe.sweep': '{done} points sur {points} faits ; V(AP) est minimal, {min}, en ξ0 = {at} avec a_IC² = {aic2}.',
+  'describe.sweep-gap': 'L’écart V(AP) − V(P1) va de {min} à {max}.',
 
   'lib.allowed.whole': 'un nombre entier dans {range}',
   'lib.allowed.number': 'un nombre dans {range}',
