@@ -164,7 +164,15 @@ export function message(ctx, rect, theme, text) {
   ctx.font = theme.type(13);
   ctx.textAlign = 'center';
   ctx.textBaseline = 'middle';
-  ctx.fillText(text, rect.x + rect.w / 2, rect.y + rect.h / 2);
+  // Broken into lines that fit the plot (a long translation on a phone's narrow chart).
+  const lines = [];
+  for (const word of text.split(' ')) {
+    const line = lines.length ? `${lines.at(-1)} ${word}` : word;
+    if (lines.length && ctx.measureText(line).width <= rect.w - 16) lines[lines.length - 1] = line;
+    else lines.push(word);
+  }
+  const height = 17;
+  lines.forEach((line, i) => ctx.fillText(line, rect.x + rect.w / 2, rect.y + rect.h / 2 + (i - (lines.length - 1) / 2) * height));
   ctx.restore();
 }
 

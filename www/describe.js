@@ -8,7 +8,7 @@
 // the panels beyond the solve describe their own charts through describeCanvas().
 
 import { $, sig } from './format.js';
-import { t } from './i18n.js';
+import { startLabel, t } from './i18n.js';
 
 const two = (x) => (Number.isFinite(x) ? x.toFixed(2) : '—');
 const percent = (x) => `${Math.round(100 * x)} %`;
@@ -148,7 +148,7 @@ export function setupDescriptions(app) {
     const all = r.runs.reduce((n, run) => n + run.iterations, 0);
     describeCanvas(
       canvas('cost-plot'),
-      t('describe.cost', { starts: r.runs.length, label: r.best.start, cost: sig(r.best.cost.total, 6), iterations: r.best.iterations, all }),
+      t('describe.cost', { starts: r.runs.length, label: startLabel(r.best.start), cost: sig(r.best.cost.total, 6), iterations: r.best.iterations, all }),
     );
   }
 

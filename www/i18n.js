@@ -134,6 +134,16 @@ export function readDecimal(typed) {
   return { text: dotted, read: Number(dotted) };
 }
 
+// The words of the library's start labels ("parked", "sine 2 −", "x constant +", "warm start").
+const START_WORDS = { parked: () => t('start.parked'), constant: () => t('start.constant'), sine: () => t('start.sine'), 'warm start': () => t('start.warm') };
+/** A start's label from the library with its words translated (its numbers and signs kept). */
+export const startLabel = (label) => String(label).replace(/\b(warm start|parked|constant|sine)\b/g, (word) => START_WORDS[word]());
+
+// The library's reasons an optimiser run stopped (optimize::Termination).
+const TERMINATIONS = { cost_change: () => t('termination.cost_change'), gradient: () => t('termination.gradient'), max_iterations: () => t('termination.max_iterations'), line_search: () => t('termination.line_search') };
+/** Why a run stopped, in words ("cost_change" → "cost change"); an unknown reason as the library writes it. */
+export const terminationWords = (name) => (Object.hasOwn(TERMINATIONS, name) ? TERMINATIONS[name]() : String(name).replaceAll('_', ' '));
+
 /** "a number in (0, 1]", "a whole number in [1, 64]": the library's range in words, translated. */
 export function allowedWords(text) {
   const s = String(text ?? '');

@@ -4,7 +4,7 @@
 
 import { certificateOf, describe } from './certificate.js';
 import { $, byIds, duration, put, row, sig } from './format.js';
-import { t } from './i18n.js';
+import { startLabel, t, terminationWords } from './i18n.js';
 
 export function setupResult(app) {
   const { store } = app;
@@ -81,10 +81,10 @@ export function setupResult(app) {
     const rel = best.eigen_gap / Math.abs(best.lambda_max);
     put($('eigen-gap'), t('result.eigen-gap', { gap: sig(best.eigen_gap, 4), rel: sig(rel, 3) }), best.eigen_gap);
     put($('problem'), t(best.problem === 'AP' ? 'result.problem.ap' : 'result.problem.p1'));
-    put($('best-start'), best.smoothed ? t('result.smoothed', { start: best.start }) : best.start);
+    put($('best-start'), best.smoothed ? t('result.smoothed', { start: startLabel(best.start) }) : startLabel(best.start));
     const all = r.runs.reduce((n, run) => n + run.iterations, 0);
     put($('iterations'), `${best.iterations} / ${all}`);
-    put($('termination'), best.termination.replaceAll('_', ' '));
+    put($('termination'), terminationWords(best.termination));
     const solveTime = $('solve-time');
     const how = r.warm ? t('result.warm') : t(r.workers === 1 ? 'result.multistart.one' : 'result.multistart.other', { n: r.workers });
     put(solveTime, `${duration(r.seconds)} (${how})`, r.seconds);
@@ -104,7 +104,7 @@ export function setupResult(app) {
     $('runs').tBodies[0].replaceChildren(
       ...r.runs.map(({ start, cost, iterations, image_of: of }) => {
         // A start a symmetry maps onto an earlier one is not run: its solution is that one's mapped.
-        const tr = row([start, sig(cost, 10), of === undefined ? String(iterations) : [`${iterations} *`, iterations]]);
+        const tr = row([startLabel(start), sig(cost, 10), of === undefined ? String(iterations) : [`${iterations} *`, iterations]]);
         if (of !== undefined) tr.cells[2].title = t('result.image', { of });
         if (start === best.start) tr.className = 'best';
         return tr;

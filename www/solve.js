@@ -9,7 +9,7 @@ import { warmStartFits } from './pkg/diffusion_guidance.js'; // initialised by p
 import { FOLLOW_QUIET_MS } from './app.js';
 import { $, duration, sig, status } from './format.js';
 import { draftFromScenario, scenarioFromDraft } from './scenario.js';
-import { libraryMessage, t } from './i18n.js';
+import { libraryMessage, startLabel, t } from './i18n.js';
 
 const DEBOUNCE_MS = 150;
 const PROGRESS_DRAW_MS = 100;
@@ -226,7 +226,7 @@ export function setupSolve(app) {
         setProgress(t('solve.warm.progress', { iteration: lead.iteration, cost: sig(lead.cost, 8) }));
       } else {
         const best = summary.bestCost == null ? '' : t('solve.progress.best', { cost: sig(summary.bestCost, 8) });
-        const running = summary.running.map((r) => t('solve.progress.start', { label: r.label, iteration: r.iteration, cost: sig(r.cost, 6) })).join('; ');
+        const running = summary.running.map((r) => t('solve.progress.start', { label: startLabel(r.label), iteration: r.iteration, cost: sig(r.cost, 6) })).join('; ');
         setProgress(t('solve.progress', { finished: summary.finished, starts: summary.starts ?? '…', best, running: running ? t('solve.progress.running', { running }) : '' }));
       }
       store.set({ history: new Map(rec.history), bestCost: rec.bestCost, live: rec.live });

@@ -34,7 +34,7 @@ import {
 
 import { absMaxOf, frameCount, lineField } from './snapshots.js';
 import { createSquareField, createSquareInitial, drawControls, isSquare, squareResult } from './views2d.js';
-import { t } from './i18n.js';
+import { startLabel, t } from './i18n.js';
 
 const SUB = '₀₁₂₃₄₅₆₇₈₉';
 const sub = (n) => String(n).replace(/\d/g, (d) => SUB[d]);
@@ -390,7 +390,7 @@ export function createCostView(canvas, store) {
   const tint = (start) => SERIES_COLOURS[start % SERIES_COLOURS.length];
   return storeView(canvas, store, DRAWS.cost, (ctx, w, h, theme, model) => {
     const series = [...model.history.entries()];
-    const items = series.map(([label, s]) => ({ label, colour: tint(s.start) }));
+    const items = series.map(([label, s]) => ({ label: startLabel(label), colour: tint(s.start) }));
     if (model.bestCost != null) items.push({ label: t('legend.best-so-far'), colour: theme.ink, kind: 'dash' });
     const lg = legend(ctx, theme, items, w - 60);
     const rect = { x: 56, y: 10 + lg.height + 6, w: Math.max(10, w - 56 - 16), h: 0 };

@@ -503,6 +503,15 @@ export default {
   "describe.sweep": "{done} of {points} points done; V(AP) is lowest, {min}, at ξ0 = {at} with a_IC² = {aic2}.",
   "describe.sweep-gap": "The gap V(AP) − V(P1) ranges from {min} to {max}.",
 
+  "start.parked": "parked",
+  "start.constant": "constant",
+  "start.sine": "sine",
+  "start.warm": "warm start",
+  "termination.cost_change": "cost change",
+  "termination.gradient": "gradient",
+  "termination.max_iterations": "max iterations",
+  "termination.line_search": "line search",
+
   // the library's messages, by their shapes (i18n.js libraryMessage; English shows the library's own text)
   "lib.allowed.whole": "a whole number in {range}",
   "lib.allowed.number": "a number in {range}",
