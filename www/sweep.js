@@ -359,6 +359,15 @@ export function setupSweep(app) {
     if (event.key === 'Enter' && !ui.run.disabled) start();
   });
   ui.grid.addEventListener('input', clearInputError);
+  // A number typed with a decimal comma: the note under its input says how it was read.
+  for (const input of [ui.from, ui.to, ui.step]) {
+    const note = $(`${input.id}-note`);
+    input.addEventListener('input', () => {
+      const { read } = readDecimal(input.value);
+      note.hidden = read === null;
+      note.textContent = read === null ? '' : t('input.read-as', { value: String(read) });
+    });
+  }
   ui.cancel.addEventListener('click', () => {
     if (!run || run.stopping) return;
     run.cancelled = true;

@@ -112,6 +112,10 @@ test('in German "0,25" is read as 0.25, the page says so, and the solve uses it'
     // A number typed with a point needs no note.
     await page.fill('#f-actuators-0-start', '0.3');
     await note.waitFor({ state: 'hidden' });
+    // The sweep's grid too.
+    await page.fill('#sweep-step', '0,1');
+    assert.equal(await page.textContent('#sweep-step-note'), de['input.read-as'].replace('{value}', '0.1'));
+    assert.equal(await page.isVisible('#sweep-step-note'), true);
     assert.deepEqual(problems, []);
   } finally {
     await context.close();
