@@ -2,9 +2,9 @@
 // table is built from the library's scenario format and its shortcut table from the shortcut
 // list, so neither can drift from what the solver and the page do.
 
+import { allowedWords, t, tOr } from './i18n.js';
 import { actuatorFields, icFields, topFields } from './scenario.js';
 import { CANVAS_KEYS, SHORTCUTS } from './shortcuts.js';
-import { allowedWords, t, tOr } from './i18n.js';
 
 const MATHML = 'http://www.w3.org/1998/Math/MathML';
 

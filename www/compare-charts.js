@@ -4,8 +4,8 @@
 
 import { ACTUATOR_COLOURS, axes, clipTo, createCanvasView, extent, legend, message, polyline, scale, ticks } from './chart.js';
 import { sig } from './format.js';
-import { HANDLE_RADIUS, paths, squareAxes, startRings } from './views2d.js';
 import { t } from './i18n.js';
+import { HANDLE_RADIUS, paths, squareAxes, startRings } from './views2d.js';
 
 const actuatorColour = (i) => ACTUATOR_COLOURS[i % ACTUATOR_COLOURS.length];
 

@@ -4,9 +4,9 @@
 import { createPairView, emptyPair } from './compare-charts.js';
 import { createPanel, noField, percent, withIc } from './compare-panel.js';
 import { certificateOf } from './certificate.js';
+import { describeCanvas } from './describe.js';
 import { $, byIds, duration, put, row, sig } from './format.js';
 import { t } from './i18n.js';
-import { describeCanvas } from './describe.js';
 
 export function knownVersusUnknown(app) {
   const panel = createPanel(app, 'known', t('known.failed'));

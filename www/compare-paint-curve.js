@@ -4,8 +4,8 @@
 
 import { sampleNorm } from './pkg/diffusion_guidance.js'; // initialised by pool.js before the schema is known
 import { SERIES_COLOURS, axes, clipTo, createCanvasView, legend, polyline, scale, ticks, zeroLine } from './chart.js';
-import { sampling } from './scenario.js';
 import { t } from './i18n.js';
+import { sampling } from './scenario.js';
 
 // Preset shapes of z₀(x), before scaling to ‖z₀‖ ≈ a_IC.
 const SHAPES = {

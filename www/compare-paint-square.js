@@ -5,9 +5,9 @@
 
 import { sampleNorm } from './pkg/diffusion_guidance.js'; // initialised by pool.js before the schema is known
 import { ACTUATOR_COLOURS, clipTo, createCanvasView, heatmap, legend } from './chart.js';
+import { t } from './i18n.js';
 import { sampling } from './scenario.js';
 import { HANDLE_RADIUS, absMax, canvas2dData, paths, squareAxes, squareMap, squareRect, startRings, sub } from './views2d.js';
-import { t } from './i18n.js';
 
 const SIGMA = 0.07; // the brush's standard deviation
 const KEY_STEP = 0.05; // the brush's move per arrow key (Shift: 0.2)

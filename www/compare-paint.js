@@ -8,11 +8,11 @@ import { createPairView, emptyPair } from './compare-charts.js';
 import { createCurvePainter } from './compare-paint-curve.js';
 import { createSquarePainter } from './compare-paint-square.js';
 import { createPanel, noField, percent, withIc } from './compare-panel.js';
+import { describeCanvas } from './describe.js';
 import { $, byIds, duration, put, sig } from './format.js';
+import { t } from './i18n.js';
 import { stateAt } from './snapshots.js';
 import { absMax, profileRows, squareAxes, squareMap, squareRect } from './views2d.js';
-import { t } from './i18n.js';
-import { describeCanvas } from './describe.js';
 
 export function paintedInitialCondition(app) {
   const panel = createPanel(app, 'paint', t('paint.failed'));

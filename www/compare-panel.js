@@ -2,8 +2,8 @@
 // app's job queue), and the scenario with another initial condition.
 
 import { $, sig, status } from './format.js';
-import { sampling } from './scenario.js';
 import { t } from './i18n.js';
+import { sampling } from './scenario.js';
 
 /** The closed loop's points for a panel that draws no field, only ‖Z(t)‖ and ξ(t) (the library's fewest). */
 export const noField = () => sampling().fewest_points;

@@ -4,9 +4,9 @@
 import { SERIES_COLOURS } from './chart.js';
 import { createBarView } from './compare-charts.js';
 import { createPanel, percent } from './compare-panel.js';
+import { describeCanvas } from './describe.js';
 import { $, byIds, duration, put, sig } from './format.js';
 import { t } from './i18n.js';
-import { describeCanvas } from './describe.js';
 
 export function mobileVersusStationary(app) {
   const panel = createPanel(app, 'stationary', t('stationary.failed'));

@@ -3,8 +3,8 @@
 // next to the field it names. It holds the draft (the texts typed); it never validates.
 
 import { ACTUATOR_COLOURS } from './chart.js';
-import { actuatorFields, draftDimension, limits, newActuator, topFields } from './scenario.js';
 import { libraryMessage, readDecimal, t, tOr } from './i18n.js';
+import { actuatorFields, draftDimension, limits, newActuator, topFields } from './scenario.js';
 
 const el = (tag, props = {}, ...children) => {
   const node = document.createElement(tag);

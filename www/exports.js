@@ -6,8 +6,8 @@
 import { closedLoopCsv, readInput, resultJson } from './pkg/diffusion_guidance.js'; // initialised by pool.js before any import or result
 import { charts } from './chart.js';
 import { $, sig, status } from './format.js';
-import { limits } from './scenario.js';
 import { libraryMessage, t } from './i18n.js';
+import { limits } from './scenario.js';
 
 const MiB = (n) => `${(n / (1 << 20)).toFixed(1)} MiB`;
 

@@ -6,9 +6,9 @@
 
 import { FOLLOW_QUIET_MS } from './app.js';
 import { $ } from './format.js';
+import { language, languageChosen, libraryMessage, t } from './i18n.js';
 import { stepName, stepNamed } from './lessons.js';
 import { LinkError, PRESETS, decodeLink, diffFromDefaults, encodeLink, hasEmbedFlag, hasPresentFlag, oversize, presetIndex, sizeMessage, withFlags } from './scenario.js';
-import { language, languageChosen, libraryMessage, t } from './i18n.js';
 
 /** Returns {openLink(fallback), setPresent(on)}: see below. */
 export function setupLinks(app) {

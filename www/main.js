@@ -11,6 +11,7 @@ import { setupDescriptions } from './describe.js';
 import { createEditor } from './editor.js';
 import { setupExports } from './exports.js';
 import { $ } from './format.js';
+import { setupLanguageSwitch, t, translatePage } from './i18n.js';
 import { attachSquareDragging, attachStartDragging } from './interact.js';
 import { createJobs } from './jobs.js';
 import { setupLede } from './lede.js';
@@ -24,7 +25,6 @@ import { attachShortcuts } from './shortcuts.js';
 import { setupSolve } from './solve.js';
 import { setupSweep } from './sweep.js';
 import { createCostView, createInitialView, createMapView, createNormView, createProfileView } from './views.js';
-import { setupLanguageSwitch, t, translatePage } from './i18n.js';
 
 translatePage(); // the static text of index.html, in the page's language, before anything else writes
 setupLanguageSwitch($('language'));

@@ -8,8 +8,8 @@
 import { warmStartFits } from './pkg/diffusion_guidance.js'; // initialised by pool.js before the first solve
 import { FOLLOW_QUIET_MS } from './app.js';
 import { $, duration, sig, status } from './format.js';
-import { draftFromScenario, scenarioFromDraft } from './scenario.js';
 import { libraryMessage, startLabel, t } from './i18n.js';
+import { draftFromScenario, scenarioFromDraft } from './scenario.js';
 
 const DEBOUNCE_MS = 150;
 const PROGRESS_DRAW_MS = 100;

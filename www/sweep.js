@@ -7,13 +7,13 @@
 // point, as the CLI gives each core its own.
 
 import { sweepCsv, sweepGrid, sweepPoints } from './pkg/diffusion_guidance.js'; // initialised by pool.js (start() waits for it)
+import { describeCanvas } from './describe.js';
 import { download } from './exports.js';
 import { SERIES_COLOURS, axes, clipTo, createCanvasView, extent, legend, message, polyline, scale, ticks, zeroLine } from './chart.js';
 import { $, byIds, row, sig, status } from './format.js';
+import { libraryMessage, readDecimal, t } from './i18n.js';
 import { sweepSpec } from './scenario.js';
 import { drawSquareSweep } from './sweep2d.js';
-import { libraryMessage, readDecimal, t } from './i18n.js';
-import { describeCanvas } from './describe.js';
 
 // The grid's defaults, bounds and checks, its points and each point's scenario, and the CSV are
 // the library's (src/grid.rs, src/csv.rs): the same as the CLI's `sweep --xi0 --aic2`.

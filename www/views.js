@@ -32,9 +32,9 @@ import {
   ticks,
 } from './chart.js';
 
+import { startLabel, t } from './i18n.js';
 import { absMaxOf, frameCount, lineField } from './snapshots.js';
 import { createSquareField, createSquareInitial, drawControls, isSquare, squareResult } from './views2d.js';
-import { startLabel, t } from './i18n.js';
 
 const SUB = '₀₁₂₃₄₅₆₇₈₉';
 const sub = (n) => String(n).replace(/\d/g, (d) => SUB[d]);

@@ -10,9 +10,9 @@
 //
 // A guidance row and a trajectory row hold m·2 numbers, actuator-major (x₁, y₁, x₂, y₂, …).
 
+import { t } from './i18n.js';
 import { absMaxOf, fieldRows, frameCount } from './snapshots.js';
 import { ACTUATOR_COLOURS, axes, clipTo, colourBar, drawDetailed, heatmap, legend, message, polyline, scale, ticks, track, zeroLine } from './chart.js';
-import { t } from './i18n.js';
 
 const colour = (i) => ACTUATOR_COLOURS[i % ACTUATOR_COLOURS.length];
 const SUB = '₀₁₂₃₄₅₆₇₈₉';
