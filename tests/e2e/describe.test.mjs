@@ -90,6 +90,8 @@ test('a drag’s re-solves are not announced; its final result is, once', async 
     }
     assert.ok(seq >= first + 3, 'results were shown during the drag');
     assert.deepEqual(await page.evaluate(() => window.told), [], 'nothing is announced while dragging');
+    // Let go a little further on: the drag's last edit, whose result is told.
+    await page.mouse.move(at(0.3).x, at(0.3).y);
     await page.mouse.up();
     await waitForResult(page, seq);
     await page.waitForFunction(() => document.getElementById('announce').dataset.seq === document.getElementById('cost-total').dataset.seq);

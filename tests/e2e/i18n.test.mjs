@@ -45,7 +45,7 @@ test('the browser’s language picks the catalogue: German text, labels and lang
     // The field labels come from the catalogue by field key, not the library's English.
     assert.equal(await page.textContent('label[for="f-modes"] .meaning'), de['field.modes.meaning']);
     // No text or attribute shows a key instead of its text (t() shows an unknown key as itself).
-    const keys = new RegExp(`\\b(${[...new Set(Object.keys(de).map((k) => k.split('.')[0]))].join('|')})\\.[\\w-]+\\.?[\\w-]*`);
+    const keys = new RegExp(`(?<![\\w-])(${[...new Set(Object.keys(de).map((k) => k.split('.')[0]))].join('|')})\\.[\\w-]+\\.?[\\w-]*`);
     const shown = await page.evaluate(() => [document.body.innerText, ...[...document.querySelectorAll('[aria-label], [title]')].map((n) => `${n.getAttribute('aria-label') ?? ''} ${n.title}`)].join('\n'));
     assert.equal(keys.exec(shown)?.[0] ?? null, null);
     assert.deepEqual(problems, []);
