@@ -95,6 +95,17 @@ export function setLanguage(code) {
   location.reload();
 }
 
+/**
+ * Reloads the page when its hash now names another of the page's languages (a link pasted into
+ * the open page changes only the hash); returns whether it does.
+ */
+export function followLinkLanguage() {
+  const code = linkLanguage(location.hash);
+  if (code === null || code === current) return false;
+  location.reload();
+  return true;
+}
+
 /** The language switch: a <select> of the languages, each named in itself; a choice reloads the page in it. */
 export function setupLanguageSwitch(select) {
   select.replaceChildren(

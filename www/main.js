@@ -11,7 +11,7 @@ import { setupDescriptions } from './describe.js';
 import { createEditor } from './editor.js';
 import { setupExports } from './exports.js';
 import { $ } from './format.js';
-import { setupLanguageSwitch, t, translatePage } from './i18n.js';
+import { followLinkLanguage, setupLanguageSwitch, t, translatePage } from './i18n.js';
 import { attachSquareDragging, attachStartDragging } from './interact.js';
 import { createJobs } from './jobs.js';
 import { setupLede } from './lede.js';
@@ -176,6 +176,7 @@ app.pool.ready.then(
     // A link pasted into the address bar of the open page changes only the hash.
     // A refused one is replaced by the link of what the page shows.
     window.addEventListener('hashchange', async () => {
+      if (followLinkLanguage()) return; // the link names another language: the page reloads in it
       if (!(await links.openLink(t('link.fallback.previous')))) app.requestSolve();
     });
   },

@@ -83,6 +83,10 @@ test('a link’s &lang= names the language; a bad one is ignored and the browser
   try {
     await solvedAnyLanguage(page);
     assert.equal((await shows(page)).lang, 'es');
+    // A link pasted into the open page (only the hash changes) reloads it in its language.
+    await Promise.all([page.waitForEvent('load'), page.evaluate(() => (location.hash = 'lang=fr'))]);
+    await solvedAnyLanguage(page);
+    assert.equal((await shows(page)).lang, 'fr');
     for (const bad of ['lang=xx', 'lang=', 'lang=%3Cscript%3E', 'lang=DE-DE-%00', `lang=${'e'.repeat(5000)}`, 'lang=__proto__', 'lang=constructor', 'lang=toString']) {
       const other = await context.newPage();
       await other.goto(`${page.url().replace(/#.*$/, '')}#present&${bad}`);
