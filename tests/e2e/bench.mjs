@@ -10,6 +10,8 @@
 // and the same scenario solved by the native CLI when target/release/diffusion-guidance exists.
 //
 //   node tests/e2e/bench.mjs [SCENARIO_JSON] [--repeat N] [--root DIR]
+//   node tests/e2e/bench.mjs --open [--pages N] [--root WWW] [--vs WWW]   (bench_open.mjs: opening
+//       the page and its first edits, fresh pages, one page's www/ against another's)
 //
 // (default '{}', 5 repeats; DIR is another checkout: its www/, with www/pkg built, is served
 // and its target/release/diffusion-guidance timed, to measure a baseline side by side)
@@ -27,6 +29,11 @@ import { startServer } from '../../scripts/serve.mjs';
 import { scriptedDrag } from './scripted_drag.mjs';
 
 const args = process.argv.slice(2);
+if (args.includes('--open')) {
+  const { benchOpen } = await import('./bench_open.mjs');
+  await benchOpen(args.filter((a) => a !== '--open'));
+  process.exit(0);
+}
 const repeatAt = args.indexOf('--repeat');
 const REPEAT = repeatAt >= 0 ? Number(args.splice(repeatAt, 2)[1]) : 5;
 const rootAt = args.indexOf('--root');
