@@ -37,7 +37,12 @@ async function compileSolver() {
  *          validate, solve, estimate, cancel, simulate, task, busy, status (what onStatus is told)}
  */
 export function createPool(size, onRestart, onStatus = () => {}) {
-  let nextId = 1;
+  // What boot.js started (the compile, the workers, the first solve), when it started as many
+  // workers as this pool has.
+  const boot = globalThis.dgBoot?.size === size ? globalThis.dgBoot : null;
+  if (globalThis.dgBoot && !boot) for (const b of globalThis.dgBoot.workers) b.worker.terminate();
+  delete globalThis.dgBoot;
+  let nextId = boot?.nextId ?? 1;
   const slots = [];
   let job = null; // the running solve: {id, parts, handlers, ...}
   let shown = null; // the part that holds the last merged result's best (its worker keeps its Solver)
@@ -49,7 +54,7 @@ export function createPool(size, onRestart, onStatus = () => {}) {
     resolveReady = resolve;
     rejectReady = reject;
   });
-  const compiled = compileSolver();
+  const compiled = boot?.compiled ?? compileSolver();
   compiled.catch((e) => rejectReady(new Error(`could not load the solver: ${e.message}`)));
   // The module here merges the workers' shares (mergeResults) and validates the editor's
   // scenarios (validateScenario, bounded work: 0.06 ms on the paper example, where a round trip
@@ -69,17 +74,30 @@ export function createPool(size, onRestart, onStatus = () => {}) {
   };
   const report = () => onStatus(pool.status());
 
-  function spawn(index, failures = 0) {
-    const worker = new Worker(WORKER_URL, { type: 'module' });
+  // A new worker, or (`booted`) one boot.js started and sent the module: the events it held
+  // are handled now, in order, after this slot's own.
+  function spawn(index, failures = 0, booted = null) {
+    const worker = booted?.worker ?? new Worker(WORKER_URL, { type: 'module' });
     const slot = { index, worker, ready: false, failures };
     slots[index] = slot;
-    worker.onmessage = ({ data }) => receive(slot, data);
-    worker.onerror = (event) => {
+    if (booted && job?.early) job.parts[index].slot = slot; // its share of the first solve
+    const onMessage = ({ data }) => receive(slot, data);
+    const onError = (event) => {
       event.preventDefault();
       die(slot, event.message || 'the worker stopped');
     };
-    worker.onmessageerror = () => die(slot, 'a message from the worker could not be read');
-    compiled.then((module) => worker.postMessage({ type: 'module', module }), () => {});
+    const onMessageError = () => die(slot, 'a message from the worker could not be read');
+    worker.onmessage = onMessage;
+    worker.onerror = onError;
+    worker.onmessageerror = onMessageError;
+    if (booted) {
+      for (const event of booted.held) {
+        if (slots[index] !== slot) break; // it died meanwhile
+        ({ message: onMessage, error: onError, messageerror: onMessageError })[event.type](event);
+      }
+    } else {
+      compiled.then((module) => worker.postMessage({ type: 'module', module }), () => {});
+    }
     return slot;
   }
 
@@ -303,6 +321,18 @@ export function createPool(size, onRestart, onStatus = () => {}) {
     return reply.type === 'valid' ? { ok: true, scenario: reply.scenario } : { ok: false, message: reply.error.message, error: reply.error };
   };
 
+  // Whether two scenario texts are the same complete scenario (this thread's module fills in
+  // the defaults).
+  function sameScenario(a, b) {
+    if (!local) return false;
+    try {
+      const [x, y] = [a, b].map((text) => validateScenario(text, false));
+      return !x.error && !y.error && JSON.stringify(x.scenario) === JSON.stringify(y.scenario);
+    } catch {
+      return false;
+    }
+  }
+
   /**
    * Starts a solve, replacing any running one. `workers` > 1 shares a multistart.
    * handlers: progress(summary, worker, report), result(merged, seconds), cancelled(),
@@ -314,13 +344,26 @@ export function createPool(size, onRestart, onStatus = () => {}) {
    * can start meanwhile. The solve is no longer running once `solved` has come.
    */
   pool.solve = ({ scenario, knownIc, multistart, warmStart, workers = 1, deferLoop = false }, handlers) => {
+    const count = multistart ? Math.max(1, Math.min(workers, slots.length)) : 1;
+    if (early) {
+      const j = early;
+      early = null;
+      if (multistart && !warmStart && count === j.parts.length && Boolean(knownIc) === j.early.knownIc && sameScenario(scenario, j.early.scenario)) {
+        // boot.js's first solve is this one: its handlers are told what it has reported.
+        j.handlers = handlers;
+        j.args = { scenario, knownIc };
+        queueMicrotask(() => {
+          for (const [name, args] of j.early.calls) handlers[name]?.(...args);
+        });
+        return j;
+      }
+    }
     if (job) {
       // A replaced solve reports nothing more; its workers stop at their next slice.
       cancelParts(job);
       job = null;
     }
     shown = null; // the workers let go of the last solve's Solvers now
-    const count = multistart ? Math.max(1, Math.min(workers, slots.length)) : 1;
     const j = { handlers, parts: [], t0: performance.now(), deferLoop: deferLoop && count === 1, args: { scenario, knownIc } };
     for (let w = 0; w < count; w++) {
       const part = { id: nextId++, index: w, slot: slots[w], finished: false, report: null, result: null };
@@ -391,7 +434,26 @@ export function createPool(size, onRestart, onStatus = () => {}) {
 
   pool.busy = () => job !== null;
 
-  for (let i = 0; i < size; i++) spawn(i);
+  // boot.js's first solve is a running solve from the start: what it reports is kept (its
+  // handlers below record the calls) until pool.solve is asked for the same solve, which takes
+  // it over and is told what it missed; any other solve replaces it.
+  let early = null; // boot.js's first solve, until pool.solve is first called
+  if (boot?.early) {
+    const calls = [];
+    const record = (name) => (...args) => calls.push([name, args]);
+    job = {
+      early: { scenario: boot.early.scenario, knownIc: boot.early.knownIc, calls },
+      handlers: { progress: record('progress'), result: record('result'), cancelled: record('cancelled'), error: record('error') },
+      parts: boot.early.ids.map((id, w) => ({ id, index: w, slot: null, finished: false, report: null, result: null })), // slots: spawn
+      get t0() {
+        return boot.early.t0;
+      },
+      deferLoop: false,
+      args: { scenario: boot.early.scenario, knownIc: boot.early.knownIc },
+    };
+    early = job;
+  }
+  for (let i = 0; i < size; i++) spawn(i, 0, boot?.workers[i]);
   return pool;
 }
 

@@ -85,21 +85,24 @@ async function run(browser, url, edits) {
   const start = Number(await page.inputValue('#f-actuators-0-start'));
   const latencies = [];
   const modes = [];
+  const parts = []; // where each edit's time went: the pool's solve (sent → result) and in it the worker's solve, loop and message
   for (let k = 0; k < edits; k++) {
     const before = await page.evaluate(() => Number(document.getElementById('cost-total').dataset.seq));
     await page.fill('#f-actuators-0-start', String(Number((start + 0.01 * (k + 1)).toFixed(3))));
     await page.press('#f-actuators-0-start', 'Enter');
     await page.waitForFunction(settled, before, { timeout: TIMEOUT });
-    const { key, shown, mode } = await page.evaluate((before) => {
+    const { key, shown, mode, pool, timing } = await page.evaluate((before) => {
       const rec = window.__open;
-      return { key: rec.keys.at(-1), shown: rec.shown.find((r) => r.seq > before)?.t, mode: document.getElementById('solve-time').dataset.mode };
+      const d = document.getElementById('solve-time').dataset;
+      return { key: rec.keys.at(-1), shown: rec.shown.find((r) => r.seq > before)?.t, mode: d.mode, pool: Number(d.value) * 1000, timing: JSON.parse(d.timing ?? 'null') };
     }, before);
     latencies.push(shown - key);
     modes.push(mode);
+    parts.push({ pool, solve: (timing?.solve ?? NaN) * 1000, loop: (timing?.loop ?? NaN) * 1000, transfer: timing?.transfer ?? NaN });
   }
   await context.close();
   if (errors.length) console.error(`page errors at ${url}: ${errors.join('; ')}`);
-  return { open: first.t, frame: first.frame, marks: first.marks, edits: latencies, modes };
+  return { open: first.t, frame: first.frame, marks: first.marks, edits: latencies, modes, parts };
 }
 
 export async function benchOpen(argv) {
@@ -140,6 +143,11 @@ export async function benchOpen(argv) {
   for (let e = 0; e < edits; e++) row(`edit ${e + 1}: Enter → new cost in the DOM`, (r) => r.edits[e]);
   row('all edits: median', (r) => median(r.edits));
   row('all edits: the slowest', (r) => Math.max(...r.edits));
+  console.log('where an edit\'s time went (edits 1–2, then 3 on)');
+  for (const [name, key] of [['the pool: solve sent → result', 'pool'], ['  the worker: warm solve', 'solve'], ['  the worker: closed loop', 'loop'], ['  the result\'s message', 'transfer']]) {
+    row(`  ${name}, edits 1–2`, (r) => median(r.parts.slice(0, 2).map((p) => p[key])));
+    row(`  ${name}, edits 3–`, (r) => median(r.parts.slice(2).map((p) => p[key])));
+  }
   const names = [...new Set(sites.flatMap((s) => s.runs.flatMap((r) => Object.keys(r.marks))))];
   names.sort((a, b) => median(sites.flatMap((s) => s.runs.map((r) => r.marks[a] ?? NaN))) - median(sites.flatMap((s) => s.runs.map((r) => r.marks[b] ?? NaN))));
   console.log('marks (first of each name)');
