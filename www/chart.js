@@ -15,6 +15,23 @@ export const SERIES_COLOURS = ['#4e79a7', '#f28e2b', '#e15759', '#76b7b2', '#59a
  */
 export const charts = createStore({ views: [], hidden: new Set() });
 
+// While the page opens, no chart is drawn: an empty frame (and a solve's progress) drawn then
+// took the main thread from the first result, and the workers' cores with it. The frames asked
+// for wait until main.js calls drawCharts() (at the first result, or when the opening ends
+// without one): those of the charts in the window at once, the others once the page is idle.
+let waiting = new Set(); // each held chart's `invalidate`; null once drawn
+
+/** Lets the charts draw (see `waiting`). */
+export function drawCharts() {
+  if (!waiting) return;
+  const held = [...waiting];
+  waiting = null;
+  const later = [];
+  for (const invalidate of held) (invalidate.inWindow() ? invalidate() : later.push(invalidate));
+  const idle = window.requestIdleCallback ?? ((fn) => setTimeout(fn, 0));
+  if (later.length) idle(() => later.forEach((invalidate) => invalidate()));
+}
+
 /**
  * Wraps a canvas: `draw(ctx, width, height, theme)` paints it in CSS pixels on a backing
  * store of devicePixelRatio × its CSS size, and returns the plot rectangle it used (or null
@@ -38,8 +55,13 @@ export function createCanvasView(canvas, draw) {
   }
 
   function invalidate() {
-    if (!frame) frame = requestAnimationFrame(render);
+    if (waiting) waiting.add(invalidate);
+    else if (!frame) frame = requestAnimationFrame(render);
   }
+  invalidate.inWindow = () => {
+    const r = canvas.getBoundingClientRect();
+    return r.bottom > 0 && r.top < window.innerHeight && r.width > 0;
+  };
 
   function render() {
     frame = 0;

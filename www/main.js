@@ -6,6 +6,7 @@
 
 import { fillAbout, openAbout } from './about.js';
 import { createApp } from './app.js';
+import { drawCharts } from './chart.js';
 import { setupCompare } from './compare.js';
 import { createEditor } from './editor.js';
 import { setupExports } from './exports.js';
@@ -87,6 +88,12 @@ store.watch(['result'], ({ result: r }) => {
       ? 'Heatmap of z(x, y) at the player\'s time with each actuator\'s path and footprint; drag a dot to move that actuator\'s start'
       : "Space-time map of z(x, t) with the actuator trajectories; drag a dot to move that actuator's start",
   );
+});
+// The charts draw once the opening has its first result, or has ended without one (chart.js).
+const opened = store.watch(['state'], ({ state }) => {
+  if (['loading', 'ready', 'solving'].includes(state)) return;
+  opened();
+  drawCharts();
 });
 setupSolve(app);
 setupResult(app);

@@ -91,14 +91,15 @@ async function run(browser, url, edits) {
     await page.fill('#f-actuators-0-start', String(Number((start + 0.01 * (k + 1)).toFixed(3))));
     await page.press('#f-actuators-0-start', 'Enter');
     await page.waitForFunction(settled, before, { timeout: TIMEOUT });
-    const { key, shown, mode, pool, timing } = await page.evaluate((before) => {
+    const { key, shown, mode, pool, timing, iterations } = await page.evaluate((before) => {
       const rec = window.__open;
       const d = document.getElementById('solve-time').dataset;
-      return { key: rec.keys.at(-1), shown: rec.shown.find((r) => r.seq > before)?.t, mode: d.mode, pool: Number(d.value) * 1000, timing: JSON.parse(d.timing ?? 'null') };
+      const iterations = Number(/(\d+) iterations/.exec(document.getElementById('progress').textContent)?.[1] ?? NaN);
+      return { key: rec.keys.at(-1), shown: rec.shown.find((r) => r.seq > before)?.t, mode: d.mode, pool: Number(d.value) * 1000, timing: JSON.parse(d.timing ?? 'null'), iterations };
     }, before);
     latencies.push(shown - key);
     modes.push(mode);
-    parts.push({ pool, solve: (timing?.solve ?? NaN) * 1000, loop: (timing?.loop ?? NaN) * 1000, transfer: timing?.transfer ?? NaN });
+    parts.push({ pool, solve: (timing?.solve ?? NaN) * 1000, loop: (timing?.loop ?? NaN) * 1000, transfer: timing?.transfer ?? NaN, iterations });
   }
   await context.close();
   if (errors.length) console.error(`page errors at ${url}: ${errors.join('; ')}`);
@@ -128,7 +129,7 @@ export async function benchOpen(argv) {
     for (const s of order) {
       const r = await run(browser, s.url, edits);
       s.runs.push(r);
-      console.log(`  ${s.name.padEnd(7)} #${k + 1}: open ${ms(r.open)} (frame ${ms(r.frame)}); edits ${r.edits.map((x) => x.toFixed(0)).join(', ')} ms${r.modes.every((m) => m === 'warm') ? '' : ` (modes ${r.modes.join(', ')})`}`);
+      console.log(`  ${s.name.padEnd(7)} #${k + 1}: open ${ms(r.open)} (frame ${ms(r.frame)}); edits ${r.edits.map((x) => x.toFixed(0)).join(', ')} ms (iterations ${r.parts.map((p) => p.iterations).join(', ')})${r.modes.every((m) => m === 'warm') ? '' : ` (modes ${r.modes.join(', ')})`}`);
     }
   }
   await browser.close();
