@@ -17,9 +17,13 @@ export const charts = createStore({ views: [], hidden: new Set() });
 
 // While the page opens, no chart is drawn: an empty frame (and a solve's progress) drawn then
 // took the main thread from the first result, and the workers' cores with it. The frames asked
-// for wait until main.js calls drawCharts() (at the first result, or when the opening ends
-// without one): those of the charts in the window at once, the others once the page is idle.
+// for wait until main.js calls drawCharts() (at the first result, when the opening ends
+// without one, or after OPENING_MS): those of the charts in the window at once, the others
+// once the page is idle.
 let waiting = new Set(); // each held chart's `invalidate`; null once drawn
+
+/** Whether the charts are still waiting for drawCharts(). */
+export const chartsHeld = () => waiting !== null;
 
 /** Lets the charts draw (see `waiting`). */
 export function drawCharts() {

@@ -7,9 +7,7 @@
 import { fillAbout, openAbout } from './about.js';
 import { createApp } from './app.js';
 import { drawCharts } from './chart.js';
-import { setupCompare } from './compare.js';
 import { createEditor } from './editor.js';
-import { setupExports } from './exports.js';
 import { $ } from './format.js';
 import { attachSquareDragging, attachStartDragging } from './interact.js';
 import { createJobs } from './jobs.js';
@@ -22,7 +20,6 @@ import { setupResult } from './result.js';
 import { PRESETS, draftFromScenario, presetIndex, useSchema } from './scenario.js';
 import { attachShortcuts } from './shortcuts.js';
 import { setupSolve } from './solve.js';
-import { setupSweep } from './sweep.js';
 import { createCostView, createInitialView, createMapView, createNormView, createProfileView } from './views.js';
 
 const requested = Number(new URLSearchParams(location.search).get('workers'));
@@ -89,12 +86,19 @@ store.watch(['result'], ({ result: r }) => {
       : "Space-time map of z(x, t) with the actuator trajectories; drag a dot to move that actuator's start",
   );
 });
-// The charts draw once the opening has its first result, or has ended without one (chart.js).
+// The page opens until its first result, or until the opening ends without one, or until
+// OPENING_MS from the navigation (a long opening solve, a 2D link, shows its progress then).
+// Until then the charts are not drawn (chart.js), and the panels beyond the solve wait (below).
+const OPENING_MS = 1500;
+let openingEnded;
+const opening = new Promise((resolve) => (openingEnded = resolve));
 const opened = store.watch(['state'], ({ state }) => {
   if (['loading', 'ready', 'solving'].includes(state)) return;
   opened();
-  drawCharts();
+  openingEnded();
 });
+setTimeout(openingEnded, Math.max(0, OPENING_MS - performance.now()));
+opening.then(drawCharts);
 setupSolve(app);
 setupResult(app);
 setupLede(app);
@@ -109,9 +113,30 @@ $('lesson-open').addEventListener('click', () =>
   app.lessons.open(app.lessons.active() ?? { lesson: lessonFor(JSON.parse(app.scenarioText()).dimension ?? 1), step: 0 }),
 );
 const links = setupLinks(app);
-setupCompare(app);
-setupExports(app);
-setupSweep(app);
+// The panels beyond the solve (the comparisons, the exports and import, Fig. 1's sweep) are
+// not needed for the first result: their modules load beside the opening, and they are set up
+// as it ends (in the same task, so that nothing sees the page opened without them). A panel
+// that watches a store field is told its value then, if it has changed since the start: the
+// first result, the state.
+const initial = store.get();
+const caughtUp = Object.create(app, {
+  store: {
+    value: {
+      ...store,
+      watch(keys, fn) {
+        const off = store.watch(keys, fn);
+        const now = store.get();
+        if (keys.some((k) => now[k] !== initial[k])) fn(now, new Set(keys.filter((k) => now[k] !== initial[k])));
+        return off;
+      },
+    },
+  },
+});
+Promise.all([import('./compare.js'), import('./exports.js'), import('./sweep.js'), opening]).then(([compare, exports, sweep]) => {
+  compare.setupCompare(caughtUp);
+  exports.setupExports(caughtUp);
+  sweep.setupSweep(caughtUp);
+});
 
 const dragHooks = {
   starts: () => store.get().starts,

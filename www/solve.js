@@ -7,6 +7,7 @@
 
 import { warmStartFits } from './pkg/diffusion_guidance.js'; // initialised by pool.js before the first solve
 import { FOLLOW_QUIET_MS } from './app.js';
+import { chartsHeld } from './chart.js';
 import { $, duration, sig, status } from './format.js';
 import { draftFromScenario, scenarioFromDraft } from './scenario.js';
 
@@ -213,9 +214,12 @@ export function setupSolve(app) {
   // most every PROGRESS_DRAW_MS: the workers post up to 60 reports a second each, and
   // redrawing at that rate kept the main thread busy for most of a multistart, taking a core
   // from the two workers. Each change is a new Map: the store tells a change by identity.
+  // While the page opens (its charts wait for the first result, chart.js) a solve's progress
+  // is not shown either: each line of it laid the whole page out again (20-40 ms of the main
+  // thread, while the workers solve for the first result).
   let progressTimer = 0;
   function showProgress(rec) {
-    if (progressTimer) return;
+    if (progressTimer || chartsHeld()) return;
     progressTimer = setTimeout(() => {
       progressTimer = 0;
       if (current !== rec) return;

@@ -21,8 +21,6 @@ import { resolve } from 'node:path';
 import { chromium } from 'playwright-core';
 import { startServer } from '../../scripts/serve.mjs';
 
-const TIMEOUT = 120_000;
-
 const median = (xs) => {
   const s = xs.filter((x) => Number.isFinite(x)).sort((a, b) => a - b);
   if (!s.length) return NaN;
@@ -38,10 +36,28 @@ function wwwOf(dir) {
 }
 
 // Installed before the page's own scripts: the Enter keydowns and every change of
-// #cost-total's data-seq (with the animation frame after it), on the page's clock.
+// #cost-total's data-seq (with the animation frame after it), on the page's clock; and
+// `settled(after)`, a promise of the page being settled on a result newer than `after` (see
+// `settled` below), told by the DOM's changes: no polling from Playwright (whose injected
+// script and polling frames took the page's main thread while it opened).
 function recorder() {
   const rec = { keys: [], shown: [] };
   window.__open = rec;
+  rec.settled = (after) =>
+    new Promise((resolve) => {
+      const check = () => {
+        const total = document.getElementById('cost-total');
+        const error = document.getElementById('cost-error');
+        const b = document.body;
+        if (!total || !error || !b) return false;
+        const ok = Number(total.dataset.seq ?? -1) > after && b.dataset.state === 'done' && !b.hasAttribute('data-pending') && error.dataset.seq === total.dataset.seq;
+        if (ok) resolve();
+        return ok;
+      };
+      if (check()) return;
+      const watch = new MutationObserver(() => check() && watch.disconnect());
+      watch.observe(document, { attributes: true, subtree: true, attributeFilter: ['data-seq', 'data-state', 'data-pending'] });
+    });
   document.addEventListener('keydown', (e) => e.key === 'Enter' && rec.keys.push(e.timeStamp), true);
   const watch = (el) =>
     new MutationObserver(() => {
@@ -58,13 +74,9 @@ function recorder() {
   find.observe(document, { childList: true, subtree: true });
 }
 
-// The shown result is newer than `after`, the page is done with no edit due, its error bars are shown.
-const settled = (after) => {
-  const total = document.getElementById('cost-total');
-  const error = document.getElementById('cost-error');
-  const b = document.body;
-  return Number(total.dataset.seq ?? -1) > after && b.dataset.state === 'done' && !b.hasAttribute('data-pending') && error.dataset.seq === total.dataset.seq;
-};
+// Waits until the shown result is newer than `after`, the page is done with no edit due, and
+// its error bars are shown.
+const settled = (page, after) => page.evaluate((after) => window.__open.settled(after), after);
 
 async function run(browser, url, edits) {
   const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
@@ -72,8 +84,8 @@ async function run(browser, url, edits) {
   const page = await context.newPage();
   const errors = [];
   page.on('pageerror', (e) => errors.push(e.message));
-  await page.goto(url);
-  await page.waitForFunction(settled, -1, { timeout: TIMEOUT });
+  await page.goto(url, { waitUntil: 'commit' });
+  await settled(page, -1);
   const first = await page.evaluate(() => {
     const r = window.__open.shown[0];
     const marks = {};
@@ -90,7 +102,7 @@ async function run(browser, url, edits) {
     const before = await page.evaluate(() => Number(document.getElementById('cost-total').dataset.seq));
     await page.fill('#f-actuators-0-start', String(Number((start + 0.01 * (k + 1)).toFixed(3))));
     await page.press('#f-actuators-0-start', 'Enter');
-    await page.waitForFunction(settled, before, { timeout: TIMEOUT });
+    await settled(page, before);
     const { key, shown, mode, pool, timing, iterations } = await page.evaluate((before) => {
       const rec = window.__open;
       const d = document.getElementById('solve-time').dataset;
