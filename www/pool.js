@@ -60,12 +60,12 @@ export function createPool(size, onRestart, onStatus = () => {}) {
   // scenarios (validateScenario, bounded work: 0.06 ms on the paper example, where a round trip
   // to a worker took 7–11 ms of every edit's latency).
   let local = false; // whether this thread's module is ready (and has not trapped)
-  const ready = Promise.all([
-    workersReady,
-    compiled.then((module) => init({ module_or_path: module })).then(() => {
+  const localReady = compiled
+    .then((module) => init({ module_or_path: module }))
+    .then(() => {
       local = true;
-    }),
-  ]).then(([version]) => version);
+    });
+  const ready = Promise.all([workersReady, localReady]).then(([version]) => version);
   const pool = { ready, version: null, schema: null, size };
   pool.status = () => {
     let tasks = 0;
@@ -207,7 +207,8 @@ export function createPool(size, onRestart, onStatus = () => {}) {
         if (j.parts.every((p) => p.finished)) {
           job = null;
           if (j.cancelling) j.handlers.cancelled?.();
-          else merged(j);
+          else if (local) merged(j);
+          else localReady.then(() => merged(j), () => {}); // boot.js's first solve, done before this thread's module
         }
         break;
       case 'error':
