@@ -114,7 +114,7 @@ $('lesson-open').addEventListener('click', () =>
 );
 const links = setupLinks(app);
 // The panels beyond the solve (the comparisons, the exports and import, Fig. 1's sweep) are
-// not needed for the first result: their modules load beside the opening, and they are set up
+// not needed for the first result: their modules load during the opening, and they are set up
 // as it ends (in the same task, so that nothing sees the page opened without them). A panel
 // that watches a store field is told its value then, if it has changed since the start: the
 // first result, the state.
@@ -132,7 +132,10 @@ const caughtUp = Object.create(app, {
     },
   },
 });
-Promise.all([import('./compare.js'), import('./exports.js'), import('./sweep.js'), opening]).then(([compare, exports, sweep]) => {
+// Their modules are asked for once the workers are ready: before, their requests queued with
+// the workers' own imports on the browser's six connections to the server.
+const later = app.pool.ready.catch(() => {}).then(() => Promise.all([import('./compare.js'), import('./exports.js'), import('./sweep.js')]));
+Promise.all([later, opening]).then(([[compare, exports, sweep]]) => {
   compare.setupCompare(caughtUp);
   exports.setupExports(caughtUp);
   sweep.setupSweep(caughtUp);

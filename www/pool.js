@@ -144,6 +144,11 @@ export function createPool(size, onRestart, onStatus = () => {}) {
     // copy of the message and its wait in this thread's queue.
     if (data.posted !== undefined) data.transfer = performance.timeOrigin + performance.now() - data.posted;
     if (data.type === 'ready') {
+      // Where the opening's time goes, for tools (tests/e2e/bench.mjs --open): each worker's
+      // start and readiness on this page's clock.
+      const at = (t) => ({ startTime: Math.max(0, t - performance.timeOrigin) });
+      performance.mark(`worker-${slot.index}-started`, at(data.started));
+      performance.mark(`worker-${slot.index}-ready`, at(data.posted));
       slot.ready = true;
       pool.version = data.version;
       pool.schema = data.schema;
@@ -202,6 +207,7 @@ export function createPool(size, onRestart, onStatus = () => {}) {
         break;
       case 'result':
       case 'cancelled':
+        if (data.posted !== undefined) performance.mark(`worker-${part.index}-result`, { startTime: Math.max(0, data.posted - performance.timeOrigin) });
         part.finished = true;
         if (data.type === 'result') part.result = data;
         if (j.parts.every((p) => p.finished)) {

@@ -20,7 +20,9 @@
 //      {type: 'placement', id, scenario, knownIc}     the best stationary placement
 //      {type: 'compare', id, scenario}                one point of Fig. 1, the library's
 //                                                     SweepPoint (as the CLI's sweep)
-// Out: {type: 'ready', version, schema}        schema: the library's scenarioSchema()
+// Out: {type: 'ready', version, schema, started, posted}   schema: the library's scenarioSchema();
+//                                               started, posted: when this script started and
+//                                               when it was ready (timeOrigin + now, ms)
 //      {type: 'valid', id, scenario}            the scenario with its defaults filled in
 //      {type: 'invalid', id, error}             the library's {path, got, allowed, message}
 //      {type: 'progress', id, run, label, iteration, cost, best_cost, finished, starts, done,
@@ -79,6 +81,7 @@ const nextTask = () =>
 // When a message is posted, on the clock the page shares (performance.timeOrigin differs by
 // thread): the page tells from it how long the message took to reach it (pool.js).
 const stamp = () => performance.timeOrigin + performance.now();
+const started = stamp();
 
 const errorMessage = (e) => (e instanceof Error ? e.message : String(e));
 // After a trap the module's memory may be inconsistent (a panic aborts mid-update).
@@ -106,7 +109,7 @@ const moduleSent = new Promise((resolve) => {
 });
 const ready = moduleSent.then((module) => init({ module_or_path: module })).then(
   () => {
-    postMessage({ type: 'ready', version: version(), schema: scenarioSchema() });
+    postMessage({ type: 'ready', version: version(), schema: scenarioSchema(), started, posted: stamp() });
     return true;
   },
   (e) => {
