@@ -132,8 +132,8 @@ const caughtUp = Object.create(app, {
     },
   },
 });
-// Their modules are asked for once the workers are ready: before, their requests queued with
-// the workers' own imports on the browser's six connections to the server.
+// Their modules are asked for once the workers are ready, so that their fetch and compile
+// stay out of the workers' start-up.
 const later = app.pool.ready.catch(() => {}).then(() => Promise.all([import('./compare.js'), import('./exports.js'), import('./sweep.js')]));
 Promise.all([later, opening]).then(([[compare, exports, sweep]]) => {
   compare.setupCompare(caughtUp);
