@@ -8,7 +8,9 @@
 // cache, the development server sends no-store) of each root, their order alternating, and
 // times in the page:
 //   open   from the navigation's start to the first result in the DOM (#cost-total's data-seq
-//          set), and to the frame after it (the next animation frame: the result drawn);
+//          set), and to the frame after it (the next animation frame: the result drawn); and
+//          the CPU time the page's renderer processes took until the opening had settled
+//          (its result and error bars shown), which a busy machine disturbs less;
 //   edits  once that result's error bars are shown, K edits (default 5) of actuator 1's start
 //          ξ0 by +0.01, each typed and committed with Enter: from the Enter keydown to the new
 //          cost in the DOM; each edit waits for the last one's result and error bars.
@@ -78,7 +80,15 @@ function recorder() {
 // its error bars are shown.
 const settled = (page, after) => page.evaluate((after) => window.__open.settled(after), after);
 
-async function run(browser, url, edits) {
+// The CPU time (s) of the browser's renderer processes: the page's, its workers' and V8's
+// compile threads in it; less disturbed by a busy machine than a wall time.
+const rendererCpu = async (cdp) => {
+  const { processInfo } = await cdp.send('SystemInfo.getProcessInfo');
+  return new Map(processInfo.filter((p) => p.type === 'renderer').map((p) => [p.id, p.cpuTime]));
+};
+
+async function run(browser, cdp, url, edits) {
+  const cpuBefore = await rendererCpu(cdp);
   const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
   await context.addInitScript(recorder);
   const page = await context.newPage();
@@ -86,6 +96,9 @@ async function run(browser, url, edits) {
   page.on('pageerror', (e) => errors.push(e.message));
   await page.goto(url, { waitUntil: 'commit' });
   await settled(page, -1);
+  // The renderers that are new (this page's) and what the others spent meanwhile.
+  let cpu = 0;
+  for (const [id, t] of await rendererCpu(cdp)) cpu += t - (cpuBefore.get(id) ?? 0);
   const first = await page.evaluate(() => {
     const r = window.__open.shown[0];
     const marks = {};
@@ -115,7 +128,7 @@ async function run(browser, url, edits) {
   }
   await context.close();
   if (errors.length) console.error(`page errors at ${url}: ${errors.join('; ')}`);
-  return { open: first.t, frame: first.frame, marks: first.marks, edits: latencies, modes, parts };
+  return { open: first.t, frame: first.frame, cpu: cpu * 1000, marks: first.marks, edits: latencies, modes, parts };
 }
 
 export async function benchOpen(argv) {
@@ -134,14 +147,15 @@ export async function benchOpen(argv) {
     sites.push({ name, www, server, url, runs: [] });
   }
   const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true, args: ['--no-sandbox', '--disable-gpu'] });
+  const cdp = await browser.newBrowserCDPSession();
   console.log(`${cpus().length} cores, load average ${loadavg().map((l) => l.toFixed(2)).join(' ')}; ${pages} fresh pages of each, ${edits} edits each`);
   for (const s of sites) console.log(`${s.name.padEnd(7)} ${s.www}`);
   for (let k = 0; k < pages; k++) {
     const order = k % 2 ? [...sites].reverse() : sites;
     for (const s of order) {
-      const r = await run(browser, s.url, edits);
+      const r = await run(browser, cdp, s.url, edits);
       s.runs.push(r);
-      console.log(`  ${s.name.padEnd(7)} #${k + 1}: open ${ms(r.open)} (frame ${ms(r.frame)}); edits ${r.edits.map((x) => x.toFixed(0)).join(', ')} ms (iterations ${r.parts.map((p) => p.iterations).join(', ')})${r.modes.every((m) => m === 'warm') ? '' : ` (modes ${r.modes.join(', ')})`}`);
+      console.log(`  ${s.name.padEnd(7)} #${k + 1}: open ${ms(r.open)} (frame ${ms(r.frame)}, renderer CPU ${ms(r.cpu)}); edits ${r.edits.map((x) => x.toFixed(0)).join(', ')} ms (iterations ${r.parts.map((p) => p.iterations).join(', ')})${r.modes.every((m) => m === 'warm') ? '' : ` (modes ${r.modes.join(', ')})`}`);
     }
   }
   await browser.close();
@@ -153,6 +167,7 @@ export async function benchOpen(argv) {
   const row = (name, get) => console.log(`${name.padEnd(46)}${sites.map((s) => col(s.runs.map(get))).join('')}`);
   row('open: first result in the DOM', (r) => r.open);
   row('open: the frame after it', (r) => r.frame);
+  row('open: renderer CPU time until settled', (r) => r.cpu);
   for (let e = 0; e < edits; e++) row(`edit ${e + 1}: Enter → new cost in the DOM`, (r) => r.edits[e]);
   row('all edits: median', (r) => median(r.edits));
   row('all edits: the slowest', (r) => Math.max(...r.edits));
