@@ -18,8 +18,8 @@ export const charts = createStore({ views: [], hidden: new Set() });
 // While the page opens, no chart is drawn: an empty frame (and a solve's progress) drawn then
 // took the main thread from the first result, and the workers' cores with it. The frames asked
 // for wait until main.js calls drawCharts() (at the first result, when the opening ends
-// without one, or after OPENING_MS): those of the charts in the window at once, the others
-// once the page is idle.
+// without one, or after OPENING_MS): those of the charts in the window in the next frame, the
+// others in the frame after it.
 let waiting = new Set(); // each held chart's `invalidate`; null once drawn
 
 /** Whether the charts are still waiting for drawCharts(). */
@@ -32,8 +32,7 @@ export function drawCharts() {
   waiting = null;
   const later = [];
   for (const invalidate of held) (invalidate.inWindow() ? invalidate() : later.push(invalidate));
-  const idle = window.requestIdleCallback ?? ((fn) => setTimeout(fn, 0));
-  if (later.length) idle(() => later.forEach((invalidate) => invalidate()));
+  if (later.length) requestAnimationFrame(() => later.forEach((invalidate) => invalidate()));
 }
 
 /**

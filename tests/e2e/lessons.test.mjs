@@ -145,8 +145,11 @@ test('the projector mode: views fill the screen, type is at least 18 px at 1920Ã
       ['#cost-total', '#cost-pde', '.result dt', '.caption', '#lesson-heading', '.lesson-text'].map((s) => [s, parseFloat(getComputedStyle(document.querySelector(s)).fontSize)]),
     );
     for (const [s, px] of sizes) assert.ok(px >= 18, `${s} is ${px} px`);
-    // The canvases say the smallest type they drew (axis labels and tick numbers).
-    for (const id of ['map', 'cost-plot', 'norms', 'initial', 'profile']) {
+    // The canvases say the smallest type they drew (axis labels and tick numbers), once they
+    // have drawn (the page draws its charts from its first result on).
+    const views = ['map', 'cost-plot', 'norms', 'initial', 'profile'];
+    await page.waitForFunction((ids) => ids.every((id) => document.getElementById(id).dataset.fontMin !== undefined), views);
+    for (const id of views) {
       const least = Number(await page.getAttribute(`#${id}`, 'data-font-min'));
       assert.ok(least >= 18, `#${id} draws ${least} px type`);
     }

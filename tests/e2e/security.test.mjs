@@ -136,7 +136,7 @@ async function assertInert(page, label) {
   }));
   assert.equal(found.pwned, 'undefined', `${label}: window.__pwned was set`);
   assert.equal(found.imgX, 0, `${label}: an img element was created`);
-  assert.deepEqual(found.scripts, ['main.js'], `${label}: a script element was injected`);
+  assert.deepEqual(found.scripts, ['boot.js', 'main.js'], `${label}: a script element was injected`); // the page's own two
   assert.equal(found.handlers, 0, `${label}: an element has an on… attribute`);
 }
 
