@@ -15,6 +15,26 @@ export const SERIES_COLOURS = ['#4e79a7', '#f28e2b', '#e15759', '#76b7b2', '#59a
  */
 export const charts = createStore({ views: [], hidden: new Set() });
 
+// While the page opens, no chart is drawn: an empty frame (and a solve's progress) drawn then
+// took the main thread from the first result, and the workers' cores with it. The frames asked
+// for wait until main.js calls drawCharts() (at the first result, when the opening ends
+// without one, or after OPENING_MS): those of the charts in the window in the next frame, the
+// others in the frame after it.
+let waiting = new Set(); // each held chart's `invalidate`; null once drawn
+
+/** Whether the charts are still waiting for drawCharts(). */
+export const chartsHeld = () => waiting !== null;
+
+/** Lets the charts draw (see `waiting`). */
+export function drawCharts() {
+  if (!waiting) return;
+  const held = [...waiting];
+  waiting = null;
+  const later = [];
+  for (const invalidate of held) (invalidate.inWindow() ? invalidate() : later.push(invalidate));
+  if (later.length) requestAnimationFrame(() => later.forEach((invalidate) => invalidate()));
+}
+
 /**
  * Wraps a canvas: `draw(ctx, width, height, theme)` paints it in CSS pixels on a backing
  * store of devicePixelRatio × its CSS size, and returns the plot rectangle it used (or null
@@ -38,8 +58,13 @@ export function createCanvasView(canvas, draw) {
   }
 
   function invalidate() {
-    if (!frame) frame = requestAnimationFrame(render);
+    if (waiting) waiting.add(invalidate);
+    else if (!frame) frame = requestAnimationFrame(render);
   }
+  invalidate.inWindow = () => {
+    const r = canvas.getBoundingClientRect();
+    return r.bottom > 0 && r.top < window.innerHeight && r.width > 0;
+  };
 
   function render() {
     frame = 0;
