@@ -35,6 +35,11 @@ const description = (page, id) =>
 
 const two = (x) => x.toFixed(2);
 
+// The paper's example has two mirror-image optima of equal cost, one going up first and one
+// down first (which one a build shows is the tie rule's and rounding's): the turning point of
+// the path is its highest point on the first, its lowest on the second.
+const turning = (xs) => xs.indexOf(xs[1] > xs[0] ? Math.max(...xs) : Math.min(...xs));
+
 test('every chart canvas has a description, and the map’s is the result’s own numbers', async () => {
   const { page, context, problems } = await opened();
   try {
@@ -45,10 +50,14 @@ test('every chart canvas has a description, and the map’s is the result’s ow
     const r = await exported(page);
     const xs = r.trajectory.map((row) => row[0]);
     const K = xs.length - 1;
-    // The paper's example goes up first: its turning point is the path's highest point.
-    const peak = xs.indexOf(Math.max(...xs));
+    const up = xs[1] > xs[0];
+    const peak = turning(xs);
     const expected = `Actuator 1 leaves ${two(xs[0])}, reaches ${two(xs[peak])} at t = ${two((r.scenario.horizon * peak) / K)} and settles at ${two(xs[K])}.`;
-    assert.equal(expected, 'Actuator 1 leaves 0.50, reaches 0.75 at t = 0.12 and settles at 0.14.', 'the issue’s example, recomputed');
+    assert.equal(
+      expected,
+      up ? 'Actuator 1 leaves 0.50, reaches 0.75 at t = 0.12 and settles at 0.14.' : 'Actuator 1 leaves 0.50, reaches 0.25 at t = 0.12 and settles at 0.86.',
+      'the issue’s example (or its mirror image), recomputed',
+    );
     const c2 = r.worst_case_ic.map((c) => c * c);
     const mode = c2.indexOf(Math.max(...c2)) + 1;
     const share = `${Math.round((100 * c2[mode - 1]) / c2.reduce((s, v) => s + v, 0))} %`;
@@ -136,7 +145,7 @@ test('the descriptions are in the page’s language', async () => {
   try {
     const r = await exported(page);
     const xs = r.trajectory.map((row) => row[0]);
-    const peak = xs.indexOf(Math.max(...xs));
+    const peak = turning(xs);
     const words = { n: 1, start: two(xs[0]), far: two(xs[peak]), at: two((r.scenario.horizon * peak) / (xs.length - 1)), end: two(xs.at(-1)) };
     const expected = de['describe.path.1d'].replace(/\{(\w+)\}/g, (_, k) => words[k]);
     assert.ok((await description(page, 'map')).startsWith(expected), await description(page, 'map'));
