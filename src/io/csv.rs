@@ -297,16 +297,12 @@ pub fn grid_sweep(paths: &[String], rows: &[GridRow]) -> String {
     t
 }
 
-/// Reads a sweep CSV written by [`sweep`] (either header). The error names the line and
-/// what is wrong on it.
-pub fn parse_sweep(text: &str) -> std::result::Result<Vec<SweepRow>, String> {
-    let mut lines = text.lines();
-    let two = match lines.next().map(str::trim) {
-        Some(SWEEP_HEADER) => false,
-        Some(SWEEP_HEADER_2D) => true,
-        _ => return Err(format!("line 1: expected the header {SWEEP_HEADER}")),
-    };
-    let columns = if two { 8 } else { 7 };
+/// The rows after a sweep CSV's header, each `columns` numbers (blank lines skipped). The
+/// error names the line and what is wrong on it.
+fn number_rows<'a>(
+    lines: impl Iterator<Item = &'a str>,
+    columns: usize,
+) -> std::result::Result<Vec<Vec<f64>>, String> {
     let mut rows = Vec::new();
     for (i, line) in lines.enumerate() {
         if line.trim().is_empty() {
@@ -317,24 +313,44 @@ pub fn parse_sweep(text: &str) -> std::result::Result<Vec<SweepRow>, String> {
         if f.len() != columns {
             return Err(bad(&format!("expected {columns} comma-separated values")));
         }
-        let num = |j: usize| -> std::result::Result<f64, String> {
-            f[j].trim()
-                .parse::<f64>()
-                .map_err(|_| bad(&format!("column {} is not a number", j + 1)))
-        };
-        let o = usize::from(two);
-        rows.push(SweepRow {
-            xi0: num(0)?,
-            yi0: if two { Some(num(1)?) } else { None },
-            aic2: num(1 + o)?,
-            v_ap: num(2 + o)?,
-            v_p1: num(3 + o)?,
-            v_stationary: num(4 + o)?,
-            iterations: num(5 + o)? as usize,
-            seconds: num(6 + o)?,
-        });
+        let row = f
+            .iter()
+            .enumerate()
+            .map(|(j, v)| {
+                v.trim()
+                    .parse::<f64>()
+                    .map_err(|_| bad(&format!("column {} is not a number", j + 1)))
+            })
+            .collect::<std::result::Result<Vec<f64>, String>>()?;
+        rows.push(row);
     }
     Ok(rows)
+}
+
+/// Reads a sweep CSV written by [`sweep`] (either header). The error names the line and
+/// what is wrong on it.
+pub fn parse_sweep(text: &str) -> std::result::Result<Vec<SweepRow>, String> {
+    let mut lines = text.lines();
+    let two = match lines.next().map(str::trim) {
+        Some(SWEEP_HEADER) => false,
+        Some(SWEEP_HEADER_2D) => true,
+        _ => return Err(format!("line 1: expected the header {SWEEP_HEADER}")),
+    };
+    let o = usize::from(two);
+    let rows = number_rows(lines, 7 + o)?;
+    Ok(rows
+        .into_iter()
+        .map(|n| SweepRow {
+            xi0: n[0],
+            yi0: two.then(|| n[1]),
+            aic2: n[1 + o],
+            v_ap: n[2 + o],
+            v_p1: n[3 + o],
+            v_stationary: n[4 + o],
+            iterations: n[5 + o] as usize,
+            seconds: n[6 + o],
+        })
+        .collect())
 }
 
 /// Reads a sweep over fields written by [`grid_sweep`] for `paths` (the Python package's
@@ -345,32 +361,19 @@ pub fn parse_grid_sweep(paths: &[String], text: &str) -> std::result::Result<Vec
     if lines.next().map(str::trim) != Some(header.trim_end()) {
         return Err(format!("line 1: expected the header {}", header.trim_end()));
     }
-    let (k, columns) = (paths.len(), paths.len() + 5);
-    let mut rows = Vec::new();
-    for (i, line) in lines.enumerate() {
-        if line.trim().is_empty() {
-            continue;
-        }
-        let bad = |what: &str| format!("line {}: {what}", i + 2);
-        let f: Vec<&str> = line.split(',').collect();
-        if f.len() != columns {
-            return Err(bad(&format!("expected {columns} comma-separated values")));
-        }
-        let num = |j: usize| -> std::result::Result<f64, String> {
-            f[j].trim()
-                .parse::<f64>()
-                .map_err(|_| bad(&format!("column {} is not a number", j + 1)))
-        };
-        rows.push(GridRow {
-            values: (0..k).map(num).collect::<std::result::Result<_, _>>()?,
-            v_ap: num(k)?,
-            v_p1: num(k + 1)?,
-            v_stationary: num(k + 2)?,
-            iterations: num(k + 3)? as usize,
-            seconds: num(k + 4)?,
-        });
-    }
-    Ok(rows)
+    let k = paths.len();
+    let rows = number_rows(lines, k + 5)?;
+    Ok(rows
+        .into_iter()
+        .map(|n| GridRow {
+            values: n[..k].to_vec(),
+            v_ap: n[k],
+            v_p1: n[k + 1],
+            v_stationary: n[k + 2],
+            iterations: n[k + 3] as usize,
+            seconds: n[k + 4],
+        })
+        .collect())
 }
 
 #[cfg(test)]
