@@ -39,10 +39,10 @@ def main():
     scenario = open(a.scenario).read() if a.scenario else None
     t0 = time.perf_counter()
     if a.threads:
-        t1 = time.perf_counter()
+        t1, c1 = time.perf_counter(), cpu()
         table = dg.sweep(scenario, xi0=a.xi0, aic2=a.aic2, workers=a.workers, out=a.out,
                          bar=False)
-        t2 = time.perf_counter()
+        t2, c2 = time.perf_counter(), cpu()
     else:
         import dask
         from distributed import Client, LocalCluster
@@ -51,14 +51,35 @@ def main():
         with settings, LocalCluster(n_workers=a.workers, threads_per_worker=1, processes=True,
                                     dashboard_address=None) as cluster, Client(cluster) as client:
             client.wait_for_workers(a.workers)
-            t1 = time.perf_counter()
+            t1, c1 = time.perf_counter(), cpu()
             table = dg.sweep(scenario, xi0=a.xi0, aic2=a.aic2, client=client, out=a.out,
                              bar=False)
-            t2 = time.perf_counter()
+            t2, c2 = time.perf_counter(), cpu()
     # The sweep's own time (the cluster up: its throughput) and the whole, start-up included.
+    # CPU seconds of every process of the sweep (this one, the scheduler in it, the nannies and
+    # workers) over the sweep alone: on a shared machine a steadier measure than wall time.
     print(f"{len(table)} points in {t2 - t1:.2f} s ({len(table) / (t2 - t1):.3f} points/s; "
-          f"{time.perf_counter() - t0:.2f} s with the cluster's start and stop), their own "
-          f"times adding up to {table.seconds.sum():.1f} s")
+          f"{time.perf_counter() - t0:.2f} s with the cluster's start and stop), "
+          f"{c2 - c1:.2f} CPU s over the sweep, their own times adding up to "
+          f"{table.seconds.sum():.1f} s")
+
+
+def cpu():
+    """User + system CPU seconds of this process and all its descendants so far (NaN without
+    psutil, which dask.distributed depends on)."""
+    try:
+        import psutil
+    except ImportError:
+        return float("nan")
+    me = psutil.Process()
+    total = 0.0
+    for p in [me, *me.children(recursive=True)]:
+        try:
+            t = p.cpu_times()
+            total += t.user + t.system
+        except psutil.NoSuchProcess:
+            pass
+    return total
 
 
 if __name__ == "__main__":
