@@ -87,9 +87,8 @@ class _Fields:
 
     def __init__(self, base, fields):
         self.grids = _grid_texts(fields)
-        self.paths, values = _core.field_sweep(base, self.grids)
+        self.paths, self.columns, values = _core.field_sweep(base, self.grids)
         self.points = [{"values": v} for v in values]
-        self.columns = self.paths + ["v_ap", "v_p1", "v_stationary", "iterations", "seconds"]
         self.base = base
 
     def header(self):

@@ -115,15 +115,10 @@ pub fn parse_sweep<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAn
     convert::to_object(py, &rows)
 }
 
-/// The sweep CSV's columns for a scenario of `dimension`.
+/// The sweep CSV's columns for a scenario of `dimension` (`io::csv::sweep_columns`).
 #[pyfunction]
-pub fn sweep_header(dimension: usize) -> Vec<&'static str> {
-    let header = if dimension == 2 {
-        csv::SWEEP_HEADER_2D
-    } else {
-        csv::SWEEP_HEADER
-    };
-    header.split(',').collect()
+pub fn sweep_header(dimension: usize) -> Vec<String> {
+    csv::sweep_columns(dimension)
 }
 
 /// Given points (dicts `{xi0, yi0?, aic2}`) of a sweep of `scenario`, each point's scenario
@@ -144,6 +139,9 @@ pub fn sweep_check<'py>(
     convert::to_object(py, &points)
 }
 
+/// A sweep over fields for Python: its paths, its CSV's columns and its points.
+type FieldSweep = (Vec<String>, Vec<String>, Vec<Vec<f64>>);
+
 /// The grids of a sweep over fields, each `PATH=START:STOP:STEP` or `PATH=a,b,c` as the CLI's
 /// `--grid` takes it (`format::field_grid::FieldGrid::parse`), the error naming `fields`.
 fn field_grids(grids: &[String]) -> PyResult<Vec<FieldGrid>> {
@@ -155,16 +153,19 @@ fn field_grids(grids: &[String]) -> PyResult<Vec<FieldGrid>> {
 
 /// The points of a sweep of `scenario` over fields (`grids` as [`field_grids`] reads them),
 /// the first grid outermost, as `diffusion-guidance sweep --grid` computes them: `(paths,
-/// points)`, each point one value per path. Every point's scenario is checked first.
+/// columns, points)`, the CSV's columns (`io::csv::grid_columns`) and each point one value per
+/// path. Every point's scenario is checked first.
 #[pyfunction]
-pub fn field_sweep(scenario: &str, grids: Vec<String>) -> PyResult<(Vec<String>, Vec<Vec<f64>>)> {
+pub fn field_sweep(scenario: &str, grids: Vec<String>) -> PyResult<FieldSweep> {
     let base = crate::read_scenario(scenario)?;
     let grids = field_grids(&grids)?;
     let points = field_grid::points(&grids).map_err(to_py)?;
     for v in &points {
         field_grid::point_scenario(&base, &grids, v).map_err(to_py)?;
     }
-    Ok((grids.into_iter().map(|g| g.path).collect(), points))
+    let paths: Vec<String> = grids.into_iter().map(|g| g.path).collect();
+    let columns = csv::grid_columns(&paths);
+    Ok((paths, columns, points))
 }
 
 /// One point of a sweep over fields (`GridRow::solve` on the calling thread, as the CLI's

@@ -269,6 +269,24 @@ impl GridRow {
 /// point's seconds (those of [`SWEEP_HEADER`]).
 pub const SWEEP_RESULT_COLUMNS: &str = "v_ap,v_p1,v_stationary,iterations,seconds";
 
+/// The columns of a sweep's CSV over the starts: [`SWEEP_HEADER`], or [`SWEEP_HEADER_2D`] on
+/// the square (`dimension` 2).
+pub fn sweep_columns(dimension: usize) -> Vec<String> {
+    let header = if dimension == 2 {
+        SWEEP_HEADER_2D
+    } else {
+        SWEEP_HEADER
+    };
+    header.split(',').map(String::from).collect()
+}
+
+/// The columns of a sweep over fields ([`grid_sweep`]): one per path, then
+/// [`SWEEP_RESULT_COLUMNS`].
+pub fn grid_columns(paths: &[String]) -> Vec<String> {
+    let results = SWEEP_RESULT_COLUMNS.split(',').map(String::from);
+    paths.iter().cloned().chain(results).collect()
+}
+
 /// A sweep over fields as CSV text: one column per grid, headed by its path (quoted where it
 /// holds a comma or a quote), then [`SWEEP_RESULT_COLUMNS`].
 pub fn grid_sweep(paths: &[String], rows: &[GridRow]) -> String {

@@ -163,14 +163,11 @@ pub fn run(a: &SweepArgs) -> CliResult<()> {
         check_base(&name, &base)?;
         let rows = compute(&base, &a.xi0.0, &a.aic2.0, jobs)?;
         let mut axes = vec![("xi0".to_string(), a.xi0.0.clone())];
-        let header = if base.dimension == 2 {
+        if base.dimension == 2 {
             axes.push(("yi0".to_string(), a.xi0.0.clone()));
-            csv::SWEEP_HEADER_2D
-        } else {
-            csv::SWEEP_HEADER
-        };
+        }
         axes.push(("aic2".to_string(), a.aic2.0.clone()));
-        let columns = header.split(',').map(String::from).collect();
+        let columns = csv::sweep_columns(base.dimension);
         (csv::sweep(&rows), axes, columns)
     } else {
         let rows = compute_grid(&base, &a.grid, jobs)?;
@@ -180,11 +177,7 @@ pub fn run(a: &SweepArgs) -> CliResult<()> {
             .iter()
             .map(|g| (g.path.clone(), g.values.clone()))
             .collect();
-        let columns = paths
-            .iter()
-            .cloned()
-            .chain(csv::SWEEP_RESULT_COLUMNS.split(',').map(String::from))
-            .collect();
+        let columns = csv::grid_columns(&paths);
         (csv::grid_sweep(&paths, &rows), axes, columns)
     };
     match &a.out {
