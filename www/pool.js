@@ -40,6 +40,8 @@ export function createPool(size, onRestart, onStatus = () => {}) {
   // What boot.js started (the compile, the workers, the first solve), when it started as many
   // workers as this pool has.
   const boot = globalThis.dgBoot?.size === size ? globalThis.dgBoot : null;
+  // Its compiled module serves any pool size; its workers only a pool of their number.
+  const bootCompiled = globalThis.dgBoot?.compiled;
   if (globalThis.dgBoot && !boot) for (const b of globalThis.dgBoot.workers) b.worker.terminate();
   delete globalThis.dgBoot;
   let nextId = boot?.nextId ?? 1;
@@ -54,7 +56,7 @@ export function createPool(size, onRestart, onStatus = () => {}) {
     resolveReady = resolve;
     rejectReady = reject;
   });
-  const compiled = boot?.compiled ?? compileSolver();
+  const compiled = bootCompiled ?? compileSolver();
   compiled.catch((e) => rejectReady(new Error(`could not load the solver: ${e.message}`)));
   // The module here merges the workers' shares (mergeResults) and validates the editor's
   // scenarios (validateScenario, bounded work: 0.06 ms on the paper example, where a round trip
