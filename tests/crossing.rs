@@ -123,13 +123,17 @@ fn at_the_1d_crossing_the_crossing_step_certifies_what_smoothing_does_not_reach(
 }
 
 /// Where λ_max stays simple (one actuator from ξ0 = 0.3, 8 modes, 20 intervals), the crossing
-/// option changes nothing: the same run, the same cost to the last bit.
+/// option without the handover changes nothing: the same run, the same cost to the last bit.
 #[test]
 fn where_lambda_max_is_simple_the_crossing_option_changes_nothing() {
     let s = validate(r#"{"modes": 8, "intervals": 20, "actuators": [{"start": 0.3}]}"#).unwrap();
     let ap = criterion_for(&s, false).unwrap();
     let start = &default_starts(&s)[1];
-    let on = solve_from(&s, ap.clone(), &start.guidance, Options::default()).unwrap();
+    let no_handover = Options {
+        crossing_gap: 0.0,
+        ..Options::default()
+    };
+    let on = solve_from(&s, ap.clone(), &start.guidance, no_handover).unwrap();
     let off = Options {
         crossing: false,
         ..Options::default()
@@ -152,10 +156,15 @@ fn where_lambda_max_is_simple_the_crossing_option_changes_nothing() {
 fn the_polish_certifies_a_simple_optimum_the_cost_change_rule_left_short() {
     let s = Scenario::default();
     let start = &default_starts(&s)[7].guidance; // "sine 3 +", the best start
-    let polished = solve_from(&s, Criterion::WorstCase, start, Options::default()).unwrap();
+                                                 // The handover to the crossing step off: the L-BFGS run alone is what the polish finishes.
+    let lbfgs = Options {
+        crossing_gap: 0.0,
+        ..Options::default()
+    };
+    let polished = solve_from(&s, Criterion::WorstCase, start, lbfgs).unwrap();
     let plain = Options {
         polish: false,
-        ..Options::default()
+        ..lbfgs
     };
     let stopped = solve_from(&s, Criterion::WorstCase, start, plain).unwrap();
     let (c, c0) = (
@@ -172,6 +181,42 @@ fn the_polish_certifies_a_simple_optimum_the_cost_change_rule_left_short() {
             .unwrap()
             .best;
     assert!(best.certificate.unwrap().converged);
+}
+
+/// A cold 1D run hands over to the crossing step once the relative eigen-gap is below
+/// `optimize::CROSSING_GAP` (`Termination::Crossing`), instead of letting L-BFGS crawl along the kink:
+/// at ξ0 = 0.24, where the minimum is a crossing, and on the paper example, whose minimum is
+/// simple but 3e-3 from one, every default start reaches the same minimum, certified, and the
+/// starts together take fewer evaluations than with the handover off.
+#[test]
+fn the_handover_to_the_crossing_step_reaches_the_same_minima_in_fewer_evaluations() {
+    for json in [r#"{"actuators": [{"start": 0.24}]}"#, "{}"] {
+        let s = validate(json).unwrap();
+        let ap = criterion_for(&s, false).unwrap();
+        let off = Options {
+            crossing_gap: 0.0,
+            ..Options::default()
+        };
+        let (mut with, mut without, mut handed) = (0, 0, 0);
+        for start in default_starts(&s).iter().skip(1) {
+            let on = solve_from(&s, ap.clone(), &start.guidance, Options::default()).unwrap();
+            let base = solve_from(&s, ap.clone(), &start.guidance, off).unwrap();
+            let c = on.certificate.as_ref().unwrap();
+            assert!(c.converged, "{json} {}: {:e}", start.label, c.relative);
+            assert!(
+                (on.cost.total - base.cost.total).abs() <= 1e-9 * base.cost.total,
+                "{json} {}: {} vs {}",
+                start.label,
+                on.cost.total,
+                base.cost.total
+            );
+            handed += usize::from(on.crossing);
+            with += on.evaluations;
+            without += base.evaluations;
+        }
+        assert!(handed > 0, "{json}: no start handed over");
+        assert!(with < without, "{json}: {with} vs {without} evaluations");
+    }
 }
 
 /// argmin's L-BFGS drops the objective when its line search fails; a run keeps its own handle,

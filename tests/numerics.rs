@@ -406,7 +406,8 @@ const V_AP_10: f64 = 3.6410865009;
 /// Costs that tie within `COST_TIE` now rank in start order, so both builds take "constant +"
 /// whatever rounding does; its run still ends a little elsewhere in each (native 0.4536931207,
 /// wasm 0.4536931402: its end point is known to the certificate's stationarity, 5e-8, and
-/// polishing it to 6e-9 moves V(P1) to 0.4536931335), hence 7 digits (1e-7 relative).
+/// polishing it to 6e-9 moves V(P1) to 0.4536931335; with the handover to the crossing step,
+/// native 0.4536930899), hence 7 digits (1e-7 relative).
 const V_P1_1: f64 = 0.4536931207;
 
 #[test]

@@ -144,8 +144,13 @@ fn paper_stopping_rule_stops_earlier_than_the_default() {
     assert_eq!(loose.termination, optimize::Termination::CostChange);
     // Each run's own rule held where it stopped, and not before: the costs of every
     // iteration, recorded step by step, and |f_{k+1} − f_k| ≤ tol·(1 + |f_k|) checked on them
-    // here (the paper's 1e-6 once; the default 1e-10 twice in a row).
-    for (options, name) in [(Options::paper(), "paper"), (Options::default(), "default")] {
+    // here (the paper's 1e-6 once; the default 1e-10 twice in a row). The default run without
+    // its handover to the crossing step, which would stop it where the eigen-gap closes.
+    let default = Options {
+        crossing_gap: 0.0,
+        ..Options::default()
+    };
+    for (options, name) in [(Options::paper(), "paper"), (default, "default")] {
         let objective = Objective::new(&s, Criterion::WorstCase).unwrap();
         let mut run = optimize::Run::new(objective, start, options).unwrap();
         let mut costs = vec![run.progress().cost];

@@ -151,7 +151,7 @@ const START_WORDS = { parked: () => t('start.parked'), constant: () => t('start.
 export const startLabel = (label) => String(label).replace(/\b(warm start|parked|constant|sine)\b/g, (word) => START_WORDS[word]());
 
 // The library's reasons an optimiser run stopped (optimize::Termination).
-const TERMINATIONS = { cost_change: () => t('termination.cost_change'), gradient: () => t('termination.gradient'), max_iterations: () => t('termination.max_iterations'), line_search: () => t('termination.line_search') };
+const TERMINATIONS = { cost_change: () => t('termination.cost_change'), gradient: () => t('termination.gradient'), max_iterations: () => t('termination.max_iterations'), line_search: () => t('termination.line_search'), crossing: () => t('termination.crossing') };
 /** Why a run stopped, in words ("cost_change" → "cost change"); an unknown reason as the library writes it. */
 export const terminationWords = (name) => (Object.hasOwn(TERMINATIONS, name) ? TERMINATIONS[name]() : String(name).replaceAll('_', ' '));
 

@@ -85,7 +85,7 @@ const SOLUTION: &[ResultField] = &[
     f("worst_case_profile", Profile, "worst_case_ic as values of z0 at x = 0, 0.01, …, 1 (on the square a 21 × 21 grid, rows of y)"),
     f("iterations", Count, "L-BFGS (and crossing-step) iterations of the best run"),
     f("evaluations", Count, "evaluations of the cost and its gradient by the best run (an adjoint sweep counts as one)"),
-    f("termination", Text, "why the best run stopped: cost_change, gradient, max_iterations or line_search"),
+    f("termination", Text, "why the best run stopped: cost_change, gradient, max_iterations, line_search or crossing"),
     f("smoothed", Flag, "whether the smoothing continuation gave the end point (λ_max's top eigenvalues met)"),
     f("crossing", Flag, "whether the crossing step (SQP on the multiplicity) gave the end point"),
     sometimes("image_of", Text, "the start whose run this is the mirror image of (a symmetry of the scenario)"),

@@ -196,6 +196,11 @@ impl Objective {
         }
     }
 
+    /// The scenario's dimension, 1 or 2.
+    pub fn dimension(&self) -> usize {
+        self.dimension
+    }
+
     /// Whether a run on this objective is smoothed from its first iteration: 2D AP.
     fn smoothed_from_start(&self) -> bool {
         self.dimension == 2 && self.criterion == Criterion::WorstCase

@@ -180,6 +180,8 @@ pub struct Crossing {
     termination: Option<Termination>,
     /// The certificate's relative stationarity at the current point.
     relative: f64,
+    /// The iteration cap ([`MAX_ITERATIONS`] unless [`Crossing::limit`] lowers it).
+    cap: usize,
 }
 
 impl Crossing {
@@ -187,9 +189,21 @@ impl Crossing {
     /// `memory` curvature pairs, with the length of the last step of the run before it (the
     /// first step's length and the first cluster's δ; 0 for none).
     pub fn new(
-        mut objective: Objective,
+        objective: Objective,
         p: &[f64],
         memory: usize,
+        last_step: f64,
+        aic2: f64,
+    ) -> Result<Crossing> {
+        Crossing::with_model(objective, p, Memory::new(memory), last_step, aic2)
+    }
+
+    /// [`Crossing::new`] with the Hessian model `model` to start from (the curvature pairs of
+    /// the L-BFGS run that handed over, [`crate::optimize::Run::pairs`]).
+    pub fn with_model(
+        mut objective: Objective,
+        p: &[f64],
+        model: Memory,
         last_step: f64,
         aic2: f64,
     ) -> Result<Crossing> {
@@ -206,7 +220,7 @@ impl Crossing {
                 mobility: Vec::new(),
                 pair_gradients: Vec::new(),
             },
-            memory: Memory::new(memory),
+            memory: model,
             scale: 1.0,
             last_step,
             trust: f64::INFINITY,
@@ -217,6 +231,7 @@ impl Crossing {
             restarts: 0,
             termination: None,
             relative: f64::INFINITY,
+            cap: MAX_ITERATIONS,
         };
         run.point = run.evaluate_point(p, None)?;
         if run.memory.is_empty() {
@@ -233,6 +248,17 @@ impl Crossing {
         }
         run.check_stationarity();
         Ok(run)
+    }
+
+    /// Caps the run at `iterations` (at most [`MAX_ITERATIONS`]): what is left of a caller's
+    /// [`crate::optimize::Options::max_iterations`] after the run that handed over. At 0 the
+    /// run stops where it starts.
+    pub fn limit(mut self, iterations: usize) -> Crossing {
+        self.cap = iterations.min(MAX_ITERATIONS);
+        if self.cap == 0 && self.termination.is_none() {
+            self.termination = Some(Termination::MaxIterations);
+        }
+        self
     }
 
     /// The cluster size for a point with the (descending) eigenvalues `values`.
@@ -498,7 +524,7 @@ impl Crossing {
                 Some(Termination::Gradient)
             } else if self.small_changes >= 2 && self.stalled >= 3 && !self.restart() {
                 Some(Termination::CostChange)
-            } else if self.iterations >= MAX_ITERATIONS {
+            } else if self.iterations >= self.cap {
                 Some(Termination::MaxIterations)
             } else {
                 None

@@ -68,6 +68,15 @@ pub use starts::{default_starts, starts_with_warm, Start, START_DISPLACEMENT};
 /// treated as unreliable (the page warns at the same value).
 pub const GAP_TOLERANCE: f64 = 1e-4;
 
+/// The default [`Options::crossing_gap`]: a cold 1D AP run hands over to the crossing step
+/// once (λ₁ − λ₂)/λ₁ < 10⁻², where L-BFGS on λ_max slows to a crawl (its curvature grows as
+/// the gap closes). Against letting L-BFGS run on to its own stop, the evaluations of the
+/// nine default starts, summed (`cargo run --release --example crossing_vs_smoothing paper
+/// paper-0.24`, the column "crossing", with 0 and 10⁻² here): paper example 1323 → 1085 (and
+/// "sine 2 −" converged instead of 1.5e-6), ξ0 = 0.24 (minimum at a crossing) 2144 → 760;
+/// 3·10⁻³ and 3·10⁻² did about as well, 10⁻³ less on the paper example (1171).
+pub const CROSSING_GAP: f64 = 1e-2;
+
 /// Stopping rules of a run. The default tightens the paper's rule to 10⁻¹⁰: with 10⁻⁶ the
 /// runs stop while the cost still moves in its fifth digit (mirrored starts then disagree by
 /// 10⁻⁵); [`Options::paper`] keeps the paper's 10⁻⁶.
@@ -101,6 +110,10 @@ pub struct Options {
     /// converged, is polished until it says converged ([`run`]'s `polish`); off in
     /// [`Options::paper`], which is the paper's rule alone.
     pub polish: bool,
+    /// With [`Options::crossing`], the relative eigen-gap (λ₁ − λ₂)/λ₁ of S_N(0) below which
+    /// a 1D AP run on the exact λ_max stops ([`Termination::Crossing`]) and the crossing step
+    /// takes over; 0 lets L-BFGS run on to its own stop (the baseline).
+    pub crossing_gap: f64,
 }
 
 impl Default for Options {
@@ -115,6 +128,7 @@ impl Default for Options {
             crossing: true,
             line_search_evaluations: usize::MAX,
             polish: true,
+            crossing_gap: CROSSING_GAP,
         }
     }
 }
@@ -160,12 +174,14 @@ impl Options {
         Ok(o)
     }
 
-    /// The paper's stopping rule, |f_{k+1} − f_k| ≤ 10⁻⁶ (1 + |f_k|), without the polish.
+    /// The paper's stopping rule, |f_{k+1} − f_k| ≤ 10⁻⁶ (1 + |f_k|), without the polish or
+    /// the handover to the crossing step ([`Options::crossing_gap`]).
     pub fn paper() -> Options {
         Options {
             cost_tolerance: 1e-6,
             cost_iterations: 1,
             polish: false,
+            crossing_gap: 0.0,
             ..Options::default()
         }
     }
@@ -183,6 +199,9 @@ pub enum Termination {
     MaxIterations,
     /// The line search could not decrease the cost (typical at a non-smooth point).
     LineSearch,
+    /// The top eigenvalues of S_N(0) met ([`Options::crossing_gap`]): the run stopped for the
+    /// crossing step to take over.
+    Crossing,
 }
 
 impl Termination {
@@ -193,6 +212,7 @@ impl Termination {
             Termination::Gradient => "gradient",
             Termination::MaxIterations => "max_iterations",
             Termination::LineSearch => "line_search",
+            Termination::Crossing => "crossing",
         }
     }
 }

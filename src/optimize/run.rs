@@ -9,7 +9,7 @@ use argmin::solver::linesearch::MoreThuenteLineSearch;
 use argmin::solver::quasinewton::LBFGS;
 use nalgebra::DVector;
 
-use super::crossing::Crossing;
+use super::crossing::{Crossing, Memory};
 use super::eigenspace::STATIONARITY_TOLERANCE;
 use super::{rows, Cost, Options, Problem as Which, Progress, Solution, Termination};
 use crate::error::{Error, Result};
@@ -89,6 +89,11 @@ type Lbfgs =
     LBFGS<MoreThuenteLineSearch<DVector<f64>, DVector<f64>, f64>, DVector<f64>, DVector<f64>, f64>;
 type LState = IterState<DVector<f64>, DVector<f64>, (), (), (), f64>;
 
+/// The gradient argmin holds at its current point.
+fn state_gradient(state: Option<&LState>) -> Option<Vec<f64>> {
+    state?.get_gradient().map(|g| g.as_slice().to_vec())
+}
+
 fn from_argmin(e: argmin::core::Error) -> Error {
     match e.downcast::<Error>() {
         Ok(e) => e,
@@ -100,7 +105,7 @@ fn from_argmin(e: argmin::core::Error) -> Error {
 
 /// The L-BFGS curvature pairs of a run, to start another run with ([`Run::with_memory`]).
 #[derive(Clone)]
-pub struct Curvature(Lbfgs);
+pub struct Curvature(Lbfgs, Memory);
 
 /// One L-BFGS run from one starting guidance, advanced by [`Run::step`].
 pub struct Run {
@@ -119,6 +124,13 @@ pub struct Run {
     /// The length of the last step (a [`Crossing`] that takes over sizes its first step and
     /// cluster by it).
     last_step: f64,
+    /// The run's own record of its curvature pairs (steps and gradient changes in the
+    /// guidance), which a [`Crossing`] that takes over starts its model with; argmin keeps
+    /// its own to itself.
+    pairs: Memory,
+    /// Whether the run started without curvature pairs (only such a run hands over to the
+    /// crossing step; a warm one's model already knows the kink's neighbourhood).
+    cold: bool,
 }
 
 impl Run {
@@ -156,8 +168,13 @@ impl Run {
         let linesearch = MoreThuenteLineSearch::new()
             .with_c(1e-4, 0.9)
             .map_err(from_argmin)?;
+        let cold = memory.is_none();
+        let pairs = match &memory {
+            Some(Curvature(_, pairs)) => pairs.clone(),
+            None => Memory::new(options.memory),
+        };
         let mut solver: Lbfgs = match memory {
-            Some(Curvature(solver)) => solver,
+            Some(Curvature(solver, _)) => solver,
             None => LBFGS::new(linesearch, options.memory.max(1))
                 .with_tolerance_grad(0.0)
                 .map_err(from_argmin)?
@@ -171,6 +188,8 @@ impl Run {
         let cost = state.get_cost();
         let gradient_norm = state.get_gradient().map(|g| g.norm()).unwrap_or(f64::NAN);
         let mut run = Run {
+            pairs,
+            cold,
             last_step: 0.0,
             problem,
             wrapped,
@@ -231,6 +250,7 @@ impl Run {
             .state
             .take()
             .expect("state is present until the run stops");
+        let before = state_gradient(Some(&state));
         self.wrapped
             .budget
             .set(self.options.line_search_evaluations.max(1));
@@ -266,6 +286,14 @@ impl Run {
                 .sum::<f64>()
                 .sqrt();
         }
+        let after = state_gradient(Some(&state));
+        if let (Some(g0), Some(g1)) = (before, after) {
+            if next.len() == self.current.len() {
+                let s = next.iter().zip(&self.current).map(|(a, b)| a - b).collect();
+                let y = g1.iter().zip(&g0).map(|(a, b)| a - b).collect();
+                self.pairs.push(s, y);
+            }
+        }
         self.current = next;
         self.gradient_norm = state.get_gradient().map(|g| g.norm()).unwrap_or(f64::NAN);
         self.cost = new_cost;
@@ -274,8 +302,11 @@ impl Run {
         } else {
             0
         };
+        self.state = Some(state);
         self.termination = if self.gradient_norm <= self.options.gradient_tolerance {
             Some(Termination::Gradient)
+        } else if self.at_crossing() {
+            Some(Termination::Crossing)
         } else if self.small_changes >= self.options.cost_iterations.max(1) {
             Some(Termination::CostChange)
         } else if self.iteration >= self.options.max_iterations {
@@ -283,8 +314,30 @@ impl Run {
         } else {
             None
         };
-        self.state = Some(state);
         Ok(self.progress())
+    }
+
+    /// Whether the run's current point is where the crossing step should take over
+    /// ([`Options::crossing_gap`]): a 1D AP run on the exact λ_max whose relative eigen-gap
+    /// is below that gap.
+    fn at_crossing(&self) -> bool {
+        if !self.cold || !self.options.crossing || self.options.crossing_gap <= 0.0 {
+            return false;
+        }
+        let objective = self.wrapped.objective.borrow();
+        if objective.smoothing != 0.0
+            || objective.dimension() != 1
+            || *objective.criterion() != Criterion::WorstCase
+        {
+            return false;
+        }
+        let cache = self.wrapped.cache.borrow();
+        let Some((x, ev, _)) = cache.as_ref() else {
+            return false;
+        };
+        let here = self.state.as_ref().and_then(|s| s.get_param());
+        here.is_some_and(|q| q.as_slice() == x.as_slice())
+            && ev.eigen_gap < self.options.crossing_gap * ev.lambda_max.abs()
     }
 
     /// Steps until the run stops.
@@ -300,9 +353,14 @@ impl Run {
         self.last_step
     }
 
+    /// The run's curvature pairs so far, as a [`Crossing`]'s model takes them.
+    pub fn pairs(&self) -> Memory {
+        self.pairs.clone()
+    }
+
     /// The run's curvature pairs so far.
     pub fn curvature(&self) -> Curvature {
-        Curvature(self.solver.clone())
+        Curvature(self.solver.clone(), self.pairs.clone())
     }
 
     /// Gives back the objective (for re-use) and the final guidance.
@@ -392,7 +450,7 @@ fn polish(
     s: &Scenario,
     mut objective: Objective,
     sol: Solution,
-    memory: Curvature,
+    memory: Option<Curvature>,
     options: Options,
 ) -> Result<Solution> {
     let Some(certificate) = sol.certificate.as_ref() else {
@@ -418,10 +476,11 @@ fn polish(
         cost_tolerance: 0.0,
         max_iterations: POLISH_ITERATIONS,
         line_search_evaluations: LINE_SEARCH_EVALUATIONS,
+        crossing_gap: 0.0,
         ..options
     };
     objective.smoothing = 0.0;
-    let mut run = Run::with_memory(objective, &sol.flat_guidance(), options, Some(memory))?;
+    let mut run = Run::with_memory(objective, &sol.flat_guidance(), options, memory)?;
     run.run_to_end()?;
     if run.progress().cost > sol.cost.total {
         return Ok(sol);
@@ -540,6 +599,7 @@ pub enum Continuation {
 /// A [`Crossing`] run and what it finishes.
 pub struct Finish {
     scenario: Scenario,
+    options: Options,
     first: Solution,
     run: Option<Crossing>,
     iterations: usize,
@@ -570,6 +630,7 @@ impl Continuation {
     ) -> Result<Finishing> {
         let memory = run.curvature();
         let last_step = run.last_step();
+        let pairs = run.pairs();
         let (mut objective, p, iterations, evaluations, termination) = run.into_parts();
         let mut first = describe(s, fine.as_mut().unwrap_or(&mut objective), &p)?;
         first.iterations = iterations;
@@ -577,18 +638,25 @@ impl Continuation {
         first.termination = termination.unwrap_or(Termination::MaxIterations);
         // In 2D the top eigenvalues of S_N(0) cross at the optimum as a rule: the
         // continuation is the main path there, not only after a small gap.
-        if !(first.gap_small() || (first.problem == Which::AP && s.dimension == 2)) {
+        let crossed = first.termination == Termination::Crossing;
+        if !(crossed || first.gap_small() || (first.problem == Which::AP && s.dimension == 2)) {
             let objective = fine.unwrap_or(objective);
             return Ok(Finishing::Done(Box::new(polish(
-                s, objective, first, memory, options,
+                s,
+                objective,
+                first,
+                Some(memory),
+                options,
             )?)));
         }
         if options.crossing && s.dimension == 1 {
             let objective = fine.unwrap_or(objective);
-            let run = Crossing::new(objective, &p, options.memory, last_step, s.ic_norm_squared)?;
+            let run = Crossing::with_model(objective, &p, pairs, last_step, s.ic_norm_squared)?
+                .limit(options.max_iterations.saturating_sub(iterations));
             return Ok(Finishing::Continue(Box::new(Continuation::Crossing(
                 Box::new(Finish {
                     scenario: s.clone(),
+                    options,
                     first,
                     run: Some(run),
                     iterations,
@@ -678,7 +746,15 @@ impl Finish {
         }
         let run = self.run.take().expect("checked above");
         let counts = (self.iterations, self.evaluations);
-        crossing_outcome(&self.scenario, &self.first, run, counts, false).map(Some)
+        crossing_outcome(
+            &self.scenario,
+            &self.first,
+            run,
+            counts,
+            false,
+            self.options,
+        )
+        .map(Some)
     }
 }
 
@@ -692,6 +768,7 @@ fn crossing_outcome(
     run: Crossing,
     before: (usize, usize),
     smoothed: bool,
+    options: Options,
 ) -> Result<Solution> {
     let (mut objective, p, i, e, t) = run.into_parts();
     let mut best = first.clone();
@@ -704,7 +781,9 @@ fn crossing_outcome(
     }
     best.iterations = before.0 + i;
     best.evaluations = before.1 + e;
-    Ok(best)
+    // A crossing run that ended where λ_max is simple again, short of the certificate's
+    // tolerance (its model of the kink is no use there), is finished by L-BFGS.
+    polish(scenario, objective, best, None, options)
 }
 
 impl Smoothing {
@@ -747,7 +826,8 @@ impl Smoothing {
             }
             let c = self.crossing.take().expect("checked above");
             let counts = (self.iterations, self.evaluations);
-            return crossing_outcome(&self.scenario, &self.first, c, counts, true).map(Some);
+            return crossing_outcome(&self.scenario, &self.first, c, counts, true, self.options)
+                .map(Some);
         }
         let run = self.run.as_mut().expect("a phase is running between steps");
         if !run.is_done() {

@@ -503,6 +503,7 @@ export default {
   'termination.gradient': 'Gradient',
   'termination.max_iterations': 'Iterationsgrenze',
   'termination.line_search': 'Liniensuche',
+  'termination.crossing': 'Eigenwerte trafen sich',
 
   'lib.allowed.whole': 'eine ganze Zahl in {range}',
   'lib.allowed.number': 'eine Zahl in {range}',

@@ -511,6 +511,7 @@ export default {
   "termination.gradient": "gradient",
   "termination.max_iterations": "max iterations",
   "termination.line_search": "line search",
+  "termination.crossing": "eigenvalues met",
 
   // the library's messages, by their shapes (i18n.js libraryMessage; English shows the library's own text)
   "lib.allowed.whole": "a whole number in {range}",

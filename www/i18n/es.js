@@ -503,6 +503,7 @@ export default {
   'termination.gradient': 'gradiente',
   'termination.max_iterations': 'máximo de iteraciones',
   'termination.line_search': 'búsqueda lineal',
+  'termination.crossing': 'los autovalores se cruzan',
 
   'lib.allowed.whole': 'un número entero en {range}',
   'lib.allowed.number': 'un número en {range}',

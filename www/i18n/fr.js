@@ -504,6 +504,7 @@ export default {
   'termination.gradient': 'gradient',
   'termination.max_iterations': 'nombre maximal d’itérations',
   'termination.line_search': 'recherche linéaire',
+  'termination.crossing': 'valeurs propres croisées',
 
   'lib.allowed.whole': 'un nombre entier dans {range}',
   'lib.allowed.number': 'un nombre dans {range}',
