@@ -9,7 +9,9 @@ use crate::error::{Error, Result};
 use crate::format::scenario::Scenario;
 use crate::model::motion::Motion;
 use crate::objective::{Criterion, Objective};
-use crate::optimize::run::{describe, first_objective, Continuation, Curvature, Finishing, Run};
+use crate::optimize::run::{
+    describe, first_objective, Continuation, Curvature, Finishing, Run, LINE_SEARCH_EVALUATIONS,
+};
 use crate::optimize::symmetry::{self, Symmetry};
 use crate::optimize::{Options, Solution, Start};
 
@@ -37,6 +39,14 @@ impl Running {
             Running::Coarse(run) | Running::Main(run, _) => run.guidance(),
             Running::Continuing(c, _) => c.guidance(),
         }
+    }
+}
+
+/// `options` for a followed re-solve's runs ([`MultistartRun::following_run`]).
+fn following(options: Options) -> Options {
+    Options {
+        line_search_evaluations: LINE_SEARCH_EVALUATIONS,
+        ..options
     }
 }
 
@@ -183,6 +193,15 @@ impl MultistartRun {
     /// and the trail's prediction, with the trail's curvature pairs; on the objective coarse in
     /// time where the scenario has one ([`coarse_in_time`]), else on the objective a run takes
     /// first ([`first_objective`]).
+    /// The options of a followed re-solve's runs: a line search bounded as the polish's
+    /// ([`LINE_SEARCH_EVALUATIONS`]). A followed re-solve starts at (the prediction of) an
+    /// optimum with that optimum's curvature pairs, so its steps are short and right; where
+    /// the start is already stationary to rounding, an unbounded Moré–Thuente search narrows
+    /// its interval for tens of evaluations before it fails.
+    fn following_options(&self) -> Options {
+        following(self.options)
+    }
+
     pub(super) fn following_run(&self, trail: &Trail) -> Result<Running> {
         let mut start = trail.guidance.clone();
         let coarse = coarse_in_time(&self.scenario, &self.proto)?;
@@ -212,7 +231,7 @@ impl MultistartRun {
             None => {
                 let options = Options {
                     cost_tolerance: COARSE_TOLERANCE,
-                    ..self.options
+                    ..self.following_options()
                 };
                 Running::Coarse(Box::new(Run::with_memory(
                     objective, &start, options, curvature,
@@ -222,7 +241,7 @@ impl MultistartRun {
                 Box::new(Run::with_memory(
                     objective,
                     &start,
-                    self.options,
+                    self.following_options(),
                     curvature,
                 )?),
                 coarse,
@@ -300,7 +319,7 @@ impl MultistartRun {
                 let fine = Run::with_memory(
                     self.proto.clone(),
                     run.guidance(),
-                    self.options,
+                    following(self.options),
                     Some(run.curvature()),
                 )?;
                 self.run = Some(Running::Main(Box::new(fine), false));

@@ -251,7 +251,14 @@ fn a_drag_past_the_middle_starts_from_the_mirror_image_of_the_optimum_it_passed(
         "V(0.54) = V(0.46) by the mirror: {} vs {passed}",
         best.cost.total
     );
-    assert!(best.evaluations <= 12, "{} evaluations", best.evaluations);
+    // The mirror image is already the optimum: a few iterations and at most one bounded line
+    // search that cannot resolve a decrease (8 evaluations natively, 16 in wasm).
+    let bound = 2 * crate::optimize::run::LINE_SEARCH_EVALUATIONS;
+    assert!(
+        best.evaluations <= bound,
+        "{} evaluations",
+        best.evaluations
+    );
     let followed = resolve(&at(0.54), without)
         .result()
         .unwrap()
