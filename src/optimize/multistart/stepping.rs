@@ -193,11 +193,14 @@ impl MultistartRun {
     /// and the trail's prediction, with the trail's curvature pairs; on the objective coarse in
     /// time where the scenario has one ([`coarse_in_time`]), else on the objective a run takes
     /// first ([`first_objective`]).
-    /// The options of a followed re-solve's runs: a line search bounded as the polish's
-    /// ([`LINE_SEARCH_EVALUATIONS`]). A followed re-solve starts at (the prediction of) an
-    /// optimum with that optimum's curvature pairs, so its steps are short and right; where
-    /// the start is already stationary to rounding, an unbounded Moré–Thuente search narrows
-    /// its interval for tens of evaluations before it fails.
+    /// The options of a followed re-solve's runs in time-coarse and fine phases (the paper's
+    /// model on the splitting, [`coarse_in_time`]): a line search bounded as the polish's
+    /// ([`LINE_SEARCH_EVALUATIONS`]). Such a re-solve starts at (the prediction of) an optimum
+    /// with that optimum's curvature pairs, so its steps are short and right; where the start
+    /// is already stationary to rounding, an unbounded Moré–Thuente search narrows its
+    /// interval for tens of evaluations before it fails. Not for a re-solve without a coarse
+    /// phase (2D), whose run is on the smoothed λ_max: bounded there, the cross-flow preset's
+    /// drag gave 3.6–4.2 results a second instead of 5.6 (`node tests/e2e/bench2d.mjs --drag`).
     fn following_options(&self) -> Options {
         following(self.options)
     }
@@ -241,7 +244,7 @@ impl MultistartRun {
                 Box::new(Run::with_memory(
                     objective,
                     &start,
-                    self.following_options(),
+                    self.options,
                     curvature,
                 )?),
                 coarse,
