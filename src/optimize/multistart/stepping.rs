@@ -198,11 +198,11 @@ impl MultistartRun {
     /// ([`LINE_SEARCH_EVALUATIONS`]). Such a re-solve starts at (the prediction of) an optimum
     /// with that optimum's curvature pairs, so its steps are short and right; where the start
     /// is already stationary to rounding, an unbounded Moré–Thuente search narrows its
-    /// interval for tens of evaluations before it fails. Not (yet) for a re-solve without a
-    /// coarse phase (2D), whose run is on the smoothed λ_max: the one measurement with the
-    /// bound there, on a noisy machine, gave the cross-flow preset's drag 3.6–4.2 results a
-    /// second against 5.6 (`node tests/e2e/bench2d.mjs --drag`), and repeats of the same
-    /// bench spread as widely, so it stays as it was until measured natively.
+    /// interval for tens of evaluations before it fails. Not for a re-solve without a coarse
+    /// phase (2D), whose run is on the smoothed λ_max, where it was never seen to matter:
+    /// natively, 15 followed re-solves of the cross-flow preset (actuator 1 moved by 0.02 each)
+    /// take the same 3485 evaluations with the bound and without it, and the page's drag
+    /// bench spread as widely between repeats as between the two.
     fn following_options(&self) -> Options {
         following(self.options)
     }
