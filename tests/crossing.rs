@@ -155,8 +155,9 @@ fn where_lambda_max_is_simple_the_crossing_option_changes_nothing() {
 #[test]
 fn the_polish_certifies_a_simple_optimum_the_cost_change_rule_left_short() {
     let s = Scenario::default();
-    let start = &default_starts(&s)[7].guidance; // "sine 3 +", the best start
-                                                 // The handover to the crossing step off: the L-BFGS run alone is what the polish finishes.
+    // "sine 3 +", the best start, with the handover to the crossing step off: the L-BFGS run
+    // alone is what the polish finishes.
+    let start = &default_starts(&s)[7].guidance;
     let lbfgs = Options {
         crossing_gap: 0.0,
         ..Options::default()

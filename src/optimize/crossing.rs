@@ -199,7 +199,7 @@ impl Crossing {
     }
 
     /// [`Crossing::new`] with the Hessian model `model` to start from (the curvature pairs of
-    /// the L-BFGS run that handed over, [`crate::optimize::Run::pairs`]).
+    /// the L-BFGS run that handed over, which it records itself: [`crate::optimize::Curvature`]).
     pub fn with_model(
         mut objective: Objective,
         p: &[f64],

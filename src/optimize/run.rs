@@ -90,8 +90,8 @@ type Lbfgs =
 type LState = IterState<DVector<f64>, DVector<f64>, (), (), (), f64>;
 
 /// The gradient argmin holds at its current point.
-fn state_gradient(state: Option<&LState>) -> Option<Vec<f64>> {
-    state?.get_gradient().map(|g| g.as_slice().to_vec())
+fn state_gradient(state: &LState) -> Option<Vec<f64>> {
+    state.get_gradient().map(|g| g.as_slice().to_vec())
 }
 
 fn from_argmin(e: argmin::core::Error) -> Error {
@@ -250,7 +250,7 @@ impl Run {
             .state
             .take()
             .expect("state is present until the run stops");
-        let before = state_gradient(Some(&state));
+        let before = state_gradient(&state);
         self.wrapped
             .budget
             .set(self.options.line_search_evaluations.max(1));
@@ -286,7 +286,7 @@ impl Run {
                 .sum::<f64>()
                 .sqrt();
         }
-        let after = state_gradient(Some(&state));
+        let after = state_gradient(&state);
         if let (Some(g0), Some(g1)) = (before, after) {
             if next.len() == self.current.len() {
                 let s = next.iter().zip(&self.current).map(|(a, b)| a - b).collect();
@@ -351,11 +351,6 @@ impl Run {
     /// The length of the run's last step (0 before the first).
     pub fn last_step(&self) -> f64 {
         self.last_step
-    }
-
-    /// The run's curvature pairs so far, as a [`Crossing`]'s model takes them.
-    pub fn pairs(&self) -> Memory {
-        self.pairs.clone()
     }
 
     /// The run's curvature pairs so far.
@@ -630,7 +625,6 @@ impl Continuation {
     ) -> Result<Finishing> {
         let memory = run.curvature();
         let last_step = run.last_step();
-        let pairs = run.pairs();
         let (mut objective, p, iterations, evaluations, termination) = run.into_parts();
         let mut first = describe(s, fine.as_mut().unwrap_or(&mut objective), &p)?;
         first.iterations = iterations;
@@ -651,6 +645,8 @@ impl Continuation {
         }
         if options.crossing && s.dimension == 1 {
             let objective = fine.unwrap_or(objective);
+            // The crossing's model starts from the run's own record of its curvature pairs.
+            let pairs = memory.1;
             let run = Crossing::with_model(objective, &p, pairs, last_step, s.ic_norm_squared)?
                 .limit(options.max_iterations.saturating_sub(iterations));
             return Ok(Finishing::Continue(Box::new(Continuation::Crossing(

@@ -42,7 +42,16 @@ impl Running {
     }
 }
 
-/// `options` for a followed re-solve's runs ([`MultistartRun::following_run`]).
+/// The options of a followed re-solve's runs in its time-coarse and fine phases (the paper's
+/// model on the splitting, [`coarse_in_time`]; [`MultistartRun::following_run`]): a line
+/// search bounded as the polish's ([`LINE_SEARCH_EVALUATIONS`]). Such a re-solve starts at
+/// (the prediction of) an optimum with that optimum's curvature pairs, so its steps are short
+/// and right; where the start is already stationary to rounding, an unbounded Moré–Thuente
+/// search narrows its interval for tens of evaluations before it fails. Not for a re-solve
+/// without a coarse phase (2D), whose run is on the smoothed λ_max, where it was never seen to
+/// matter: natively, 15 followed re-solves of the cross-flow preset (actuator 1 moved by 0.02
+/// each) take the same 3485 evaluations with the bound and without it, and the page's drag
+/// bench spread as widely between repeats as between the two.
 fn following(options: Options) -> Options {
     Options {
         line_search_evaluations: LINE_SEARCH_EVALUATIONS,
@@ -193,20 +202,6 @@ impl MultistartRun {
     /// and the trail's prediction, with the trail's curvature pairs; on the objective coarse in
     /// time where the scenario has one ([`coarse_in_time`]), else on the objective a run takes
     /// first ([`first_objective`]).
-    /// The options of a followed re-solve's runs in time-coarse and fine phases (the paper's
-    /// model on the splitting, [`coarse_in_time`]): a line search bounded as the polish's
-    /// ([`LINE_SEARCH_EVALUATIONS`]). Such a re-solve starts at (the prediction of) an optimum
-    /// with that optimum's curvature pairs, so its steps are short and right; where the start
-    /// is already stationary to rounding, an unbounded Moré–Thuente search narrows its
-    /// interval for tens of evaluations before it fails. Not for a re-solve without a coarse
-    /// phase (2D), whose run is on the smoothed λ_max, where it was never seen to matter:
-    /// natively, 15 followed re-solves of the cross-flow preset (actuator 1 moved by 0.02 each)
-    /// take the same 3485 evaluations with the bound and without it, and the page's drag
-    /// bench spread as widely between repeats as between the two.
-    fn following_options(&self) -> Options {
-        following(self.options)
-    }
-
     pub(super) fn following_run(&self, trail: &Trail) -> Result<Running> {
         let mut start = trail.guidance.clone();
         let coarse = coarse_in_time(&self.scenario, &self.proto)?;
@@ -236,7 +231,7 @@ impl MultistartRun {
             None => {
                 let options = Options {
                     cost_tolerance: COARSE_TOLERANCE,
-                    ..self.following_options()
+                    ..following(self.options)
                 };
                 Running::Coarse(Box::new(Run::with_memory(
                     objective, &start, options, curvature,
